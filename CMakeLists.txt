@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.22)
+project(vine VERSION 0.1.0 LANGUAGES CXX)
+
+option(VINE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VINE_BUILD_BENCH "Build the Google Benchmark suite (build/bin/vine_bench)" ON)
+option(VINE_BUILD_APPS "Build the command-line tools (needs yaml-cpp, CLI11, OpenCV, LCM)" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
+
+# Warnings for our own targets only (third-party headers are included as SYSTEM).
+add_library(vine_warnings INTERFACE)
+target_compile_options(vine_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+
+add_subdirectory(libvine)
+
+if(VINE_BUILD_APPS)
+  find_package(yaml-cpp REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+  find_package(lcm REQUIRED)
+  include(${LCM_USE_FILE})
+  add_subdirectory(lcmtypes)
+  add_subdirectory(io)
+  add_subdirectory(apps)
+endif()
+
+if(VINE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(VINE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# ---- install: libvine with an exported package (find_package(vine) -> vine::vine) ----
+include(CMakePackageConfigHelpers)
+install(TARGETS vine EXPORT vineTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY libvine/include/vine DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vineTargets NAMESPACE vine:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vine)
+configure_package_config_file(cmake/vineConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/vineConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vine)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vineConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vineConfig.cmake ${PROJECT_BINARY_DIR}/vineConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vine)

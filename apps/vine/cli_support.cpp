@@ -1,0 +1,65 @@
+#include "cli_support.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "vine/demand.hpp"
+#include "vine/io/numbers.hpp"
+
+namespace vine::cli {
+
+Pressures parsePressureList(const std::string& text, const std::string& option) {
+  std::vector<std::string_view> fields;
+  io::splitCsvLine(text, fields);
+  if (fields.size() != 3) {
+    throw InvalidInput(option + ": expected three pressures P1,P2,P3 in kPa, got '" + text + "'");
+  }
+  Pressures p;
+  for (int i = 0; i < 3; ++i) {
+    const std::optional<double> value = io::parseNumber(fields[i]);
+    if (!value) {
+      throw InvalidInput(option + ": p" + std::to_string(i + 1) + " '" + std::string(fields[i]) +
+                         "' is not a number");
+    }
+    p[i] = *value;
+  }
+  return p;
+}
+
+void printJson(const nlohmann::json& object) { std::cout << object.dump() << std::endl; }
+
+nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < matrix.cols(); ++c) row.push_back(matrix(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
+
+ProgressBar::ProgressBar(std::uint64_t total, bool enabled)
+    : total_(total), enabled_(enabled && total > 0) {}
+
+void ProgressBar::update(std::uint64_t done) {
+  if (!enabled_) return;
+  const int percent = static_cast<int>(100 * done / total_);
+  if (percent == last_percent_) return;
+  last_percent_ = percent;
+  const int filled = percent / 4;
+  std::fprintf(stderr, "\r[%.*s%*s] %3d%%", filled, "#########################", 25 - filled, "",
+               percent);
+  std::fflush(stderr);
+}
+
+void ProgressBar::finish() {
+  if (enabled_) std::fprintf(stderr, "\n");
+}
+
+bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+
+}  // namespace vine::cli

@@ -1,0 +1,43 @@
+#pragma once
+// Shared pieces of the `vine` command-line tool.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "vine/kinematics.hpp"
+
+namespace vine::cli {
+
+/// Exit statuses of every Vine tool.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;    // the run itself failed (e.g. calibration diverged)
+inline constexpr int kExitBadInput = 2;   // bad input: a message names the file/line/key
+
+/// "P1,P2,P3" in kPa; throws vine::InvalidInput naming `option`.
+Pressures parsePressureList(const std::string& text, const std::string& option);
+
+/// Prints one JSON object on stdout (one line, numbers with round-trip precision).
+void printJson(const nlohmann::json& object);
+
+nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix);  // rows of columns
+nlohmann::json vectorJson(const Eigen::Vector3d& vector);
+
+/// Progress on stderr ("\r[#####     ] 52%"), only when stderr is a terminal unless forced.
+class ProgressBar {
+ public:
+  ProgressBar(std::uint64_t total, bool enabled);
+  void update(std::uint64_t done);
+  void finish();
+
+ private:
+  std::uint64_t total_;
+  bool enabled_;
+  int last_percent_ = -1;
+};
+
+bool stderrIsTerminal();
+
+/// Adds the subcommands; each registers its own callback.
+void addKinematicsCommands(CLI::App& app);
+
+}  // namespace vine::cli

@@ -1,0 +1,178 @@
+// `vine kinematics fk | jacobian | workspace | curvature`.
+#include <cmath>
+#include <memory>
+
+#include "cli_support.hpp"
+#include "vine/demand.hpp"
+#include "vine/io/csv.hpp"
+#include "vine/io/numbers.hpp"
+#include "vine/io/robot_yaml.hpp"
+#include "workspace_output.hpp"
+
+namespace vine::cli {
+namespace {
+
+struct JointOptions {
+  std::string robot_path;
+  double alpha = 1.0;
+  std::string pressures = "0,0,0";
+  bool extrapolate = false;
+
+  LimitPolicy policy() const {
+    return extrapolate ? LimitPolicy::kAllowUpperExtrapolation : LimitPolicy::kEnforce;
+  }
+};
+
+void addJointOptions(CLI::App& command, JointOptions& o) {
+  command.add_option("--robot", o.robot_path, "Robot YAML file (config/robot.yaml schema)")
+      ->required();
+  command.add_option("--alpha", o.alpha, "Growth ratio alpha (length / l_eq)")->capture_default_str();
+  command.add_option("--pressures", o.pressures, "sPAM pressures P1,P2,P3 in kPa")->capture_default_str();
+  command.add_flag("--extrapolate", o.extrapolate,
+                   "Allow alpha and pressures beyond the robot's upper limits (never negative)");
+}
+
+nlohmann::json forwardKinematicsJson(const KinematicsModel& model, double alpha,
+                                     const Pressures& p) {
+  const ArcParameters arc = model.arcParameters(alpha, p);
+  const TipPose pose = model.tipPose(alpha, p);
+  return {{"phi_rad", arc.phi_rad},
+          {"theta_rad", arc.theta_rad},
+          {"length_m", arc.length_m},
+          {"spam_lengths_m", arc.spam_lengths_m},
+          {"tip_position_m", vectorJson(pose.p_BaseTip_Base)},
+          {"tip_rotation", matrixRowsJson(pose.R_BaseTip)}};
+}
+
+// Batch: every row is read and checked before anything is computed or written.
+void runBatchForwardKinematics(const KinematicsModel& model, const JointOptions& o,
+                               const std::string& input_path, const std::string& output_path) {
+  static const std::vector<std::string> kInputColumns = {"alpha", "p1_kpa", "p2_kpa", "p3_kpa"};
+  const io::NumericTable table = io::readNumericCsv(input_path, kInputColumns);
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    try {
+      model.checkJoints(table.at(r, 0), {table.at(r, 1), table.at(r, 2), table.at(r, 3)},
+                        o.policy());
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(input_path + ":" + std::to_string(table.line_numbers[r]) + ": " + e.what());
+    }
+  }
+  std::string out = "alpha,p1_kpa,p2_kpa,p3_kpa,phi_rad,theta_rad,length_m,x_m,y_m,z_m\n";
+  out.reserve(out.size() + table.rows() * 200);
+  TipPose pose;
+  for (std::size_t r = 0; r < table.rows(); ++r) {
+    const double alpha = table.at(r, 0);
+    const Pressures p(table.at(r, 1), table.at(r, 2), table.at(r, 3));
+    const Eigen::Vector3d x = model.arcCoordinates(alpha, p);
+    const double theta = std::hypot(x[1], x[2]);
+    const Eigen::Vector3d tip = tipPositionFromArcCoordinates<double>(x);
+    const double fields[] = {alpha,  p[0], p[1], p[2], theta > 0 ? std::atan2(x[2], x[1]) : 0.0,
+                             theta,  x[0], tip[0], tip[1], tip[2]};
+    for (std::size_t k = 0; k < std::size(fields); ++k) {
+      if (k) out.push_back(',');
+      io::appendNumber(out, fields[k]);
+    }
+    out.push_back('\n');
+  }
+  io::writeTextFileAtomically(output_path, out);
+}
+
+void addForwardKinematics(CLI::App& parent) {
+  auto o = std::make_shared<JointOptions>();
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  CLI::App* fk = parent.add_subcommand(
+      "fk", "Forward kinematics: one configuration as JSON, or a CSV batch (--input/--output)");
+  addJointOptions(*fk, *o);
+  fk->add_option("--input", *input, "Batch input CSV with header alpha,p1_kpa,p2_kpa,p3_kpa");
+  fk->add_option("--output", *output,
+                 "Batch output CSV (adds phi_rad,theta_rad,length_m,x_m,y_m,z_m)");
+  fk->callback([o, input, output] {
+    if (input->empty() != output->empty()) {
+      throw InvalidInput("--input and --output go together (batch mode)");
+    }
+    const KinematicsModel model(io::loadRobotYaml(o->robot_path));
+    if (!input->empty()) return runBatchForwardKinematics(model, *o, *input, *output);
+    const Pressures p = parsePressureList(o->pressures, "--pressures");
+    model.checkJoints(o->alpha, p, o->policy());
+    printJson(forwardKinematicsJson(model, o->alpha, p));
+  });
+}
+
+void addJacobian(CLI::App& parent) {
+  auto o = std::make_shared<JointOptions>();
+  CLI::App* jac = parent.add_subcommand(
+      "jacobian", "Physical Jacobian (6x4): tip velocity and angular velocity (base frame) per "
+                  "unit rate of (alpha, p1, p2, p3)");
+  addJointOptions(*jac, *o);
+  jac->callback([o] {
+    const KinematicsModel model(io::loadRobotYaml(o->robot_path));
+    const Pressures p = parsePressureList(o->pressures, "--pressures");
+    model.checkJoints(o->alpha, p, o->policy());
+    printJson({{"jacobian", matrixRowsJson(model.physicalJacobian(o->alpha, p))}});
+  });
+}
+
+void addWorkspace(CLI::App& parent) {
+  auto o = std::make_shared<WorkspaceCommandOptions>();
+  CLI::App* ws = parent.add_subcommand(
+      "workspace", "Workspace of Eq. 32 (Fig. 8): random samples to CSV or PLY, optional PNG");
+  ws->add_option("--robot", o->robot_path, "Robot YAML file")->required();
+  ws->add_option("--samples", o->sweep.samples, "Number of random joint samples")->capture_default_str();
+  ws->add_option("--seed", o->sweep.seed, "Random seed")->capture_default_str();
+  ws->add_option("--alpha", o->sweep.alpha,
+                 "Fix alpha (the steering surface at one length) instead of sampling it");
+  ws->add_option("--output", o->output_path, "Output points: FILE.csv or FILE.ply")->required();
+  ws->add_option("--plot", o->plot_path, "PNG of Fig. 8: steering surface and workspace, 3-D "
+                                         "view and y = 0 cross-sections");
+  ws->add_flag("--progress,!--no-progress", o->progress,
+               "Progress bar on stderr (default: when stderr is a terminal)");
+  o->progress = stderrIsTerminal();
+  ws->callback([o, ws] {
+    o->sweep.fixed_alpha = ws->count("--alpha") > 0;
+    runWorkspaceCommand(*o);
+  });
+}
+
+void addCurvature(CLI::App& parent) {
+  auto robot_path = std::make_shared<std::string>();
+  auto spam = std::make_shared<int>(1);
+  auto points = std::make_shared<int>(8);
+  CLI::App* cmd = parent.add_subcommand(
+      "curvature", "Curvature against one sPAM's pressure: Eq. 52's k1, k2, exact from the model");
+  cmd->add_option("--robot", *robot_path, "Robot YAML file")->required();
+  cmd->add_option("--spam", *spam, "Which sPAM (1..3)")->capture_default_str()->check(CLI::Range(1, 3));
+  cmd->add_option("--points", *points, "Pressures tabulated over [0, max_pressure_kpa]")->capture_default_str()
+      ->check(CLI::Range(2, 10000));
+  cmd->callback([robot_path, spam, points] {
+    const KinematicsModel model(io::loadRobotYaml(*robot_path));
+    const auto coefficients = model.curvatureCoefficients(*spam - 1);
+    nlohmann::json table = nlohmann::json::array();
+    for (int k = 0; k < *points; ++k) {
+      const double p_kpa = model.robot().limits.max_pressure_kpa * k / (*points - 1);
+      Pressures p = Pressures::Zero();
+      p[*spam - 1] = p_kpa;
+      const ArcParameters arc = model.arcParameters(1.0, p);
+      table.push_back({{"pressure_kpa", p_kpa},
+                       {"curvature_per_m", coefficients.curvatureAt(p_kpa)},
+                       {"theta_deg", arc.theta_rad * 180.0 / M_PI}});
+    }
+    printJson({{"spam", *spam},
+               {"k1_per_m_kpa", coefficients.k1_per_m_kpa},
+               {"k2_per_kpa", coefficients.k2_per_kpa},
+               {"samples", table}});
+  });
+}
+
+}  // namespace
+
+void addKinematicsCommands(CLI::App& app) {
+  CLI::App* kin = app.add_subcommand("kinematics", "Steering and growth kinematics (Sec. III)");
+  kin->require_subcommand(1);
+  addForwardKinematics(*kin);
+  addJacobian(*kin);
+  addWorkspace(*kin);
+  addCurvature(*kin);
+}
+
+}  // namespace vine::cli

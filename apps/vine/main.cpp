@@ -1,0 +1,26 @@
+// `vine`: the command-line tool (kinematics today; calibrate, demo, replay, report later).
+// Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli_support.hpp"
+#include "vine/demand.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vine: kinematics, calibration and tools for soft growing vine robots"};
+  app.require_subcommand(1);
+  vine::cli::addKinematicsCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? vine::cli::kExitOk : vine::cli::kExitBadInput;
+  } catch (const vine::InvalidInput& e) {
+    std::cerr << "vine: error: " << e.what() << std::endl;
+    return vine::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "vine: failed: " << e.what() << std::endl;
+    return vine::cli::kExitFailure;
+  }
+  return vine::cli::kExitOk;
+}

@@ -1,0 +1,13 @@
+# libvine: the model (Eigen and Ceres only; no LCM, no ViSP, no clocks, no files).
+add_library(vine
+  src/demand.cpp
+  src/kinematics.cpp
+  src/robot_parameters.cpp
+  src/workspace.cpp
+)
+add_library(vine::vine ALIAS vine)
+target_include_directories(vine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vine PUBLIC Eigen3::Eigen PRIVATE Ceres::ceres $<BUILD_INTERFACE:vine_warnings>)
+target_compile_features(vine PUBLIC cxx_std_17)

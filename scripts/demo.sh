@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# The README's main job: sets up, builds, and runs the kinematics demo (a few configurations
+# of the paper-like robot as JSON, and the 2 m robot's workspace picture of Fig. 8).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./scripts/build.sh
+mkdir -p out
+vine=build/bin/vine
+echo "== straight, then one sPAM at 1.24 / 3.83 / 6.41 / 9.0 kPa (Fig. 14's range) =="
+for p in 0 1.24 3.83 6.41 9.0; do
+  $vine kinematics fk --robot config/robot.yaml --alpha 1 --pressures "$p,0,0"
+done
+echo "== growth at constant pressure: phi and theta/l unchanged (Eqs. 25-26) =="
+for a in 0.25 0.5 1.0; do
+  $vine kinematics fk --robot config/robot.yaml --alpha "$a" --pressures 3,1,0
+done
+echo "== Jacobian at the straight configuration =="
+$vine kinematics jacobian --robot config/robot.yaml --alpha 1 --pressures 0,0,0
+echo "== workspace of the 2 m robot (Fig. 8) =="
+$vine kinematics workspace --robot config/robots/robot_2m.yaml --samples 400000 \
+  --output out/workspace_2m.ply --plot out/workspace_2m.png
+echo "wrote out/workspace_2m.ply and out/workspace_2m.png"

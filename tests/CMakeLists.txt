@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# Test support: the six-equation reference solver and shared helpers.
+add_library(vine_test_support support/six_equation_solver.cpp)
+target_include_directories(vine_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vine_test_support PUBLIC vine::vine Ceres::ceres GTest::gtest PRIVATE vine_warnings)
+
+add_executable(vine_unit_tests
+  kinematics_test.cpp
+  jacobian_test.cpp
+  robot_yaml_test.cpp
+  csv_test.cpp
+)
+target_link_libraries(vine_unit_tests PRIVATE vine_test_support vine::io GTest::gtest_main vine_warnings)
+gtest_discover_tests(vine_unit_tests DISCOVERY_TIMEOUT 60)
+
+if(VINE_BUILD_APPS)
+  add_executable(vine_cli_tests cli/cli_test.cpp)
+  target_link_libraries(vine_cli_tests PRIVATE vine_test_support nlohmann_json::nlohmann_json
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_cli_tests PRIVATE
+    VINE_CLI="$<TARGET_FILE:vine_cli>"
+    VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(vine_cli_tests vine_cli)
+  gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# The installed package from a separate CMake project (find_package(vine), vine::vine).
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DGENERATOR=${CMAKE_GENERATOR} -DPREFIX_PATH=${CMAKE_PREFIX_PATH}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
