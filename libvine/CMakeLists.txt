@@ -2,6 +2,7 @@
 add_library(vine
   src/demand.cpp
   src/kinematics.cpp
+  src/number_text.cpp
   src/robot_parameters.cpp
   src/workspace.cpp
 )

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # Test support: the six-equation reference solver and shared helpers.
-add_library(vine_test_support support/six_equation_solver.cpp)
+add_library(vine_test_support support/six_equation_solver.cpp support/run_command.cpp)
 target_include_directories(vine_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vine_test_support PUBLIC vine::vine Ceres::ceres GTest::gtest PRIVATE vine_warnings)
 
@@ -12,17 +12,22 @@ add_executable(vine_unit_tests
   csv_test.cpp
 )
 target_link_libraries(vine_unit_tests PRIVATE vine_test_support vine::io GTest::gtest_main vine_warnings)
+target_compile_definitions(vine_unit_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(vine_unit_tests DISCOVERY_TIMEOUT 60)
 
 if(VINE_BUILD_APPS)
   add_executable(vine_cli_tests cli/cli_test.cpp)
-  target_link_libraries(vine_cli_tests PRIVATE vine_test_support nlohmann_json::nlohmann_json
+  target_link_libraries(vine_cli_tests PRIVATE vine_test_support vine::io nlohmann_json::nlohmann_json
                         GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_cli_tests PRIVATE
     VINE_CLI="$<TARGET_FILE:vine_cli>"
     VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(vine_lcm_types_tests lcm_types_test.cpp)
+  target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
+  gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # The installed package from a separate CMake project (find_package(vine), vine::vine).

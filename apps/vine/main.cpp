@@ -13,8 +13,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int status = app.exit(e);
-    return status == 0 ? vine::cli::kExitOk : vine::cli::kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "vine: error: " << e.what() << " (run with --help for usage)" << std::endl;
+    return vine::cli::kExitBadInput;
   } catch (const vine::InvalidInput& e) {
     std::cerr << "vine: error: " << e.what() << std::endl;
     return vine::cli::kExitBadInput;

@@ -4,18 +4,6 @@
 
 namespace vine::io {
 
-void appendNumber(std::string& out, double value) {
-  char buf[32];
-  const auto result = std::to_chars(buf, buf + sizeof buf, value);
-  out.append(buf, result.ptr);
-}
-
-std::string formatNumber(double value) {
-  std::string s;
-  appendNumber(s, value);
-  return s;
-}
-
 std::optional<double> parseNumber(std::string_view field) {
   while (!field.empty() && (field.front() == ' ' || field.front() == '\t')) field.remove_prefix(1);
   while (!field.empty() && (field.back() == ' ' || field.back() == '\t' || field.back() == '\r')) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "vine/demand.hpp"
+#include "vine/number_text.hpp"
 
 namespace vine {
 namespace {
@@ -16,12 +17,6 @@ Eigen::Matrix3d rotationFromFG(const Eigen::Vector3d& x, double f, double g, dou
       -f * u * v, 1.0 - f * v * v, g * v,   //
       -g * u, -g * v, 1.0 - f * t;
   return R;
-}
-
-std::string formatValue(double value) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return buf;
 }
 
 }  // namespace
@@ -47,14 +42,14 @@ void KinematicsModel::checkJoints(double alpha, const Pressures& p, LimitPolicy 
   const bool enforce = policy == LimitPolicy::kEnforce;
   if (!std::isfinite(alpha) || alpha <= 0.0 || (enforce && (alpha < lim.alpha_min ||
                                                              alpha > lim.alpha_max))) {
-    throw InvalidInput("alpha: " + formatValue(alpha) + " is outside [" +
-                       formatValue(lim.alpha_min) + ", " + formatValue(lim.alpha_max) + "]" +
+    throw InvalidInput("alpha: " + formatNumber(alpha) + " is outside [" +
+                       formatNumber(lim.alpha_min) + ", " + formatNumber(lim.alpha_max) + "]" +
                        (enforce ? "" : " (extrapolation allows any alpha > 0)"));
   }
   for (int i = 0; i < kNumSpams; ++i) {
     if (!std::isfinite(p[i]) || p[i] < 0.0 || (enforce && p[i] > lim.max_pressure_kpa)) {
-      throw InvalidInput("p" + std::to_string(i + 1) + "_kpa: " + formatValue(p[i]) +
-                         " is outside [0, " + formatValue(lim.max_pressure_kpa) + "] kPa" +
+      throw InvalidInput("p" + std::to_string(i + 1) + "_kpa: " + formatNumber(p[i]) +
+                         " is outside [0, " + formatNumber(lim.max_pressure_kpa) + "] kPa" +
                          (enforce ? "" : " (extrapolation allows any p >= 0, never negative)"));
     }
   }

@@ -1,9 +1,11 @@
 #include "vine/robot_parameters.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "vine/demand.hpp"
+#include "vine/number_text.hpp"
 
 namespace vine {
 namespace {
@@ -12,7 +14,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 void requirePositive(double value, const std::string& key) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw InvalidInput(key + ": must be finite and > 0 (got " + std::to_string(value) + ")");
+    throw InvalidInput(key + ": must be finite and > 0 (got " + formatNumber(value) + ")");
   }
 }
 

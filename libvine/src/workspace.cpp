@@ -6,6 +6,7 @@
 #include <string>
 
 #include "vine/demand.hpp"
+#include "vine/number_text.hpp"
 
 namespace vine {
 
@@ -14,9 +15,9 @@ void WorkspaceSweepOptions::validate(const RobotLimits& limits) const {
   if (chunk_size == 0) throw InvalidInput("chunk_size: must be > 0");
   if (fixed_alpha && (!std::isfinite(alpha) || alpha < limits.alpha_min ||
                       alpha > limits.alpha_max)) {
-    throw InvalidInput("alpha: " + std::to_string(alpha) + " is outside the robot's limits [" +
-                       std::to_string(limits.alpha_min) + ", " +
-                       std::to_string(limits.alpha_max) + "]");
+    throw InvalidInput("alpha: " + formatNumber(alpha) + " is outside the robot's limits [" +
+                       formatNumber(limits.alpha_min) + ", " + formatNumber(limits.alpha_max) +
+                       "]");
   }
 }
 

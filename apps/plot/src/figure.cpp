@@ -13,7 +13,7 @@ namespace vine::plot {
 namespace {
 
 const cv::Scalar kBlack(0, 0, 0), kGrey(200, 200, 200);
-constexpr int kMarginLeft = 70, kMarginRight = 20, kMarginTop = 36, kMarginBottom = 50;
+constexpr int kMarginLeft = 70, kMarginRight = 20, kMarginTop = 44, kMarginBottom = 50;
 
 std::string tickLabel(double v) {
   char buf[32];
@@ -79,7 +79,7 @@ void Panel::drawFrame(const std::string& title, const std::string& x_label,
     cv::putText(region_, tickLabel(v), {4, p.y + 4}, font, 0.4, kBlack, 1, cv::LINE_AA);
   }
   cv::rectangle(region_, plot_area_, kBlack, 1);
-  cv::putText(region_, title, {kMarginLeft, 24}, font, 0.55, kBlack, 1, cv::LINE_AA);
+  cv::putText(region_, title, {kMarginLeft, 18}, font, 0.55, kBlack, 1, cv::LINE_AA);
   cv::putText(region_, x_label, {plot_area_.x + plot_area_.width / 2 - 40, region_.rows - 12},
               font, 0.45, kBlack, 1, cv::LINE_AA);
   cv::putText(region_, y_label, {4, kMarginTop - 8}, font, 0.45, kBlack, 1, cv::LINE_AA);

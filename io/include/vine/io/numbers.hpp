@@ -6,11 +6,12 @@
 #include <string_view>
 #include <vector>
 
+#include "vine/number_text.hpp"
+
 namespace vine::io {
 
-/// Appends the shortest text that parses back to exactly `value`.
-void appendNumber(std::string& out, double value);
-std::string formatNumber(double value);
+using vine::appendNumber;  // shortest round-trip text (vine/number_text.hpp)
+using vine::formatNumber;
 
 /// The whole field as a double (leading/trailing spaces allowed), or nullopt if it is not
 /// one number. "nan"/"inf" parse (callers that need finite values check).
