@@ -33,6 +33,8 @@ if(VINE_BUILD_APPS)
   include(${LCM_USE_FILE})
   add_subdirectory(lcmtypes)
   add_subdirectory(io)
+  add_subdirectory(bus)
+  add_subdirectory(nodes)
   add_subdirectory(apps)
 endif()
 

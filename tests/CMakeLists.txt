@@ -25,6 +25,11 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(vine_node_tests nodes/valve_controller_test.cpp support/fake_pneumatics.cpp)
+  target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_node_tests PRIVATE vine::nodes GTest::gtest_main vine_warnings)
+  gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)

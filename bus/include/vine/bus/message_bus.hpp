@@ -1,0 +1,72 @@
+#pragma once
+// LCM behind a small interface (like Drake's DrakeLcmInterface): raw publish/subscribe of
+// encoded messages by channel, dispatched when the owner asks (no threads behind its back).
+// Two implementations: LcmBus (any LCM URL: udpm, memq, file) and InMemoryBus (a
+// deterministic FIFO for lockstep tests and replay).
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lcm {
+class LCM;
+}
+
+namespace vine::bus {
+
+/// LCM's default URL (as LCM itself uses): multicast with TTL 0, never leaves the host.
+inline constexpr const char* kDefaultLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
+
+/// The URL to use: the command-line value if given, else $LCM_DEFAULT_URL, else LCM's default.
+std::string resolveLcmUrl(const std::string& command_line_url);
+
+using RawHandler = std::function<void(const std::string& channel, const std::uint8_t* data,
+                                      std::size_t size)>;
+
+class MessageBus {
+ public:
+  virtual ~MessageBus() = default;
+  virtual void publishRaw(const std::string& channel, const void* data, std::size_t size) = 0;
+  virtual void subscribeRaw(const std::string& channel, RawHandler handler) = 0;
+  /// Delivers pending messages to their handlers, waiting up to `timeout_ms` for the first
+  /// (0: do not wait). Returns the number delivered.
+  virtual int dispatch(int timeout_ms) = 0;
+};
+
+/// A real LCM instance. Throws vine::InvalidInput naming the URL if LCM cannot start.
+class LcmBus final : public MessageBus {
+ public:
+  explicit LcmBus(const std::string& url);
+  ~LcmBus() override;
+  void publishRaw(const std::string& channel, const void* data, std::size_t size) override;
+  void subscribeRaw(const std::string& channel, RawHandler handler) override;
+  int dispatch(int timeout_ms) override;
+  int fileno() const;
+
+ private:
+  std::unique_ptr<lcm::LCM> lcm_;
+  std::vector<std::unique_ptr<RawHandler>> handlers_;
+};
+
+/// Messages queue in publish order; dispatch() delivers them, including those published by
+/// handlers during the dispatch, to every subscriber of their channel. Deterministic.
+class InMemoryBus final : public MessageBus {
+ public:
+  void publishRaw(const std::string& channel, const void* data, std::size_t size) override;
+  void subscribeRaw(const std::string& channel, RawHandler handler) override;
+  int dispatch(int timeout_ms) override;
+  std::size_t pending() const { return queue_.size(); }
+
+ private:
+  struct Message {
+    std::string channel;
+    std::vector<std::uint8_t> bytes;
+  };
+  std::deque<Message> queue_;
+  std::multimap<std::string, RawHandler> handlers_;
+};
+
+}  // namespace vine::bus

@@ -1,0 +1,97 @@
+#pragma once
+// Typed publish/subscribe over a MessageBus. Every received message is decoded (LCM checks
+// the type fingerprint and the length), checked (message_checks.hpp), and counted: a message
+// that fails either is dropped, counted, and never reaches the handler.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vine/bus/message_bus.hpp"
+#include "vine/bus/message_checks.hpp"
+
+namespace vine::bus {
+
+struct ChannelCounters {
+  std::int64_t received = 0;         // decoded and well-formed
+  std::int64_t dropped_malformed = 0;  // wrong type, truncated, random bytes
+  std::int64_t dropped_invalid = 0;    // decoded but a non-finite or unknown value
+  std::int64_t dropped() const { return dropped_malformed + dropped_invalid; }
+};
+
+template <typename T>
+void publish(MessageBus& bus, const std::string& channel, const T& message) {
+  std::vector<std::uint8_t> buffer(static_cast<std::size_t>(message.getEncodedSize()));
+  message.encode(buffer.data(), 0, static_cast<int>(buffer.size()));
+  bus.publishRaw(channel, buffer.data(), buffer.size());
+}
+
+/// Decodes and checks one raw message; nullopt (and the counter bumped) if it fails.
+template <typename T>
+std::optional<T> decodeChecked(const std::uint8_t* data, std::size_t size, ChannelCounters& counters) {
+  T message;
+  bool decoded = false;
+  if (declaredLengthsPlausible<T>(data, size)) {
+    try {
+      decoded = message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
+    } catch (const std::exception&) {  // bad_alloc / length_error from a hostile length
+      decoded = false;
+    }
+  }
+  if (!decoded) {
+    ++counters.dropped_malformed;
+    return std::nullopt;
+  }
+  if (!isWellFormed(message)) {
+    ++counters.dropped_invalid;
+    return std::nullopt;
+  }
+  ++counters.received;
+  return message;
+}
+
+/// Subscribes to `channel`: the handler sees only decoded, well-formed messages of type T.
+template <typename T>
+class Subscription {
+ public:
+  using Handler = std::function<void(const T&)>;
+  Subscription(MessageBus& bus, std::string channel, Handler handler)
+      : channel_(std::move(channel)), handler_(std::move(handler)) {
+    bus.subscribeRaw(channel_, [this](const std::string&, const std::uint8_t* data, std::size_t size) {
+      if (std::optional<T> message = decodeChecked<T>(data, size, counters_)) handler_(*message);
+    });
+  }
+  Subscription(const Subscription&) = delete;
+  Subscription& operator=(const Subscription&) = delete;
+
+  const ChannelCounters& counters() const { return counters_; }
+  const std::string& channel() const { return channel_; }
+
+ private:
+  std::string channel_;
+  Handler handler_;
+  ChannelCounters counters_;
+};
+
+/// Channel names (docs/channels.md has the table of types, rates and publishers).
+namespace channels {
+inline constexpr const char* kPressureCommand = "VINE_PRESSURE_CMD";
+inline constexpr const char* kPressureState = "VINE_PRESSURE_STATE";
+inline constexpr const char* kValveOutput = "VINE_VALVE_OUTPUT";
+inline constexpr const char* kSensorPressures = "VINE_SENSOR_PRESSURES";
+inline constexpr const char* kGrowthCommand = "VINE_GROWTH_CMD";
+inline constexpr const char* kGrowthState = "VINE_GROWTH_STATE";
+inline constexpr const char* kImu = "VINE_IMU";
+inline constexpr const char* kFeature = "VINE_FEATURE";
+inline constexpr const char* kCamera = "VINE_CAMERA";
+inline constexpr const char* kDesignation = "VINE_DESIGNATION";
+inline constexpr const char* kWaypoints = "VINE_WAYPOINTS";
+inline constexpr const char* kEmergencyVent = "VINE_EMERGENCY_VENT";
+inline constexpr const char* kManual = "VINE_MANUAL";
+inline constexpr const char* kServoStatus = "VINE_SERVO_STATUS";
+inline constexpr const char* kJacobianCalibration = "VINE_JACOBIAN_CALIBRATION";
+inline constexpr const char* kHealth = "VINE_HEALTH";
+}  // namespace channels
+
+}  // namespace vine::bus

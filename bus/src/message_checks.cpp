@@ -1,0 +1,109 @@
+#include "vine/bus/message_checks.hpp"
+
+#include <cmath>
+#include <cstring>
+
+namespace vine::bus {
+namespace {
+
+template <std::size_t N>
+bool allFinite(const double (&values)[N]) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+bool allFinite(std::initializer_list<double> values) {
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+// Big-endian int32 at `offset` after LCM's 8-byte fingerprint.
+bool readInt32(const std::uint8_t* data, std::size_t size, std::size_t offset, std::int32_t& out) {
+  offset += 8;
+  if (size < offset + 4) return false;
+  out = static_cast<std::int32_t>((std::uint32_t(data[offset]) << 24) | (std::uint32_t(data[offset + 1]) << 16) |
+                                  (std::uint32_t(data[offset + 2]) << 8) | std::uint32_t(data[offset + 3]));
+  return true;
+}
+
+}  // namespace
+
+bool isWellFormed(const vine_lcm::pressure_command_t& m) {
+  return allFinite(m.spam_pressure_kpa) && std::isfinite(m.main_tube_pressure_kpa);
+}
+bool isWellFormed(const vine_lcm::valve_output_t& m) {
+  return allFinite(m.spam_valve) && std::isfinite(m.main_tube_valve);
+}
+bool isWellFormed(const vine_lcm::sensor_pressures_t& m) {
+  return allFinite(m.spam_pressure_kpa) && std::isfinite(m.main_tube_pressure_kpa);
+}
+bool isWellFormed(const vine_lcm::pressure_state_t& m) {
+  return allFinite(m.measured_spam_pressure_kpa) && allFinite(m.setpoint_spam_pressure_kpa) &&
+         allFinite({m.measured_main_tube_pressure_kpa, m.setpoint_main_tube_pressure_kpa}) &&
+         m.watchdog >= 0 && m.watchdog <= 3;
+}
+bool isWellFormed(const vine_lcm::growth_command_t& m) { return std::isfinite(m.rate_per_s); }
+bool isWellFormed(const vine_lcm::growth_state_t& m) {
+  return allFinite({m.alpha, m.rate_per_s}) && m.alpha > 0.0;
+}
+bool isWellFormed(const vine_lcm::imu_t& m) {
+  auto calib_ok = [](std::int8_t c) { return c >= 0 && c <= 3; };
+  return allFinite(m.gravity_camera_mps2) && allFinite(m.orientation_wxyz) &&
+         calib_ok(m.calibration_system) && calib_ok(m.calibration_gyro) &&
+         calib_ok(m.calibration_accel) && calib_ok(m.calibration_mag);
+}
+bool isWellFormed(const vine_lcm::image_feature_t& m) {
+  return allFinite(m.normalised_xy) && allFinite(m.pixel_uv) && std::isfinite(m.quality);
+}
+bool isWellFormed(const vine_lcm::camera_image_t& m) {
+  return (m.channels == 1 || m.channels == 3) && m.width > 0 && m.height > 0 &&
+         m.data_size <= vine_lcm::camera_image_t::MAX_DATA_SIZE &&
+         static_cast<std::int64_t>(m.width) * m.height * m.channels == m.data_size;
+}
+bool isWellFormed(const vine_lcm::designation_t& m) {
+  return allFinite(m.pixel_uv) && (m.kind == vine_lcm::designation_t::KIND_PIXEL ||
+                                   m.kind == vine_lcm::designation_t::KIND_OBJECT);
+}
+bool isWellFormed(const vine_lcm::waypoint_list_t& m) {
+  if (m.count < 0 || m.count > vine_lcm::waypoint_list_t::MAX_COUNT) return false;
+  for (const vine_lcm::designation_t& d : m.waypoints) {
+    if (!isWellFormed(d)) return false;
+  }
+  return true;
+}
+bool isWellFormed(const vine_lcm::emergency_vent_t&) { return true; }
+bool isWellFormed(const vine_lcm::manual_command_t& m) { return allFinite(m.heading_rate_xy); }
+bool isWellFormed(const vine_lcm::servo_status_t& m) {
+  for (const auto& row : m.image_jacobian) {
+    if (!allFinite(row)) return false;
+  }
+  return allFinite(m.feature_velocity_xy) && allFinite(m.commanded_spam_pressure_kpa);
+}
+bool isWellFormed(const vine_lcm::jacobian_calibration_t& m) {
+  for (const auto& row : m.image_jacobian) {
+    if (!allFinite(row)) return false;
+  }
+  return allFinite(m.spam_pressure_kpa) && std::isfinite(m.alpha);
+}
+bool isWellFormed(const vine_lcm::process_health_t&) { return true; }
+
+template <>
+bool declaredLengthsPlausible<vine_lcm::camera_image_t>(const std::uint8_t* data, std::size_t size) {
+  std::int32_t data_size = 0;  // after utime, sequence (8 + 8), width, height (4 + 4), channels (1)
+  return readInt32(data, size, 25, data_size) && data_size >= 0 &&
+         data_size <= vine_lcm::camera_image_t::MAX_DATA_SIZE &&
+         static_cast<std::size_t>(data_size) <= size;
+}
+
+template <>
+bool declaredLengthsPlausible<vine_lcm::waypoint_list_t>(const std::uint8_t* data, std::size_t size) {
+  std::int32_t count = 0;  // after utime, sequence (8 + 8)
+  return readInt32(data, size, 16, count) && count >= 0 &&
+         count <= vine_lcm::waypoint_list_t::MAX_COUNT;
+}
+
+}  // namespace vine::bus

@@ -1,0 +1,263 @@
+// The valve controller as the system relies on it: PI tracking, limits, watchdog hold then
+// vent, emergency vent, dropped and malformed commands, stale sensors, and the serial
+// backend against a fake board on a pseudo-terminal.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "support/fake_pneumatics.hpp"
+#include "vine/bus/typed_channel.hpp"
+#include "vine/demand.hpp"
+#include "vine/nodes/serial_valve_backend.hpp"
+#include "vine/nodes/sim_valve_backend.hpp"
+#include "vine/nodes/valve_controller.hpp"
+
+namespace vine::nodes {
+namespace {
+
+using vine_lcm::pressure_state_t;
+constexpr std::int64_t kPeriodUs = 2000;  // 500 Hz
+
+// Controller + SimValveBackend over an in-memory bus, with a fake plant answering on the
+// sensor channel, stepped in lockstep.
+class ValveRig {
+ public:
+  ValveRig() : backend(bus), controller(options(), bus, backend) {
+    bus.subscribeRaw(bus::channels::kValveOutput, [this](const std::string&, const std::uint8_t* d, std::size_t n) {
+      bus::ChannelCounters c;
+      if (auto m = bus::decodeChecked<vine_lcm::valve_output_t>(d, n, c)) {
+        drive = ValveDrive{{m->spam_valve[0], m->spam_valve[1], m->spam_valve[2]}, m->main_tube_valve};
+      }
+    });
+    states = std::make_unique<bus::Subscription<pressure_state_t>>(
+        bus, bus::channels::kPressureState, [this](const pressure_state_t& s) { last_state = s; ++state_count; });
+    growth = std::make_unique<bus::Subscription<vine_lcm::growth_command_t>>(
+        bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& g) { growth_stops += g.rate_per_s == 0.0; });
+  }
+
+  static ValveControllerOptions options() {
+    ValveControllerOptions o;
+    o.limits = RobotParameters::paperDefault().limits;
+    return o;
+  }
+
+  void command(double p1, double p2, double p3, double main_tube = 10.0) {
+    vine_lcm::pressure_command_t c{};
+    c.utime = now;
+    c.sequence = ++sequence;
+    c.spam_pressure_kpa[0] = p1;
+    c.spam_pressure_kpa[1] = p2;
+    c.spam_pressure_kpa[2] = p3;
+    c.main_tube_pressure_kpa = main_tube;
+    bus::publish(bus, bus::channels::kPressureCommand, c);
+  }
+
+  // Runs for `seconds`, re-sending the last command every `command_period_ms` if asked.
+  void run(double seconds, const std::function<void()>& every_33ms = {}) {
+    const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6);
+    while (now < end) {
+      if (every_33ms && now % 33000 < kPeriodUs) every_33ms();
+      vine_lcm::sensor_pressures_t s{};
+      s.utime = now;
+      for (int i = 0; i < 3; ++i) s.spam_pressure_kpa[i] = plant.pressure_kpa[i];
+      s.main_tube_pressure_kpa = plant.pressure_kpa[3];
+      if (sensors_alive) bus::publish(bus, bus::channels::kSensorPressures, s);
+      bus.dispatch(0);
+      controller.step(now);
+      bus.dispatch(0);
+      plant.step(drive, kPeriodUs * 1e-6);
+      max_spam_kpa = std::max({max_spam_kpa, plant.pressure_kpa[0], plant.pressure_kpa[1], plant.pressure_kpa[2]});
+      now += kPeriodUs;
+    }
+  }
+
+  bus::InMemoryBus bus;
+  SimValveBackend backend;
+  ValveController controller;
+  testing::FakePneumatics plant;
+  ValveDrive drive;
+  std::unique_ptr<bus::Subscription<pressure_state_t>> states;
+  std::unique_ptr<bus::Subscription<vine_lcm::growth_command_t>> growth;
+  pressure_state_t last_state{};
+  int state_count = 0, growth_stops = 0;
+  std::int64_t now = 1'000'000, sequence = 0;
+  bool sensors_alive = true;
+  double max_spam_kpa = 0.0;
+};
+
+TEST(ValveController, TracksSetPointsWithPi) {
+  ValveRig rig;
+  rig.run(3.0, [&] { rig.command(5.0, 0.0, 2.0, 10.0); });
+  EXPECT_NEAR(rig.plant.pressure_kpa[0], 5.0, 0.05);
+  EXPECT_NEAR(rig.plant.pressure_kpa[1], 0.0, 0.05);
+  EXPECT_NEAR(rig.plant.pressure_kpa[2], 2.0, 0.05);
+  EXPECT_NEAR(rig.plant.pressure_kpa[3], 10.0, 0.1);
+  EXPECT_EQ(rig.last_state.watchdog, pressure_state_t::WATCHDOG_OK);
+  // State at >= 100 Hz: 3 s gives >= 300 messages.
+  EXPECT_GE(rig.state_count, 300);
+  EXPECT_EQ(rig.last_state.setpoint_spam_pressure_kpa[0], 5.0);
+}
+
+TEST(ValveController, ClampsOutOfRangeCommandsAndFlagsThem) {
+  ValveRig rig;
+  rig.run(4.0, [&] { rig.command(50.0, -3.0, 13.8, 99.0); });
+  EXPECT_EQ(rig.last_state.setpoint_spam_pressure_kpa[0], 13.8);
+  EXPECT_EQ(rig.last_state.setpoint_spam_pressure_kpa[1], 0.0);
+  EXPECT_EQ(rig.last_state.setpoint_main_tube_pressure_kpa, 20.7);
+  EXPECT_TRUE(rig.last_state.faults & pressure_state_t::FAULT_CLAMPED);
+  EXPECT_GT(rig.last_state.commands_clamped, 0);
+  EXPECT_LE(rig.max_spam_kpa, 13.8 + 0.05);  // never above the limit (PI overshoot included)
+}
+
+TEST(ValveController, SilentStreamHoldsThenVentsAndStopsGrowth) {
+  ValveRig rig;
+  rig.run(2.0, [&] { rig.command(6.0, 0.0, 0.0); });
+  rig.run(0.2);
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kOk);
+  rig.run(0.1);  // 300 ms silent
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kHolding);
+  EXPECT_NEAR(rig.plant.pressure_kpa[0], 6.0, 0.1);  // held
+  const int stops_before = rig.growth_stops;
+  rig.run(0.75);  // 1.05 s silent
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+  EXPECT_EQ(rig.growth_stops, stops_before + 1);
+  rig.run(1.5);
+  EXPECT_LT(rig.plant.pressure_kpa[0], 0.1);                         // sPAMs vented
+  EXPECT_LE(rig.controller.state().setpoint_main_tube_kpa, 5.0);     // below eversion
+  rig.run(0.5, [&] { rig.command(3.0, 0.0, 0.0); });                 // a new command resumes
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kOk);
+}
+
+TEST(ValveController, NonFiniteCommandsAreDroppedCountedAndDoNotFeedTheWatchdog) {
+  ValveRig rig;
+  rig.run(1.0, [&] { rig.command(4.0, 0.0, 0.0); });
+  rig.run(1.2, [&] { rig.command(NAN, 1.0, 1.0); });
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+  EXPECT_GT(rig.last_state.commands_dropped, 30);
+  EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[1], 0.0);  // never applied
+}
+
+TEST(ValveController, EmergencyVentActsAtOnceAndNeedsAReset) {
+  ValveRig rig;
+  rig.run(2.0, [&] { rig.command(8.0, 8.0, 0.0); });
+  vine_lcm::emergency_vent_t vent{};
+  vent.utime = rig.now;
+  bus::publish(rig.bus, bus::channels::kEmergencyVent, vent);
+  rig.run(kPeriodUs * 1e-6);  // one step
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kEmergency);
+  EXPECT_EQ(rig.drive.spam[0], -1.0);
+  EXPECT_EQ(rig.drive.spam[1], -1.0);
+  rig.run(1.0, [&] { rig.command(8.0, 8.0, 0.0); });  // commands do not override it
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kEmergency);
+  EXPECT_LT(rig.plant.pressure_kpa[0], 1.0);
+  vent.reset = true;
+  bus::publish(rig.bus, bus::channels::kEmergencyVent, vent);
+  rig.run(1.0, [&] { rig.command(2.0, 0.0, 0.0); });
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kOk);
+}
+
+TEST(ValveController, MalformedMessagesAreCountedAndIgnored) {
+  ValveRig rig;
+  std::mt19937 rng(3);
+  rig.run(1.0, [&] {
+    rig.command(3.0, 0.0, 0.0);
+    std::vector<std::uint8_t> junk(1 + rng() % 80);
+    for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+    rig.bus.publishRaw(bus::channels::kPressureCommand, junk.data(), junk.size());  // random bytes
+    vine_lcm::growth_state_t wrong{};  // a different type on the command channel
+    wrong.alpha = 1.0;
+    bus::publish(rig.bus, bus::channels::kPressureCommand, wrong);
+    vine_lcm::pressure_command_t c{};
+    std::vector<std::uint8_t> buf(c.getEncodedSize());
+    c.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    rig.bus.publishRaw(bus::channels::kPressureCommand, buf.data(), buf.size() - 3);  // truncated
+    rig.bus.publishRaw(bus::channels::kSensorPressures, junk.data(), junk.size());
+  });
+  EXPECT_NEAR(rig.plant.pressure_kpa[0], 3.0, 0.1);
+  EXPECT_GE(rig.last_state.commands_dropped, 3 * 29);
+  EXPECT_GT(rig.backend.droppedReadings(), 25);
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kOk);
+}
+
+TEST(ValveController, StaleSensorsVentTheSpams) {
+  ValveRig rig;
+  rig.run(2.0, [&] { rig.command(5.0, 0.0, 0.0); });
+  rig.sensors_alive = false;
+  rig.run(0.5, [&] { rig.command(5.0, 0.0, 0.0); });
+  EXPECT_TRUE(rig.controller.state().faults & pressure_state_t::FAULT_SENSOR_STALE);
+  EXPECT_EQ(rig.drive.spam[0], -1.0);
+  EXPECT_LT(rig.plant.pressure_kpa[0], 2.0);
+}
+
+TEST(ValveController, RepeatedSequenceNumbersAreIgnored) {
+  ValveRig rig;
+  rig.run(0.5, [&] { rig.command(2.0, 0.0, 0.0); });
+  const std::int64_t accepted = rig.controller.state().commands_accepted;
+  rig.run(1.5, [&] {
+    --rig.sequence;  // replays the same sequence number
+    rig.command(2.0, 0.0, 0.0);
+  });
+  EXPECT_EQ(rig.controller.state().commands_accepted, accepted);
+  EXPECT_GT(rig.controller.state().duplicate_commands, 40);
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+}
+
+TEST(ValveController, OptionsAreValidatedByName) {
+  ValveControllerOptions o = ValveRig::options();
+  o.vent_after_ms = 100.0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("vent_after_ms"), std::string::npos);
+  }
+}
+
+TEST(SerialValveBackend, RegulatesAFakeBoardOnAPseudoTerminal) {
+  testing::FakeValveBoard board;
+  SerialValveBackend backend(board.devicePath(), 115200);
+  bus::InMemoryBus bus;
+  ValveController controller(ValveRig::options(), bus, backend);
+  std::int64_t now = 0, sequence = 0;
+  backend.requestZero();
+  board.writeRaw("P,1,2,3*00\n");      // bad checksum
+  board.writeRaw("garbage\n");
+  for (int k = 0; k < 1500; ++k) {     // 3 s at 500 Hz
+    if (k % 16 == 0) {
+      vine_lcm::pressure_command_t c{};
+      c.utime = now;
+      c.sequence = ++sequence;
+      c.spam_pressure_kpa[1] = 4.0;
+      c.main_tube_pressure_kpa = 8.0;
+      bus::publish(bus, bus::channels::kPressureCommand, c);
+    }
+    bus.dispatch(0);
+    board.step(kPeriodUs * 1e-6, now * 1e-3);
+    controller.step(now);
+    now += kPeriodUs;
+  }
+  EXPECT_EQ(board.zero_requests, 1);
+  EXPECT_TRUE(backend.zeroAcknowledged());
+  EXPECT_GT(board.valve_lines, 1400);
+  EXPECT_EQ(board.bad_lines, 0);
+  EXPECT_GE(backend.droppedReadings(), 2);
+  EXPECT_NEAR(board.plant.pressure_kpa[1], 4.0, 0.1);
+  EXPECT_NEAR(board.plant.pressure_kpa[3], 8.0, 0.2);
+}
+
+TEST(SerialValveBackend, ParsesOnlyWellFormedPressureLines) {
+  PressureReading r;
+  EXPECT_TRUE(parsePressureLine("P,12,1.5,0,2,10", r));
+  EXPECT_EQ(r.spam_kpa[0], 1.5);
+  EXPECT_FALSE(parsePressureLine("P,12,1.5,0,2", r));
+  EXPECT_FALSE(parsePressureLine("P,12,1.5,x,2,10", r));
+  EXPECT_FALSE(parsePressureLine("P,12,1.5,nan,2,10", r));
+  EXPECT_FALSE(parsePressureLine("P,12,1.5,1e9,2,10", r));
+  EXPECT_FALSE(parsePressureLine("Q,12,1.5,0,2,10", r));
+  std::string body;
+  EXPECT_TRUE(verifyChecksummed(withChecksum("P,1,2,3,4,5").substr(0, withChecksum("P,1,2,3,4,5").size() - 1), body));
+}
+
+}  // namespace
+}  // namespace vine::nodes
