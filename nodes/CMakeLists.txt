@@ -1,6 +1,8 @@
 # vine::nodes: one class per process, built from options + a bus (+ a backend), stepped by
 # step(now_us). No globals, no clocks inside.
 add_library(vine_nodes
+  src/bno055.cpp
+  src/imu_node.cpp
   src/serial_line.cpp
   src/serial_valve_backend.cpp
   src/sim_valve_backend.cpp

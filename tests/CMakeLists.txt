@@ -25,7 +25,8 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(vine_node_tests nodes/valve_controller_test.cpp support/fake_pneumatics.cpp)
+  add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
+    support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(vine_node_tests PRIVATE vine::nodes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)

@@ -3,7 +3,9 @@
 // backend against a fake board on a pseudo-terminal.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <random>
 
 #include "support/fake_pneumatics.hpp"
@@ -234,6 +236,7 @@ TEST(SerialValveBackend, RegulatesAFakeBoardOnAPseudoTerminal) {
     }
     bus.dispatch(0);
     board.step(kPeriodUs * 1e-6, now * 1e-3);
+    std::this_thread::sleep_for(std::chrono::microseconds(200));  // the pty delivers asynchronously
     controller.step(now);
     now += kPeriodUs;
   }

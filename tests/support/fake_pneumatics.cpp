@@ -1,13 +1,7 @@
 #include "support/fake_pneumatics.hpp"
 
-#include <fcntl.h>
-#include <stdlib.h>
-#include <termios.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
-#include <stdexcept>
 
 #include "vine/nodes/serial_valve_backend.hpp"
 
@@ -21,32 +15,10 @@ void FakePneumatics::step(const nodes::ValveDrive& drive, double dt_s) {
   }
 }
 
-FakeValveBoard::FakeValveBoard() {
-  master_fd_ = posix_openpt(O_RDWR | O_NOCTTY);
-  if (master_fd_ < 0 || grantpt(master_fd_) != 0 || unlockpt(master_fd_) != 0) {
-    throw std::runtime_error("cannot open a pseudo-terminal");
-  }
-  device_path_ = ptsname(master_fd_);
-  fcntl(master_fd_, F_SETFL, fcntl(master_fd_, F_GETFL) | O_NONBLOCK);
-  termios tio{};
-  tcgetattr(master_fd_, &tio);
-  cfmakeraw(&tio);
-  tcsetattr(master_fd_, TCSANOW, &tio);
-}
-
-FakeValveBoard::~FakeValveBoard() {
-  if (master_fd_ >= 0) close(master_fd_);
-}
-
-void FakeValveBoard::writeRaw(const std::string& text) {
-  if (::write(master_fd_, text.data(), text.size()) < 0) throw std::runtime_error("pty write");
-}
-
 void FakeValveBoard::step(double dt_s, double board_time_ms) {
-  std::uint8_t buf[4096];
   std::vector<std::string> lines;
-  ssize_t n;
-  while ((n = ::read(master_fd_, buf, sizeof buf)) > 0) splitter_.feed(buf, static_cast<std::size_t>(n), lines);
+  const std::vector<std::uint8_t> bytes = pty_.readAvailable();
+  splitter_.feed(bytes.data(), bytes.size(), lines);
   std::string body;
   for (const std::string& line : lines) {
     double s[4];

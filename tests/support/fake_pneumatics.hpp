@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "support/pseudo_terminal.hpp"
 #include "vine/nodes/serial_line.hpp"
 #include "vine/nodes/valve_backend.hpp"
 
@@ -23,19 +24,16 @@ struct FakePneumatics {
 /// The board side of a pseudo-terminal pair; the controller opens devicePath().
 class FakeValveBoard {
  public:
-  FakeValveBoard();
-  ~FakeValveBoard();
-  const std::string& devicePath() const { return device_path_; }
+  const std::string& devicePath() const { return pty_.devicePath(); }
   /// Reads the host's lines, advances the plant by dt_s, writes one P line.
   void step(double dt_s, double board_time_ms);
-  void writeRaw(const std::string& text);
+  void writeRaw(const std::string& text) { pty_.write(text); }
   FakePneumatics plant;
   nodes::ValveDrive last_drive;
   int valve_lines = 0, bad_lines = 0, zero_requests = 0;
 
  private:
-  int master_fd_ = -1;
-  std::string device_path_;
+  PseudoTerminal pty_;
   nodes::LineSplitter splitter_;
 };
 

@@ -1,0 +1,41 @@
+#include "support/pseudo_terminal.hpp"
+
+#include <fcntl.h>
+#include <stdlib.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <stdexcept>
+
+namespace vine::testing {
+
+PseudoTerminal::PseudoTerminal() {
+  master_fd_ = posix_openpt(O_RDWR | O_NOCTTY);
+  if (master_fd_ < 0 || grantpt(master_fd_) != 0 || unlockpt(master_fd_) != 0) {
+    throw std::runtime_error("cannot open a pseudo-terminal");
+  }
+  device_path_ = ptsname(master_fd_);
+  fcntl(master_fd_, F_SETFL, fcntl(master_fd_, F_GETFL) | O_NONBLOCK);
+  termios tio{};
+  tcgetattr(master_fd_, &tio);
+  cfmakeraw(&tio);
+  tcsetattr(master_fd_, TCSANOW, &tio);
+}
+
+PseudoTerminal::~PseudoTerminal() {
+  if (master_fd_ >= 0) close(master_fd_);
+}
+
+std::vector<std::uint8_t> PseudoTerminal::readAvailable() {
+  std::vector<std::uint8_t> out;
+  std::uint8_t buf[4096];
+  ssize_t n;
+  while ((n = ::read(master_fd_, buf, sizeof buf)) > 0) out.insert(out.end(), buf, buf + n);
+  return out;
+}
+
+void PseudoTerminal::write(const void* data, std::size_t size) {
+  if (::write(master_fd_, data, size) != static_cast<ssize_t>(size)) throw std::runtime_error("pty write failed");
+}
+
+}  // namespace vine::testing
