@@ -1,5 +1,18 @@
 add_subdirectory(plot)
 
+# vine::app: process loop, signals, process configs (shared by every process main).
+add_library(vine_app common/src/process_loop.cpp common/src/node_configs.cpp)
+add_library(vine::app ALIAS vine_app)
+target_include_directories(vine_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+target_link_libraries(vine_app PUBLIC vine::nodes vine::io PRIVATE vine_warnings)
+
+foreach(process vine_valves vine_imu)
+  add_executable(${process} processes/${process}.cpp)
+  string(REPLACE "_" "-" process_name ${process})
+  set_target_properties(${process} PROPERTIES OUTPUT_NAME ${process_name})
+  target_link_libraries(${process} PRIVATE vine::app CLI11::CLI11 vine_warnings)
+endforeach()
+
 add_executable(vine_cli
   vine/main.cpp
   vine/cli_support.cpp

@@ -31,6 +31,12 @@ if(VINE_BUILD_APPS)
   target_link_libraries(vine_node_tests PRIVATE vine::nodes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)
 
+  # Processes over udpm inside a private network namespace the test makes (needs root).
+  add_test(NAME valves_process_udpm
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/valves_process_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(valves_process_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)

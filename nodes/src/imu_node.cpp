@@ -52,16 +52,14 @@ Eigen::Matrix3d ImuNodeOptions::R_CameraImu() const {
 }
 
 ImuNode::ImuNode(const ImuNodeOptions& options, bus::MessageBus& bus, ImuSource& source)
-    : options_(options), bus_(bus), source_(source) {
+    : options_(options), bus_(bus), source_(source), publish_schedule_(options.publish_rate_hz) {
   options_.validate();
   R_CameraImu_ = options_.R_CameraImu();
 }
 
 void ImuNode::step(std::int64_t now_us) {
   if (std::optional<ImuReading> reading = source_.poll(now_us)) latest_ = reading;
-  const double period_us = 1e6 / options_.publish_rate_hz;
-  if (!latest_ || (last_publish_utime_ >= 0 && now_us - last_publish_utime_ < period_us - 1.0)) return;
-  last_publish_utime_ = now_us;
+  if (!latest_ || !publish_schedule_.due(now_us)) return;
   vine_lcm::imu_t m{};
   m.utime = now_us;
   m.sequence = ++sequence_;

@@ -50,6 +50,7 @@ ValveController::ValveController(const ValveControllerOptions& options, bus::Mes
     : options_(options),
       bus_(bus),
       backend_(backend),
+      state_schedule_(options.state_rate_hz),
       commands_(bus, bus::channels::kPressureCommand,
                 [this](const vine_lcm::pressure_command_t& c) { pending_command_ = c; }),
       emergency_(bus, bus::channels::kEmergencyVent, [this](const vine_lcm::emergency_vent_t& e) {
@@ -168,11 +169,7 @@ void ValveController::step(std::int64_t now_us) {
                                       lim.main_tube_max_kpa, options_.main_tube_gains, dt_s);
   }
   backend_.write(state_.drive, now_us);
-  const double state_period_us = 1e6 / options_.state_rate_hz;
-  if (last_state_utime_ < 0 || now_us - last_state_utime_ >= state_period_us - 1.0) {
-    last_state_utime_ = now_us;
-    publishState(now_us);
-  }
+  if (state_schedule_.due(now_us)) publishState(now_us);
 }
 
 void ValveController::publishState(std::int64_t now_us) {

@@ -9,6 +9,7 @@
 
 #include "vine/bus/typed_channel.hpp"
 #include "vine/nodes/bno055.hpp"
+#include "vine/nodes/rate_schedule.hpp"
 #include "vine/nodes/serial_line.hpp"
 
 namespace vine::nodes {
@@ -66,7 +67,7 @@ class ImuNode {
   bus::MessageBus& bus_;
   ImuSource& source_;
   std::optional<ImuReading> latest_;
-  std::int64_t last_publish_utime_ = -1;
+  RateSchedule publish_schedule_;
   std::int64_t sequence_ = 0;
 };
 

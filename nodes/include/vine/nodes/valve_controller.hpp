@@ -18,6 +18,7 @@
 
 #include "vine/bus/message_bus.hpp"
 #include "vine/bus/typed_channel.hpp"
+#include "vine/nodes/rate_schedule.hpp"
 #include "vine/nodes/valve_backend.hpp"
 #include "vine/robot_parameters.hpp"
 
@@ -90,7 +91,7 @@ class ValveController {
   bool pending_reset_ = false;
   std::array<double, 4> integral_{};  // PI integrators: sPAMs 0..2, main tube 3
   std::int64_t last_step_utime_ = -1;
-  std::int64_t last_state_utime_ = -1;
+  RateSchedule state_schedule_;
   std::int64_t last_valid_command_receipt_utime_ = -1;
   std::int64_t growth_stop_sequence_ = 0;
   bool growth_stopped_ = false;

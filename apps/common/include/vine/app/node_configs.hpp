@@ -1,0 +1,40 @@
+#pragma once
+// Process configs (config/valves.yaml, config/imu.yaml): strict YAML into the nodes' option
+// structs (in-class defaults for absent keys), validated, and echoed at start-up.
+#include <string>
+
+#include "vine/nodes/imu_node.hpp"
+#include "vine/nodes/valve_controller.hpp"
+
+namespace vine::app {
+
+struct SerialConfig {
+  std::string device = "/dev/ttyACM0";
+  int baud = 115200;
+};
+
+struct ValvesProcessConfig {
+  std::string robot_path;          // resolved; limits come from the robot file
+  std::string backend = "sim";     // sim | serial
+  SerialConfig serial;
+  nodes::ValveControllerOptions controller;
+};
+
+struct ImuProcessConfig {
+  std::string backend = "sim";     // sim | bno055
+  SerialConfig serial{"/dev/ttyUSB0", 115200};
+  nodes::ImuNodeOptions imu;
+};
+
+/// Throws vine::InvalidInput naming file, line and key.
+ValvesProcessConfig loadValvesConfig(const std::string& path);
+ImuProcessConfig loadImuConfig(const std::string& path);
+
+/// The effective configuration as YAML (what the process prints at start).
+std::string effectiveYaml(const ValvesProcessConfig& config);
+std::string effectiveYaml(const ImuProcessConfig& config);
+
+/// `relative` resolved against the folder of `file` (absolute paths unchanged).
+std::string resolveRelativeTo(const std::string& file, const std::string& relative);
+
+}  // namespace vine::app

@@ -1,0 +1,46 @@
+// vine-imu: the tip IMU process (BNO055 over UART, or the simulator's raw IMU).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "vine/app/node_configs.hpp"
+#include "vine/app/process_loop.hpp"
+#include "vine/demand.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"vine-imu: BNO055 gravity in the camera frame on VINE_IMU (100 Hz)"};
+  std::string config_path = "config/imu.yaml", lcm_url;
+  cli.add_option("--config", config_path, "IMU YAML")->capture_default_str();
+  cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  try {
+    cli.parse(argc, argv);
+    const vine::app::ImuProcessConfig config = vine::app::loadImuConfig(config_path);
+    std::cout << "# vine-imu effective config (" << config_path << ")\n" << vine::app::effectiveYaml(config)
+              << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
+    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    std::unique_ptr<vine::nodes::ImuSource> source;
+    if (config.backend == "bno055") {
+      source = std::make_unique<vine::nodes::Bno055Source>(config.serial.device, config.serial.baud);
+    } else {
+      source = std::make_unique<vine::nodes::SimImuSource>(bus);
+    }
+    vine::nodes::ImuNode node(config.imu, bus, *source);
+    vine::app::installStopSignals();
+    // Poll the chip faster than the publish rate so a request/response fits in each period.
+    const auto stats = vine::app::runAtRate(bus, 4.0 * config.imu.publish_rate_hz,
+                                            [&](std::int64_t now) { node.step(now); });
+    std::cout << "vine-imu: stopped after " << stats.ticks << " ticks, " << node.published()
+              << " samples, " << source->errors() << " errors" << std::endl;
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli.exit(e);
+    std::cerr << "vine-imu: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const vine::InvalidInput& e) {
+    std::cerr << "vine-imu: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vine-imu: failed: " << e.what() << std::endl;
+    return 1;
+  }
+}

@@ -1,0 +1,49 @@
+// vine-valves: the pressure controller process (500 Hz PI loops, limits, watchdog, vent).
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "vine/app/node_configs.hpp"
+#include "vine/app/process_loop.hpp"
+#include "vine/demand.hpp"
+#include "vine/nodes/serial_valve_backend.hpp"
+#include "vine/nodes/sim_valve_backend.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"vine-valves: sPAM and main-tube pressure controller (500 Hz), with watchdog and limits"};
+  std::string config_path = "config/valves.yaml", lcm_url;
+  cli.add_option("--config", config_path, "Valve controller YAML")->capture_default_str();
+  cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  try {
+    cli.parse(argc, argv);
+    const vine::app::ValvesProcessConfig config = vine::app::loadValvesConfig(config_path);
+    std::cout << "# vine-valves effective config (" << config_path << ")\n" << vine::app::effectiveYaml(config)
+              << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
+    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    std::unique_ptr<vine::nodes::ValveBackend> backend;
+    if (config.backend == "serial") {
+      backend = std::make_unique<vine::nodes::SerialValveBackend>(config.serial.device, config.serial.baud);
+    } else {
+      backend = std::make_unique<vine::nodes::SimValveBackend>(bus);
+    }
+    vine::nodes::ValveController controller(config.controller, bus, *backend);
+    vine::app::installStopSignals();
+    const auto stats = vine::app::runAtRate(bus, config.controller.loop_rate_hz,
+                                            [&](std::int64_t now) { controller.step(now); });
+    // Leaving: vent the sPAMs once more so a stopped controller leaves nothing pressurised.
+    backend->write(vine::nodes::ValveDrive{{-1.0, -1.0, -1.0}, 0.0}, vine::app::wallClockUtime());
+    std::cout << "vine-valves: stopped after " << stats.ticks << " ticks, max lateness "
+              << stats.max_lateness_us << " us" << std::endl;
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli.exit(e);
+    std::cerr << "vine-valves: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const vine::InvalidInput& e) {
+    std::cerr << "vine-valves: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vine-valves: failed: " << e.what() << std::endl;
+    return 1;
+  }
+}

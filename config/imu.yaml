@@ -1,0 +1,5 @@
+# vine-imu: the tip IMU.
+backend: sim                      # sim (VINE_SIM_IMU_RAW) | bno055
+serial: {device: /dev/ttyUSB0, baud: 115200}   # BNO055 in UART mode (PS1 high)
+publish_rate_hz: 100              # VINE_IMU
+R_CameraImu_rpy_deg: [0, 0, 0]    # IMU -> camera rotation (from `vine imu align`)

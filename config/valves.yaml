@@ -1,0 +1,14 @@
+# vine-valves: the pressure controller. Limits come from the robot file.
+robot: robot.yaml                 # relative to this file
+backend: sim                      # sim (VINE_VALVE_OUTPUT / VINE_SENSOR_PRESSURES) | serial
+serial: {device: /dev/ttyACM0, baud: 115200}   # the valve board (docs/valve_board_protocol.md)
+loop_rate_hz: 500
+state_rate_hz: 100                # VINE_PRESSURE_STATE
+watchdog:
+  hold_after_ms: 250              # no valid command: hold the last set-points
+  vent_after_ms: 1000             # then vent the sPAMs and stop growth
+sensor_timeout_ms: 50             # no reading: fault, vent the sPAMs
+overpressure_margin_kpa: 1.0      # a reading above limit + margin vents that valve
+main_tube_safe_kpa: 5.0           # main tube after the vent timeout (below eversion at 6.9)
+spam_gains: {kp_per_kpa: 0.4, ki_per_kpa_s: 0.8}
+main_tube_gains: {kp_per_kpa: 0.4, ki_per_kpa_s: 0.8}

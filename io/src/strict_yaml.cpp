@@ -1,0 +1,123 @@
+#include "vine/io/strict_yaml.hpp"
+
+#include <cmath>
+
+#include "vine/demand.hpp"
+#include "vine/io/csv.hpp"
+#include "vine/io/numbers.hpp"
+
+namespace vine::io {
+namespace {
+
+std::optional<double> parseYamlNumber(const std::string& text) {
+  if (text == ".nan" || text == ".NaN" || text == ".NAN") return std::nan("");
+  if (text == ".inf" || text == "+.inf" || text == ".Inf") return HUGE_VAL;
+  if (text == "-.inf" || text == "-.Inf") return -HUGE_VAL;
+  return parseNumber(text);
+}
+
+}  // namespace
+
+YamlDocument YamlDocument::parse(const std::string& text, const std::string& source) {
+  YamlDocument document;
+  document.source = source;
+  try {
+    document.root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InvalidInput(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+  return document;
+}
+
+YamlDocument YamlDocument::load(const std::string& path) { return parse(readTextFile(path), path); }
+
+void YamlDocument::rethrowWithLocation(const std::exception& validation_error) const {
+  const std::string message = validation_error.what();
+  const std::string key = message.substr(0, message.find(':'));
+  const auto line = key_lines.find(key);
+  throw InvalidInput(source + (line != key_lines.end() ? ":" + std::to_string(line->second) : "") + ": " +
+                     message);
+}
+
+StrictYamlMap::StrictYamlMap(YamlDocument& document, const YAML::Node& node, std::string path)
+    : document_(document), node_(node), path_(std::move(path)) {
+  if (!node_.IsMap()) fail(node_, path_.empty() ? "the file must be a YAML mapping" : path_ + ": must be a mapping");
+}
+
+YAML::Node StrictYamlMap::child(const std::string& key) {
+  const YAML::Node value = node_[key];
+  if (!value) fail(node_, "missing key '" + qualified(key) + "'");
+  used_.insert(key);
+  document_.key_lines[qualified(key)] = value.Mark().line + 1;
+  return value;
+}
+
+double StrictYamlMap::number(const std::string& key) {
+  const YAML::Node value = child(key);
+  if (!value.IsScalar()) fail(value, qualified(key) + ": must be a number");
+  const std::optional<double> parsed = parseYamlNumber(value.Scalar());
+  if (!parsed) fail(value, qualified(key) + ": '" + value.Scalar() + "' is not a number");
+  if (!std::isfinite(*parsed)) fail(value, qualified(key) + ": must be finite");
+  return *parsed;
+}
+
+std::string StrictYamlMap::string(const std::string& key) {
+  const YAML::Node value = child(key);
+  if (!value.IsScalar()) fail(value, qualified(key) + ": must be a string");
+  return value.Scalar();
+}
+
+bool StrictYamlMap::boolean(const std::string& key) {
+  const YAML::Node value = child(key);
+  const std::string s = value.IsScalar() ? value.Scalar() : "";
+  if (s == "true") return true;
+  if (s == "false") return false;
+  fail(value, qualified(key) + ": must be true or false");
+}
+
+std::int64_t StrictYamlMap::integer(const std::string& key) {
+  const double v = number(key);
+  if (v != std::floor(v) || std::abs(v) > 9e15) fail(node_[key], qualified(key) + ": must be an integer");
+  return static_cast<std::int64_t>(v);
+}
+
+std::vector<double> StrictYamlMap::numbers(const std::string& key, std::size_t count) {
+  const YAML::Node value = child(key);
+  if (!value.IsSequence() || value.size() != count) {
+    fail(value, qualified(key) + ": must be a list of " + std::to_string(count) + " numbers");
+  }
+  std::vector<double> out;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::optional<double> parsed = value[k].IsScalar() ? parseYamlNumber(value[k].Scalar()) : std::nullopt;
+    if (!parsed || !std::isfinite(*parsed)) fail(value[k], qualified(key) + "[" + std::to_string(k) + "]: must be a finite number");
+    out.push_back(*parsed);
+  }
+  return out;
+}
+
+void StrictYamlMap::read(const std::string& key, double& value) {
+  if (has(key)) value = number(key);
+}
+void StrictYamlMap::read(const std::string& key, std::string& value) {
+  if (has(key)) value = string(key);
+}
+void StrictYamlMap::read(const std::string& key, bool& value) {
+  if (has(key)) value = boolean(key);
+}
+void StrictYamlMap::read(const std::string& key, int& value) {
+  if (has(key)) value = static_cast<int>(integer(key));
+}
+
+void StrictYamlMap::rejectUnknownKeys() const {
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (!used_.count(key)) fail(entry.first, "unknown key '" + qualified(key) + "'");
+  }
+}
+
+void StrictYamlMap::fail(const YAML::Node& at, const std::string& message) const {
+  const int line = at.Mark().line >= 0 ? at.Mark().line + 1 : 0;
+  throw InvalidInput(document_.source + (line > 0 ? ":" + std::to_string(line) : "") + ": " + message);
+}
+
+}  // namespace vine::io

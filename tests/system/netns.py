@@ -1,0 +1,21 @@
+"""A private network namespace for multicast LCM tests (DESIGN.md section 4): made by the
+test, loopback up with a multicast route, removed afterwards. Never multicast from the host."""
+import contextlib
+import os
+import subprocess
+
+
+@contextlib.contextmanager
+def private_netns(tag):
+    name = f"vine-{tag}-{os.getpid()}"
+    subprocess.run(["ip", "netns", "add", name], check=True)
+    try:
+        subprocess.run(["ip", "-n", name, "link", "set", "lo", "up"], check=True)
+        subprocess.run(["ip", "-n", name, "route", "add", "224.0.0.0/4", "dev", "lo"], check=True)
+        yield name
+    finally:
+        subprocess.run(["ip", "netns", "delete", name], check=False)
+
+
+def in_netns(name, argv):
+    return ["ip", "netns", "exec", name] + list(argv)
