@@ -22,3 +22,7 @@ add_executable(vine_cli
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
 target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
+
+add_executable(vine_launch launcher/main.cpp launcher/launcher.cpp)
+set_target_properties(vine_launch PROPERTIES OUTPUT_NAME vine-launch)
+target_link_libraries(vine_launch PRIVATE vine::app CLI11::CLI11 vine_warnings)

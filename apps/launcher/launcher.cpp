@@ -1,0 +1,185 @@
+#include "launcher.hpp"
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "vine/app/process_loop.hpp"
+#include "vine/demand.hpp"
+#include "vine/io/strict_yaml.hpp"
+
+namespace vine::launcher {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+RestartPolicy parsePolicy(io::StrictYamlMap& map, const std::string& text) {
+  if (text == "never") return RestartPolicy::kNever;
+  if (text == "on-failure") return RestartPolicy::kOnFailure;
+  if (text == "always") return RestartPolicy::kAlways;
+  map.fail(map.node()["restart"], map.qualified("restart") + ": '" + text + "' is not one of never, on-failure, always");
+}
+
+std::string utcStamp() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", std::gmtime(&t));
+  return buf;
+}
+
+std::string resolveExecutable(const std::string& name, const std::string& executable_dir,
+                              const std::string& venv_bin_dir) {
+  if (name.find('/') != std::string::npos) return name;
+  for (const std::string& dir : {executable_dir, venv_bin_dir}) {
+    const std::filesystem::path candidate = std::filesystem::path(dir) / name;
+    if (!dir.empty() && access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return name;  // execvp searches PATH
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const std::string& lcm_url) {
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the launcher only
+    setenv("LCM_DEFAULT_URL", lcm_url.c_str(), 1);
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    execvp(args[0], args.data());
+    std::perror(("vine-launch: cannot start " + argv[0]).c_str());
+    _exit(127);
+  }
+  return pid;
+}
+
+int exitStatusOf(int status) {
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+bool shouldRestart(const ProcessRecord& p) {
+  if (p.restarts >= p.spec.max_restarts) return false;
+  if (p.spec.restart == RestartPolicy::kAlways) return true;
+  return p.spec.restart == RestartPolicy::kOnFailure && p.last_exit_status != 0;
+}
+
+void stopProcess(ProcessRecord& p, int signal_number, double timeout_s) {
+  if (!p.running) return;
+  kill(p.pid, signal_number);
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (Clock::now() < deadline) {
+    if (waitpid(p.pid, &status, WNOHANG) == p.pid) {
+      p.running = false;
+      p.last_exit_status = exitStatusOf(status);
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::cerr << "vine-launch: " << p.spec.name << " did not stop in " << timeout_s << " s: SIGKILL" << std::endl;
+  kill(p.pid, SIGKILL);
+  waitpid(p.pid, &status, 0);
+  p.running = false;
+  p.last_exit_status = exitStatusOf(status);
+}
+
+}  // namespace
+
+LaunchConfig loadLaunchConfig(const std::string& path) {
+  io::YamlDocument document = io::YamlDocument::load(path);
+  io::StrictYamlMap root = io::StrictYamlMap::root(document);
+  LaunchConfig config;
+  root.read("lcm_url", config.lcm_url);
+  root.read("stop_timeout_s", config.stop_timeout_s);
+  root.read("duration_s", config.duration_s);
+  if (root.has("log")) {
+    io::StrictYamlMap log = root.map("log");
+    log.read("enabled", config.log_enabled);
+    log.read("directory", config.log_directory);
+    log.rejectUnknownKeys();
+  }
+  const YAML::Node list = root.child("processes");
+  if (!list.IsSequence() || list.size() == 0) root.fail(list, "processes: must be a non-empty list");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    io::StrictYamlMap entry(document, list[k], "processes[" + std::to_string(k) + "]");
+    ProcessSpec spec;
+    spec.name = entry.string("name");
+    const YAML::Node command = entry.child("command");
+    if (!command.IsSequence() || command.size() == 0) entry.fail(command, entry.qualified("command") + ": must be a non-empty list");
+    for (const auto& arg : command) spec.command.push_back(arg.as<std::string>());
+    if (entry.has("restart")) spec.restart = parsePolicy(entry, entry.string("restart"));
+    entry.read("max_restarts", spec.max_restarts);
+    entry.read("restart_delay_s", spec.restart_delay_s);
+    entry.rejectUnknownKeys();
+    config.processes.push_back(spec);
+  }
+  root.rejectUnknownKeys();
+  if (!(config.stop_timeout_s > 0)) root.fail(root.node()["stop_timeout_s"], "stop_timeout_s: must be > 0");
+  if (!(config.duration_s >= 0)) root.fail(root.node()["duration_s"], "duration_s: must be >= 0");
+  return config;
+}
+
+LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable_dir,
+                       const std::string& venv_bin_dir) {
+  LaunchResult result;
+  result.run_directory = (std::filesystem::path(config.log_directory) /
+                          (config.run_name.empty() ? utcStamp() : config.run_name)).string();
+  std::filesystem::create_directories(result.run_directory);
+  ProcessRecord logger;
+  if (config.log_enabled) {
+    result.log_path = result.run_directory + "/vine.lcmlog";
+    logger.spec = {"lcm-logger", {resolveExecutable("lcm-logger", executable_dir, venv_bin_dir), "--quiet",
+                                  "--lcm-url=" + config.lcm_url, "--force", result.log_path}};
+    logger.pid = spawn(logger.spec.command, config.lcm_url);
+    logger.running = true;
+  }
+  for (const ProcessSpec& spec : config.processes) {
+    ProcessRecord p;
+    p.spec = spec;
+    p.spec.command[0] = resolveExecutable(spec.command[0], executable_dir, venv_bin_dir);
+    p.pid = spawn(p.spec.command, config.lcm_url);
+    p.running = true;
+    std::cout << "vine-launch: started " << spec.name << " (pid " << p.pid << ")" << std::endl;
+    result.processes.push_back(p);
+  }
+  const auto start = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  while (!app::stopRequested() && (config.duration_s <= 0 || elapsed() < config.duration_s)) {
+    bool any_alive = false;
+    for (ProcessRecord& p : result.processes) {
+      int status = 0;
+      if (p.running && waitpid(p.pid, &status, WNOHANG) == p.pid) {
+        p.running = false;
+        p.last_exit_status = exitStatusOf(status);
+        std::cout << "vine-launch: " << p.spec.name << " exited with " << p.last_exit_status << std::endl;
+        if (shouldRestart(p)) p.restart_at_s = elapsed() + p.spec.restart_delay_s;
+      }
+      if (!p.running && p.restart_at_s >= 0 && elapsed() >= p.restart_at_s) {
+        p.pid = spawn(p.spec.command, config.lcm_url);
+        p.running = true;
+        p.restart_at_s = -1.0;
+        ++p.restarts;
+        std::cout << "vine-launch: restarted " << p.spec.name << " (pid " << p.pid << ", restart " << p.restarts << ")" << std::endl;
+      }
+      any_alive |= p.running || p.restart_at_s >= 0;
+    }
+    if (!any_alive) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (ProcessRecord& p : result.processes) stopProcess(p, SIGTERM, config.stop_timeout_s);
+  if (logger.running) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // last messages in flight
+    stopProcess(logger, SIGINT, config.stop_timeout_s);
+  }
+  return result;
+}
+
+}  // namespace vine::launcher

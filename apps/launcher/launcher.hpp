@@ -1,0 +1,57 @@
+#pragma once
+// The launcher: starts a set of processes from config/launch/*.yaml, restarts a crashed one
+// by policy, records every channel with LCM's own lcm-logger into the run's folder, forwards
+// SIGINT/SIGTERM and stops everything cleanly (SIGTERM, then SIGKILL after stop_timeout_s;
+// the logger last, with SIGINT, so the log is closed and complete).
+#include <sys/types.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vine::launcher {
+
+enum class RestartPolicy { kNever, kOnFailure, kAlways };
+
+struct ProcessSpec {
+  std::string name;
+  std::vector<std::string> command;  // argv; argv[0] looked up next to vine-launch, in .venv/bin, then PATH
+  RestartPolicy restart = RestartPolicy::kOnFailure;
+  int max_restarts = 5;
+  double restart_delay_s = 0.5;
+};
+
+struct LaunchConfig {
+  std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
+  bool log_enabled = true;
+  std::string log_directory = "runs";  // the run folder is <log_directory>/<run_name>
+  std::string run_name;                // default: UTC time stamp
+  double stop_timeout_s = 3.0;
+  double duration_s = 0.0;             // 0: until a signal
+  std::vector<ProcessSpec> processes;
+};
+
+/// Strict YAML; throws vine::InvalidInput naming file, line and key.
+LaunchConfig loadLaunchConfig(const std::string& path);
+
+struct ProcessRecord {
+  ProcessSpec spec;
+  pid_t pid = -1;
+  int restarts = 0;
+  int last_exit_status = 0;   // exit code, or 128 + signal
+  bool running = false;
+  double restart_at_s = -1.0;
+};
+
+struct LaunchResult {
+  std::string run_directory;
+  std::string log_path;
+  std::vector<ProcessRecord> processes;
+};
+
+/// Runs until duration_s elapses, a signal arrives, or every process has exited for good.
+/// `executable_dir` is where vine-launch lives (to find sibling tools).
+LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable_dir,
+                       const std::string& venv_bin_dir);
+
+}  // namespace vine::launcher

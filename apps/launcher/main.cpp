@@ -1,0 +1,46 @@
+// vine-launch: start a set of Vine processes from a launch file, record every channel.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+
+#include "launcher.hpp"
+#include "vine/app/process_loop.hpp"
+#include "vine/demand.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"vine-launch: start processes from config/launch/*.yaml, restart by policy, log with lcm-logger"};
+  std::string config_path, run_name, log_directory, lcm_url;
+  double duration_s = -1.0;
+  cli.add_option("launch_file", config_path, "Launch YAML (config/launch/*.yaml)")->required();
+  cli.add_option("--run-name", run_name, "Run folder name (default: UTC time stamp)");
+  cli.add_option("--log-dir", log_directory, "Override log.directory");
+  cli.add_option("--lcm-url", lcm_url, "Override lcm_url");
+  cli.add_option("--duration", duration_s, "Stop after this many seconds (default: the file's, 0 = until a signal)");
+  try {
+    cli.parse(argc, argv);
+    vine::launcher::LaunchConfig config = vine::launcher::loadLaunchConfig(config_path);
+    if (!run_name.empty()) config.run_name = run_name;
+    if (!log_directory.empty()) config.log_directory = log_directory;
+    if (!lcm_url.empty()) config.lcm_url = lcm_url;
+    if (duration_s >= 0) config.duration_s = duration_s;
+    vine::app::installStopSignals();
+    const std::filesystem::path self = std::filesystem::canonical("/proc/self/exe").parent_path();
+    const std::filesystem::path venv_bin = self.parent_path().parent_path() / ".venv" / "bin";
+    const auto result = vine::launcher::runLaunch(config, self.string(), venv_bin.string());
+    std::cout << "vine-launch: run folder " << result.run_directory << std::endl;
+    for (const auto& p : result.processes) {
+      std::cout << "  " << p.spec.name << ": restarts " << p.restarts << ", last exit " << p.last_exit_status << std::endl;
+    }
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return cli.exit(e);
+    std::cerr << "vine-launch: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const vine::InvalidInput& e) {
+    std::cerr << "vine-launch: error: " << e.what() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vine-launch: failed: " << e.what() << std::endl;
+    return 1;
+  }
+}

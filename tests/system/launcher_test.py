@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""vine-launch inside a private network namespace: starts vine-valves and a process that
+crashes, restarts the crashed one by policy while the run continues, records every channel
+with lcm-logger, and on SIGTERM stops everything with the log closed and readable by LCM's
+own tools (lcm.EventLog). Usage: launcher_test.py BUILD_DIR SOURCE_DIR"""
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from netns import in_netns, private_netns  # noqa: E402
+
+
+def inner(build_dir, source_dir):
+    import lcm
+    with tempfile.TemporaryDirectory() as tmp:
+        launch = os.path.join(tmp, "launch.yaml")
+        crash_marker = os.path.join(tmp, "crashes")
+        with open(launch, "w") as f:
+            f.write(f"""lcm_url: udpm://239.255.76.67:7667?ttl=0
+log: {{enabled: true, directory: {tmp}/runs}}
+stop_timeout_s: 2
+processes:
+  - name: valves
+    command: [vine-valves, --config, {source_dir}/config/valves.yaml]
+    restart: on-failure
+  - name: crasher
+    command: [sh, -c, "echo x >> {crash_marker}; sleep 0.3; exit 3"]
+    restart: on-failure
+    max_restarts: 2
+    restart_delay_s: 0.2
+""")
+        launcher = subprocess.Popen([os.path.join(build_dir, "bin", "vine-launch"), launch, "--run-name", "t"],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(3.0)
+        # Kill the valve controller outright: the launcher must restart it (exit 128 + 9).
+        valves_pid = int(subprocess.check_output(["pgrep", "-f", "vine-valves --config"]).split()[0])
+        os.kill(valves_pid, signal.SIGKILL)
+        time.sleep(2.0)
+        launcher.send_signal(signal.SIGTERM)
+        out, err = launcher.communicate(timeout=20)
+        assert launcher.returncode == 0, (launcher.returncode, out, err)
+        assert "restarted valves" in out, out
+        assert open(crash_marker).read().count("x") == 3, "crasher: 1 start + 2 restarts"
+        assert "crasher: restarts 2, last exit 3" in out, out
+        assert subprocess.run(["pgrep", "-f", "vine-valves --config"], capture_output=True).returncode != 0, "left running"
+        log_path = os.path.join(tmp, "runs", "t", "vine.lcmlog")
+        channels = {}
+        for event in lcm.EventLog(log_path, "r"):
+            channels[event.channel] = channels.get(event.channel, 0) + 1
+        assert channels.get("VINE_PRESSURE_STATE", 0) > 300, channels
+        print("ok:", out.strip().splitlines()[-3:], channels)
+
+
+def main():
+    build_dir, source_dir = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    if len(sys.argv) > 3 and sys.argv[3] == "--inner":
+        return inner(build_dir, source_dir)
+    with private_netns("launch") as ns:
+        subprocess.run(in_netns(ns, [sys.executable, os.path.abspath(__file__), build_dir, source_dir, "--inner"]),
+                       check=True, timeout=120)
+
+
+if __name__ == "__main__":
+    main()
