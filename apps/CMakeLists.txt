@@ -18,9 +18,11 @@ add_executable(vine_cli
   vine/cli_support.cpp
   vine/kinematics_command.cpp
   vine/workspace_output.cpp
+  vine/hardware_check.cpp
+  vine/hardware_command.cpp
 )
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
-target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot CLI11::CLI11
+target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app opencv_videoio CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
 
 add_executable(vine_launch launcher/main.cpp launcher/launcher.cpp)

@@ -25,6 +25,15 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(vine_hardware_check_tests cli/hardware_check_test.cpp
+    support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
+  target_include_directories(vine_hardware_check_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_hardware_check_tests PRIVATE vine_test_support vine::nodes GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_hardware_check_tests PRIVATE
+    VINE_CLI="$<TARGET_FILE:vine_cli>" VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(vine_hardware_check_tests vine_cli)
+  gtest_discover_tests(vine_hardware_check_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+
   add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

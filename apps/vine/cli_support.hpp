@@ -37,7 +37,12 @@ class ProgressBar {
 
 bool stderrIsTerminal();
 
+/// Thrown by a command whose run completed but whose result is a failure (exit status 1,
+/// the command has printed why).
+struct CheckFailed {};
+
 /// Adds the subcommands; each registers its own callback.
 void addKinematicsCommands(CLI::App& app);
+void addHardwareCommands(CLI::App& app);
 
 }  // namespace vine::cli

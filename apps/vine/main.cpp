@@ -10,12 +10,15 @@ int main(int argc, char** argv) {
   CLI::App app{"vine: kinematics, calibration and tools for soft growing vine robots"};
   app.require_subcommand(1);
   vine::cli::addKinematicsCommands(app);
+  vine::cli::addHardwareCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     std::cerr << "vine: error: " << e.what() << " (run with --help for usage)" << std::endl;
     return vine::cli::kExitBadInput;
+  } catch (const vine::cli::CheckFailed&) {
+    return vine::cli::kExitFailure;
   } catch (const vine::InvalidInput& e) {
     std::cerr << "vine: error: " << e.what() << std::endl;
     return vine::cli::kExitBadInput;

@@ -1,5 +1,6 @@
 #include "support/fake_bno055.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "vine/nodes/bno055.hpp"
@@ -25,6 +26,21 @@ void FakeBno055::step() {
     answer(std::vector<std::uint8_t>(pending_.begin(), pending_.begin() + size));
     pending_.erase(pending_.begin(), pending_.begin() + size);
   }
+}
+
+void FakeBno055::startRealTime() {
+  running_ = true;
+  thread_ = std::thread([this] {
+    while (running_) {
+      step();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+}
+
+void FakeBno055::stopRealTime() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
 }
 
 void FakeBno055::answer(const std::vector<std::uint8_t>& request) {

@@ -1,6 +1,7 @@
 #include "support/fake_pneumatics.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "vine/nodes/serial_valve_backend.hpp"
@@ -9,10 +10,35 @@ namespace vine::testing {
 
 void FakePneumatics::step(const nodes::ValveDrive& drive, double dt_s) {
   for (int k = 0; k < 4; ++k) {
-    const double u = std::clamp(k < 3 ? drive.spam[k] : drive.main_tube, -1.0, 1.0);
+    const double u = k == dead_valve ? 0.0 : std::clamp(k < 3 ? drive.spam[k] : drive.main_tube, -1.0, 1.0);
     double& p = pressure_kpa[k];
     p += dt_s * (u > 0 ? u * rate_per_s * (supply_kpa - p) : u * rate_per_s * p);
+    p -= dt_s * leak_per_s[k] * p;
   }
+}
+
+double FakePneumatics::sensorReading(int channel) const {
+  if (channel == swapped_sensors[0]) return pressure_kpa[swapped_sensors[1]];
+  if (channel == swapped_sensors[1]) return pressure_kpa[swapped_sensors[0]];
+  return pressure_kpa[channel];
+}
+
+void FakeValveBoard::startRealTime() {
+  running_ = true;
+  thread_ = std::thread([this] {
+    const auto start = std::chrono::steady_clock::now();
+    auto next = start;
+    while (running_) {
+      next += std::chrono::milliseconds(2);
+      std::this_thread::sleep_until(next);
+      step(0.002, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+    }
+  });
+}
+
+void FakeValveBoard::stopRealTime() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
 }
 
 void FakeValveBoard::step(double dt_s, double board_time_ms) {
@@ -36,8 +62,8 @@ void FakeValveBoard::step(double dt_s, double board_time_ms) {
   }
   plant.step(last_drive, dt_s);
   char body_out[128];
-  std::snprintf(body_out, sizeof body_out, "P,%.0f,%.4f,%.4f,%.4f,%.4f", board_time_ms,
-                plant.pressure_kpa[0], plant.pressure_kpa[1], plant.pressure_kpa[2], plant.pressure_kpa[3]);
+  std::snprintf(body_out, sizeof body_out, "P,%.0f,%.4f,%.4f,%.4f,%.4f", board_time_ms, plant.sensorReading(0),
+                plant.sensorReading(1), plant.sensorReading(2), plant.sensorReading(3));
   writeRaw(nodes::withChecksum(body_out));
 }
 

@@ -35,7 +35,8 @@ std::vector<std::uint8_t> PseudoTerminal::readAvailable() {
 }
 
 void PseudoTerminal::write(const void* data, std::size_t size) {
-  if (::write(master_fd_, data, size) != static_cast<ssize_t>(size)) throw std::runtime_error("pty write failed");
+  // Like a UART with nobody listening: what the buffer cannot take is lost.
+  if (::write(master_fd_, data, size) != static_cast<ssize_t>(size)) ++bytes_lost_;
 }
 
 }  // namespace vine::testing

@@ -18,10 +18,12 @@ class PseudoTerminal {
   std::vector<std::uint8_t> readAvailable();
   void write(const void* data, std::size_t size);
   void write(const std::string& text) { write(text.data(), text.size()); }
+  std::int64_t writesLost() const { return bytes_lost_; }
 
  private:
   int master_fd_ = -1;
   std::string device_path_;
+  std::int64_t bytes_lost_ = 0;
 };
 
 }  // namespace vine::testing
