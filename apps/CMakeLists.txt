@@ -20,6 +20,7 @@ add_executable(vine_cli
   vine/workspace_output.cpp
   vine/hardware_check.cpp
   vine/hardware_command.cpp
+  vine/imu_command.cpp
 )
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
 target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app opencv_videoio CLI11::CLI11

@@ -4,6 +4,7 @@ add_library(vine
   src/kinematics.cpp
   src/number_text.cpp
   src/robot_parameters.cpp
+  src/rotation_alignment.cpp
   src/workspace.cpp
 )
 add_library(vine::vine ALIAS vine)

@@ -25,6 +25,21 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(vine_calibrate_cli_tests cli/calibrate_cli_test.cpp)
+  target_link_libraries(vine_calibrate_cli_tests PRIVATE vine_test_support vine::io nlohmann_json::nlohmann_json
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_calibrate_cli_tests PRIVATE
+    VINE_CLI="$<TARGET_FILE:vine_cli>"
+    VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(vine_calibrate_cli_tests vine_cli)
+  gtest_discover_tests(vine_calibrate_cli_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(vine_imu_align_tests cli/imu_align_test.cpp)
+  target_link_libraries(vine_imu_align_tests PRIVATE vine_test_support vine::app nlohmann_json::nlohmann_json GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_imu_align_tests PRIVATE VINE_CLI="$<TARGET_FILE:vine_cli>")
+  add_dependencies(vine_imu_align_tests vine_cli)
+  gtest_discover_tests(vine_imu_align_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(vine_hardware_check_tests cli/hardware_check_test.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_hardware_check_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

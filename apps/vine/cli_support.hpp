@@ -44,5 +44,6 @@ struct CheckFailed {};
 /// Adds the subcommands; each registers its own callback.
 void addKinematicsCommands(CLI::App& app);
 void addHardwareCommands(CLI::App& app);
+void addImuCommands(CLI::App& app);
 
 }  // namespace vine::cli

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vine::cli::addKinematicsCommands(app);
   vine::cli::addHardwareCommands(app);
+  vine::cli::addImuCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,6 @@
 #include "vine/nodes/imu_node.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vine/demand.hpp"
@@ -49,6 +50,13 @@ Eigen::Matrix3d ImuNodeOptions::R_CameraImu() const {
   return (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+Eigen::Vector3d ImuNodeOptions::rpyDegFrom(const Eigen::Matrix3d& R) {
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  return Eigen::Vector3d(roll, pitch, yaw) * (180.0 / M_PI);
 }
 
 ImuNode::ImuNode(const ImuNodeOptions& options, bus::MessageBus& bus, ImuSource& source)

@@ -52,7 +52,8 @@ struct ImuNodeOptions {
   double publish_rate_hz = 100.0;
   Eigen::Vector3d R_CameraImu_rpy_deg = Eigen::Vector3d::Zero();  // roll, pitch, yaw (x, y, z)
   void validate() const;
-  Eigen::Matrix3d R_CameraImu() const;
+  Eigen::Matrix3d R_CameraImu() const;  // Rz(yaw) Ry(pitch) Rx(roll)
+  static Eigen::Vector3d rpyDegFrom(const Eigen::Matrix3d& R_CameraImu);  // the inverse
 };
 
 class ImuNode {
