@@ -1,0 +1,6 @@
+# vine::tracker_node: ViSP trackers on camera frames (vpDot2 for a light or blob).
+add_library(vine_tracker_node src/blob_tracker.cpp src/tracker_node.cpp)
+add_library(vine::tracker_node ALIAS vine_tracker_node)
+target_include_directories(vine_tracker_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vine_tracker_node SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
+target_link_libraries(vine_tracker_node PUBLIC vine::bus ${VISP_LIBRARIES} ${OpenCV_LIBS} PRIVATE vine_warnings)

@@ -1,0 +1,39 @@
+#pragma once
+// The target light (or any bright blob) in the tip camera, tracked with ViSP's vpDot2
+// (moments of a connected region of similar grey level). Acquisition, and re-acquisition
+// after a loss, take the largest connected region above `min_grey_level` (OpenCV connected
+// components), which is where vpDot2 is initialised.
+#include <visp3/blob/vpDot2.h>
+#include <visp3/core/vpImage.h>
+
+#include <Eigen/Core>
+#include <optional>
+
+namespace vine::nodes {
+
+struct BlobTrackerOptions {
+  int min_grey_level = 200;       // acquisition threshold (0..255)
+  int min_area_px = 3;            // smaller bright regions are noise
+  double max_jump_px = 120.0;     // a track that jumps further between frames is a loss
+  void validate() const;          // vine::InvalidInput naming the field
+};
+
+class BlobTracker {
+ public:
+  explicit BlobTracker(const BlobTrackerOptions& options);
+  /// The blob's centre of gravity in pixels, or nullopt when lost this frame.
+  std::optional<Eigen::Vector2d> track(const vpImage<unsigned char>& image);
+  bool tracking() const { return tracking_; }
+  int acquisitions() const { return acquisitions_; }
+  void reset() { tracking_ = false; }
+
+ private:
+  std::optional<Eigen::Vector2d> acquire(const vpImage<unsigned char>& image);
+  BlobTrackerOptions options_;
+  vpDot2 dot_;
+  bool tracking_ = false;
+  Eigen::Vector2d last_uv_px_ = Eigen::Vector2d::Zero();
+  int acquisitions_ = 0;
+};
+
+}  // namespace vine::nodes

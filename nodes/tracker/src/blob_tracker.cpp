@@ -1,0 +1,63 @@
+#include "vine/nodes/blob_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include "vine/demand.hpp"
+
+namespace vine::nodes {
+
+void BlobTrackerOptions::validate() const {
+  if (min_grey_level < 1 || min_grey_level > 255) throw InvalidInput("min_grey_level: must be in [1, 255]");
+  if (min_area_px < 1) throw InvalidInput("min_area_px: must be >= 1");
+  if (!(max_jump_px > 0)) throw InvalidInput("max_jump_px: must be > 0");
+}
+
+BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options) {
+  options_.validate();
+  dot_.setGraphics(false);
+  dot_.setComputeMoments(true);
+  dot_.setGrayLevelPrecision(0.7);
+}
+
+std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image) {
+  const cv::Mat grey(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
+                     const_cast<unsigned char*>(image.bitmap));
+  cv::Mat bright, labels, stats, centroids;
+  cv::threshold(grey, bright, options_.min_grey_level - 1, 255, cv::THRESH_BINARY);
+  const int n = cv::connectedComponentsWithStats(bright, labels, stats, centroids, 8, CV_32S);
+  int best = -1;
+  for (int label = 1; label < n; ++label) {
+    if (stats.at<int>(label, cv::CC_STAT_AREA) < options_.min_area_px) continue;
+    if (best < 0 || stats.at<int>(label, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = label;
+  }
+  if (best < 0) return std::nullopt;
+  const vpImagePoint seed(centroids.at<double>(best, 1), centroids.at<double>(best, 0));  // (i = v, j = u)
+  try {
+    dot_.initTracking(image, seed);
+  } catch (const vpException&) {
+    return std::nullopt;
+  }
+  tracking_ = true;
+  ++acquisitions_;
+  last_uv_px_ = Eigen::Vector2d(dot_.getCog().get_u(), dot_.getCog().get_v());
+  return last_uv_px_;
+}
+
+std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& image) {
+  if (!tracking_) return acquire(image);
+  try {
+    dot_.track(image);
+  } catch (const vpException&) {
+    tracking_ = false;
+    return std::nullopt;
+  }
+  const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
+  if ((uv - last_uv_px_).norm() > options_.max_jump_px) {
+    tracking_ = false;
+    return std::nullopt;
+  }
+  last_uv_px_ = uv;
+  return uv;
+}
+
+}  // namespace vine::nodes

@@ -1,0 +1,97 @@
+// The tracker node: vpDot2 on camera frames from the bus, features stamped with the frame's
+// utime, loss reported and the target re-acquired; malformed frames counted and ignored.
+#include <gtest/gtest.h>
+
+#include <visp3/core/vpPixelMeterConversion.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "vine/nodes/tracker_node.hpp"
+
+namespace vine::nodes {
+namespace {
+
+vpCameraParameters fisheye() {
+  vpCameraParameters camera;
+  camera.initProjWithKannalaBrandtDistortion(215.7, 215.7, 320.0, 240.0, {0.0, 0.0, 0.0, 0.0});
+  return camera;
+}
+
+vine_lcm::camera_image_t frameWithLight(std::int64_t utime, double u, double v, bool light_on) {
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(40, 50, 60));
+  cv::rectangle(image, {50, 300}, {200, 420}, cv::Scalar(120, 120, 120), cv::FILLED);  // a dim wall
+  if (light_on) cv::circle(image, cv::Point2d(u, v), 6, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+  vine_lcm::camera_image_t m{};
+  m.utime = utime;
+  m.width = 640;
+  m.height = 480;
+  m.channels = 3;
+  m.data_size = 640 * 480 * 3;
+  m.data.assign(image.data, image.data + m.data_size);
+  return m;
+}
+
+struct TrackerRig {
+  bus::InMemoryBus bus;
+  TrackerNode node{TrackerNodeOptions{}, fisheye(), bus};
+  std::vector<vine_lcm::image_feature_t> features;
+  bus::Subscription<vine_lcm::image_feature_t> out{bus, bus::channels::kFeature,
+                                                   [this](const vine_lcm::image_feature_t& f) { features.push_back(f); }};
+  void send(const vine_lcm::camera_image_t& frame, std::int64_t now) {
+    bus::publish(bus, bus::channels::kCamera, frame);
+    bus.dispatch(0);
+    node.step(now);
+    bus.dispatch(0);
+  }
+};
+
+TEST(TrackerNode, TracksTheLightAndStampsTheFrameTime) {
+  TrackerRig rig;
+  for (int k = 0; k < 10; ++k) rig.send(frameWithLight(1000 + k, 400.0 + 3 * k, 200.0 - 2 * k, true), 5000 + k);
+  ASSERT_EQ(rig.features.size(), 10u);
+  const vine_lcm::image_feature_t& f = rig.features.back();
+  EXPECT_TRUE(f.valid);
+  EXPECT_EQ(f.frame_utime, 1009);
+  EXPECT_NEAR(f.pixel_uv[0], 427.0, 0.3);
+  EXPECT_NEAR(f.pixel_uv[1], 182.0, 0.3);
+  double x = 0, y = 0;
+  vpPixelMeterConversion::convertPoint(fisheye(), f.pixel_uv[0], f.pixel_uv[1], x, y);
+  EXPECT_NEAR(f.normalised_xy[0], x, 1e-12);
+  EXPECT_NEAR(f.normalised_xy[1], y, 1e-12);
+  EXPECT_GT(f.normalised_xy[0], 0.0);  // right of centre = +x
+  EXPECT_LT(f.normalised_xy[1], 0.0);  // above centre = -y
+}
+
+TEST(TrackerNode, ReportsLossAndReacquires) {
+  TrackerRig rig;
+  rig.send(frameWithLight(1, 300, 250, true), 1);
+  rig.send(frameWithLight(2, 300, 250, false), 2);
+  rig.send(frameWithLight(3, 300, 250, false), 3);
+  rig.send(frameWithLight(4, 500, 100, true), 4);
+  ASSERT_EQ(rig.features.size(), 4u);
+  EXPECT_TRUE(rig.features[0].valid);
+  EXPECT_FALSE(rig.features[1].valid);
+  EXPECT_FALSE(rig.features[2].valid);
+  EXPECT_TRUE(rig.features[3].valid);
+  EXPECT_NEAR(rig.features[3].pixel_uv[0], 500.0, 0.5);
+  EXPECT_EQ(rig.node.tracker().acquisitions(), 2);
+}
+
+TEST(TrackerNode, MalformedFramesAreCountedAndIgnored) {
+  TrackerRig rig;
+  vine_lcm::camera_image_t bad = frameWithLight(1, 300, 250, true);
+  bad.width = 320;  // width * height * channels != data_size
+  rig.send(bad, 1);
+  std::vector<std::uint8_t> hostile(64, 0xFF);  // random bytes claiming a huge data_size
+  rig.bus.publishRaw(bus::channels::kCamera, hostile.data(), hostile.size());
+  rig.bus.dispatch(0);
+  rig.node.step(2);
+  EXPECT_TRUE(rig.features.empty());
+  EXPECT_EQ(rig.node.cameraCounters().dropped(), 2);
+  rig.send(frameWithLight(3, 300, 250, true), 3);
+  ASSERT_EQ(rig.features.size(), 1u);
+  EXPECT_TRUE(rig.features[0].valid);
+}
+
+}  // namespace
+}  // namespace vine::nodes
