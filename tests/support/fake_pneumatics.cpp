@@ -60,7 +60,11 @@ void FakeValveBoard::step(double dt_s, double board_time_ms) {
       ++bad_lines;
     }
   }
+  // Like the firmware: report only while the host talks (a valid line within 100 ms), so
+  // nothing piles up in the buffer before the host opens the port.
+  steps_since_host_line_ = lines.empty() ? steps_since_host_line_ + 1 : 0;
   plant.step(last_drive, dt_s);
+  if (steps_since_host_line_ * dt_s > 0.1) return;
   char body_out[128];
   std::snprintf(body_out, sizeof body_out, "P,%.0f,%.4f,%.4f,%.4f,%.4f", board_time_ms, plant.sensorReading(0),
                 plant.sensorReading(1), plant.sensorReading(2), plant.sensorReading(3));

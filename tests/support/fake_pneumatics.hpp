@@ -46,6 +46,7 @@ class FakeValveBoard {
  private:
   PseudoTerminal pty_;
   nodes::LineSplitter splitter_;
+  int steps_since_host_line_ = 1000000;
   std::thread thread_;
   std::atomic<bool> running_{false};
 };

@@ -16,13 +16,17 @@ PseudoTerminal::PseudoTerminal() {
   }
   device_path_ = ptsname(master_fd_);
   fcntl(master_fd_, F_SETFL, fcntl(master_fd_, F_GETFL) | O_NONBLOCK);
+  // Hold the device side open in raw mode from the start: no echo of what the fake writes
+  // before the code under test opens it, and no EIO on the master meanwhile.
+  slave_fd_ = open(device_path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
   termios tio{};
-  tcgetattr(master_fd_, &tio);
+  tcgetattr(slave_fd_, &tio);
   cfmakeraw(&tio);
-  tcsetattr(master_fd_, TCSANOW, &tio);
+  tcsetattr(slave_fd_, TCSANOW, &tio);
 }
 
 PseudoTerminal::~PseudoTerminal() {
+  if (slave_fd_ >= 0) close(slave_fd_);
   if (master_fd_ >= 0) close(master_fd_);
 }
 

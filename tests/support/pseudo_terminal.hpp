@@ -22,6 +22,7 @@ class PseudoTerminal {
 
  private:
   int master_fd_ = -1;
+  int slave_fd_ = -1;
   std::string device_path_;
   std::int64_t bytes_lost_ = 0;
 };
