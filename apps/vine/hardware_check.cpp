@@ -107,9 +107,9 @@ void checkValve(BoardSession& board, int k, const HardwareCheckOptions& o, std::
 void checkBoard(const HardwareCheckOptions& o, std::vector<CheckItem>& items) {
   BoardSession board(o.valves.serial);
   board.run(1.0, ventAll());
-  const double rate_hz = board.readings() / 1.0;
-  if (board.readings() < 100) {
-    items.push_back({"FAIL", "pressure sensors", format("%.0f readings in 1 s from the board (need 100)", board.readings()) +
+  const double rate_hz = static_cast<double>(board.backend().readingsReceived()) / 1.0;
+  if (rate_hz < 100.0) {
+    items.push_back({"FAIL", "pressure sensors", format("%.0f readings in 1 s from the board (need 100)", rate_hz) +
                                                      " on " + o.valves.serial.device});
     return;
   }

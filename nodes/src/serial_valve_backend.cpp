@@ -63,6 +63,7 @@ void SerialValveBackend::poll(std::int64_t now_us) {
     } else if (parsePressureLine(body, reading)) {
       reading.utime = now_us;
       latest_ = reading;
+      ++readings_received_;
     } else {
       ++dropped_;
     }

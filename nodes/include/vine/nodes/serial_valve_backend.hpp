@@ -24,6 +24,7 @@ class SerialValveBackend final : public ValveBackend {
   void write(const ValveDrive& drive, std::int64_t now_us) override;
   std::int64_t droppedReadings() const override { return dropped_ + splitter_.overlongLines(); }
   void requestZero() { port_.writeText(withChecksum("Z")); }
+  std::int64_t readingsReceived() const { return readings_received_; }
   bool zeroAcknowledged() const { return zero_acknowledged_; }
 
  private:
@@ -33,6 +34,7 @@ class SerialValveBackend final : public ValveBackend {
   std::vector<std::string> lines_;
   std::optional<PressureReading> latest_;
   std::int64_t dropped_ = 0;
+  std::int64_t readings_received_ = 0;
   bool zero_acknowledged_ = false;
 };
 
