@@ -16,6 +16,7 @@ lcm_wrap_types(
   process_health_t.lcm
   sensor_pressures_t.lcm
   servo_status_t.lcm
+  sim_truth_t.lcm
   valve_output_t.lcm
   waypoint_list_t.lcm
 )

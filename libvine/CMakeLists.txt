@@ -6,6 +6,16 @@ add_library(vine
   src/robot_parameters.cpp
   src/rotation_alignment.cpp
   src/workspace.cpp
+  src/servo/bounded_least_squares.cpp
+  src/servo/damped_error.cpp
+  src/servo/fisheye_camera.cpp
+  src/servo/gains.cpp
+  src/servo/image_jacobian.cpp
+  src/servo/jacobian_calibration.cpp
+  src/servo/servo_controller.cpp
+  src/servo/servo_law.cpp
+  src/servo/spin_estimator.cpp
+  src/servo/waypoints.cpp
 )
 add_library(vine::vine ALIAS vine)
 target_include_directories(vine PUBLIC

@@ -25,15 +25,6 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(vine_calibrate_cli_tests cli/calibrate_cli_test.cpp)
-  target_link_libraries(vine_calibrate_cli_tests PRIVATE vine_test_support vine::io nlohmann_json::nlohmann_json
-                        GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_calibrate_cli_tests PRIVATE
-    VINE_CLI="$<TARGET_FILE:vine_cli>"
-    VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(vine_calibrate_cli_tests vine_cli)
-  gtest_discover_tests(vine_calibrate_cli_tests DISCOVERY_TIMEOUT 60)
-
   add_executable(vine_imu_align_tests cli/imu_align_test.cpp)
   target_link_libraries(vine_imu_align_tests PRIVATE vine_test_support vine::app nlohmann_json::nlohmann_json GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_imu_align_tests PRIVATE VINE_CLI="$<TARGET_FILE:vine_cli>")
@@ -80,3 +71,5 @@ add_test(NAME install_consumer
           -DGENERATOR=${CMAKE_GENERATOR} -DPREFIX_PATH=${CMAKE_PREFIX_PATH}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+add_subdirectory(sim)
+add_subdirectory(servo)

@@ -45,5 +45,6 @@ struct CheckFailed {};
 void addKinematicsCommands(CLI::App& app);
 void addHardwareCommands(CLI::App& app);
 void addImuCommands(CLI::App& app);
+void addDemoCommands(CLI::App& app);
 
 }  // namespace vine::cli

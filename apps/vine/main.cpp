@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   vine::cli::addKinematicsCommands(app);
   vine::cli::addHardwareCommands(app);
   vine::cli::addImuCommands(app);
+  vine::cli::addDemoCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

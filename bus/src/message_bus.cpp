@@ -58,6 +58,7 @@ int InMemoryBus::dispatch(int /*timeout_ms*/) {
   while (!queue_.empty()) {
     const Message message = std::move(queue_.front());
     queue_.pop_front();
+    for (const RawHandler& h : all_handlers_) h(message.channel, message.bytes.data(), message.bytes.size());
     const auto range = handlers_.equal_range(message.channel);
     for (auto it = range.first; it != range.second; ++it) {
       it->second(message.channel, message.bytes.data(), message.bytes.size());

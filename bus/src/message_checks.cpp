@@ -90,6 +90,10 @@ bool isWellFormed(const vine_lcm::jacobian_calibration_t& m) {
   return allFinite(m.spam_pressure_kpa) && std::isfinite(m.alpha);
 }
 bool isWellFormed(const vine_lcm::process_health_t&) { return true; }
+bool isWellFormed(const vine_lcm::sim_truth_t& m) {
+  return allFinite(m.tip_position_m) && allFinite(m.spam_pressure_kpa) &&
+         allFinite({m.alpha, m.beta_rad, m.target_off_axis_deg, m.target_distance_m});
+}
 
 template <>
 bool declaredLengthsPlausible<vine_lcm::camera_image_t>(const std::uint8_t* data, std::size_t size) {

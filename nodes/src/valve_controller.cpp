@@ -113,7 +113,11 @@ void ValveController::updateWatchdog(std::int64_t now_us) {
     if (state_.watchdog == WatchdogState::kEmergency) state_.watchdog = WatchdogState::kVented;
   }
   if (state_.watchdog == WatchdogState::kEmergency) return stopGrowth(now_us);
-  if (last_valid_command_receipt_utime_ < 0) return stopGrowth(now_us);  // never commanded
+  if (last_valid_command_receipt_utime_ < 0) {  // never commanded: vented, nothing to stop
+    state_.setpoint_spam_kpa = {0.0, 0.0, 0.0};
+    state_.setpoint_main_tube_kpa = 0.0;
+    return;
+  }
   const double silent_ms = (now_us - last_valid_command_receipt_utime_) * 1e-3;
   if (silent_ms > options_.vent_after_ms) {
     state_.watchdog = WatchdogState::kVented;

@@ -59,6 +59,8 @@ class InMemoryBus final : public MessageBus {
   void subscribeRaw(const std::string& channel, RawHandler handler) override;
   int dispatch(int timeout_ms) override;
   std::size_t pending() const { return queue_.size(); }
+  /// Sees every message on every channel, before the channel's own subscribers (recording).
+  void subscribeAll(RawHandler handler) { all_handlers_.push_back(std::move(handler)); }
 
  private:
   struct Message {
@@ -67,6 +69,7 @@ class InMemoryBus final : public MessageBus {
   };
   std::deque<Message> queue_;
   std::multimap<std::string, RawHandler> handlers_;
+  std::vector<RawHandler> all_handlers_;
 };
 
 }  // namespace vine::bus

@@ -92,6 +92,8 @@ inline constexpr const char* kManual = "VINE_MANUAL";
 inline constexpr const char* kServoStatus = "VINE_SERVO_STATUS";
 inline constexpr const char* kJacobianCalibration = "VINE_JACOBIAN_CALIBRATION";
 inline constexpr const char* kHealth = "VINE_HEALTH";
+inline constexpr const char* kSimTruth = "VINE_SIM_TRUTH";
+inline constexpr const char* kSimImuRaw = "VINE_SIM_IMU_RAW";
 }  // namespace channels
 
 }  // namespace vine::bus

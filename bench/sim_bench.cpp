@@ -1,0 +1,104 @@
+// Speed of the simulator (issue 5). Targets on one core of the shared 2-core machine:
+// BM_RenderFrame >= 300 frames/s at 640x480 for the grow-to-light scene (so that a simulated
+// minute of 30 Hz video takes seconds); a physics tick (1 ms of simulated time) well under
+// 1 ms, with gravity (warm-started Newton on 16 segments) and without (uniform segments).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_operator.hpp"
+#include "vine/sim/simulator.hpp"
+
+namespace vine::sim {
+namespace {
+
+Scenario scenarioFile(const std::string& name) {
+  return io::loadScenarioYaml(std::string(VINE_SOURCE_DIR) + "/config/scenarios/" + name);
+}
+
+// One 640x480 frame of the grow-to-light scene (Fig. 19), camera at the robot's tip.
+void BM_RenderFrame(benchmark::State& state) {
+  Simulator sim(scenarioFile("fig19_grow_to_light.yaml"));
+  CameraFrame frame;
+  sim.renderFrame(frame);  // sizes the buffer
+  for (auto _ : state) {
+    sim.renderFrame(frame);
+    benchmark::DoNotOptimize(frame.bgr.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMillisecond);
+
+// One physics tick (1 ms) while growing under gravity with moving set-points: pneumatics,
+// growth, spin, hysteresis, the 16-segment shape (warm-started Newton), sensors.
+void BM_SimPhysicsTickGravity(benchmark::State& state) {
+  Scenario scenario = scenarioFile("fig19_grow_to_light.yaml");
+  scenario.truth.limits.alpha_max = 1e9;  // keep growing however long the benchmark runs
+  Simulator sim(scenario);
+  sim.setGrowthRate(0.04);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    sim.setPressureSetpoints({Pressures(3.0 + 2.0 * std::sin(t), 2.0 + 2.0 * std::cos(0.7 * t), 1.0), 13.8});
+    sim.step(1e-3);
+    benchmark::DoNotOptimize(sim.groundTruth().tip.p_BaseTip_Base);
+  }
+  state.counters["hessian_updates"] = sim.groundTruth().shape.hessian_updates;
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SimPhysicsTickGravity)->Unit(benchmark::kMicrosecond);
+
+// The same without gravity (a robot on a table, Figs. 15-16): segments all alike.
+void BM_SimPhysicsTickNoGravity(benchmark::State& state) {
+  Simulator sim(scenarioFile("fig16_bode_46in.yaml"));
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    sim.setPressureSetpoints({Pressures(5.0 + 4.0 * std::sin(t), 5.0 - 4.0 * std::sin(t), 0.0), 13.8});
+    sim.step(1e-3);
+    benchmark::DoNotOptimize(sim.groundTruth().tip.p_BaseTip_Base);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SimPhysicsTickNoGravity)->Unit(benchmark::kMicrosecond);
+
+// A cold shape solve under gravity (no warm start, Hessian built from scratch).
+void BM_SimShapeSolveCold(benchmark::State& state) {
+  const Scenario scenario = scenarioFile("fig19_grow_to_light.yaml");
+  BackboneLoad load;
+  load.gravity_Base_mps2 = scenario.base_pose.R_WorldBase.transpose() * Eigen::Vector3d(0, 0, -kStandardGravityMps2);
+  load.backbone_kg_per_m = scenario.physics.mass.backbone_kg_per_m;
+  load.tip_kg = scenario.physics.mass.tip_kg;
+  int iterations = 0;
+  for (auto _ : state) {
+    DiscreteBackbone backbone(scenario.truth, scenario.physics, false);
+    iterations = backbone.solve(1.0, Pressures(4.0, 1.0, 2.0), load).iterations;
+    benchmark::DoNotOptimize(backbone.tipPose());
+  }
+  state.counters["newton_iterations"] = iterations;
+}
+BENCHMARK(BM_SimShapeSolveCold)->Unit(benchmark::kMicrosecond);
+
+// A simulated minute of the grow-to-light scenario at 30 Hz video, lockstep: 60 000
+// physics ticks and 1800 rendered frames.
+void BM_SimMinuteWithVideo(benchmark::State& state) {
+  const Scenario scenario = scenarioFile("fig19_grow_to_light.yaml");
+  for (auto _ : state) {
+    Simulator sim(scenario);
+    ScenarioOperator op(scenario);
+    CameraFrame frame;
+    for (int k = 0; k < 1800; ++k) {
+      op.act(sim);
+      sim.step(1.0 / 30.0);
+      sim.renderFrame(frame);
+    }
+    benchmark::DoNotOptimize(frame.bgr.data());
+  }
+}
+BENCHMARK(BM_SimMinuteWithVideo)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+}  // namespace vine::sim

@@ -1,0 +1,44 @@
+# Visual servo options (Sec. IV; docs/servo.md). Every key is optional: an absent key keeps the
+# default written here (the in-class defaults of vine::servo::ServoOptions). Angles in degrees.
+# Loaded by vine::io::loadServoYaml; unknown keys are errors naming the file, line and key.
+law:
+  jacobian: calibrated          # calibrated: J_hat turned by beta (Eq. 51, the paper's way)
+                                # model: L cV_f(beta) fV_n J from the kinematics (Eq. 34)
+  solver: bvls                  # bvls: Eq. 44 on the step bounds, least pressure
+                                # pseudo_inverse: Eq. 42 with clipping (baseline)
+  control_period_s: 0.03333333333333333   # camera rate (30 Hz): dt of the first update
+  max_step_interval_s: 0.2      # cap on the integration interval after a gap
+  rate_limit_kpa_per_s: none    # optional |q_dot| bound, intersected with the step bounds
+  target_inverse_depth_per_m: 0.0         # 1/Z for the model Jacobian (0: far target, Eq. 39)
+gains:
+  kp_tuned_per_s: 8.0           # K_p^*: tuned right after calibration [1/s]
+  kd_tuned: 2.0                 # K_d^*: damping, opposing feature motion (Eq. 43)
+  conservative_factor: 0.5      # Sec. IV-D: run K = K^* / 2
+  length_aware: true            # scale gains by alpha_cal / alpha when alpha is known (IV-B)
+  max_length_scale: 4.0         # bound on that factor (and on its inverse)
+rate:
+  filter_time_constant_s: 0.05  # low-pass on s_dot from frame timestamps (0: none)
+  max_gap_s: 0.25               # a longer gap between frames restarts s_dot
+calibration:                    # start-up J_hat (Eqs. 45-47), from the straight robot
+  delta_kpa: 0.5                # stroke size (+delta, then the return stroke)
+  strokes_per_spam: 2           # up-strokes per sPAM (each with its return)
+  min_settle_wait_s: 0.6        # after each new level before settle detection
+  settle_speed_per_s: 0.01      # fitted |s_dot| over the window below this = settled (~0.6 deg/s)
+  window_samples: 15            # frames per settle window (level = mean, noise = scatter)
+  settle_timeout_s: 8.0         # a level that does not settle in this time: refused
+  target_lost_timeout_s: 0.5    # no target for this long: refused
+  min_response_to_noise: 8.0    # each column's response |J_i| delta >= this x feature noise
+  min_response: 0.001           # ... and >= this (normalised units, ~0.06 deg)
+  min_column_ratio: 0.25        # each |J_i| >= this x the largest (a dead sPAM otherwise)
+  min_singular_value_ratio: 0.2 # sigma_2 / sigma_1 of J_hat (near-degenerate below)
+  require_positive_span: true   # columns must positively span the image plane
+spin:
+  estimator: model_aided        # none | eq50 (paper baseline) | model_aided (DESIGN.md sec. 3)
+  unobservable_cone_deg: 10.0   # gravity this close to the optical axis: hold beta, flag it
+  imu_timeout_s: 0.5            # older IMU data: hold beta, flag it
+waypoints:
+  aligned_threshold_deg: 1.0    # aligned: angular error below this ...
+  aligned_dwell_s: 1.0          # ... for this long
+  advance_when_aligned: true    # then switch to the next waypoint (else wait for the operator)
+target_lost_timeout_s: 0.5      # servoing without the target this long: target lost (hold)
+desired_feature_px: principal_point       # s*: principal_point or [u, v] in fisheye pixels

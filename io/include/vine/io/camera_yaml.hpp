@@ -1,0 +1,31 @@
+#pragma once
+// Tip-camera files: a strict YAML format (config/cameras/*.yaml) and ViSP's XML camera files
+// (vpXmlParserCamera, Kannala-Brandt model). Errors name the file, the line and the key:
+// "config/cameras/x.yaml:4: px: must be finite and > 0".
+//
+// YAML keys: image_width, image_height, px, py, u0, v0, kb_coefficients (4 or 5 numbers:
+// ViSP's k1..k5, the fifth unused), and optional name, fov_deg (170), rate_hz (30),
+// exposure (1). Instead of px..kb_coefficients a YAML file may name a ViSP XML file:
+// visp_xml (relative to the YAML file) and visp_camera_name.
+#include <string>
+
+#include "vine/sim/scenario.hpp"
+
+namespace vine::io {
+
+/// Throws vine::InvalidInput (file:line: key: problem).
+sim::CameraIntrinsics loadCameraYaml(const std::string& path);
+/// `source_name` stands in for the file name in messages; `base_dir` resolves visp_xml.
+sim::CameraIntrinsics parseCameraYaml(const std::string& text, const std::string& source_name,
+                                      const std::string& base_dir);
+
+/// Camera `camera_name` with a ProjWithKannalaBrandtDistortion model from a ViSP XML file
+/// (image size from the file; fov_deg, rate_hz, exposure keep their defaults).
+sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& camera_name);
+/// Writes (replaces) `path` as a ViSP XML file holding `camera` (vpXmlParserCamera::save).
+void writeCameraXml(const sim::CameraIntrinsics& camera, const std::string& path);
+
+/// loadCameraXml(path, first camera name in the file) for ".xml", else loadCameraYaml.
+sim::CameraIntrinsics loadCamera(const std::string& path);
+
+}  // namespace vine::io

@@ -1,0 +1,29 @@
+#pragma once
+// Simulator scenarios (config/scenarios/*.yaml) and the true robot's physics files
+// (config/robots/*_physics.yaml): strict loading. Unknown keys are errors, required keys
+// must be present, and every error names the file, the line and the key, e.g.
+// "config/scenarios/x.yaml:12: growth.rate_per_s: must be finite and >= 0".
+//
+// The scenario names its other files by paths relative to its own folder: robot (the
+// controller's model), truth (the true robot; both in the fixed robot-file schema), physics
+// and camera (YAML or ViSP XML). The keys are documented in docs/simulator.md.
+//
+// This loader lives in vine::io and links vine::sim for the scenario structs (vine::io thus
+// sits above vine::sim; vine::sim reads no files).
+#include <string>
+
+#include "vine/sim/scenario.hpp"
+
+namespace vine::io {
+
+/// Throws vine::InvalidInput (file:line: key: problem), including for the files it names.
+sim::Scenario loadScenarioYaml(const std::string& path);
+
+/// `source_name` stands in for the file name; relative paths resolve against `base_dir`.
+sim::Scenario parseScenarioYaml(const std::string& text, const std::string& source_name,
+                                const std::string& base_dir);
+
+sim::RobotPhysics loadPhysicsYaml(const std::string& path);
+sim::RobotPhysics parsePhysicsYaml(const std::string& text, const std::string& source_name);
+
+}  // namespace vine::io

@@ -1,0 +1,115 @@
+#include "vine/io/camera_yaml.hpp"
+
+#include <visp3/core/vpXmlParserCamera.h>
+
+#include <cmath>
+#include <filesystem>
+#include <regex>
+
+#include "vine/demand.hpp"
+#include "vine/io/csv.hpp"
+#include "vine/io/strict_yaml.hpp"
+#include "vine/sim/fisheye_camera.hpp"
+
+namespace vine::io {
+namespace {
+
+unsigned imageSize(StrictYamlMap& top, const std::string& key) {
+  const std::int64_t v = top.integer(key);
+  if (v < 1 || v > 65535) top.fail(top.node()[key], key + ": must be a whole number of pixels in 1..65535");
+  return static_cast<unsigned>(v);
+}
+
+sim::CameraIntrinsics readCamera(YamlDocument& document, const std::string& base_dir) {
+  StrictYamlMap top = StrictYamlMap::root(document);
+  sim::CameraIntrinsics camera;
+  if (top.has("visp_xml")) {
+    const std::string xml = top.string("visp_xml");
+    const std::string name = top.string("visp_camera_name");
+    try {
+      camera = loadCameraXml((std::filesystem::path(base_dir) / xml).string(), name);
+    } catch (const InvalidInput& e) {
+      top.fail(top.node()["visp_xml"], std::string("visp_xml: ") + e.what());
+    }
+  } else {
+    camera.width = imageSize(top, "image_width");
+    camera.height = imageSize(top, "image_height");
+    camera.px = top.number("px");
+    camera.py = top.number("py");
+    camera.u0 = top.number("u0");
+    camera.v0 = top.number("v0");
+    const YAML::Node kb = top.node()["kb_coefficients"];
+    const std::size_t count = kb && kb.IsSequence() && kb.size() == 4 ? 4 : 5;
+    const std::vector<double> k = top.numbers("kb_coefficients", count);
+    std::copy(k.begin(), k.end(), camera.kb_coefficients.begin());
+  }
+  top.read("name", camera.name);
+  top.read("fov_deg", camera.fov_deg);
+  top.read("rate_hz", camera.rate_hz);
+  top.read("exposure", camera.exposure);
+  top.rejectUnknownKeys();
+  return camera;
+}
+
+}  // namespace
+
+sim::CameraIntrinsics parseCameraYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
+  YamlDocument document = YamlDocument::parse(text, source);
+  const sim::CameraIntrinsics camera = readCamera(document, base_dir);
+  try {
+    camera.validate();
+  } catch (const InvalidInput& e) {
+    document.rethrowWithLocation(e);
+  }
+  return camera;
+}
+
+sim::CameraIntrinsics loadCameraYaml(const std::string& path) {
+  return parseCameraYaml(readTextFile(path), path, std::filesystem::path(path).parent_path().string());
+}
+
+sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& camera_name) {
+  readTextFile(path);  // names the file if it cannot be read
+  vpXmlParserCamera parser;
+  vpCameraParameters visp;
+  if (parser.parse(visp, path, camera_name, vpCameraParameters::ProjWithKannalaBrandtDistortion) !=
+      vpXmlParserCamera::SEQUENCE_OK) {
+    throw InvalidInput(path + ": no camera '" + camera_name + "' with a ProjWithKannalaBrandtDistortion model");
+  }
+  sim::CameraIntrinsics camera;
+  camera.name = camera_name;
+  camera.width = parser.getWidth();
+  camera.height = parser.getHeight();
+  camera.px = visp.get_px();
+  camera.py = visp.get_py();
+  camera.u0 = visp.get_u0();
+  camera.v0 = visp.get_v0();
+  const std::vector<double> k = visp.getKannalaBrandtDistortionCoefficients();
+  for (std::size_t i = 0; i < k.size() && i < camera.kb_coefficients.size(); ++i) camera.kb_coefficients[i] = k[i];
+  try {
+    camera.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(path + ": camera '" + camera_name + "': " + e.what());
+  }
+  return camera;
+}
+
+void writeCameraXml(const sim::CameraIntrinsics& camera, const std::string& path) {
+  std::filesystem::remove(path);  // vpXmlParserCamera::save adds to an existing file
+  vpXmlParserCamera parser;
+  if (parser.save(sim::toVisp(camera), path, camera.name, camera.width, camera.height) != vpXmlParserCamera::SEQUENCE_OK) {
+    throw InvalidInput(path + ": cannot write the ViSP camera file");
+  }
+}
+
+sim::CameraIntrinsics loadCamera(const std::string& path) {
+  if (std::filesystem::path(path).extension() != ".xml") return loadCameraYaml(path);
+  const std::string text = readTextFile(path);
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex("<name>\\s*([^<]*?)\\s*</name>"))) {
+    throw InvalidInput(path + ": no <name> of a camera in the ViSP file");
+  }
+  return loadCameraXml(path, match[1].str());
+}
+
+}  // namespace vine::io

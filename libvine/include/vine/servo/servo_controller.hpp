@@ -1,0 +1,231 @@
+#pragma once
+// The visual servo of Sec. IV as one class, one code path for live, simulated and replayed
+// runs: time comes in (step(now_us, inputs)), nothing reads a clock, a file or a bus.
+//
+//   Idle --target--> Calibrating (Eqs. 45-47, from straight) --ok--> Servoing <--> Aligned
+//                        | refused                                target |  ^ re-
+//                        v                                          lost v  | acquired
+//                      CalibrationFailed (straight)                  TargetLost (hold)
+//   Aligned for the dwell: the next waypoint (if enabled). Operator: Hold (Holding keeps the
+//   set-point), Resume, NextWaypoint, Recalibrate (back to Calibrating). With the model
+//   Jacobian there are no strokes: Idle goes straight to Servoing.
+//
+// Every step: spin beta from the newest IMU sample (spin_estimator.hpp), then on a new frame
+// of the current target the law (servo_law.hpp) with one Jacobian: the calibrated one turned
+// by beta (Eq. 51) or the model's with cV_f(beta) (Eq. 34), never both rotations. The step
+// always emits a command (holding when there is nothing new) and a status that records its
+// inputs (sequence numbers, utimes, now) for replay. Fixed-size state: no allocation.
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+
+#include "vine/kinematics.hpp"
+#include "vine/robot_parameters.hpp"
+#include "vine/servo/damped_error.hpp"
+#include "vine/servo/fisheye_camera.hpp"
+#include "vine/servo/gains.hpp"
+#include "vine/servo/image_jacobian.hpp"
+#include "vine/servo/jacobian_calibration.hpp"
+#include "vine/servo/servo_law.hpp"
+#include "vine/servo/spin_estimator.hpp"
+#include "vine/servo/waypoints.hpp"
+
+namespace vine::servo {
+
+struct ServoOptions {
+  LawOptions law;
+  GainOptions gains;
+  FeatureRateOptions rate;
+  CalibrationOptions calibration;
+  SpinOptions spin;
+  WaypointOptions waypoints;
+  double target_lost_timeout_s = 0.5;
+  /// s* in fisheye pixels; nullopt: the principal point (the optical axis).
+  std::optional<Eigen::Vector2d> desired_feature_px;
+
+  /// Every group's validate(), and the fields here; throws vine::InvalidInput naming it.
+  void validate(const RobotParameters& robot) const;
+};
+
+// ---- inputs: the newest message of each kind (the servo detects repeats itself) ----
+
+struct FeatureInput {  // VINE_FEATURE
+  bool received = false;
+  std::int64_t sequence = -1;
+  std::int64_t frame_utime_us = 0;
+  int target_id = -1;
+  bool valid = false;  // false: the tracker lost the target in this frame
+  Eigen::Vector2d s = Eigen::Vector2d::Zero();      // undistorted normalised
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();  // fisheye pixels
+};
+
+struct ImuInput {  // VINE_IMU
+  bool received = false;
+  std::int64_t sequence = -1;
+  std::int64_t utime_us = 0;
+  Eigen::Vector3d gravity_Cam = Eigen::Vector3d::Zero();  // any length
+};
+
+struct PressureStateInput {  // VINE_PRESSURE_STATE
+  bool received = false;
+  std::int64_t utime_us = 0;
+  Pressures measured_kpa = Pressures::Zero();
+};
+
+struct GrowthInput {  // VINE_GROWTH_STATE
+  bool received = false;
+  std::int64_t utime_us = 0;
+  double alpha = 1.0;
+};
+
+enum class OperatorCommand : std::uint8_t { kNone, kNextWaypoint, kHold, kResume, kRecalibrate };
+
+struct ServoInputs {
+  FeatureInput feature;
+  ImuInput imu;
+  PressureStateInput pressure;
+  GrowthInput growth;
+  OperatorCommand command = OperatorCommand::kNone;
+};
+
+// ---- outputs ----
+
+/// Numbering as in vine_lcm::servo_status_t.STATE_*.
+enum class ServoState : std::uint8_t {
+  kIdle = 0,               // no waypoint
+  kCalibrating = 1,
+  kServoing = 2,
+  kAligned = 3,
+  kHolding = 4,            // operator hold
+  kTargetLost = 5,
+  kCalibrationFailed = 8,  // refused; straight until Recalibrate
+};
+
+const char* servoStateName(ServoState state);
+
+/// What the step saw, so that replay can feed the same and compare.
+struct StepInputs {
+  std::int64_t now_us = 0;
+  std::int64_t feature_sequence = -1;
+  std::int64_t feature_frame_utime_us = 0;
+  std::int64_t imu_sequence = -1;
+  std::int64_t pressure_state_utime_us = 0;
+  std::int64_t growth_utime_us = 0;
+  OperatorCommand command = OperatorCommand::kNone;
+};
+
+struct PressureCommand {  // VINE_PRESSURE_CMD
+  std::int64_t utime_us = 0;        // now
+  std::int64_t sequence = 0;
+  std::int64_t frame_utime_us = 0;  // the frame this answers (0: none yet)
+  Pressures setpoint_kpa = Pressures::Zero();
+};
+
+/// The law's fields (errors, s_dot, e, J_s, gains, q_dot, iterations) are those of the last
+/// update; new_frame says whether this step made one.
+struct ServoStatus {
+  ServoState state = ServoState::kIdle;
+  StepInputs inputs;
+  int waypoint_index = 0;
+  int target_id = -1;
+  bool new_frame = false;       // a new frame of the current target was used
+  CalibrationPhase calibration_phase = CalibrationPhase::kIdle;
+  CalibrationFailure calibration_failure = CalibrationFailure::kNone;
+  int calibration_level = 0;
+  double angular_error_deg = 0.0;  // between the bearings of s and s*
+  double pixel_error_px = 0.0;     // |uv - uv*| in the fisheye image
+  Eigen::Vector2d feature_error = Eigen::Vector2d::Zero();  // s* - s
+  Eigen::Vector2d s_dot_per_s = Eigen::Vector2d::Zero();
+  Eigen::Vector2d error_rate = Eigen::Vector2d::Zero();     // e (Eq. 43)
+  ImageJacobian image_jacobian = ImageJacobian::Zero();     // J_s used [1/kPa]
+  JacobianSource jacobian_source = JacobianSource::kCalibrated;
+  SpinEstimate beta;
+  Gains gains;
+  Eigen::Vector3d q_dot_kpa_per_s = Eigen::Vector3d::Zero();
+  Pressures setpoint_kpa = Pressures::Zero();
+  int solver_iterations = 0;
+  std::int64_t command_sequence = 0;
+};
+
+struct ServoOutput {
+  PressureCommand command;
+  ServoStatus status;
+};
+
+class ServoController {
+ public:
+  /// Validates everything (vine::InvalidInput names the field).
+  ServoController(const ServoOptions& options, const RobotParameters& robot,
+                  const KannalaBrandtIntrinsics& camera);
+
+  /// False when the queue is full.
+  bool addWaypoint(const Waypoint& waypoint);
+  const WaypointQueue& waypoints() const { return waypoints_; }
+
+  /// Reuses a stored calibration (skips the start-up strokes); call before stepping. Its
+  /// gravity, if any, is the beta = 0 reference; otherwise the first IMU sample once
+  /// servoing is (the robot is assumed to start with the camera as at calibration).
+  void useCalibration(const CalibratedJacobian& calibration);
+  const std::optional<CalibratedJacobian>& calibration() const { return calibration_; }
+
+  const ServoOutput& step(std::int64_t now_us, const ServoInputs& inputs);
+  const ServoOutput& output() const { return output_; }
+
+  ServoState state() const { return state_; }
+  const Eigen::Vector2d& desiredFeature() const { return s_desired_; }
+  const Eigen::Vector2d& desiredFeaturePx() const { return uv_desired_px_; }
+  const KinematicsModel& model() const { return model_; }
+
+ private:
+  struct Joints {
+    double alpha = 1.0;                    // measured, else the calibration's, else 1
+    std::optional<double> measured_alpha;  // from VINE_GROWTH_STATE
+    Pressures pressures_kpa = Pressures::Zero();  // measured if known, else the set-point
+  };
+
+  void recordInputs(std::int64_t now_us, const ServoInputs& in);
+  Joints currentJoints(const ServoInputs& in) const;
+  void applyCommand(std::int64_t now_us, OperatorCommand command, const Joints& joints);
+  bool imuFresh(std::int64_t now_us, const ImuInput& imu) const;
+  void updateSpin(std::int64_t now_us, const ImuInput& imu, const Joints& joints);
+  bool targetVisible(const FeatureInput& feature, bool new_frame);
+  void begin(std::int64_t now_us, const Joints& joints, bool target_visible);
+  void startCalibration(std::int64_t now_us, const Joints& joints);
+  void stepCalibration(std::int64_t now_us, const ServoInputs& in, bool visible);
+  void enterServoing(std::int64_t now_us, bool continuous);
+  void restartTrack();
+  void switchTarget(std::int64_t now_us);
+  void stepServo(std::int64_t now_us, const FeatureInput& feature, bool visible,
+                 const Joints& joints);
+  ImageJacobian currentJacobian(const Eigen::Vector2d& s, const Joints& joints) const;
+  double updateLaw(std::int64_t now_us, const FeatureInput& feature, const Joints& joints);
+  void updateAlignment(std::int64_t now_us, double error_rad);
+  void finishOutput(std::int64_t now_us);
+
+  ServoOptions options_;
+  KinematicsModel model_;
+  KannalaBrandtIntrinsics camera_;
+  Eigen::Vector2d s_desired_;
+  Eigen::Vector2d uv_desired_px_;
+  ServoLaw law_;
+  FeatureRateEstimator rate_;
+  JacobianCalibrator calibrator_;
+  SpinEstimator spin_;
+  WaypointQueue waypoints_;
+  AlignmentDetector alignment_;
+  std::optional<CalibratedJacobian> calibration_;
+
+  ServoState state_ = ServoState::kIdle;
+  Pressures setpoint_kpa_ = Pressures::Zero();
+  std::int64_t last_feature_sequence_ = -1;
+  std::int64_t last_imu_sequence_ = -1;
+  std::int64_t last_frame_utime_us_ = 0;
+  std::int64_t last_visible_us_ = 0;
+  std::int64_t last_update_us_ = 0;
+  bool has_last_update_ = false;
+  bool track_interrupted_ = false;
+  std::int64_t command_sequence_ = 0;
+  ServoOutput output_;
+};
+
+}  // namespace vine::servo

@@ -1,0 +1,107 @@
+#pragma once
+// Camera spin beta about the optical axis (Sec. IV-D.2) from the tip IMU's gravity.
+//
+// The IMU is rigid with the camera and reports the gravity direction g_Cam. With
+// R_TipCam = Rz(beta) (Eq. 36), g_Cam = Rz(beta)^T g_Tip, so the image-plane angle of
+// gravity is that of g_Tip minus beta:
+//
+//     atan2(g_Cam,y, g_Cam,x) = atan2(g_Tip,y, g_Tip,x) - beta.
+//
+// Eq. 50 (baseline) takes g_Tip as constant, equal to g_Cam0 measured at calibration (the
+// straight robot, where beta = 0 by definition):
+//
+//     beta_50 = atan2(g0_y, g0_x) - atan2(g_y, g_x).
+//
+// The paper prints the two terms the other way round; with Eq. 36's sign (which Eq. 51
+// shares) that would return -beta. tests/servo/spin_test.cpp checks the sign against a
+// camera turned by Eq. 36. Eq. 50 is exact only while the robot is straight: bending turns
+// the tip and with it g_Tip (a 60 degree bend toward a diagonal with a horizontal base gives
+// an 18 degree false beta).
+//
+// Model-aided (DESIGN.md section 3): gravity in the base frame is fixed,
+// g_Base = R_BaseTip(q_cal) g_Cam0 (beta = 0 at calibration); predict
+//
+//     g_Tip = R_BaseTip(q)^T g_Base      (libvine kinematics at the current alpha, pressures)
+//     beta  = atan2(g_Tip,y, g_Tip,x) - atan2(g_Cam,y, g_Cam,x).
+//
+// Observability: when gravity is within `unobservable_cone_rad` of the optical axis (either
+// way), its image-plane direction is noise; beta is then held at its last value and flagged.
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace vine::servo {
+
+/// Numbering as in vine_lcm::servo_status_t.beta_estimator.
+enum class SpinEstimatorKind : std::uint8_t { kNone = 0, kEq50 = 1, kModelAided = 2 };
+
+struct SpinOptions {
+  SpinEstimatorKind estimator = SpinEstimatorKind::kModelAided;
+  double unobservable_cone_rad = 0.17453292519943295;  // 10 deg
+  double imu_timeout_s = 0.5;  // older IMU data: beta held and flagged
+
+  /// Throws vine::InvalidInput naming the field ("spin.unobservable_cone_deg").
+  void validate() const;
+};
+
+/// Gravity at calibration: the camera-frame direction and the base-frame one it implies.
+struct GravityReference {
+  Eigen::Vector3d g_Cam0 = Eigen::Vector3d::UnitY();  // unit, camera frame, beta = 0
+  Eigen::Vector3d g_Base = Eigen::Vector3d::UnitY();  // R_BaseTip(q_cal) g_Cam0
+};
+
+/// The reference from a calibration-time IMU reading (any length) and R_BaseTip(q_cal).
+GravityReference gravityReferenceAt(const Eigen::Matrix3d& R_BaseTip_calibration,
+                                    const Eigen::Vector3d& gravity_Cam);
+
+/// beta = atan2(g_Tip,y, g_Tip,x) - atan2(g_Cam,y, g_Cam,x): the spin that turns the
+/// predicted tip-frame gravity into the measured one; wrapped to (-pi, pi].
+double betaFromPredictedGravity(const Eigen::Vector3d& predicted_Tip,
+                                const Eigen::Vector3d& gravity_Cam);
+
+/// g_Tip = R_BaseTip^T g_Base.
+Eigen::Vector3d predictedGravityTip(const Eigen::Vector3d& g_Base,
+                                    const Eigen::Matrix3d& R_BaseTip);
+
+/// Eq. 50 with Eq. 36's sign (above); result wrapped to (-pi, pi].
+double eq50BetaRad(const Eigen::Vector3d& g_Cam0, const Eigen::Vector3d& gravity_Cam);
+
+/// The model-aided estimate (above); result wrapped to (-pi, pi].
+double modelAidedBetaRad(const Eigen::Vector3d& g_Base, const Eigen::Matrix3d& R_BaseTip,
+                         const Eigen::Vector3d& gravity_Cam);
+
+/// True if `g` is more than `cone_rad` away from both directions of the optical axis.
+bool gravityObservable(const Eigen::Vector3d& g, double cone_rad);
+
+struct SpinEstimate {
+  double beta_rad = 0.0;
+  SpinEstimatorKind estimator = SpinEstimatorKind::kNone;
+  bool observable = false;  // this update's gravity was usable
+  bool held = true;         // beta is a previous value (unobservable, stale or no reference)
+};
+
+/// Holds the reference and the last beta; one update per IMU sample.
+class SpinEstimator {
+ public:
+  explicit SpinEstimator(const SpinOptions& options = {});
+
+  void setReference(const GravityReference& reference);
+  bool hasReference() const { return has_reference_; }
+  const GravityReference& reference() const { return reference_; }
+
+  /// Re-estimates beta from one IMU reading and the current R_BaseTip (model-aided only).
+  const SpinEstimate& update(const Eigen::Vector3d& gravity_Cam,
+                             const Eigen::Matrix3d& R_BaseTip);
+
+  /// Marks beta as held (no fresh IMU data) without changing it.
+  void hold();
+
+  const SpinEstimate& estimate() const { return estimate_; }
+
+ private:
+  SpinOptions options_;
+  GravityReference reference_;
+  bool has_reference_ = false;
+  SpinEstimate estimate_;
+};
+
+}  // namespace vine::servo

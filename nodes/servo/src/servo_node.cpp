@@ -1,0 +1,147 @@
+#include "vine/nodes/servo_node.hpp"
+
+#include <cmath>
+
+#include "vine/demand.hpp"
+
+namespace vine::nodes {
+namespace {
+
+template <typename Matrix>
+void copyJacobian(const Matrix& J, double (&out)[2][3]) {
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 3; ++c) out[r][c] = J(r, c);
+  }
+}
+
+}  // namespace
+
+void ServoNodeOptions::validate(const RobotParameters& robot) const {
+  servo.validate(robot);
+  if (!std::isfinite(main_tube_kpa) || main_tube_kpa < 0.0 || main_tube_kpa > robot.limits.main_tube_max_kpa) {
+    throw InvalidInput("main_tube_kpa: must be in [0, limits.main_tube_max_kpa]");
+  }
+}
+
+ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& robot,
+                     const servo::KannalaBrandtIntrinsics& camera, bus::MessageBus& bus)
+    : options_(options),
+      controller_(options.servo, robot, camera),
+      bus_(bus),
+      features_(bus, bus::channels::kFeature,
+                [this](const vine_lcm::image_feature_t& f) {
+                  servo::FeatureInput& in = inputs_.feature;
+                  in.received = true;
+                  in.sequence = f.sequence;
+                  in.frame_utime_us = f.frame_utime;
+                  in.target_id = f.target_id;
+                  in.valid = f.valid;
+                  in.s = Eigen::Vector2d(f.normalised_xy[0], f.normalised_xy[1]);
+                  in.uv_px = Eigen::Vector2d(f.pixel_uv[0], f.pixel_uv[1]);
+                }),
+      imu_(bus, bus::channels::kImu,
+           [this](const vine_lcm::imu_t& m) {
+             inputs_.imu.received = true;
+             inputs_.imu.sequence = m.sequence;
+             inputs_.imu.utime_us = m.utime;
+             inputs_.imu.gravity_Cam = Eigen::Vector3d(m.gravity_camera_mps2[0], m.gravity_camera_mps2[1],
+                                                       m.gravity_camera_mps2[2]);
+           }),
+      pressure_(bus, bus::channels::kPressureState,
+                [this](const vine_lcm::pressure_state_t& m) {
+                  inputs_.pressure.received = true;
+                  inputs_.pressure.utime_us = m.utime;
+                  inputs_.pressure.measured_kpa = Pressures(m.measured_spam_pressure_kpa[0],
+                                                            m.measured_spam_pressure_kpa[1],
+                                                            m.measured_spam_pressure_kpa[2]);
+                }),
+      growth_(bus, bus::channels::kGrowthState,
+              [this](const vine_lcm::growth_state_t& m) {
+                inputs_.growth.received = true;
+                inputs_.growth.utime_us = m.utime;
+                inputs_.growth.alpha = m.alpha;
+              }),
+      waypoints_(bus, bus::channels::kWaypoints,
+                 [this](const vine_lcm::waypoint_list_t& list) {
+                   for (const vine_lcm::designation_t& d : list.waypoints) addWaypoint(d);
+                 }),
+      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }) {
+  options_.validate(robot);
+}
+
+void ServoNode::addWaypoint(const vine_lcm::designation_t& d) {
+  servo::Waypoint w;
+  w.target_id = d.target_id;
+  w.kind = d.kind == vine_lcm::designation_t::KIND_PIXEL ? servo::DesignationKind::kPixel : servo::DesignationKind::kObject;
+  w.pixel_uv = Eigen::Vector2d(d.pixel_uv[0], d.pixel_uv[1]);
+  controller_.addWaypoint(w);
+}
+
+std::int64_t ServoNode::inputsDropped() const {
+  return features_.counters().dropped() + imu_.counters().dropped() + pressure_.counters().dropped() +
+         growth_.counters().dropped() + waypoints_.counters().dropped() + designation_.counters().dropped();
+}
+
+void ServoNode::step(std::int64_t now_us) {
+  inputs_.command = pending_command_;
+  pending_command_ = servo::OperatorCommand::kNone;
+  controller_.step(now_us, inputs_);
+  publishOutputs(now_us);
+}
+
+void ServoNode::publishOutputs(std::int64_t now_us) {
+  const servo::ServoOutput& out = controller_.output();
+  if (out.command.sequence > last_published_command_) {
+    last_published_command_ = out.command.sequence;
+    vine_lcm::pressure_command_t c{};
+    c.utime = out.command.utime_us;
+    c.sequence = out.command.sequence;
+    c.answered_frame_utime = out.command.frame_utime_us;
+    for (int i = 0; i < 3; ++i) c.spam_pressure_kpa[i] = out.command.setpoint_kpa[i];
+    c.main_tube_pressure_kpa = options_.main_tube_kpa;
+    bus::publish(bus_, bus::channels::kPressureCommand, c);
+  }
+  const servo::ServoStatus& s = out.status;
+  vine_lcm::servo_status_t m{};
+  m.utime = now_us;
+  m.state = static_cast<std::int8_t>(s.state);
+  m.angular_error_deg = s.angular_error_deg;
+  m.pixel_error_px = s.pixel_error_px;
+  m.feature_velocity_xy[0] = s.s_dot_per_s[0];
+  m.feature_velocity_xy[1] = s.s_dot_per_s[1];
+  copyJacobian(s.image_jacobian, m.image_jacobian);
+  m.beta_rad = s.beta.beta_rad;
+  m.beta_estimator = static_cast<std::int8_t>(s.beta.estimator);
+  m.beta_observable = s.beta.observable;
+  for (int i = 0; i < 3; ++i) m.commanded_spam_pressure_kpa[i] = s.setpoint_kpa[i];
+  m.solver_iterations = s.solver_iterations;
+  m.feature_sequence = s.inputs.feature_sequence;
+  m.feature_frame_utime = s.inputs.feature_frame_utime_us;
+  m.imu_sequence = s.inputs.imu_sequence;
+  m.pressure_state_utime = s.inputs.pressure_state_utime_us;
+  m.command_sequence = s.command_sequence;
+  m.target_id = s.target_id;
+  bus::publish(bus_, bus::channels::kServoStatus, m);
+  if (!calibration_published_ && controller_.calibration()) {
+    calibration_published_ = true;
+    const servo::CalibratedJacobian& cal = *controller_.calibration();
+    vine_lcm::jacobian_calibration_t r{};
+    r.utime = cal.utime_us;
+    r.ok = true;
+    r.status = "ok";
+    copyJacobian(cal.D_p_s, r.image_jacobian);
+    r.alpha = cal.alpha;
+    for (int i = 0; i < 3; ++i) r.spam_pressure_kpa[i] = cal.pressures_kpa[i];
+    r.feature_noise = cal.feature_noise;
+    bus::publish(bus_, bus::channels::kJacobianCalibration, r);
+  } else if (!calibration_published_ && s.state == servo::ServoState::kCalibrationFailed) {
+    calibration_published_ = true;
+    vine_lcm::jacobian_calibration_t r{};
+    r.utime = now_us;
+    r.ok = false;
+    r.status = "refused (failure code " + std::to_string(static_cast<int>(s.calibration_failure)) + ")";
+    bus::publish(bus_, bus::channels::kJacobianCalibration, r);
+  }
+}
+
+}  // namespace vine::nodes

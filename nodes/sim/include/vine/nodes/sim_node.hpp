@@ -1,0 +1,60 @@
+#pragma once
+// The simulator as a process node: valve outputs (VINE_VALVE_OUTPUT) and growth commands
+// (VINE_GROWTH_CMD) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
+// growth state (100 Hz), camera frames (30 Hz) and ground truth out. It owns all the
+// physics, pneumatics included (DESIGN.md section 4).
+#include <memory>
+#include <optional>
+
+#include "vine/bus/typed_channel.hpp"
+#include "vine/nodes/rate_schedule.hpp"
+#include "vine/sim/scenario_operator.hpp"
+#include "vine/sim/simulator.hpp"
+
+namespace vine::nodes {
+
+struct SimNodeOptions {
+  double frame_rate_hz = 30.0;
+  double growth_state_rate_hz = 100.0;
+  double truth_rate_hz = 30.0;
+  bool publish_frames = true;
+};
+
+class SimNode {
+ public:
+  SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, bus::MessageBus& bus);
+  /// Advances the simulator to now_us (relative to the scenario's start) and publishes.
+  void step(std::int64_t now_us);
+  sim::Simulator& simulator() { return simulator_; }
+  const sim::ScenarioOperator& scenarioOperator() const { return operator_; }
+  std::int64_t framesPublished() const { return frame_sequence_; }
+  /// Holds growth at zero whatever the scenario's operator says (start-up calibration).
+  void holdGrowth(bool hold) { hold_growth_ = hold; }
+
+ private:
+  void publishSensors(std::int64_t now_us);
+  void publishImu();
+  void publishFrame(std::int64_t now_us);
+  void publishTruth(std::int64_t now_us);
+
+  SimNodeOptions options_;
+  sim::Scenario scenario_;
+  sim::Simulator simulator_;
+  sim::ScenarioOperator operator_;
+  bus::MessageBus& bus_;
+  RateSchedule frames_, growth_state_, truth_;
+  std::uint64_t last_imu_sequence_ = 0;
+  std::int64_t sensor_sequence_ = 0, frame_sequence_ = 0;
+  std::int64_t last_designated_ = -2;
+  std::int64_t designation_sequence_ = 0;
+  std::int64_t start_us_ = -1;
+  std::optional<double> growth_override_per_s_;  // from VINE_GROWTH_CMD (a stop latches)
+  bool hold_growth_ = false;
+  std::vector<sim::ImuSample> imu_buffer_;
+  sim::CameraFrame frame_;
+  vine_lcm::camera_image_t image_message_;
+  bus::Subscription<vine_lcm::valve_output_t> valves_;
+  bus::Subscription<vine_lcm::growth_command_t> growth_;
+};
+
+}  // namespace vine::nodes

@@ -1,0 +1,119 @@
+#include "vine/nodes/sim_node.hpp"
+
+#include <algorithm>
+
+namespace vine::nodes {
+
+SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, bus::MessageBus& bus)
+    : options_(options),
+      scenario_(scenario),
+      simulator_(scenario_),
+      operator_(scenario_),
+      bus_(bus),
+      frames_(options.frame_rate_hz),
+      growth_state_(options.growth_state_rate_hz),
+      truth_(options.truth_rate_hz),
+      valves_(bus, bus::channels::kValveOutput,
+              [this](const vine_lcm::valve_output_t& m) {
+                sim::ValveOutputs out;
+                for (int i = 0; i < 3; ++i) out.spam[i] = m.spam_valve[i];
+                out.main_tube = m.main_tube_valve;
+                simulator_.setValveOutputs(out);
+              }),
+      growth_(bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& m) {
+        growth_override_per_s_ = std::max(0.0, m.rate_per_s);
+      }) {}
+
+void SimNode::step(std::int64_t now_us) {
+  if (start_us_ < 0) start_us_ = now_us;
+  operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
+  if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);  // a stop wins
+  if (hold_growth_) simulator_.setGrowthRate(0.0);
+  simulator_.advanceTo(now_us - start_us_);
+  publishSensors(now_us);
+  publishImu();
+  if (growth_state_.due(now_us)) {
+    const sim::GrowthState& g = simulator_.growthState();
+    vine_lcm::growth_state_t m{};
+    m.utime = now_us;
+    m.alpha = g.alpha;
+    m.rate_per_s = g.rate_per_s;
+    m.growing = g.growing;
+    bus::publish(bus_, bus::channels::kGrowthState, m);
+  }
+  if (operator_.designatedTarget() != last_designated_) {
+    last_designated_ = operator_.designatedTarget();
+    if (last_designated_ >= 0) {
+      vine_lcm::designation_t d{};
+      d.utime = now_us;
+      d.sequence = ++designation_sequence_;
+      d.target_id = static_cast<std::int32_t>(last_designated_);
+      d.kind = vine_lcm::designation_t::KIND_OBJECT;
+      bus::publish(bus_, bus::channels::kDesignation, d);
+    }
+  }
+  if (options_.publish_frames && frames_.due(now_us)) publishFrame(now_us);
+  if (truth_.due(now_us)) publishTruth(now_us);
+}
+
+void SimNode::publishSensors(std::int64_t now_us) {
+  const sim::SensorPressures& p = simulator_.sensorPressures();
+  vine_lcm::sensor_pressures_t m{};
+  m.utime = now_us;
+  m.sequence = ++sensor_sequence_;
+  for (int i = 0; i < 3; ++i) m.spam_pressure_kpa[i] = p.spam_kpa[i];
+  m.main_tube_pressure_kpa = p.main_tube_kpa;
+  bus::publish(bus_, bus::channels::kSensorPressures, m);
+}
+
+void SimNode::publishImu() {
+  imu_buffer_.clear();
+  simulator_.imuSamplesSince(last_imu_sequence_, imu_buffer_);
+  for (const sim::ImuSample& s : imu_buffer_) {
+    last_imu_sequence_ = s.sequence;
+    vine_lcm::imu_t m{};
+    m.utime = s.utime + start_us_;
+    m.sequence = static_cast<std::int64_t>(s.sequence);
+    for (int k = 0; k < 3; ++k) m.gravity_camera_mps2[k] = s.gravity_Imu_mps2[k];  // IMU frame (raw)
+    m.orientation_wxyz[0] = s.q_WorldImu.w();
+    m.orientation_wxyz[1] = s.q_WorldImu.x();
+    m.orientation_wxyz[2] = s.q_WorldImu.y();
+    m.orientation_wxyz[3] = s.q_WorldImu.z();
+    m.calibration_system = m.calibration_gyro = m.calibration_accel = m.calibration_mag = 3;
+    bus::publish(bus_, bus::channels::kSimImuRaw, m);
+  }
+}
+
+void SimNode::publishFrame(std::int64_t now_us) {
+  simulator_.renderFrame(frame_);
+  image_message_.utime = now_us;
+  image_message_.sequence = ++frame_sequence_;
+  image_message_.width = static_cast<std::int32_t>(frame_.width);
+  image_message_.height = static_cast<std::int32_t>(frame_.height);
+  image_message_.channels = 3;
+  image_message_.data_size = static_cast<std::int32_t>(frame_.bgr.size());
+  image_message_.data.assign(frame_.bgr.begin(), frame_.bgr.end());
+  bus::publish(bus_, bus::channels::kCamera, image_message_);
+}
+
+void SimNode::publishTruth(std::int64_t now_us) {
+  const sim::GroundTruth& t = simulator_.groundTruth();
+  vine_lcm::sim_truth_t m{};
+  m.utime = now_us;
+  m.alpha = t.alpha;
+  m.beta_rad = t.beta_rad;
+  for (int k = 0; k < 3; ++k) {
+    m.tip_position_m[k] = t.tip.p_BaseTip_Base[k];
+    m.spam_pressure_kpa[k] = t.spam_pressure_kpa[k];
+  }
+  m.target_index = operator_.designatedTarget();
+  if (m.target_index >= 0) {
+    const sim::TargetTruth target = simulator_.targetTruth(static_cast<std::size_t>(m.target_index));
+    m.target_off_axis_deg = target.off_axis_deg;
+    m.target_distance_m = target.distance_from_tip_m;
+    m.target_in_field = target.in_field;
+  }
+  bus::publish(bus_, bus::channels::kSimTruth, m);
+}
+
+}  // namespace vine::nodes

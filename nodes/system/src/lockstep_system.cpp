@@ -1,0 +1,165 @@
+#include "vine/nodes/lockstep_system.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <algorithm>
+#include <chrono>
+
+#include "vine/demand.hpp"
+#include "vine/nodes/imu_node.hpp"
+#include "vine/nodes/servo_node.hpp"
+#include "vine/nodes/sim_node.hpp"
+#include "vine/nodes/sim_valve_backend.hpp"
+#include "vine/nodes/tracker_node.hpp"
+#include "vine/nodes/valve_controller.hpp"
+#include "vine/visp/camera.hpp"
+
+namespace vine::nodes {
+namespace {
+
+servo::KannalaBrandtIntrinsics servoCamera(const sim::CameraIntrinsics& c) {
+  servo::KannalaBrandtIntrinsics k;
+  k.px = c.px;
+  k.py = c.py;
+  k.u0 = c.u0;
+  k.v0 = c.v0;
+  for (int i = 0; i < 4; ++i) k.k[i] = c.kb_coefficients[i];
+  return k;
+}
+
+ValveControllerOptions valveOptions(const sim::Scenario& scenario) {
+  ValveControllerOptions o;
+  o.limits = scenario.robot.limits;
+  return o;
+}
+
+ImuNodeOptions imuOptions(const sim::Scenario& scenario) {
+  ImuNodeOptions o;
+  o.R_CameraImu_rpy_deg = ImuNodeOptions::rpyDegFrom(scenario.R_CameraImu);
+  return o;
+}
+
+}  // namespace
+
+bool RunSummary::allReached() const {
+  return std::all_of(targets.begin(), targets.end(), [](const TargetOutcome& t) { return t.reached; });
+}
+
+struct LockstepSystem::Nodes {
+  Nodes(const sim::Scenario& scenario, const LockstepOptions& o)
+      : camera(servoCamera(scenario.camera)),
+        sim(SimNodeOptions{}, scenario, bus),
+        valve_backend(bus),
+        valves(valveOptions(scenario), bus, valve_backend),
+        imu_source(bus),
+        imu(imuOptions(scenario), bus, imu_source),
+        tracker(TrackerNodeOptions{}, visp::toVispCamera(camera), bus),
+        servo(ServoNodeOptions{o.servo, o.main_tube_kpa}, scenario.robot, camera, bus),
+        accepted_commands(bus, bus::channels::kPressureState, [this](const vine_lcm::pressure_state_t& s) {
+          for (double p : s.setpoint_spam_pressure_kpa) max_setpoint_kpa = std::max(max_setpoint_kpa, p);
+        }) {}
+  bus::InMemoryBus bus;
+  servo::KannalaBrandtIntrinsics camera;
+  SimNode sim;
+  SimValveBackend valve_backend;
+  ValveController valves;
+  SimImuSource imu_source;
+  ImuNode imu;
+  TrackerNode tracker;
+  ServoNode servo;
+  double max_setpoint_kpa = 0.0;
+  bus::Subscription<vine_lcm::pressure_state_t> accepted_commands;
+};
+
+LockstepSystem::LockstepSystem(const sim::Scenario& scenario, const LockstepOptions& options)
+    : scenario_(scenario), options_(options), nodes_(std::make_unique<Nodes>(scenario_, options_)) {
+  nodes_->bus.subscribeAll([this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
+    if (options_.record && (options_.record_images || channel != bus::channels::kCamera)) recorded_.push_back({now_us_, channel, std::vector<std::uint8_t>(data, data + size)});
+    ++message_counts_[channel];
+  });
+}
+
+LockstepSystem::~LockstepSystem() = default;
+
+bus::MessageBus& LockstepSystem::bus() { return nodes_->bus; }
+
+RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  Nodes& n = *nodes_;
+  RunSummary summary;
+  for (const sim::TargetSpec& t : scenario_.targets) summary.targets.push_back({t.name});
+  const std::int64_t duration_us = static_cast<std::int64_t>(scenario_.duration_s * 1e6);
+  bool calibrating = options_.max_calibration_s > 0.0;
+  n.sim.holdGrowth(calibrating);
+  std::int64_t end_us = options_.start_utime + (calibrating ? static_cast<std::int64_t>(options_.max_calibration_s * 1e6) : 0) + duration_us;
+  for (now_us_ = options_.start_utime; now_us_ <= end_us; now_us_ += options_.tick_us) {
+    const servo::ServoState state = n.servo.controller().state();
+    if (calibrating && (n.servo.controller().calibration() || state == servo::ServoState::kCalibrationFailed)) {
+      calibrating = false;  // the scenario's operator takes over now
+      n.sim.holdGrowth(false);
+      summary.calibration_s = (now_us_ - options_.start_utime) * 1e-6;
+      end_us = now_us_ + duration_us;
+    }
+    // The order of a tick: the world, the valves' loop, the IMU, the camera pipeline, the servo.
+    n.sim.step(now_us_);
+    n.bus.dispatch(0);
+    n.valves.step(now_us_);
+    n.imu.step(now_us_);
+    n.tracker.step(now_us_);
+    n.bus.dispatch(0);
+    n.servo.step(now_us_);
+    n.bus.dispatch(0);
+    if ((now_us_ - options_.start_utime) % 33000 == 0) trackTargets(summary);
+    if (on_tick) on_tick(now_us_);
+  }
+  finishSummary(summary);
+  summary.simulated_s = (end_us - options_.start_utime) * 1e-6;
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return summary;
+}
+
+void LockstepSystem::trackTargets(RunSummary& summary) {
+  sim::Simulator& sim = nodes_->sim.simulator();
+  const std::vector<std::int64_t>& reached = nodes_->sim.scenarioOperator().reachedUs();
+  for (std::size_t i = 0; i < summary.targets.size(); ++i) {
+    TargetOutcome& t = summary.targets[i];
+    t.closest_approach_m = std::min(t.closest_approach_m, sim.targetTruth(i).distance_from_tip_m);
+    if (!t.reached && i < reached.size() && reached[i] >= 0) {
+      t.reached = true;
+      t.time_s = reached[i] * 1e-6;
+    }
+  }
+}
+
+void LockstepSystem::finishSummary(RunSummary& summary) {
+  const servo::ServoStatus& status = nodes_->servo.output().status;
+  summary.final_angular_error_deg = status.angular_error_deg;
+  summary.final_pixel_error_px = status.pixel_error_px;
+  summary.max_pressure_kpa = nodes_->max_setpoint_kpa;
+  if (const auto& cal = nodes_->servo.controller().calibration()) {
+    summary.calibration_ok = true;
+    summary.calibrated_jacobian = cal->D_p_s;
+  }
+  summary.messages_per_channel = message_counts_;
+  summary.drops_per_channel[bus::channels::kPressureCommand] = nodes_->valves.state().commands_dropped;
+  summary.drops_per_channel[bus::channels::kCamera] = nodes_->tracker.cameraCounters().dropped();
+  summary.drops_per_channel[bus::channels::kSensorPressures] = nodes_->valve_backend.droppedReadings();
+  summary.drops_per_channel["servo inputs"] = nodes_->servo.inputsDropped();
+}
+
+void writeLcmLog(const std::vector<RecordedMessage>& messages, const std::string& path) {
+  lcm::LogFile log(path, "w");
+  if (!log.good()) throw InvalidInput(path + ": cannot open the LCM log for writing");
+  std::int64_t event_number = 0;
+  for (const RecordedMessage& m : messages) {
+    lcm::LogEvent event;
+    event.eventnum = event_number++;
+    event.timestamp = m.utime;
+    event.channel = m.channel;
+    event.datalen = static_cast<int32_t>(m.bytes.size());
+    event.data = const_cast<std::uint8_t*>(m.bytes.data());
+    log.writeEvent(&event);
+  }
+}
+
+}  // namespace vine::nodes

@@ -1,0 +1,24 @@
+# vine::sim: the simulator of the robot, its valves, tip camera and IMU (issue 5), as a
+# lockstep library: no clock, no LCM, no files. On libvine, Eigen and ViSP's camera model.
+add_library(vine_sim
+  src/discrete_backbone.cpp
+  src/fisheye_camera.cpp
+  src/pneumatics.cpp
+  src/random.cpp
+  src/renderer.cpp
+  src/scenario.cpp
+  src/scenario_operator.cpp
+  src/simulator.cpp
+)
+add_library(vine::sim ALIAS vine_sim)
+target_include_directories(vine_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vine_sim SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
+target_link_libraries(vine_sim PUBLIC vine::vine visp_core PRIVATE vine_warnings)
+
+# Renders a scenario's tip-camera frames to PNG (the pictures in docs/simulator.md).
+add_executable(vine_sim_frames tools/sim_frames.cpp)
+target_link_libraries(vine_sim_frames PRIVATE vine::sim vine::io ${OpenCV_LIBS} vine_warnings)
+target_include_directories(vine_sim_frames SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The renderer's per-pixel loops vectorise only when sqrt sets no errno and floor may be
+# assumed not to trap (neither changes a result: Vine never reads errno or FP exceptions).
+set_source_files_properties(src/renderer.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -1,0 +1,105 @@
+#pragma once
+// Tip-camera renderer: per-pixel ray casting through the fisheye model.
+//
+// Every pixel's ray is unprojected once, at construction, with ViSP's Kannala-Brandt model
+// (FisheyeCamera::unproject), so a 3-D point appears exactly where vpMeterPixelConversion
+// puts it, over the whole fisheye field. Each frame, the scene is moved into the camera
+// frame (a few dozen numbers per primitive) and every ray is intersected with it: the
+// nearest surface wins (depth-correct occlusion), then it is shaded; point lights add a
+// Gaussian blob (in angle) wherever nothing nearer hides them. Then exposure, shot and read
+// noise, and 8-bit BGR output (camera_image_t's channel order).
+//
+// Speed: the image is cut into 16x16 tiles whose rays are stored together (structure of
+// arrays) with a bounding cone; a primitive is tested only on the tiles whose cone meets its
+// bounding sphere; the per-tile loops are branch-free so that the compiler vectorises them
+// (with AVX-512 and AVX2 clones, chosen at load time). Nothing is allocated per frame;
+// the per-pixel rays are computed once per camera model and shared.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "vine/sim/fisheye_camera.hpp"
+#include "vine/sim/random.hpp"
+#include "vine/sim/scenario.hpp"
+
+namespace vine::sim {
+
+/// The scene in the base frame, ready to render (see makeRenderScene).
+struct RenderScene {
+  struct Plane {
+    Eigen::Vector3d point, normal, axis1, axis2;
+    double half1, half2;
+    Rgb rgb, checker_rgb;
+    double checker_m;
+  };
+  struct Box {
+    Eigen::Vector3d center;
+    Eigen::Matrix3d R_BaseBox;
+    Eigen::Vector3d half_size;
+    Rgb rgb;
+  };
+  struct Sphere {
+    Eigen::Vector3d center;
+    double radius;
+    Rgb rgb;
+  };
+  struct Tunnel {
+    Eigen::Vector3d start, axis;  // unit axis
+    double length, radius, ring_m;
+    Rgb rgb, inner_rgb;
+  };
+  struct Light {
+    Eigen::Vector3d position;
+    double radius, intensity;
+    Rgb rgb;
+  };
+  std::vector<Plane> planes;
+  std::vector<Box> boxes;
+  std::vector<Sphere> spheres;
+  std::vector<Tunnel> tunnels;
+  std::vector<Light> lights;
+  double ambient = 0.45, sun = 0.55;
+  Eigen::Vector3d sun_direction_Base = -Eigen::Vector3d::UnitZ();  // where sunlight travels
+  Rgb background;
+  double blob_sigma_px = 1.2;
+};
+
+/// The scenario's scene (World) and its targets (Base: lights or marker spheres) in Base.
+RenderScene makeRenderScene(const SceneSpec& scene, const std::vector<TargetSpec>& targets,
+                            const BasePose& base_pose);
+
+class Renderer {
+ public:
+  static constexpr int kTileSize = 16;
+  static constexpr int kTilePixels = kTileSize * kTileSize;
+
+  Renderer(const FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
+           std::uint64_t noise_table_seed);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Renders the view of a camera at p_BaseCamera_Base with orientation R_BaseCamera into
+  /// `bgr` (width * height * 3 bytes, resized once). `noise` draws the per-frame offsets.
+  void render(const Eigen::Matrix3d& R_BaseCamera, const Eigen::Vector3d& p_BaseCamera_Base,
+              RandomStream& noise, std::vector<std::uint8_t>& bgr);
+
+  /// Distance along the ray from origin_Base in direction_Base (unit) to the first surface
+  /// (lights are not surfaces); infinity if none. Same intersection code as render().
+  double castRay(const Eigen::Vector3d& origin_Base, const Eigen::Vector3d& direction_Base);
+
+  const FisheyeCamera& camera() const { return camera_; }
+  const RenderScene& scene() const { return scene_; }
+  /// Pixels whose ray lies within the field of view.
+  std::size_t validPixelCount() const;
+
+  struct Impl;  // tile data, per-frame geometry and kernels (renderer.cpp)
+
+ private:
+  FisheyeCamera camera_;
+  RenderScene scene_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vine::sim

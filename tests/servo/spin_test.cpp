@@ -1,0 +1,167 @@
+// Camera spin (Sec. IV-D.2): the sign of Eq. 50 against Eq. 36, spin correction (Eq. 51) undoing
+// a turned camera, the 60-degree diagonal bend where Eq. 50 is ~18 degrees off and the
+// model-aided estimate is right, and the unobservable case (gravity on the optical axis).
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "support/test_helpers.hpp"
+#include "vine/demand.hpp"
+#include "vine/servo/image_jacobian.hpp"
+#include "vine/servo/spin_estimator.hpp"
+
+namespace vine::servo {
+namespace {
+
+using vine::testing::Sampler;
+constexpr double kDeg = M_PI / 180.0;
+
+double wrap(double a) { return std::remainder(a, 2 * M_PI); }
+
+// What the camera-mounted IMU reads for a tip at R_BaseTip and a camera turned by beta.
+Eigen::Vector3d imuReading(const Eigen::Matrix3d& R_BaseTip, double beta_rad,
+                           const Eigen::Vector3d& g_Base) {
+  return 9.81 * (R_BaseTip * rotationTipCam(beta_rad)).transpose() * g_Base;
+}
+
+// sPAM pressures (p2 = 0) that bend the robot by theta toward phi, by Newton on (u, v).
+Pressures bendToward(const KinematicsModel& model, double theta_rad, double phi_rad) {
+  const Eigen::Vector2d target(theta_rad * std::cos(phi_rad), theta_rad * std::sin(phi_rad));
+  Pressures p(1.0, 0.0, 1.0);
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const Eigen::Vector2d uv = model.arcCoordinates(1.0, p).tail<2>();
+    const Eigen::Matrix<double, 3, 4> D = model.D_q_arcCoordinates(1.0, p);
+    Eigen::Matrix2d D_p13;
+    D_p13 << D(1, 1), D(1, 3), D(2, 1), D(2, 3);
+    const Eigen::Vector2d step = D_p13.partialPivLu().solve(target - uv);
+    p[0] = std::max(p[0] + step[0], 0.0);
+    p[2] = std::max(p[2] + step[1], 0.0);
+  }
+  return p;
+}
+
+TEST(Spin, Eq50SignMatchesEq36) {
+  Sampler sampler(61);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Eigen::Vector3d g_Tip(sampler.uniform(-1, 1), sampler.uniform(-1, 1),
+                                sampler.uniform(-1, 1));
+    const double beta = sampler.uniform(-3.0, 3.0);
+    // The camera turned by Eq. 36 (R_TipCam = Rz(beta)) reads g_Cam = Rz(beta)^T g_Tip.
+    const Eigen::Vector3d g_Cam = rotationTipCam(beta).transpose() * g_Tip;
+    EXPECT_NEAR(wrap(eq50BetaRad(g_Tip, g_Cam) - beta), 0.0, 1e-12);
+    // The printed order, atan2(g_y, g_x) - atan2(g0_y, g0_x), returns -beta.
+    const double printed = std::atan2(g_Cam.y(), g_Cam.x()) - std::atan2(g_Tip.y(), g_Tip.x());
+    EXPECT_NEAR(wrap(printed + beta), 0.0, 1e-12);
+  }
+}
+
+// The camera turned by beta (unknown to the calibration, made at beta = 0): the calibrated
+// Jacobian compensated with the IMU's beta (Eq. 51) predicts the feature motion of the turned
+// camera; the uncompensated one does not.
+TEST(Spin, CorrectionUndoesATurnedCamera) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  const Eigen::Vector3d g_Base = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d d_Base = Eigen::Vector3d(0.05, -0.03, 1.0).normalized();  // far target
+  auto feature = [&](const Pressures& p, double beta) {
+    const Eigen::Matrix3d R_BaseCam = model.tipPose(1.0, p).R_BaseTip * rotationTipCam(beta);
+    return projectDirection(R_BaseCam, d_Base).s;
+  };
+  auto measuredJacobian = [&](double beta) {  // finite-difference "calibration"
+    ImageJacobian J;
+    for (int i = 0; i < 3; ++i) {
+      const Pressures p = 1e-4 * Pressures::Unit(i);
+      J.col(i) = (feature(p, beta) - feature(Pressures::Zero(), beta)) / 1e-4;
+    }
+    return J;
+  };
+  const ImageJacobian J_hat = measuredJacobian(0.0);
+  SpinEstimator estimator;
+  const Eigen::Matrix3d R_straight = Eigen::Matrix3d::Identity();
+  estimator.setReference(gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base)));
+  for (const double beta : {25 * kDeg, -70 * kDeg, 160 * kDeg}) {
+    const SpinEstimate& estimate =
+        estimator.update(imuReading(R_straight, beta, g_Base), R_straight);
+    ASSERT_TRUE(estimate.observable);
+    EXPECT_NEAR(wrap(estimate.beta_rad - beta), 0.0, 1e-12);
+    const ImageJacobian J_turned = measuredJacobian(beta);
+    EXPECT_MATRIX_NEAR(compensateSpin(J_hat, estimate.beta_rad), J_turned, 2e-3 * J_hat.norm());
+    EXPECT_GT((J_hat - J_turned).norm(), 0.3 * J_hat.norm());
+  }
+}
+
+// DESIGN.md section 3: horizontal base, the robot bent 60 degrees toward a diagonal. Eq. 50
+// reads the bend's own turn of gravity as spin (~18 degrees); the model-aided estimate does not.
+TEST(Spin, ModelAidedStaysRightForADiagonalBendWhereEq50IsOff18Degrees) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  const Eigen::Vector3d g_Base = Eigen::Vector3d::UnitY();  // base +z horizontal
+  const Pressures p = bendToward(model, 60 * kDeg, 45 * kDeg);
+  const ArcParameters arc = model.arcParameters(1.0, p);
+  ASSERT_NEAR(arc.theta_rad, 60 * kDeg, 1e-9);
+  ASSERT_NEAR(arc.phi_rad, 45 * kDeg, 1e-9);
+  const Eigen::Matrix3d R_straight = model.tipPose(1.0, Pressures::Zero()).R_BaseTip;
+  const Eigen::Matrix3d R_bent = model.tipPose(1.0, p).R_BaseTip;
+  SpinOptions eq50_options, model_options;
+  eq50_options.estimator = SpinEstimatorKind::kEq50;
+  SpinEstimator eq50(eq50_options), aided(model_options);
+  const GravityReference reference =
+      gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base));
+  eq50.setReference(reference);
+  aided.setReference(reference);
+  for (const double beta : {0.0, 30 * kDeg, -100 * kDeg}) {
+    const Eigen::Vector3d g_Cam = imuReading(R_bent, beta, g_Base);
+    const double eq50_error = wrap(eq50.update(g_Cam, R_bent).beta_rad - beta);
+    const double aided_error = wrap(aided.update(g_Cam, R_bent).beta_rad - beta);
+    std::printf("diagonal 60 deg bend, beta %.0f deg: Eq. 50 off by %.2f deg, "
+                "model-aided by %.2g deg\n",
+                beta / kDeg, eq50_error / kDeg, aided_error / kDeg);
+    EXPECT_NEAR(std::fabs(eq50_error) / kDeg, 18.0, 1.0);
+    EXPECT_NEAR(aided_error, 0.0, 1e-9);
+    EXPECT_EQ(aided.estimate().estimator, SpinEstimatorKind::kModelAided);
+  }
+}
+
+// Base vertical (gravity along the straight robot's optical axis): beta is unobservable when
+// straight (held and flagged), observable again when bent.
+TEST(Spin, GravityOnTheOpticalAxisHoldsBeta) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  const Eigen::Vector3d g_Base = Eigen::Vector3d::UnitZ();  // looking straight down
+  const Eigen::Matrix3d R_straight = model.tipPose(1.0, Pressures::Zero()).R_BaseTip;
+  const Eigen::Matrix3d R_bent = model.tipPose(1.0, Pressures(2.0, 0.0, 0.0)).R_BaseTip;
+  SpinEstimator aided;
+  aided.setReference(gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base)));
+  const SpinEstimate first = aided.update(imuReading(R_bent, 0.4, g_Base), R_bent);
+  ASSERT_TRUE(first.observable);
+  EXPECT_NEAR(first.beta_rad, 0.4, 1e-9);
+  const SpinEstimate held = aided.update(imuReading(R_straight, 1.2, g_Base), R_straight);
+  EXPECT_FALSE(held.observable);
+  EXPECT_TRUE(held.held);
+  EXPECT_EQ(held.beta_rad, first.beta_rad);
+  // Eq. 50's reference is itself on the axis: never observable here.
+  SpinOptions eq50_options;
+  eq50_options.estimator = SpinEstimatorKind::kEq50;
+  SpinEstimator eq50(eq50_options);
+  eq50.setReference(gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base)));
+  EXPECT_FALSE(eq50.update(imuReading(R_bent, 0.4, g_Base), R_bent).observable);
+  EXPECT_EQ(eq50.estimate().beta_rad, 0.0);
+}
+
+TEST(Spin, ObservabilityConeAndOptions) {
+  const double cone = 10 * kDeg;
+  EXPECT_FALSE(gravityObservable(Eigen::Vector3d(std::sin(9 * kDeg), 0, std::cos(9 * kDeg)), cone));
+  const double s11 = std::sin(11 * kDeg), c11 = std::cos(11 * kDeg);
+  const double s5 = std::sin(5 * kDeg), c5 = std::cos(5 * kDeg);
+  EXPECT_TRUE(gravityObservable(Eigen::Vector3d(s11, 0, -c11), cone));
+  EXPECT_FALSE(gravityObservable(Eigen::Vector3d(0, s5, -c5), cone));
+  SpinOptions none;
+  none.estimator = SpinEstimatorKind::kNone;
+  SpinEstimator off(none);
+  off.setReference(GravityReference{});
+  EXPECT_EQ(off.update(Eigen::Vector3d(1, 0, 0), Eigen::Matrix3d::Identity()).beta_rad, 0.0);
+  SpinOptions bad;
+  bad.unobservable_cone_rad = 2.0;
+  EXPECT_THROW(bad.validate(), InvalidInput);
+}
+
+}  // namespace
+}  // namespace vine::servo

@@ -1,0 +1,165 @@
+// Scenario, physics and camera files: every shipped file loads and runs; bad files fail
+// with the file and the key named.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "sim_test_support.hpp"
+#include "support/test_helpers.hpp"
+#include "vine/io/camera_yaml.hpp"
+#include "vine/io/csv.hpp"
+#include "vine/io/scenario_yaml.hpp"
+
+namespace vine::sim {
+namespace {
+
+using testing::configPath;
+
+std::vector<std::string> shippedScenarioFiles() {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(configPath("scenarios"))) {
+    // Names starting with '_' are scratch files, not shipped scenarios.
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() == ".yaml" && name[0] != '_') files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The scenarios are all there, load strictly and run.
+TEST(ScenarioFiles, EveryShippedScenarioLoadsAndRuns) {
+  const std::vector<std::string> files = shippedScenarioFiles();
+  for (const char* required : {"fig17_step_15deg", "fig19_grow_to_light", "fig1_two_targets", "fig20_obstacle_waypoint",
+                               "fig15_growth_1p24kpa", "fig16_bode_30in", "fig16_bode_46in", "fig16_bode_66in",
+                               "fig16_bode_91in"}) {
+    EXPECT_TRUE(std::any_of(files.begin(), files.end(), [&](const std::string& f) {
+      return std::filesystem::path(f).stem() == required;
+    })) << required;
+  }
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const Scenario s = io::loadScenarioYaml(file);
+    EXPECT_EQ(s.name, std::filesystem::path(file).stem().string());
+    EXPECT_GT(s.duration_s, 0.0);
+    Simulator sim(s);
+    sim.step(0.05);
+    EXPECT_TRUE(sim.groundTruth().shape.converged);
+    for (std::size_t i = 0; i < s.targets.size(); ++i) EXPECT_TRUE(std::isfinite(sim.targetTruth(i).off_axis_deg));
+  }
+}
+
+/// Writes `text` as a scenario next to the shipped ones (so that its relative paths work).
+class BadScenario : public ::testing::Test {
+ protected:
+  std::string write(const std::string& text) {
+    path_ = configPath("scenarios/_test_bad_" + std::to_string(::getpid()) + ".yaml.tmp");
+    std::ofstream(path_) << text;
+    return path_;
+  }
+  void TearDown() override { std::filesystem::remove(path_); }
+
+  static std::string base() { return io::readTextFile(configPath("scenarios/fig17_step_15deg.yaml")); }
+
+  /// The error of loading `text`: it must name this file (with a line) and `key`.
+  void expectError(const std::string& text, const std::string& key, const std::string& words) {
+    const std::string file = write(text);
+    try {
+      io::loadScenarioYaml(file);
+      ADD_FAILURE() << "no error for " << key;
+    } catch (const InvalidInput& e) {
+      const std::string message = e.what();
+      EXPECT_TRUE(std::regex_search(message, std::regex("^" + std::regex_replace(file, std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") + ":[0-9]+: ")))
+          << message;
+      EXPECT_NE(message.find(key), std::string::npos) << message;
+      EXPECT_NE(message.find(words), std::string::npos) << message;
+    }
+  }
+
+ private:
+  std::string path_;
+};
+
+TEST_F(BadScenario, UnknownKeyIsNamed) {
+  expectError(base() + "colour: red\n", "'colour'", "unknown key");
+  expectError(std::regex_replace(base(), std::regex("rate_per_s: 0.0"), "rate_per_s: 0.0, speed: 2"), "growth.speed", "unknown key");
+  expectError(std::regex_replace(base(), std::regex("switch_at_s: 1.0"), "switch_at: 1.0"), "targets[0].switch_at", "unknown key");
+}
+
+TEST_F(BadScenario, MissingRobotIsNamed) {
+  expectError(std::regex_replace(base(), std::regex("robot: \\.\\./robot\\.yaml[^\\n]*\\n"), ""), "'robot'", "missing key");
+  // A robot file that does not exist: the scenario's key and the missing file are named.
+  expectError(std::regex_replace(base(), std::regex("robot: \\.\\./robot\\.yaml"), "robot: ../no_such_robot.yaml"),
+              "robot: in '../no_such_robot.yaml'", "no_such_robot.yaml");
+}
+
+TEST_F(BadScenario, NegativeDurationIsNamed) {
+  expectError(std::regex_replace(base(), std::regex("duration_s: 6.0"), "duration_s: -1.0"), "duration_s", "must be finite and >= 0");
+}
+
+TEST_F(BadScenario, OtherValuesAreCheckedWithTheirKeys) {
+  expectError(std::regex_replace(base(), std::regex("kind: light, position_m: \\[0.0, 0.0"), "kind: lamp, position_m: [0.0, 0.0"),
+              "targets[0].kind", "'light' or 'marker'");
+  expectError(std::regex_replace(base(), std::regex("initial_alpha: 1.0"), "initial_alpha: 1.5"), "growth.initial_alpha", "alpha_max");
+  expectError(std::regex_replace(base(), std::regex("checker_m: 0.25"), "checker_m: -0.25"), "scene.planes[0].checker_m", ">= 0");
+  expectError(std::regex_replace(base(), std::regex("seed: 17"), "seed: 1.5"), "seed", "integer");
+}
+
+// The physics file is strict too, with its own file name in the message.
+TEST(PhysicsFile, ErrorsNameFileAndKey) {
+  const std::string good = io::readTextFile(configPath("robots/paper_physics.yaml"));
+  EXPECT_NO_THROW(io::parsePhysicsYaml(good, "physics.yaml"));
+  const auto error = [&](const std::string& text) {
+    try {
+      io::parsePhysicsYaml(text, "physics.yaml");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error(std::regex_replace(good, std::regex("segments: 16"), "segments: 0")).find("physics.yaml:4: segments"),
+            std::string::npos);
+  EXPECT_NE(error(std::regex_replace(good, std::regex("tip_kg: 0.004"), "tip_kg: 0.004\n  camera_kg: 1")).find("unknown key 'mass.camera_kg'"),
+            std::string::npos);
+  EXPECT_NE(error(std::regex_replace(good, std::regex("    regulator_band_kpa: 0.25[^\\n]*\\n"), "")).find("missing key 'pneumatics.spam.regulator_band_kpa'"),
+            std::string::npos);
+}
+
+// The camera YAML and the ViSP XML file describe the same camera; writing and reading a
+// ViSP XML file returns it unchanged; camera errors name file and key.
+TEST(CameraFiles, YamlAndVispXmlAgree) {
+  const CameraIntrinsics yaml = io::loadCamera(configPath("cameras/tip_fisheye_170.yaml"));
+  const CameraIntrinsics via_xml = io::loadCamera(configPath("cameras/tip_fisheye_170_visp.yaml"));
+  const CameraIntrinsics xml = io::loadCamera(configPath("cameras/tip_fisheye_170.xml"));
+  for (const CameraIntrinsics* c : {&via_xml, &xml}) {
+    EXPECT_EQ(c->width, yaml.width);
+    EXPECT_EQ(c->height, yaml.height);
+    EXPECT_DOUBLE_EQ(c->px, yaml.px);
+    EXPECT_DOUBLE_EQ(c->py, yaml.py);
+    EXPECT_DOUBLE_EQ(c->u0, yaml.u0);
+    EXPECT_DOUBLE_EQ(c->v0, yaml.v0);
+    for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(c->kb_coefficients[k], yaml.kb_coefficients[k]);
+  }
+  const std::string tmp = (std::filesystem::temp_directory_path() / ("vine_cam_" + std::to_string(::getpid()) + ".xml")).string();
+  io::writeCameraXml(yaml, tmp);
+  const CameraIntrinsics back = io::loadCameraXml(tmp, yaml.name);
+  std::filesystem::remove(tmp);
+  EXPECT_DOUBLE_EQ(back.px, yaml.px);
+  EXPECT_DOUBLE_EQ(back.kb_coefficients[1], yaml.kb_coefficients[1]);
+  const auto error = [](const std::string& text) {
+    try {
+      io::parseCameraYaml(text, "cam.yaml", ".");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string good = io::readTextFile(configPath("cameras/tip_fisheye_170.yaml"));
+  EXPECT_NE(error(std::regex_replace(good, std::regex("px: 213.07"), "px: -1")).find("cam.yaml:12: px"), std::string::npos);
+  EXPECT_NE(error(good + "gain: 2\n").find("unknown key 'gain'"), std::string::npos);
+  EXPECT_NE(error(std::regex_replace(good, std::regex("fov_deg: 170"), "fov_deg: 190")).find("fov_deg"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vine::sim

@@ -1,0 +1,32 @@
+#pragma once
+// The tip camera in ViSP: vpCameraParameters with the Kannala-Brandt model (a 170 degree
+// fisheye), and tracked pixels turned into the servo's feature in undistorted normalised
+// coordinates through vpFeatureBuilder / vpPixelMeterConversion (Eq. 38 holds there, not in
+// fisheye pixels). libvine's vine::servo::normalizedFromPixel implements the same model for
+// the servo's own use; tests/servo cross-checks the two.
+#include <visp3/core/vpCameraParameters.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "vine/servo/fisheye_camera.hpp"
+#include "vine/servo/servo_controller.hpp"
+
+namespace vine::visp {
+
+/// Validates (vine::InvalidInput naming the field) and converts.
+vpCameraParameters toVispCamera(const servo::KannalaBrandtIntrinsics& intrinsics);
+
+/// vpFeatureBuilder::create(vpFeaturePoint, cam, vpImagePoint): pixel -> (x, y).
+Eigen::Vector2d normalizedFromPixel(const vpCameraParameters& camera,
+                                    const Eigen::Vector2d& uv_px);
+
+/// vpMeterPixelConversion: (x, y) -> pixel.
+Eigen::Vector2d pixelFromNormalized(const vpCameraParameters& camera, const Eigen::Vector2d& s);
+
+/// A tracker's pixel measurement of target `target_id` as the servo's feature input.
+servo::FeatureInput featureInputFromPixel(const vpCameraParameters& camera,
+                                          const Eigen::Vector2d& uv_px, int target_id,
+                                          std::int64_t sequence, std::int64_t frame_utime_us);
+
+}  // namespace vine::visp
