@@ -17,6 +17,8 @@ add_executable(vine_cli
   vine/main.cpp
   vine/cli_support.cpp
   vine/kinematics_command.cpp
+  vine/calibrate_command.cpp
+  vine/calibrate_report.cpp
   vine/workspace_output.cpp
   vine/hardware_check.cpp
   vine/hardware_command.cpp

@@ -1,4 +1,4 @@
-add_executable(vine_bench kinematics_bench.cpp)
+add_executable(vine_bench kinematics_bench.cpp calibration_bench.cpp)
 target_link_libraries(vine_bench PRIVATE vine::vine vine_test_support benchmark::benchmark vine_warnings)
 if(TARGET vine_sim)
   target_sources(vine_bench PRIVATE sim_bench.cpp)

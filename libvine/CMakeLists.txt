@@ -1,5 +1,7 @@
 # libvine: the model (Eigen and Ceres only; no LCM, no ViSP, no clocks, no files).
 add_library(vine
+  src/calibration.cpp
+  src/curvature_fit.cpp
   src/demand.cpp
   src/kinematics.cpp
   src/number_text.cpp

@@ -10,6 +10,7 @@ add_executable(vine_unit_tests
   jacobian_test.cpp
   robot_yaml_test.cpp
   csv_test.cpp
+  calibration_test.cpp
 )
 target_link_libraries(vine_unit_tests PRIVATE vine_test_support vine::io GTest::gtest_main vine_warnings)
 target_compile_definitions(vine_unit_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -24,6 +25,15 @@ if(VINE_BUILD_APPS)
     VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(vine_cli_tests vine_cli)
   gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(vine_calibrate_cli_tests cli/calibrate_cli_test.cpp)
+  target_link_libraries(vine_calibrate_cli_tests PRIVATE vine_test_support vine::io nlohmann_json::nlohmann_json
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_calibrate_cli_tests PRIVATE
+    VINE_CLI="$<TARGET_FILE:vine_cli>"
+    VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(vine_calibrate_cli_tests vine_cli)
+  gtest_discover_tests(vine_calibrate_cli_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(vine_imu_align_tests cli/imu_align_test.cpp)
   target_link_libraries(vine_imu_align_tests PRIVATE vine_test_support vine::app nlohmann_json::nlohmann_json GTest::gtest_main vine_warnings)

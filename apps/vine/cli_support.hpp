@@ -46,5 +46,6 @@ void addKinematicsCommands(CLI::App& app);
 void addHardwareCommands(CLI::App& app);
 void addImuCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);
+void addCalibrateCommands(CLI::App& app);
 
 }  // namespace vine::cli

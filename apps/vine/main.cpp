@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   vine::cli::addHardwareCommands(app);
   vine::cli::addImuCommands(app);
   vine::cli::addDemoCommands(app);
+  vine::cli::addCalibrateCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
