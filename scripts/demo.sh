@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The README's main job: sets up, builds, and runs the kinematics demo (a few configurations
-# of the paper-like robot as JSON, and the 2 m robot's workspace picture of Fig. 8).
+# The README's main job: sets up, builds, and runs the closed-loop demo on the simulator
+# (calibrate the image Jacobian at start-up, then grow to a light, Fig. 19), after a short
+# kinematics tour (a few configurations as JSON and the 2 m robot's workspace of Fig. 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/build.sh
@@ -20,3 +21,7 @@ echo "== workspace of the 2 m robot (Fig. 8) =="
 $vine kinematics workspace --robot config/robots/robot_2m.yaml --samples 400000 \
   --output out/workspace_2m.ply --plot out/workspace_2m.png
 echo "wrote out/workspace_2m.ply and out/workspace_2m.png"
+echo "== closed loop: vine demo --lockstep (grow to a light, Fig. 19) =="
+$vine demo --lockstep --out out/demo > out/demo_stdout.json
+python3 -c "import json; s=json.load(open('out/demo/summary.json')); print(json.dumps({k: s[k] for k in ('targets', 'calibration_s', 'final_angular_error_deg', 'max_pressure_kpa', 'wall_s')}, indent=1))"
+echo "wrote out/demo/summary.json, out/demo/vine.lcmlog and plots in out/demo/"
