@@ -11,7 +11,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from netns import in_netns, private_netns  # noqa: E402
+from netns import run_test_in_netns  # noqa: E402
 
 
 def inner(build_dir, source_dir):
@@ -55,14 +55,5 @@ processes:
         print("ok:", out.strip().splitlines()[-3:], channels)
 
 
-def main():
-    build_dir, source_dir = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    if len(sys.argv) > 3 and sys.argv[3] == "--inner":
-        return inner(build_dir, source_dir)
-    with private_netns("launch") as ns:
-        subprocess.run(in_netns(ns, [sys.executable, os.path.abspath(__file__), build_dir, source_dir, "--inner"]),
-                       check=True, timeout=120)
-
-
 if __name__ == "__main__":
-    main()
+    run_test_in_netns("launch", __file__, inner)
