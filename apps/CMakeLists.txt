@@ -6,12 +6,15 @@ add_library(vine::app ALIAS vine_app)
 target_include_directories(vine_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_link_libraries(vine_app PUBLIC vine::nodes vine::io PRIVATE vine_warnings)
 
-foreach(process vine_valves vine_imu)
-  add_executable(${process} processes/${process}.cpp)
-  string(REPLACE "_" "-" process_name ${process})
-  set_target_properties(${process} PROPERTIES OUTPUT_NAME ${process_name})
-  target_link_libraries(${process} PRIVATE vine::app CLI11::CLI11 vine_warnings)
+# Process executables: target process_<name>, file processes/vine_<name>.cpp, binary vine-<name>.
+foreach(name valves imu sim tracker servo)
+  add_executable(process_${name} processes/vine_${name}.cpp)
+  set_target_properties(process_${name} PROPERTIES OUTPUT_NAME vine-${name})
+  target_link_libraries(process_${name} PRIVATE vine::app CLI11::CLI11 vine_warnings)
 endforeach()
+target_link_libraries(process_sim PRIVATE vine::sim_node)
+target_link_libraries(process_tracker PRIVATE vine::tracker_node vine::visp)
+target_link_libraries(process_servo PRIVATE vine::servo_node)
 
 add_executable(vine_cli
   vine/main.cpp

@@ -31,3 +31,16 @@ def run_test_in_netns(tag, script, inner):
     with private_netns(tag) as ns:
         subprocess.run(in_netns(ns, [sys.executable, os.path.abspath(script), build_dir, source_dir, "--inner"]),
                        check=True, timeout=120)
+
+
+def import_lcm_types(source_dir):
+    """Generates the Python bindings of lcmtypes/*.lcm with lcm-gen into a temporary folder
+    and puts it on sys.path, so tests can `from vine_lcm import ...`."""
+    import sys
+    import tempfile
+    out_dir = tempfile.mkdtemp(prefix="vine_lcm_py_")
+    lcm_gen = os.path.join(os.path.dirname(sys.executable), "lcm-gen")
+    lcm_dir = os.path.join(source_dir, "lcmtypes")
+    files = [os.path.join(lcm_dir, f) for f in sorted(os.listdir(lcm_dir)) if f.endswith(".lcm")]
+    subprocess.run([lcm_gen, "--python", "--ppath", out_dir] + files, check=True)
+    sys.path.insert(0, out_dir)

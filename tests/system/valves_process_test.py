@@ -11,22 +11,15 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from netns import run_test_in_netns  # noqa: E402
+from netns import import_lcm_types, run_test_in_netns  # noqa: E402
 
 URL = "udpm://239.255.76.67:7667?ttl=0"
 
 
-def generate_python_types(source_dir, out_dir):
-    lcm_gen = os.path.join(os.path.dirname(sys.executable), "lcm-gen")
-    lcm_files = [os.path.join(source_dir, "lcmtypes", f) for f in os.listdir(os.path.join(source_dir, "lcmtypes")) if f.endswith(".lcm")]
-    subprocess.run([lcm_gen, "--python", "--ppath", out_dir] + lcm_files, check=True)
-    sys.path.insert(0, out_dir)
-
-
 def inner(build_dir, source_dir):
     import lcm
-    with tempfile.TemporaryDirectory() as types_dir:
-        generate_python_types(source_dir, types_dir)
+    import_lcm_types(source_dir)
+    if True:
         from vine_lcm import growth_command_t, pressure_command_t, pressure_state_t, sensor_pressures_t, valve_output_t
         valves = subprocess.Popen([os.path.join(build_dir, "bin", "vine-valves"), "--config",
                                    os.path.join(source_dir, "config", "valves.yaml"), "--lcm-url", URL],

@@ -90,9 +90,19 @@ void SimNode::publishFrame(std::int64_t now_us) {
   image_message_.sequence = ++frame_sequence_;
   image_message_.width = static_cast<std::int32_t>(frame_.width);
   image_message_.height = static_cast<std::int32_t>(frame_.height);
-  image_message_.channels = 3;
-  image_message_.data_size = static_cast<std::int32_t>(frame_.bgr.size());
-  image_message_.data.assign(frame_.bgr.begin(), frame_.bgr.end());
+  if (options_.grey_frames) {
+    const std::size_t n = static_cast<std::size_t>(frame_.width) * frame_.height;
+    image_message_.channels = 1;
+    image_message_.data.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {  // BGR -> grey (ITU-R BT.601 weights)
+      const std::uint8_t* p = &frame_.bgr[3 * k];
+      image_message_.data[k] = static_cast<std::uint8_t>((29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8);
+    }
+  } else {
+    image_message_.channels = 3;
+    image_message_.data.assign(frame_.bgr.begin(), frame_.bgr.end());
+  }
+  image_message_.data_size = static_cast<std::int32_t>(image_message_.data.size());
   bus::publish(bus_, bus::channels::kCamera, image_message_);
 }
 

@@ -18,6 +18,7 @@ struct SimNodeOptions {
   double growth_state_rate_hz = 100.0;
   double truth_rate_hz = 30.0;
   bool publish_frames = true;
+  bool grey_frames = false;  // one byte per pixel: a third of the bandwidth (multicast)
 };
 
 class SimNode {

@@ -1,0 +1,27 @@
+// vine-sim: the simulator as a process (valve outputs and growth commands in; camera,
+// sensor pressures, raw IMU, growth state and ground truth out), in real time.
+#include "process_main.hpp"
+#include "vine/bus/typed_channel.hpp"
+#include "vine/io/scenario_yaml.hpp"
+#include "vine/nodes/sim_node.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"vine-sim: the simulated robot, camera, IMU and valves over LCM, in real time"};
+  std::string scenario_path = "config/scenarios/fig19_grow_to_light.yaml", lcm_url;
+  bool hold = false;
+  vine::nodes::SimNodeOptions options;
+  cli.add_option("--scenario", scenario_path, "Scenario YAML")->capture_default_str();
+  cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  cli.add_flag("--grey", options.grey_frames, "Publish grey frames (a third of the bandwidth of BGR)");
+  cli.add_flag("--hold-growth-until-calibrated", hold, "Hold growth until VINE_JACOBIAN_CALIBRATION arrives (Sec. IV-D)");
+  return vine::app::runProcessMain("vine-sim", cli, argc, argv, lcm_url, [&] {
+    const vine::sim::Scenario scenario = vine::io::loadScenarioYaml(scenario_path);
+    std::cout << "scenario: " << scenario_path << " (" << scenario.duration_s << " s)" << std::endl;
+    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    vine::nodes::SimNode node(options, scenario, bus);
+    node.holdGrowth(hold);
+    vine::bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
+        bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdGrowth(false); });
+    vine::app::runAtRate(bus, 1000.0, [&](std::int64_t now) { node.step(now); });
+  });
+}

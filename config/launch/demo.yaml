@@ -1,0 +1,18 @@
+# The closed-loop demo as separate processes over LCM (run it inside a private network
+# namespace on a shared machine; docs in README). Growth is held until the servo's start-up
+# calibration is done, then the scenario's operator grows the robot toward the light.
+lcm_url: udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608   # camera frames need a large receive buffer
+log: {enabled: true, directory: runs}
+stop_timeout_s: 3
+processes:
+  - name: sim
+    command: [vine-sim, --scenario, config/scenarios/fig19_grow_to_light.yaml, --hold-growth-until-calibrated, --grey]
+    restart: never
+  - name: valves
+    command: [vine-valves, --config, config/valves.yaml]
+  - name: imu
+    command: [vine-imu, --config, config/imu.yaml]
+  - name: tracker
+    command: [vine-tracker, --camera, config/cameras/tip_fisheye_170.yaml]
+  - name: servo
+    command: [vine-servo, --robot, config/robot.yaml, --config, config/servo.yaml, --camera, config/cameras/tip_fisheye_170.yaml]
