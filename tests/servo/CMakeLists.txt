@@ -15,6 +15,7 @@ add_executable(vine_servo_tests
   image_jacobian_test.cpp
   spin_test.cpp
   waypoint_test.cpp
+  kinematics_allocation_test.cpp
 )
 target_link_libraries(vine_servo_tests PRIVATE vine_servo_test_support GTest::gtest_main
                       vine_warnings)
