@@ -21,9 +21,7 @@ int main(int argc, char** argv) {
     options.servo = vine::io::loadServoYaml(servo_path, robot);
     std::cout << vine::io::servoYamlText(options.servo);
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
-    vine::servo::KannalaBrandtIntrinsics k;
-    k.px = c.px, k.py = c.py, k.u0 = c.u0, k.v0 = c.v0;
-    for (int i = 0; i < 4; ++i) k.k[i] = c.kb_coefficients[i];
+    const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     vine::nodes::ServoNode node(options, robot, k, bus);
     vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) { node.step(now); });

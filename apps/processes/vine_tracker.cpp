@@ -13,9 +13,7 @@ int main(int argc, char** argv) {
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-tracker", cli, argc, argv, lcm_url, [&] {
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
-    vine::servo::KannalaBrandtIntrinsics k;
-    k.px = c.px, k.py = c.py, k.u0 = c.u0, k.v0 = c.v0;
-    for (int i = 0; i < 4; ++i) k.k[i] = c.kb_coefficients[i];
+    const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
     std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << std::endl;
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     vine::nodes::TrackerNode node(options, vine::visp::toVispCamera(k), bus);

@@ -112,4 +112,14 @@ sim::CameraIntrinsics loadCamera(const std::string& path) {
   return loadCameraXml(path, match[1].str());
 }
 
+servo::KannalaBrandtIntrinsics servoIntrinsics(const sim::CameraIntrinsics& camera) {
+  servo::KannalaBrandtIntrinsics k;
+  k.px = camera.px;
+  k.py = camera.py;
+  k.u0 = camera.u0;
+  k.v0 = camera.v0;
+  for (int i = 0; i < 4; ++i) k.k[i] = camera.kb_coefficients[i];
+  return k;
+}
+
 }  // namespace vine::io

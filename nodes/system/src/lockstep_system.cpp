@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "vine/demand.hpp"
+#include "vine/io/camera_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/servo_node.hpp"
 #include "vine/nodes/sim_node.hpp"
@@ -16,16 +17,6 @@
 
 namespace vine::nodes {
 namespace {
-
-servo::KannalaBrandtIntrinsics servoCamera(const sim::CameraIntrinsics& c) {
-  servo::KannalaBrandtIntrinsics k;
-  k.px = c.px;
-  k.py = c.py;
-  k.u0 = c.u0;
-  k.v0 = c.v0;
-  for (int i = 0; i < 4; ++i) k.k[i] = c.kb_coefficients[i];
-  return k;
-}
 
 ValveControllerOptions valveOptions(const sim::Scenario& scenario) {
   ValveControllerOptions o;
@@ -47,7 +38,7 @@ bool RunSummary::allReached() const {
 
 struct LockstepSystem::Nodes {
   Nodes(const sim::Scenario& scenario, const LockstepOptions& o)
-      : camera(servoCamera(scenario.camera)),
+      : camera(io::servoIntrinsics(scenario.camera)),
         sim(SimNodeOptions{}, scenario, bus),
         valve_backend(bus),
         valves(valveOptions(scenario), bus, valve_backend),

@@ -1,4 +1,5 @@
 #pragma once
+#include "vine/servo/fisheye_camera.hpp"
 // Tip-camera files: a strict YAML format (config/cameras/*.yaml) and ViSP's XML camera files
 // (vpXmlParserCamera, Kannala-Brandt model). Errors name the file, the line and the key:
 // "config/cameras/x.yaml:4: px: must be finite and > 0".
@@ -12,6 +13,9 @@
 #include "vine/sim/scenario.hpp"
 
 namespace vine::io {
+
+/// The same camera as the servo's Eigen model holds it (k1..k4 of the Kannala-Brandt five).
+servo::KannalaBrandtIntrinsics servoIntrinsics(const sim::CameraIntrinsics& camera);
 
 /// Throws vine::InvalidInput (file:line: key: problem).
 sim::CameraIntrinsics loadCameraYaml(const std::string& path);
