@@ -17,38 +17,28 @@ target_compile_definitions(vine_unit_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SO
 gtest_discover_tests(vine_unit_tests DISCOVERY_TIMEOUT 60)
 
 if(VINE_BUILD_APPS)
-  add_executable(vine_cli_tests cli/cli_test.cpp)
-  target_link_libraries(vine_cli_tests PRIVATE vine_test_support vine::io nlohmann_json::nlohmann_json
-                        GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_cli_tests PRIVATE
-    VINE_CLI="$<TARGET_FILE:vine_cli>"
-    VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(vine_cli_tests vine_cli)
-  gtest_discover_tests(vine_cli_tests DISCOVERY_TIMEOUT 60)
+  # A test executable that runs the `vine` tool as a user would (VINE_CLI, VINE_SOURCE_DIR).
+  function(vine_cli_test name)
+    cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE vine_test_support ${ARG_LIBS} GTest::gtest_main vine_warnings)
+    target_compile_definitions(${name} PRIVATE
+      VINE_CLI="$<TARGET_FILE:vine_cli>" VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${name} vine_cli)
+    if(ARG_SERIAL)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    endif()
+  endfunction()
 
-  add_executable(vine_calibrate_cli_tests cli/calibrate_cli_test.cpp)
-  target_link_libraries(vine_calibrate_cli_tests PRIVATE vine_test_support vine::io nlohmann_json::nlohmann_json
-                        GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_calibrate_cli_tests PRIVATE
-    VINE_CLI="$<TARGET_FILE:vine_cli>"
-    VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(vine_calibrate_cli_tests vine_cli)
-  gtest_discover_tests(vine_calibrate_cli_tests DISCOVERY_TIMEOUT 60)
-
-  add_executable(vine_imu_align_tests cli/imu_align_test.cpp)
-  target_link_libraries(vine_imu_align_tests PRIVATE vine_test_support vine::app nlohmann_json::nlohmann_json GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_imu_align_tests PRIVATE VINE_CLI="$<TARGET_FILE:vine_cli>")
-  add_dependencies(vine_imu_align_tests vine_cli)
-  gtest_discover_tests(vine_imu_align_tests DISCOVERY_TIMEOUT 60)
-
-  add_executable(vine_hardware_check_tests cli/hardware_check_test.cpp
-    support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
-  target_include_directories(vine_hardware_check_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_hardware_check_tests PRIVATE vine_test_support vine::nodes GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_hardware_check_tests PRIVATE
-    VINE_CLI="$<TARGET_FILE:vine_cli>" VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(vine_hardware_check_tests vine_cli)
-  gtest_discover_tests(vine_hardware_check_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+  vine_cli_test(vine_cli_tests SOURCES cli/cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_hardware_check_tests SERIAL
+    SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
+    LIBS vine::nodes)
 
   add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
