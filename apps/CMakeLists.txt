@@ -16,7 +16,15 @@ target_link_libraries(process_sim PRIVATE vine::sim_node)
 target_link_libraries(process_tracker PRIVATE vine::tracker_node vine::visp)
 target_link_libraries(process_servo PRIVATE vine::servo_node)
 
+# vine::camera_calibration: fisheye intrinsics from chessboard views (OpenCV cv::fisheye).
+add_library(vine_camera_calibration camera_calibration/src/fisheye_calibration.cpp)
+add_library(vine::camera_calibration ALIAS vine_camera_calibration)
+target_include_directories(vine_camera_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/camera_calibration/include)
+target_include_directories(vine_camera_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(vine_camera_calibration PUBLIC vine::sim opencv_core PRIVATE opencv_calib3d opencv_imgproc vine_warnings)
+
 add_executable(vine_cli
+  vine/camera_command.cpp
   vine/main.cpp
   vine/cli_support.cpp
   vine/kinematics_command.cpp
@@ -30,7 +38,8 @@ add_executable(vine_cli
   vine/run_plots.cpp
 )
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
-target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine::system opencv_videoio CLI11::CLI11
+target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine::system vine::camera_calibration visp_sensor visp_gui opencv_videoio
+                      opencv_imgcodecs opencv_imgproc CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
 
 add_executable(vine_launch launcher/main.cpp launcher/launcher.cpp)

@@ -1,6 +1,7 @@
 # vine::sim: the simulator of the robot, its valves, tip camera and IMU (issue 5), as a
 # lockstep library: no clock, no LCM, no files. On libvine, Eigen and ViSP's camera model.
 add_library(vine_sim
+  src/chessboard_view.cpp
   src/discrete_backbone.cpp
   src/fisheye_camera.cpp
   src/pneumatics.cpp

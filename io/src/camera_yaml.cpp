@@ -8,6 +8,7 @@
 
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
+#include "vine/io/numbers.hpp"
 #include "vine/io/strict_yaml.hpp"
 #include "vine/sim/fisheye_camera.hpp"
 
@@ -110,6 +111,30 @@ sim::CameraIntrinsics loadCamera(const std::string& path) {
     throw InvalidInput(path + ": no <name> of a camera in the ViSP file");
   }
   return loadCameraXml(path, match[1].str());
+}
+
+std::string formatCameraYaml(const sim::CameraIntrinsics& c, const std::string& comment) {
+  std::string text;
+  std::size_t start = 0;
+  while (start < comment.size()) {
+    const std::size_t end = std::min(comment.find('\n', start), comment.size());
+    text += "# " + comment.substr(start, end - start) + "\n";
+    start = end + 1;
+  }
+  const auto number = [&text](const std::string& key, double value) { text += key + ": " + formatNumber(value) + "\n"; };
+  text += "name: " + c.name + "\n";
+  text += "image_width: " + std::to_string(c.width) + "\nimage_height: " + std::to_string(c.height) + "\n";
+  number("px", c.px);
+  number("py", c.py);
+  number("u0", c.u0);
+  number("v0", c.v0);
+  text += "kb_coefficients: [";
+  for (std::size_t i = 0; i < c.kb_coefficients.size(); ++i) text += (i ? ", " : "") + formatNumber(c.kb_coefficients[i]);
+  text += "]\n";
+  number("fov_deg", c.fov_deg);
+  number("rate_hz", c.rate_hz);
+  number("exposure", c.exposure);
+  return text;
 }
 
 servo::KannalaBrandtIntrinsics servoIntrinsics(const sim::CameraIntrinsics& camera) {

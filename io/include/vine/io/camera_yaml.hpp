@@ -29,6 +29,10 @@ sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& 
 /// Writes (replaces) `path` as a ViSP XML file holding `camera` (vpXmlParserCamera::save).
 void writeCameraXml(const sim::CameraIntrinsics& camera, const std::string& path);
 
+/// The camera YAML text of `camera` (every key, numbers with round-trip precision), after
+/// `comment` (each line prefixed with "# "); loadCameraYaml reads it back exactly.
+std::string formatCameraYaml(const sim::CameraIntrinsics& camera, const std::string& comment);
+
 /// loadCameraXml(path, first camera name in the file) for ".xml", else loadCameraYaml.
 sim::CameraIntrinsics loadCamera(const std::string& path);
 

@@ -1,0 +1,380 @@
+// `vine camera calibrate | synthesize | capture`: fisheye intrinsics of the tip camera from
+// chessboard views (docs/camera_calibration.md).
+#include <visp3/core/vpDisplay.h>
+#include <visp3/core/vpImage.h>
+#include <visp3/gui/vpDisplayX.h>
+#include <visp3/sensor/vpV4l2Grabber.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+#include <random>
+#include <regex>
+
+#include "cli_support.hpp"
+#include "vine/camera_calibration/fisheye_calibration.hpp"
+#include "vine/demand.hpp"
+#include "vine/io/camera_yaml.hpp"
+#include "vine/io/csv.hpp"
+#include "vine/io/numbers.hpp"
+#include "vine/sim/chessboard_view.hpp"
+
+namespace vine::cli {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+struct Frame {
+  std::string name;
+  cv::Mat grey;
+};
+
+bool isImageFile(const fs::path& p) {
+  static const std::regex kImage(R"(\.(png|jpe?g|bmp|pgm|ppm|tiff?)$)", std::regex::icase);
+  return std::regex_search(p.filename().string(), kImage);
+}
+
+/// Every image of a folder (sorted by name) or every `every`-th frame of a video, grey.
+std::vector<Frame> readFrames(const std::string& source, int every) {
+  std::vector<Frame> frames;
+  if (fs::is_directory(source)) {
+    std::vector<fs::path> paths;
+    for (const fs::directory_entry& e : fs::directory_iterator(source)) {
+      if (e.is_regular_file() && isImageFile(e.path())) paths.push_back(e.path());
+    }
+    std::sort(paths.begin(), paths.end());
+    if (paths.empty()) throw InvalidInput(source + ": no images (.png, .jpg, .bmp, .pgm, .tif) in the folder");
+    for (const fs::path& p : paths) {
+      cv::Mat grey = cv::imread(p.string(), cv::IMREAD_GRAYSCALE);
+      if (grey.empty()) throw InvalidInput(p.string() + ": cannot read the image");
+      frames.push_back({p.string(), grey});
+    }
+  } else {
+    if (!fs::is_regular_file(source)) throw InvalidInput(source + ": no such folder or video file");
+    cv::VideoCapture video(source);
+    if (!video.isOpened()) throw InvalidInput(source + ": cannot open as a video");
+    cv::Mat frame;
+    for (int index = 0; video.read(frame); ++index) {
+      if (index % every != 0) continue;
+      cv::Mat grey = frame.clone();
+      if (frame.channels() == 3) cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+      frames.push_back({source + "#" + std::to_string(index), grey});
+    }
+    if (frames.empty()) throw InvalidInput(source + ": no frames could be read from the video");
+  }
+  for (const Frame& f : frames) {
+    if (f.grey.size() != frames.front().grey.size()) {
+      throw InvalidInput(f.name + ": image size " + std::to_string(f.grey.cols) + "x" + std::to_string(f.grey.rows) +
+                         " differs from the first image's " + std::to_string(frames.front().grey.cols) + "x" +
+                         std::to_string(frames.front().grey.rows));
+    }
+  }
+  return frames;
+}
+
+std::string pngBytes(const cv::Mat& image, const std::string& path) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png)) throw InvalidInput(path + ": PNG encoding failed");
+  return std::string(png.begin(), png.end());
+}
+
+void writePng(const std::string& path, const cv::Mat& image) { io::writeTextFileAtomically(path, pngBytes(image, path)); }
+
+std::string requireCameraName(const std::string& name) {
+  if (!std::regex_match(name, std::regex(R"([A-Za-z0-9_.-]+)"))) {
+    throw InvalidInput("--name: '" + name + "' must be letters, digits, '_', '.' or '-'");
+  }
+  return name;
+}
+
+// ---- calibrate ---------------------------------------------------------------------------
+
+struct CalibrateOptions {
+  std::string images, board = "9x6", output, xml, coverage, name, check_dir;
+  double square_m = 0.0, fov_deg = 170.0, rate_hz = 30.0, max_rms_px = 1.0, check_hfov_deg = 120.0;
+  int every = 15, check_views = 4;
+  camcal::CalibrationOptions calibration;
+};
+
+std::string withSuffix(const std::string& path, const std::string& suffix) {
+  fs::path p(path);
+  return (p.parent_path() / (p.stem().string() + suffix)).string();
+}
+
+void writeCheckViews(const CalibrateOptions& o, const camcal::BoardSize& board, const std::vector<Frame>& frames,
+                     const std::vector<camcal::View>& views, const std::vector<std::size_t>& frame_of_view,
+                     const camcal::CalibrationResult& result, nlohmann::json& report) {
+  fs::create_directories(o.check_dir);
+  nlohmann::json checked = nlohmann::json::array();
+  const std::size_t step = std::max<std::size_t>(1, views.size() / static_cast<std::size_t>(o.check_views));
+  for (std::size_t i = 0; i < views.size() && static_cast<int>(checked.size()) < o.check_views; i += step) {
+    cv::Mat undistorted;
+    cv::cvtColor(camcal::undistortView(frames[frame_of_view[i]].grey, result.camera, o.check_hfov_deg), undistorted,
+                 cv::COLOR_GRAY2BGR);
+    const std::string path = (fs::path(o.check_dir) / ("undistorted_" + std::to_string(checked.size()) + ".png")).string();
+    writePng(path, undistorted);
+    checked.push_back({{"image", views[i].name},
+                       {"undistorted", path},
+                       {"straightness_rms_px", camcal::straightnessRmsPx(views[i], board, o.square_m, result.camera, o.check_hfov_deg)}});
+  }
+  report["check"] = checked;
+}
+
+void runCalibrate(const CalibrateOptions& o) {
+  const camcal::BoardSize board = camcal::parseBoardSize(o.board, "--board");
+  if (!(o.square_m > 0.0 && std::isfinite(o.square_m))) throw InvalidInput("--square-m: must be finite and > 0");
+  if (o.every < 1) throw InvalidInput("--every: must be >= 1");
+  const std::vector<Frame> frames = readFrames(o.images, o.every);
+  std::vector<camcal::View> views;
+  std::vector<std::size_t> frame_of_view;
+  nlohmann::json without_board = nlohmann::json::array();
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    std::vector<cv::Point2f> corners = camcal::findChessboard(frames[i].grey, board);
+    if (corners.empty()) {
+      without_board.push_back(frames[i].name);
+      continue;
+    }
+    views.push_back({frames[i].name, std::move(corners)});
+    frame_of_view.push_back(i);
+  }
+  if (views.empty()) throw InvalidInput(o.images + ": no " + o.board + " board found in any of the " + std::to_string(frames.size()) + " image(s)");
+  sim::CameraIntrinsics like;
+  like.name = requireCameraName(o.name.empty() ? fs::path(o.output).stem().string() : o.name);
+  like.width = static_cast<unsigned>(frames.front().grey.cols);
+  like.height = static_cast<unsigned>(frames.front().grey.rows);
+  like.fov_deg = o.fov_deg;
+  like.rate_hz = o.rate_hz;
+  camcal::CalibrationResult result;
+  try {
+    result = camcal::calibrateFisheye(views, board, o.square_m, like, o.calibration);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(o.images + ": " + e.what());
+  }
+  result.camera.validate();
+  const std::array<double, 5>& k = result.camera.kb_coefficients;
+  nlohmann::json report = {{"px", result.camera.px}, {"py", result.camera.py}, {"u0", result.camera.u0},
+                           {"v0", result.camera.v0}, {"k", {k[0], k[1], k[2], k[3]}}, {"rms_px", result.rms_px},
+                           {"views_used", result.viewsUsed()}, {"views_rejected", result.viewsRejected()},
+                           {"images", frames.size()}, {"images_without_board", without_board},
+                           {"rounds", result.rounds}, {"max_corner_angle_deg", camcal::maxCornerAngleDeg(result, views)}};
+  nlohmann::json per_view = nlohmann::json::array();
+  for (const camcal::ViewResult& v : result.views) per_view.push_back({{"image", v.name}, {"rms_px", v.rms_px}, {"used", v.used}});
+  report["views"] = per_view;
+  if (result.rms_px > o.max_rms_px) {
+    printJson(report);
+    std::cerr << "vine: calibration failed: rms reprojection error " << result.rms_px << " px is above --max-rms-px "
+              << o.max_rms_px << "; nothing written" << std::endl;
+    throw CheckFailed{};
+  }
+  const std::string xml = o.xml.empty() ? withSuffix(o.output, ".xml") : o.xml;
+  const std::string coverage = o.coverage.empty() ? withSuffix(o.output, "_coverage.png") : o.coverage;
+  const std::string coverage_png = pngBytes(camcal::coveragePicture(result, views), coverage);
+  io::writeCameraXml(result.camera, xml + ".tmp");
+  fs::rename(xml + ".tmp", xml);
+  io::writeTextFileAtomically(coverage, coverage_png);
+  io::writeTextFileAtomically(
+      o.output, io::formatCameraYaml(result.camera, "Written by vine camera calibrate from " + o.images + " (" + o.board +
+                                                        " board, " + std::to_string(result.viewsUsed()) + " views, rms " +
+                                                        io::formatNumber(result.rms_px) + " px)."));
+  report["written"] = {o.output, xml, coverage};
+  if (!o.check_dir.empty()) writeCheckViews(o, board, frames, views, frame_of_view, result, report);
+  printJson(report);
+}
+
+// ---- synthesize --------------------------------------------------------------------------
+
+struct SynthesizeOptions {
+  std::string camera = "config/cameras/tip_fisheye_170.yaml", board = "9x6", out;
+  double square_m = 0.03, noise_dn = 1.0, max_angle_deg = 80.0;
+  int views = 24, samples = 8;
+  unsigned seed = 1;
+};
+
+struct BoardPose {
+  Eigen::Matrix3d R_CameraBoard;
+  Eigen::Vector3d p_CameraBoard_Camera;
+};
+
+/// Whether the whole board (its margin included, edges sampled) lies in the image, 4 px in.
+bool boardInImage(const sim::FisheyeCamera& camera, const sim::Chessboard& board, const BoardPose& pose) {
+  const std::vector<Eigen::Vector3d> outline = board.outline_Board();
+  for (std::size_t c = 0; c < outline.size(); ++c) {
+    for (int s = 0; s < 16; ++s) {
+      const Eigen::Vector3d p_Board = outline[c] + (outline[(c + 1) % 4] - outline[c]) * (s / 16.0);
+      Eigen::Vector2d uv;
+      if (!camera.project(pose.R_CameraBoard * p_Board + pose.p_CameraBoard_Camera, uv)) return false;
+      if (uv.x() < 4 || uv.y() < 4 || uv.x() > camera.intrinsics().width - 5.0 || uv.y() > camera.intrinsics().height - 5.0) return false;
+    }
+  }
+  return true;
+}
+
+/// View i of n: the board's centre spread over the field (equal area, golden-angle
+/// azimuths), facing the camera within 40 degrees, turned in its plane, at 0.6-1.1 board
+/// widths; pulled toward the axis until the whole board is in the image.
+BoardPose boardPose(int i, int n, const SynthesizeOptions& o, const sim::FisheyeCamera& camera, const sim::Chessboard& board,
+                    std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double width_m = (board.inner_cols + 1) * board.square_m;
+  double off_axis = o.max_angle_deg * kDeg * std::sqrt((i + 0.5) / n);
+  const double azimuth = i * 2.399963229728653;
+  const Eigen::Vector3d centre_Board((board.inner_cols - 1) * 0.5 * board.square_m, (board.inner_rows - 1) * 0.5 * board.square_m, 0);
+  for (int attempt = 0; attempt < 200; ++attempt, off_axis *= 0.97) {
+    const Eigen::Vector3d d(std::sin(off_axis) * std::cos(azimuth), std::sin(off_axis) * std::sin(azimuth), std::cos(off_axis));
+    const Eigen::Vector3d tilt_axis = d.unitOrthogonal();
+    const Eigen::Matrix3d R_tilt(Eigen::AngleAxisd((unit(rng) - 0.5) * 80.0 * kDeg,
+                                                   Eigen::AngleAxisd(unit(rng) * 2 * M_PI, d) * tilt_axis));
+    // Board z along the line of sight (its printed side toward the camera), turned in plane.
+    const Eigen::Matrix3d R_facing = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d).toRotationMatrix();
+    const Eigen::Matrix3d R_CameraBoard =
+        R_tilt * R_facing * Eigen::AngleAxisd((unit(rng) - 0.5) * 60.0 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const double distance_m = width_m * (0.6 + 0.5 * unit(rng));
+    const BoardPose pose{R_CameraBoard, distance_m * d - R_CameraBoard * centre_Board};
+    if (boardInImage(camera, board, pose)) return pose;
+  }
+  throw InvalidInput("--board/--square-m: no pose keeps the whole board in the image");
+}
+
+void runSynthesize(const SynthesizeOptions& o) {
+  const camcal::BoardSize size = camcal::parseBoardSize(o.board, "--board");
+  sim::Chessboard board;
+  board.inner_cols = size.cols;
+  board.inner_rows = size.rows;
+  board.square_m = o.square_m;
+  board.margin_m = 0.6 * o.square_m;
+  board.validate();
+  if (o.views < 1 || o.views > 1000) throw InvalidInput("--views: must be in 1..1000");
+  if (!(o.noise_dn >= 0.0)) throw InvalidInput("--noise-dn: must be >= 0");
+  const sim::FisheyeCamera camera(io::loadCamera(o.camera));
+  const sim::ChessboardRenderer renderer(camera, o.samples);
+  fs::create_directories(o.out);
+  std::mt19937 rng(o.seed);
+  std::normal_distribution<double> noise(0.0, o.noise_dn);
+  std::vector<std::uint8_t> grey;
+  nlohmann::json written = nlohmann::json::array();
+  for (int i = 0; i < o.views; ++i) {
+    const BoardPose pose = boardPose(i, o.views, o, camera, board, rng);
+    renderer.render(board, pose.R_CameraBoard, pose.p_CameraBoard_Camera, grey);
+    cv::Mat image(static_cast<int>(camera.intrinsics().height), static_cast<int>(camera.intrinsics().width), CV_8UC1, grey.data());
+    if (o.noise_dn > 0.0) {
+      for (std::uint8_t& p : grey) p = static_cast<std::uint8_t>(std::clamp(std::lround(p + noise(rng)), 0L, 255L));
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "view_%03d.png", i);
+    const std::string path = (fs::path(o.out) / name).string();
+    writePng(path, image);
+    written.push_back(path);
+  }
+  printJson({{"camera", o.camera}, {"board", o.board}, {"square_m", o.square_m}, {"views", written}});
+}
+
+// ---- capture -----------------------------------------------------------------------------
+
+struct CaptureOptions {
+  std::string device = "/dev/video0", board = "9x6", images;
+};
+
+void runCapture(const CaptureOptions& o) {
+  const camcal::BoardSize board = camcal::parseBoardSize(o.board, "--board");
+  if (!fs::exists(o.device)) throw InvalidInput(o.device + ": no such camera device");
+  vpImage<unsigned char> I;
+  vpV4l2Grabber grabber;
+  grabber.setDevice(o.device);
+  grabber.setScale(1);
+  try {
+    grabber.open(I);
+    grabber.acquire(I);
+  } catch (const vpException& e) {
+    throw InvalidInput(o.device + ": cannot open the camera: " + e.getMessage());
+  }
+  if (std::getenv("DISPLAY") == nullptr) throw InvalidInput("no X display for the capture window (DISPLAY is not set)");
+  fs::create_directories(o.images);
+  vpDisplayX display(I, 0, 0, "vine camera capture: space keeps a view, q quits");
+  int kept = 0;
+  for (bool running = true; running;) {
+    grabber.acquire(I);
+    const cv::Mat grey(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1, I.bitmap);
+    const std::vector<cv::Point2f> corners = camcal::findChessboard(grey, board);
+    vpDisplay::display(I);
+    for (const cv::Point2f& p : corners) vpDisplay::displayCross(I, vpImagePoint(p.y, p.x), 8, vpColor::green, 2);
+    vpDisplay::displayText(I, 15, 10, (corners.empty() ? "no board" : "board found") + std::string(": space keeps (") +
+                                          std::to_string(kept) + " kept), q quits", vpColor::red);
+    vpDisplay::flush(I);
+    std::string key;
+    if (vpDisplay::getKeyboardEvent(I, key, false)) {
+      if (key == "q" || key == "\x1b") running = false;
+      if ((key == " " || key == "k") && !corners.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "view_%03d.png", kept++);
+        writePng((fs::path(o.images) / name).string(), grey.clone());
+      }
+    }
+  }
+  printJson({{"device", o.device}, {"kept", kept}, {"images", o.images}});
+}
+
+void addCalibrate(CLI::App* camera) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* c = camera->add_subcommand("calibrate", "Fisheye (Kannala-Brandt) intrinsics from chessboard views");
+  c->add_option("--images", o->images, "Folder of images (.png, .jpg, ...) or a video file")->required();
+  c->add_option("--board", o->board, "Inner corners COLSxROWS, as OpenCV counts them")->required();
+  c->add_option("--square-m", o->square_m, "Side of a square [m]")->required();
+  c->add_option("--output", o->output, "Camera YAML to write (config/cameras format)")->required();
+  c->add_option("--xml", o->xml, "ViSP XML camera file to write (default: OUTPUT with .xml)");
+  c->add_option("--coverage", o->coverage, "Coverage picture PNG (default: OUTPUT_coverage.png)");
+  c->add_option("--name", o->name, "Camera name in the files (default: OUTPUT's stem)");
+  c->add_option("--fov-deg", o->fov_deg, "Field of view written to the YAML")->capture_default_str();
+  c->add_option("--rate-hz", o->rate_hz, "Frame rate written to the YAML")->capture_default_str();
+  c->add_option("--every", o->every, "Use every N-th frame of a video")->capture_default_str();
+  c->add_option("--min-views", o->calibration.min_views, "Fewest views with the board")->capture_default_str();
+  c->add_option("--reject-factor", o->calibration.reject_factor, "Drop views with error above FACTOR x median ...")
+      ->capture_default_str();
+  c->add_option("--reject-floor-px", o->calibration.reject_floor_px, "... and above this [px]")->capture_default_str();
+  c->add_option("--max-rms-px", o->max_rms_px, "Fail (exit 1, nothing written) above this rms error")->capture_default_str();
+  c->add_option("--check", o->check_dir, "Write undistorted (pinhole) views into this folder to look at");
+  c->add_option("--check-views", o->check_views, "How many views --check writes")->capture_default_str();
+  c->add_option("--check-hfov-deg", o->check_hfov_deg, "Horizontal field of the undistorted views")->capture_default_str();
+  c->callback([o] { runCalibrate(*o); });
+}
+
+void addSynthesize(CLI::App* camera) {
+  auto o = std::make_shared<SynthesizeOptions>();
+  CLI::App* s = camera->add_subcommand("synthesize", "Render chessboard views through a known camera (simulator)");
+  s->add_option("--camera", o->camera, "Camera YAML or ViSP XML")->capture_default_str();
+  s->add_option("--board", o->board, "Inner corners COLSxROWS")->capture_default_str();
+  s->add_option("--square-m", o->square_m, "Side of a square [m]")->capture_default_str();
+  s->add_option("--views", o->views, "Number of views")->capture_default_str();
+  s->add_option("--max-angle-deg", o->max_angle_deg, "Farthest board centre off the optical axis")->capture_default_str();
+  s->add_option("--samples", o->samples, "Samples per pixel side on edges (anti-aliasing)")->capture_default_str();
+  s->add_option("--noise-dn", o->noise_dn, "Gaussian pixel noise [DN]")->capture_default_str();
+  s->add_option("--seed", o->seed, "Random seed of the poses and noise")->capture_default_str();
+  s->add_option("--out", o->out, "Folder for view_NNN.png")->required();
+  s->callback([o] { runSynthesize(*o); });
+}
+
+void addCapture(CLI::App* camera) {
+  auto o = std::make_shared<CaptureOptions>();
+  CLI::App* c = camera->add_subcommand("capture", "Keep chessboard views from a live V4L2 camera (X display)");
+  c->add_option("--device", o->device, "V4L2 device")->capture_default_str();
+  c->add_option("--board", o->board, "Inner corners COLSxROWS")->capture_default_str();
+  c->add_option("--images", o->images, "Folder to save kept views into")->required();
+  c->callback([o] { runCapture(*o); });
+}
+
+}  // namespace
+
+void addCameraCommands(CLI::App& app) {
+  CLI::App* camera = app.add_subcommand("camera", "Tip camera: intrinsic calibration");
+  camera->require_subcommand(1);
+  addCalibrate(camera);
+  addSynthesize(camera);
+  addCapture(camera);
+}
+
+}  // namespace vine::cli
