@@ -36,6 +36,15 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_cli_tests SOURCES cli/cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_camera_calibrate_tests SOURCES cli/camera_calibrate_test.cpp
+    LIBS vine::io opencv_imgcodecs nlohmann_json::nlohmann_json)
+  target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+  add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp)
+  target_link_libraries(vine_camera_tests PRIVATE vine::camera_calibration vine::io opencv_calib3d GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_camera_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_camera_tests DISCOVERY_TIMEOUT 60)
+
   vine_cli_test(vine_hardware_check_tests SERIAL
     SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
     LIBS vine::nodes)

@@ -97,7 +97,7 @@ std::string requireCameraName(const std::string& name) {
 
 struct CalibrateOptions {
   std::string images, board = "9x6", output, xml, coverage, name, check_dir;
-  double square_m = 0.0, fov_deg = 170.0, rate_hz = 30.0, max_rms_px = 1.0, check_hfov_deg = 120.0;
+  double square_m = 0.0, fov_deg = 170.0, rate_hz = 30.0, max_rms_px = 1.0, check_hfov_deg = 140.0;
   int every = 15, check_views = 4;
   camcal::CalibrationOptions calibration;
 };
@@ -191,7 +191,7 @@ void runCalibrate(const CalibrateOptions& o) {
 
 struct SynthesizeOptions {
   std::string camera = "config/cameras/tip_fisheye_170.yaml", board = "9x6", out;
-  double square_m = 0.03, noise_dn = 1.0, max_angle_deg = 80.0;
+  double square_m = 0.03, noise_dn = 1.0, max_angle_deg = 88.0;
   int views = 24, samples = 8;
   unsigned seed = 1;
 };

@@ -191,8 +191,11 @@ cv::Mat coveragePicture(const CalibrationResult& result, const std::vector<View>
     const bool edge = angle_deg == half_fov_deg;
     cv::polylines(picture, ring, true, edge ? cv::Scalar(200, 200, 200) : cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
     if (!edge && !ring.empty()) {
-      cv::putText(picture, std::to_string(static_cast<int>(angle_deg)) + " deg", ring.front() + cv::Point(3, -3),
-                  cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+      const std::string label = std::to_string(static_cast<int>(angle_deg)) + " deg";
+      int baseline = 0;
+      const cv::Size text = cv::getTextSize(label, cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &baseline);
+      cv::putText(picture, label, ring.front() + cv::Point(-text.width - 3, -3), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                  cv::Scalar(150, 150, 150), 1, cv::LINE_AA);  // inside the ring, right of the centre
     }
   }
   for (int pass = 0; pass < 2; ++pass) {  // rejected first, used on top
