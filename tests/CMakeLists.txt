@@ -37,7 +37,7 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
   vine_cli_test(vine_camera_calibrate_tests SOURCES cli/camera_calibrate_test.cpp
-    LIBS vine::io opencv_imgcodecs nlohmann_json::nlohmann_json)
+    LIBS vine::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
   target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
   add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp)

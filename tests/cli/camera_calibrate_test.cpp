@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "support/run_command.hpp"
 #include "vine/io/camera_yaml.hpp"
@@ -136,6 +138,37 @@ TEST_F(CameraCalibrate, DropsAViewTakenWithAnotherLens) {
   EXPECT_NE(last.at("image").get<std::string>().find("z_other_lens.png"), std::string::npos);
   EXPECT_FALSE(last.at("used").get<bool>());
   EXPECT_LT(j.at("rms_px").get<double>(), 0.2);
+}
+
+TEST_F(CameraCalibrate, ReadsEveryNthFrameOfAVideo) {
+  const std::string dir = testing::makeTemporaryDirectory("camera_video");
+  {
+    cv::VideoWriter video(dir + "/views.avi", cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                          cv::Size(640, 480), true);
+    ASSERT_TRUE(video.isOpened());
+    for (int i = 0; i < 20; ++i) {
+      cv::Mat bgr;
+      cv::cvtColor(cv::imread(view(i), cv::IMREAD_GRAYSCALE), bgr, cv::COLOR_GRAY2BGR);
+      for (int repeat = 0; repeat < 3; ++repeat) video.write(bgr);  // frames 3i, 3i + 1, 3i + 2
+    }
+  }
+  const testing::CommandResult r = calibrate(dir + "/views.avi", dir + "/cam.yaml", " --every 3");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("images").get<int>(), 20);
+  EXPECT_EQ(j.at("views_used").get<int>(), 20);
+  EXPECT_NE(j.at("views")[1].at("image").get<std::string>().find("views.avi#3"), std::string::npos);
+  EXPECT_LT(j.at("rms_px").get<double>(), 0.2);
+  EXPECT_NEAR(io::loadCameraYaml(dir + "/cam.yaml").px / io::loadCameraYaml(kTrueCamera).px, 1.0, 0.005);
+}
+
+TEST_F(CameraCalibrate, FailsAboveTheRmsLimitWritingNothing) {
+  const std::string out = testing::makeTemporaryDirectory("camera_rms_limit") + "/cam.yaml";
+  const testing::CommandResult r = calibrate(views_, out, " --max-rms-px 0.001");
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_NE(r.err.find("is above --max-rms-px 0.001; nothing written"), std::string::npos) << r.err;
+  EXPECT_FALSE(testing::fileExists(out));
+  EXPECT_FALSE(testing::fileExists(fs::path(out).replace_extension(".xml").string()));
 }
 
 TEST_F(CameraCalibrate, RefusesTooFewViewsNoBoardAndUnreadableImagesWritingNothing) {
