@@ -38,26 +38,23 @@ TEST(FisheyeMapping, OpenCvAndVispProjectEveryPointAlike) {
     const double t = angle(rng), a = azimuth(rng), z = depth(rng);
     points.emplace_back(z * std::tan(t) * std::cos(a), z * std::tan(t) * std::sin(a), z);
   }
-  std::vector<cv::Point2d> projected;
-  cv::fisheye::projectPoints(points, projected, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv_camera.K, cv_camera.D);
-  double worst = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    double u = 0, v = 0;
-    vpMeterPixelConversion::convertPoint(visp, points[i].x / points[i].z, points[i].y / points[i].z, u, v);
-    worst = std::max(worst, std::hypot(u - projected[i].x, v - projected[i].y));
-  }
-  EXPECT_LT(worst, 1e-9);
+  // Largest distance between OpenCV's projection with `opencv` and ViSP's with `visp`.
+  const auto largestDifferencePx = [&](const OpenCvFisheye& opencv) {
+    std::vector<cv::Point2d> projected;
+    cv::fisheye::projectPoints(points, projected, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), opencv.K, opencv.D);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      double u = 0, v = 0;
+      vpMeterPixelConversion::convertPoint(visp, points[i].x / points[i].z, points[i].y / points[i].z, u, v);
+      worst = std::max(worst, std::hypot(u - projected[i].x, v - projected[i].y));
+    }
+    return worst;
+  };
+  EXPECT_LT(largestDifferencePx(cv_camera), 1e-9);
   // And a swapped order would not pass: k1 <-> k2 moves points by pixels.
   OpenCvFisheye swapped = cv_camera;
   std::swap(swapped.D[0], swapped.D[1]);
-  cv::fisheye::projectPoints(points, projected, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), swapped.K, swapped.D);
-  double largest_swapped = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    double u = 0, v = 0;
-    vpMeterPixelConversion::convertPoint(visp, points[i].x / points[i].z, points[i].y / points[i].z, u, v);
-    largest_swapped = std::max(largest_swapped, std::hypot(u - projected[i].x, v - projected[i].y));
-  }
-  EXPECT_GT(largest_swapped, 1.0);
+  EXPECT_GT(largestDifferencePx(swapped), 1.0);
 
   const sim::CameraIntrinsics back = fromOpenCv(cv_camera, camera);
   EXPECT_EQ(back.px, camera.px);
