@@ -29,6 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kCoverageSlackDeg = 15.0;  // warn when corners stop this far inside the field's edge
 
 struct Frame {
   std::string name;
@@ -157,12 +158,18 @@ void runCalibrate(const CalibrateOptions& o) {
     throw InvalidInput(o.images + ": " + e.what());
   }
   result.camera.validate();
+  const double reach_deg = camcal::maxCornerAngleDeg(result, views);
   const std::array<double, 5>& k = result.camera.kb_coefficients;
   nlohmann::json report = {{"px", result.camera.px}, {"py", result.camera.py}, {"u0", result.camera.u0},
                            {"v0", result.camera.v0}, {"k", {k[0], k[1], k[2], k[3]}}, {"rms_px", result.rms_px},
                            {"views_used", result.viewsUsed()}, {"views_rejected", result.viewsRejected()},
                            {"images", frames.size()}, {"images_without_board", without_board},
-                           {"rounds", result.rounds}, {"max_corner_angle_deg", camcal::maxCornerAngleDeg(result, views)}};
+                           {"rounds", result.rounds}, {"max_corner_angle_deg", reach_deg}};
+  if (reach_deg < 0.5 * o.fov_deg - kCoverageSlackDeg) {
+    std::cerr << "vine: warning: corners reach only " << reach_deg << " deg off axis of the " << 0.5 * o.fov_deg
+              << " deg half field: beyond that the model is extrapolated; add views near the edge (see the coverage picture)"
+              << std::endl;
+  }
   nlohmann::json per_view = nlohmann::json::array();
   for (const camcal::ViewResult& v : result.views) per_view.push_back({{"image", v.name}, {"rms_px", v.rms_px}, {"used", v.used}});
   report["views"] = per_view;

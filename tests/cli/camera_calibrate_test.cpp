@@ -162,6 +162,17 @@ TEST_F(CameraCalibrate, ReadsEveryNthFrameOfAVideo) {
   EXPECT_NEAR(io::loadCameraYaml(dir + "/cam.yaml").px / io::loadCameraYaml(kTrueCamera).px, 1.0, 0.005);
 }
 
+TEST_F(CameraCalibrate, WarnsWhenTheCornersMissTheOuterField) {
+  const std::string dir = testing::makeTemporaryDirectory("camera_central");
+  ASSERT_EQ(testing::runCommand(kCli + " camera synthesize --camera " + kTrueCamera + kBoard +
+                                " --views 8 --max-angle-deg 25 --out " + dir + "/views").exit_status, 0);
+  const testing::CommandResult r = calibrate(dir + "/views", dir + "/cam.yaml");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_LT(nlohmann::json::parse(r.out).at("max_corner_angle_deg").get<double>(), 70.0);
+  EXPECT_NE(r.err.find("of the 85 deg half field: beyond that the model is extrapolated"), std::string::npos) << r.err;
+  EXPECT_EQ(calibrate(views_, dir + "/all.yaml").err.find("warning"), std::string::npos);
+}
+
 TEST_F(CameraCalibrate, FailsAboveTheRmsLimitWritingNothing) {
   const std::string out = testing::makeTemporaryDirectory("camera_rms_limit") + "/cam.yaml";
   const testing::CommandResult r = calibrate(views_, out, " --max-rms-px 0.001");
