@@ -127,58 +127,40 @@ void writeCheckViews(const CalibrateOptions& o, const camcal::BoardSize& board, 
   report["check"] = checked;
 }
 
-void runCalibrate(const CalibrateOptions& o) {
-  const camcal::BoardSize board = camcal::parseBoardSize(o.board, "--board");
-  if (!(o.square_m > 0.0 && std::isfinite(o.square_m))) throw InvalidInput("--square-m: must be finite and > 0");
-  if (o.every < 1) throw InvalidInput("--every: must be >= 1");
-  const std::vector<Frame> frames = readFrames(o.images, o.every);
+struct DetectedViews {
   std::vector<camcal::View> views;
-  std::vector<std::size_t> frame_of_view;
+  std::vector<std::size_t> frame_of_view;  // index into the frames
   nlohmann::json without_board = nlohmann::json::array();
+};
+
+DetectedViews detectViews(const std::vector<Frame>& frames, const camcal::BoardSize& board) {
+  DetectedViews d;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     std::vector<cv::Point2f> corners = camcal::findChessboard(frames[i].grey, board);
     if (corners.empty()) {
-      without_board.push_back(frames[i].name);
+      d.without_board.push_back(frames[i].name);
       continue;
     }
-    views.push_back({frames[i].name, std::move(corners)});
-    frame_of_view.push_back(i);
+    d.views.push_back({frames[i].name, std::move(corners)});
+    d.frame_of_view.push_back(i);
   }
-  if (views.empty()) throw InvalidInput(o.images + ": no " + o.board + " board found in any of the " + std::to_string(frames.size()) + " image(s)");
-  sim::CameraIntrinsics like;
-  like.name = requireCameraName(o.name.empty() ? fs::path(o.output).stem().string() : o.name);
-  like.width = static_cast<unsigned>(frames.front().grey.cols);
-  like.height = static_cast<unsigned>(frames.front().grey.rows);
-  like.fov_deg = o.fov_deg;
-  like.rate_hz = o.rate_hz;
-  camcal::CalibrationResult result;
-  try {
-    result = camcal::calibrateFisheye(views, board, o.square_m, like, o.calibration);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(o.images + ": " + e.what());
-  }
-  result.camera.validate();
-  const double reach_deg = camcal::maxCornerAngleDeg(result, views);
+  return d;
+}
+
+nlohmann::json calibrationReport(const camcal::CalibrationResult& result, const DetectedViews& detected, std::size_t images,
+                                 double reach_deg) {
   const std::array<double, 5>& k = result.camera.kb_coefficients;
-  nlohmann::json report = {{"px", result.camera.px}, {"py", result.camera.py}, {"u0", result.camera.u0},
-                           {"v0", result.camera.v0}, {"k", {k[0], k[1], k[2], k[3]}}, {"rms_px", result.rms_px},
-                           {"views_used", result.viewsUsed()}, {"views_rejected", result.viewsRejected()},
-                           {"images", frames.size()}, {"images_without_board", without_board},
-                           {"rounds", result.rounds}, {"max_corner_angle_deg", reach_deg}};
-  if (reach_deg < 0.5 * o.fov_deg - kCoverageSlackDeg) {
-    std::cerr << "vine: warning: corners reach only " << reach_deg << " deg off axis of the " << 0.5 * o.fov_deg
-              << " deg half field: beyond that the model is extrapolated; add views near the edge (see the coverage picture)"
-              << std::endl;
-  }
   nlohmann::json per_view = nlohmann::json::array();
   for (const camcal::ViewResult& v : result.views) per_view.push_back({{"image", v.name}, {"rms_px", v.rms_px}, {"used", v.used}});
-  report["views"] = per_view;
-  if (result.rms_px > o.max_rms_px) {
-    printJson(report);
-    std::cerr << "vine: calibration failed: rms reprojection error " << result.rms_px << " px is above --max-rms-px "
-              << o.max_rms_px << "; nothing written" << std::endl;
-    throw CheckFailed{};
-  }
+  return {{"px", result.camera.px}, {"py", result.camera.py}, {"u0", result.camera.u0}, {"v0", result.camera.v0},
+          {"k", {k[0], k[1], k[2], k[3]}}, {"rms_px", result.rms_px}, {"views_used", result.viewsUsed()},
+          {"views_rejected", result.viewsRejected()}, {"images", images}, {"images_without_board", detected.without_board},
+          {"rounds", result.rounds}, {"max_corner_angle_deg", reach_deg}, {"views", per_view}};
+}
+
+/// The ViSP XML file, the coverage picture and the camera YAML (last), each replaced whole.
+nlohmann::json writeCalibrationFiles(const CalibrateOptions& o, const camcal::CalibrationResult& result,
+                                     const std::vector<camcal::View>& views) {
   const std::string xml = o.xml.empty() ? withSuffix(o.output, ".xml") : o.xml;
   const std::string coverage = o.coverage.empty() ? withSuffix(o.output, "_coverage.png") : o.coverage;
   const std::string coverage_png = pngBytes(camcal::coveragePicture(result, views), coverage);
@@ -189,8 +171,50 @@ void runCalibrate(const CalibrateOptions& o) {
       o.output, io::formatCameraYaml(result.camera, "Written by vine camera calibrate from " + o.images + " (" + o.board +
                                                         " board, " + std::to_string(result.viewsUsed()) + " views, rms " +
                                                         io::formatNumber(result.rms_px) + " px)."));
-  report["written"] = {o.output, xml, coverage};
-  if (!o.check_dir.empty()) writeCheckViews(o, board, frames, views, frame_of_view, result, report);
+  return {o.output, xml, coverage};
+}
+
+sim::CameraIntrinsics cameraLike(const CalibrateOptions& o, const cv::Mat& image) {
+  sim::CameraIntrinsics like;
+  like.name = requireCameraName(o.name.empty() ? fs::path(o.output).stem().string() : o.name);
+  like.width = static_cast<unsigned>(image.cols);
+  like.height = static_cast<unsigned>(image.rows);
+  like.fov_deg = o.fov_deg;
+  like.rate_hz = o.rate_hz;
+  return like;
+}
+
+void runCalibrate(const CalibrateOptions& o) {
+  const camcal::BoardSize board = camcal::parseBoardSize(o.board, "--board");
+  if (!(o.square_m > 0.0 && std::isfinite(o.square_m))) throw InvalidInput("--square-m: must be finite and > 0");
+  if (o.every < 1) throw InvalidInput("--every: must be >= 1");
+  const std::vector<Frame> frames = readFrames(o.images, o.every);
+  const DetectedViews detected = detectViews(frames, board);
+  if (detected.views.empty()) {
+    throw InvalidInput(o.images + ": no " + o.board + " board found in any of the " + std::to_string(frames.size()) + " image(s)");
+  }
+  camcal::CalibrationResult result;
+  try {
+    result = camcal::calibrateFisheye(detected.views, board, o.square_m, cameraLike(o, frames.front().grey), o.calibration);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(o.images + ": " + e.what());
+  }
+  result.camera.validate();
+  const double reach_deg = camcal::maxCornerAngleDeg(result, detected.views);
+  nlohmann::json report = calibrationReport(result, detected, frames.size(), reach_deg);
+  if (reach_deg < 0.5 * o.fov_deg - kCoverageSlackDeg) {
+    std::cerr << "vine: warning: corners reach only " << reach_deg << " deg off axis of the " << 0.5 * o.fov_deg
+              << " deg half field: beyond that the model is extrapolated; add views near the edge (see the coverage picture)"
+              << std::endl;
+  }
+  if (result.rms_px > o.max_rms_px) {
+    printJson(report);
+    std::cerr << "vine: calibration failed: rms reprojection error " << result.rms_px << " px is above --max-rms-px "
+              << o.max_rms_px << "; nothing written" << std::endl;
+    throw CheckFailed{};
+  }
+  report["written"] = writeCalibrationFiles(o, result, detected.views);
+  if (!o.check_dir.empty()) writeCheckViews(o, board, frames, detected.views, detected.frame_of_view, result, report);
   printJson(report);
 }
 
