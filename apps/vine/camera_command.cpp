@@ -274,6 +274,7 @@ BoardPose boardPose(int i, int n, const SynthesizeOptions& o, const sim::Fisheye
 
 void runSynthesize(const SynthesizeOptions& o) {
   const camcal::BoardSize size = camcal::parseBoardSize(o.board, "--board");
+  if (!(o.square_m > 0.0 && std::isfinite(o.square_m))) throw InvalidInput("--square-m: must be finite and > 0");
   sim::Chessboard board;
   board.inner_cols = size.cols;
   board.inner_rows = size.rows;
@@ -281,6 +282,7 @@ void runSynthesize(const SynthesizeOptions& o) {
   board.margin_m = 0.6 * o.square_m;
   board.validate();
   if (o.views < 1 || o.views > 1000) throw InvalidInput("--views: must be in 1..1000");
+  if (o.samples < 1 || o.samples > 64) throw InvalidInput("--samples: must be in 1..64");
   if (!(o.noise_dn >= 0.0)) throw InvalidInput("--noise-dn: must be >= 0");
   const sim::FisheyeCamera camera(io::loadCamera(o.camera));
   const sim::ChessboardRenderer renderer(camera, o.samples);

@@ -114,6 +114,26 @@ TEST(ChessboardView, SquaresMarginAndBackground) {
   EXPECT_THROW(sim::ChessboardRenderer(sim::FisheyeCamera(sim::CameraIntrinsics{}), 0), InvalidInput);
 }
 
+TEST(CameraYaml, FormattedCameraReadsBackExactly) {
+  sim::CameraIntrinsics c = strongFisheye();
+  c.name = "calibrated_tip";
+  c.fov_deg = 160.0;
+  c.rate_hz = 25.0;
+  const std::string text = io::formatCameraYaml(c, "line one\nline two");
+  EXPECT_EQ(text.rfind("# line one\n# line two\n", 0), 0u) << text;
+  const sim::CameraIntrinsics back = io::parseCameraYaml(text, "calibrated.yaml", ".");
+  EXPECT_EQ(back.name, c.name);
+  EXPECT_EQ(back.width, c.width);
+  EXPECT_EQ(back.height, c.height);
+  EXPECT_EQ(back.px, c.px);
+  EXPECT_EQ(back.py, c.py);
+  EXPECT_EQ(back.u0, c.u0);
+  EXPECT_EQ(back.v0, c.v0);
+  EXPECT_EQ(back.kb_coefficients, c.kb_coefficients);
+  EXPECT_EQ(back.fov_deg, c.fov_deg);
+  EXPECT_EQ(back.rate_hz, c.rate_hz);
+}
+
 TEST(BoardSize, ParsesInnerCornerCounts) {
   const BoardSize b = parseBoardSize("9x6", "--board");
   EXPECT_EQ(b.cols, 9);

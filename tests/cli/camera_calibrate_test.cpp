@@ -220,6 +220,28 @@ TEST(CameraCapture, AMissingDeviceIsAClearError) {
   EXPECT_EQ(r.exit_status, 2);
   EXPECT_NE(r.err.find("/dev/vine_no_camera: no such camera device"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir + "/kept"));
+  // A device that is not a V4L2 camera.
+  const testing::CommandResult not_camera =
+      testing::runCommand(kCli + " camera capture --device /dev/null --board 9x6 --images " + dir + "/kept");
+  EXPECT_EQ(not_camera.exit_status, 2);
+  EXPECT_NE(not_camera.err.find("/dev/null: cannot open the camera"), std::string::npos) << not_camera.err;
+  EXPECT_FALSE(fs::exists(dir + "/kept"));
+}
+
+TEST(CameraSynthesize, RefusesBadOptions) {
+  const std::string dir = testing::makeTemporaryDirectory("camera_synth_bad");
+  const std::string base = kCli + " camera synthesize --camera " + kTrueCamera + " --out " + dir + "/views";
+  for (const auto& [option, message] : std::vector<std::pair<std::string, std::string>>{
+           {" --views 0", "--views: must be in 1..1000"},
+           {" --samples 0", "--samples: must be in 1..64"},
+           {" --noise-dn -1", "--noise-dn: must be >= 0"},
+           {" --square-m 0", "--square-m: must be finite and > 0"},
+           {" --board 1x6", "--board: '1x6': each count of inner corners must be in 3..64"}}) {
+    const testing::CommandResult r = testing::runCommand(base + option);
+    EXPECT_EQ(r.exit_status, 2) << option;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/views"));
 }
 
 TEST(CameraCommands, HaveHelp) {
