@@ -19,7 +19,7 @@ gtest_discover_tests(vine_unit_tests DISCOVERY_TIMEOUT 60)
 if(VINE_BUILD_APPS)
   # A test executable that runs the `vine` tool as a user would (VINE_CLI, VINE_SOURCE_DIR).
   function(vine_cli_test name)
-    cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS" ${ARGN})
+    cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE vine_test_support ${ARG_LIBS} GTest::gtest_main vine_warnings)
@@ -27,7 +27,10 @@ if(VINE_BUILD_APPS)
       VINE_CLI="$<TARGET_FILE:vine_cli>" VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(${name} vine_cli)
     if(ARG_SERIAL)
-      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+      list(APPEND ARG_PROPERTIES RUN_SERIAL TRUE)
+    endif()
+    if(ARG_PROPERTIES)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
     else()
       gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
     endif()
@@ -36,9 +39,18 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_cli_tests SOURCES cli/cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
+  # The chessboard views the camera calibration tests share, rendered once per ctest run
+  # (the tests render them themselves when run outside ctest).
+  set(camera_views ${CMAKE_CURRENT_BINARY_DIR}/camera_views)
+  add_test(NAME camera_views_synthesize
+    COMMAND vine_cli camera synthesize --camera ${PROJECT_SOURCE_DIR}/config/cameras/tip_fisheye_170.yaml
+            --board 9x6 --square-m 0.03 --views 20 --seed 3 --out ${camera_views})
+  set_tests_properties(camera_views_synthesize PROPERTIES FIXTURES_SETUP camera_views)
   vine_cli_test(vine_camera_calibrate_tests SOURCES cli/camera_calibrate_test.cpp
-    LIBS vine::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
+    LIBS vine::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json
+    PROPERTIES FIXTURES_REQUIRED camera_views)
   target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(vine_camera_calibrate_tests PRIVATE VINE_CAMERA_VIEWS="${camera_views}")
 
   add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp)
   target_link_libraries(vine_camera_tests PRIVATE vine::camera_calibration vine::io opencv_calib3d GTest::gtest_main vine_warnings)

@@ -27,11 +27,13 @@ const std::string kCli = VINE_CLI;
 const std::string kTrueCamera = std::string(VINE_SOURCE_DIR) + "/config/cameras/tip_fisheye_170.yaml";
 const std::string kBoard = " --board 9x6 --square-m 0.03";
 
-/// Views rendered once for the whole suite.
+/// 20 views through the true camera: ctest's fixture camera_views_synthesize renders them
+/// once (tests/CMakeLists.txt, the same command); run alone, the suite renders them here.
 class CameraCalibrate : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    views_ = testing::makeTemporaryDirectory("camera_views");
+    views_ = VINE_CAMERA_VIEWS;
+    if (testing::fileExists(view(19))) return;
     const testing::CommandResult r = testing::runCommand(kCli + " camera synthesize --camera " + kTrueCamera + kBoard +
                                                          " --views 20 --seed 3 --out " + views_);
     ASSERT_EQ(r.exit_status, 0) << r.err;
