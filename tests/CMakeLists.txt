@@ -64,8 +64,13 @@ if(VINE_BUILD_APPS)
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
-  add_executable(vine_tracker_tests nodes/tracker_node_test.cpp)
-  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node GTest::gtest_main vine_warnings)
+  # Trackers, frame sources and the tracker node, on simulator-rendered frames.
+  add_executable(vine_tracker_tests nodes/tracker_node_test.cpp nodes/feature_tracker_test.cpp
+    nodes/frame_source_test.cpp)
+  target_include_directories(vine_tracker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)

@@ -22,16 +22,27 @@ BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options) 
 std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image) {
   const cv::Mat grey(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
                      const_cast<unsigned char*>(image.bitmap));
-  cv::Mat bright, labels, stats, centroids;
-  cv::threshold(grey, bright, options_.min_grey_level - 1, 255, cv::THRESH_BINARY);
-  const int n = cv::connectedComponentsWithStats(bright, labels, stats, centroids, 8, CV_32S);
+  cv::threshold(grey, bright_, options_.min_grey_level - 1, 255, cv::THRESH_BINARY);
+  const int n = cv::connectedComponentsWithStats(bright_, labels_, stats_, centroids_, 8, CV_32S);
   int best = -1;
+  double best_score = 0.0;  // area, or minus the distance to the designation
   for (int label = 1; label < n; ++label) {
-    if (stats.at<int>(label, cv::CC_STAT_AREA) < options_.min_area_px) continue;
-    if (best < 0 || stats.at<int>(label, cv::CC_STAT_AREA) > stats.at<int>(best, cv::CC_STAT_AREA)) best = label;
+    const int area = stats_.at<int>(label, cv::CC_STAT_AREA);
+    if (area < options_.min_area_px) continue;
+    double score = area;
+    if (designated_uv_px_) {
+      const Eigen::Vector2d c(centroids_.at<double>(label, 0), centroids_.at<double>(label, 1));
+      const double distance = (c - *designated_uv_px_).norm();
+      if (distance > designation_radius_px_) continue;
+      score = -distance;
+    }
+    if (best < 0 || score > best_score) {
+      best = label;
+      best_score = score;
+    }
   }
   if (best < 0) return std::nullopt;
-  const vpImagePoint seed(centroids.at<double>(best, 1), centroids.at<double>(best, 0));  // (i = v, j = u)
+  const vpImagePoint seed(centroids_.at<double>(best, 1), centroids_.at<double>(best, 0));  // (i = v, j = u)
   try {
     dot_.initTracking(image, seed);
   } catch (const vpException&) {
@@ -41,6 +52,12 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
   ++acquisitions_;
   last_uv_px_ = Eigen::Vector2d(dot_.getCog().get_u(), dot_.getCog().get_v());
   return last_uv_px_;
+}
+
+void BlobTracker::designate(const Eigen::Vector2d& uv_px, double radius_px) {
+  designated_uv_px_ = uv_px;
+  designation_radius_px_ = radius_px;
+  tracking_ = false;
 }
 
 std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& image) {

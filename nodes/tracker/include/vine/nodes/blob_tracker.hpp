@@ -2,9 +2,12 @@
 // The target light (or any bright blob) in the tip camera, tracked with ViSP's vpDot2
 // (moments of a connected region of similar grey level). Acquisition, and re-acquisition
 // after a loss, take the largest connected region above `min_grey_level` (OpenCV connected
-// components), which is where vpDot2 is initialised.
+// components), which is where vpDot2 is initialised; with a designation, the region whose
+// centre is nearest the designated pixel (within `designation_radius_px`).
 #include <visp3/blob/vpDot2.h>
 #include <visp3/core/vpImage.h>
+
+#include <opencv2/core.hpp>
 
 #include <Eigen/Core>
 #include <optional>
@@ -26,6 +29,8 @@ class BlobTracker {
   bool tracking() const { return tracking_; }
   int acquisitions() const { return acquisitions_; }
   void reset() { tracking_ = false; }
+  /// Acquire (now and after every loss) the bright region nearest `uv_px` within radius_px.
+  void designate(const Eigen::Vector2d& uv_px, double radius_px);
 
  private:
   std::optional<Eigen::Vector2d> acquire(const vpImage<unsigned char>& image);
@@ -34,6 +39,9 @@ class BlobTracker {
   bool tracking_ = false;
   Eigen::Vector2d last_uv_px_ = Eigen::Vector2d::Zero();
   int acquisitions_ = 0;
+  std::optional<Eigen::Vector2d> designated_uv_px_;
+  double designation_radius_px_ = 0.0;
+  cv::Mat bright_, labels_, stats_, centroids_;  // acquisition buffers, reused
 };
 
 }  // namespace vine::nodes

@@ -1,44 +1,66 @@
 #pragma once
-// The tracker process: camera frames in (VINE_CAMERA), the tracked target out (VINE_FEATURE)
-// in undistorted normalised and pixel coordinates, stamped with the frame's utime. Loss is
-// reported (valid = false) and the target re-acquired on a later frame.
+// The tracker process's node: frames from a FrameSource (default: VINE_CAMERA), one
+// FeatureTracker (dot, klt or template: feature_tracker.hpp), the tracked target out on
+// VINE_FEATURE in undistorted normalised and pixel coordinates, stamped with the frame's
+// utime, one feature per frame. Loss is reported (valid = false) and the target
+// re-acquired on a later frame. Designations: a pixel designation_t on VINE_DESIGNATION
+// (or designate(), from a click or the config) moves the tracker there; an object
+// designation relabels the current track with its target id.
 #include <visp3/core/vpCameraParameters.h>
 
+#include <memory>
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
-#include "vine/nodes/blob_tracker.hpp"
+#include "vine/nodes/feature_tracker.hpp"
+#include "vine/nodes/frame_source.hpp"
 
 namespace vine::nodes {
 
 struct TrackerNodeOptions {
-  BlobTrackerOptions blob;
+  FeatureTrackerOptions tracker;
   int target_id = 0;
+  std::optional<Designation> designation;  // from the config (--designate U,V)
 };
 
 class TrackerNode {
  public:
+  /// Frames from VINE_CAMERA on `bus`.
   TrackerNode(const TrackerNodeOptions& options, const vpCameraParameters& camera, bus::MessageBus& bus);
-  /// Tracks the newest frame received since the last step (older ones are skipped).
-  void step(std::int64_t now_us);
-  /// Tracks one frame directly (video-file and image-sequence sources).
-  void processFrame(const vpImage<unsigned char>& image, std::int64_t frame_utime_us, std::int64_t now_us);
-  const bus::ChannelCounters& cameraCounters() const { return frames_.counters(); }
+  /// Frames from `source` (a file or a camera); VINE_DESIGNATION still from `bus`.
+  TrackerNode(const TrackerNodeOptions& options, const vpCameraParameters& camera, bus::MessageBus& bus,
+              std::unique_ptr<FrameSource> source);
+  /// Tracks the newest frame the source has due at now (older LCM frames are skipped).
+  /// True when a frame was tracked (and a feature published).
+  bool step(std::int64_t now_us);
+  /// Tracks one frame directly.
+  const vine_lcm::image_feature_t& processFrame(const vpImage<unsigned char>& image, std::int64_t frame_utime_us,
+                                                std::int64_t now_us);
+  /// Track this pixel (a click) from the next frame on, as target `target_id`.
+  void designate(const Designation& designation, int target_id);
+
+  const bus::ChannelCounters& cameraCounters() const { return source_->counters(); }
+  const bus::ChannelCounters& designationCounters() const { return designations_.counters(); }
   std::int64_t published() const { return sequence_; }
-  const BlobTracker& tracker() const { return tracker_; }
+  const FeatureTracker& tracker() const { return *tracker_; }
+  const FrameSource& source() const { return *source_; }
+  /// The last frame tracked and its feature (for a display).
+  const vpImage<unsigned char>& lastImage() const { return grey_; }
+  const vine_lcm::image_feature_t& lastFeature() const { return feature_; }
 
  private:
+  void onDesignation(const vine_lcm::designation_t& d);
+
   TrackerNodeOptions options_;
   vpCameraParameters camera_;
   bus::MessageBus& bus_;
-  BlobTracker tracker_;
-  std::optional<vine_lcm::camera_image_t> pending_;
+  std::unique_ptr<FeatureTracker> tracker_;
+  std::unique_ptr<FrameSource> source_;
   vpImage<unsigned char> grey_;
+  vine_lcm::image_feature_t feature_{};
+  int target_id_ = 0;
   std::int64_t sequence_ = 0;
-  bus::Subscription<vine_lcm::camera_image_t> frames_;
+  bus::Subscription<vine_lcm::designation_t> designations_;
 };
-
-/// camera_image_t (grey or BGR) into a grey ViSP image (reusing `out`'s storage).
-void toGreyImage(const vine_lcm::camera_image_t& frame, vpImage<unsigned char>& out);
 
 }  // namespace vine::nodes

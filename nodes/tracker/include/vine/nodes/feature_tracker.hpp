@@ -1,0 +1,92 @@
+#pragma once
+// One interface for the trackers that turn a grey camera frame into the target's pixel:
+//
+//   dot       vpDot2 on a light or bright blob (blob_tracker.hpp); acquires the bright region
+//             nearest the designation (or the largest one without a designation).
+//   klt       vpKltOpencv (pyramidal Lucas-Kanade) on corners inside the designated box; the
+//             target moves with the median displacement of the surviving points. Lost when
+//             fewer than min_points_fraction of the points survive.
+//   template  vpTemplateTrackerSSDInverseCompositional with a translation warp on the
+//             designated box. Lost when the RMS grey residual between the reference patch
+//             and the tracked one exceeds max_residual_grey, or the box leaves the image.
+//
+// A designation (pixel and box) comes from a click, an LCM designation_t or the config.
+// KLT and template keep the designated patch and, once lost, re-acquire by normalised
+// cross-correlation template matching (cv::matchTemplate) over the whole frame: a match
+// scoring at least min_match_score restarts tracking there. Frames are borrowed, never
+// copied; per-frame work reuses the trackers' buffers.
+#include <visp3/core/vpImage.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "vine/nodes/blob_tracker.hpp"
+
+namespace vine::nodes {
+
+enum class TrackerKind { kDot, kKlt, kTemplate };
+
+/// "dot" | "klt" | "template"; vine::InvalidInput naming the value otherwise.
+TrackerKind parseTrackerKind(const std::string& text);
+const char* trackerKindName(TrackerKind kind);
+
+/// What to track: a pixel and the side of the square box around it (klt, template).
+struct Designation {
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();
+  int box_px = 48;
+};
+
+struct KltOptions {
+  int max_points = 60;
+  int window_px = 11;
+  int pyramid_levels = 3;
+  double quality = 0.01;            // corner quality relative to the best corner
+  double min_distance_px = 4.0;
+  double min_points_fraction = 0.3;  // fewer survivors than this share of the start: lost
+  int min_points = 4;
+  double min_patch_score = 0.5;      // NCC of the designated patch at the track: below, lost
+  void validate() const;
+};
+
+struct TemplateOptions {
+  double max_residual_grey = 30.0;  // RMS of reference - tracked patch [grey levels]
+  int max_iterations = 30;
+  int pyramid_levels = 2;
+  void validate() const;
+};
+
+struct FeatureTrackerOptions {
+  TrackerKind kind = TrackerKind::kDot;
+  BlobTrackerOptions blob;
+  KltOptions klt;
+  TemplateOptions templ;
+  double min_match_score = 0.8;     // re-acquisition: normalised cross-correlation in [-1, 1]
+  int default_box_px = 48;
+  void validate() const;            // vine::InvalidInput naming the field
+};
+
+struct TrackedPoint {
+  Eigen::Vector2d uv_px = Eigen::Vector2d::Zero();
+  double quality = 1.0;             // in [0, 1]
+};
+
+class FeatureTracker {
+ public:
+  virtual ~FeatureTracker() = default;
+  /// Track this designation from the next frame on (replaces any earlier one).
+  virtual void designate(const Designation& designation) = 0;
+  /// The target in this frame, or nullopt while it is lost (re-acquisition is attempted on
+  /// every frame while lost).
+  virtual std::optional<TrackedPoint> track(const vpImage<unsigned char>& image) = 0;
+  virtual bool tracking() const = 0;
+  /// Successful (re-)initialisations so far.
+  virtual int acquisitions() const = 0;
+  virtual TrackerKind kind() const = 0;
+};
+
+/// The tracker of options.kind (validated).
+std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& options);
+
+}  // namespace vine::nodes

@@ -1,0 +1,78 @@
+#pragma once
+// Where camera frames come from, behind one interface, chosen by a source string:
+//
+//   lcm                      VINE_CAMERA (camera_image_t, grey or BGR); the newest frame,
+//                            with its own utime; malformed frames counted and dropped
+//   v4l2:/dev/video0         a V4L2 camera (vpV4l2Grabber); utime = now at acquisition
+//   video:FILE               a video file (vpVideoReader, OpenCV underneath)
+//   images:PATTERN           an image sequence, printf pattern (vpVideoReader), e.g.
+//                            images:frames/f_%04d.png
+//
+// Frames from files carry utimes from their frame rate: frame k has
+// start + round(k * 1e6 / fps) us, where start is `start_utime_us` or else the `now` of the
+// first next() call; they are delivered when `now` reaches their utime (real-time playback
+// in a process, lockstep in tests). fps is the video's own rate unless `fps` is given; an
+// image sequence needs `fps` (default 30). Every frame is grey, written into the caller's
+// image (its storage reused: no allocation per frame once sized).
+#include <visp3/core/vpImage.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "vine/bus/typed_channel.hpp"
+
+namespace vine::nodes {
+
+struct SourceSpec {
+  enum class Kind { kLcm, kV4l2, kVideo, kImages };
+  Kind kind = Kind::kLcm;
+  std::string path;  // device, file or pattern
+};
+
+/// Parses a source string; vine::InvalidInput naming it (and the accepted forms) otherwise.
+SourceSpec parseSourceSpec(const std::string& text);
+
+struct FileSourceOptions {
+  double fps = 0.0;                // 0: the video's own rate (images: 30)
+  std::int64_t start_utime_us = 0;  // 0: the now of the first next()
+};
+
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  /// The next frame due at `now_us` into `grey`; false if none is (yet) available.
+  virtual bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) = 0;
+  /// A file source after its last frame; live sources never finish.
+  virtual bool finished() const { return false; }
+  virtual std::string describe() const = 0;
+  /// Decoded but malformed or invalid frames (LCM); 0 for other sources.
+  virtual const bus::ChannelCounters& counters() const { return no_counters_; }
+
+ private:
+  bus::ChannelCounters no_counters_;
+};
+
+/// Newest VINE_CAMERA frame since the last next().
+class LcmFrameSource final : public FrameSource {
+ public:
+  explicit LcmFrameSource(bus::MessageBus& bus);
+  bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override;
+  std::string describe() const override { return "lcm (VINE_CAMERA)"; }
+  const bus::ChannelCounters& counters() const override { return frames_.counters(); }
+
+ private:
+  vine_lcm::camera_image_t pending_;  // reused: assignment keeps the data's capacity
+  bool has_pending_ = false;
+  bus::Subscription<vine_lcm::camera_image_t> frames_;
+};
+
+/// Opens the source (files and devices checked now: vine::InvalidInput naming the source
+/// if missing or unreadable). `bus` is used by the lcm source only.
+std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, bus::MessageBus& bus,
+                                             const FileSourceOptions& options = {});
+
+/// camera_image_t (grey or BGR) into a grey ViSP image (reusing `out`'s storage).
+void toGreyImage(const vine_lcm::camera_image_t& frame, vpImage<unsigned char>& out);
+
+}  // namespace vine::nodes

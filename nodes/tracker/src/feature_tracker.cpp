@@ -1,0 +1,84 @@
+#include "vine/nodes/feature_tracker.hpp"
+
+#include <cmath>
+
+#include "patch_trackers.hpp"
+#include "vine/demand.hpp"
+
+namespace vine::nodes {
+namespace {
+
+/// vpDot2 behind the interface; a designation picks the bright region near it.
+class DotTracker final : public FeatureTracker {
+ public:
+  explicit DotTracker(const BlobTrackerOptions& options) : blob_(options) {}
+  void designate(const Designation& d) override { blob_.designate(d.uv_px, 0.5 * d.box_px); }
+  std::optional<TrackedPoint> track(const vpImage<unsigned char>& image) override {
+    if (const std::optional<Eigen::Vector2d> uv = blob_.track(image)) return TrackedPoint{*uv, 1.0};
+    return std::nullopt;
+  }
+  bool tracking() const override { return blob_.tracking(); }
+  int acquisitions() const override { return blob_.acquisitions(); }
+  TrackerKind kind() const override { return TrackerKind::kDot; }
+
+ private:
+  BlobTracker blob_;
+};
+
+}  // namespace
+
+TrackerKind parseTrackerKind(const std::string& text) {
+  if (text == "dot") return TrackerKind::kDot;
+  if (text == "klt") return TrackerKind::kKlt;
+  if (text == "template") return TrackerKind::kTemplate;
+  throw InvalidInput("tracker: '" + text + "' is not one of dot, klt, template");
+}
+
+const char* trackerKindName(TrackerKind kind) {
+  switch (kind) {
+    case TrackerKind::kDot: return "dot";
+    case TrackerKind::kKlt: return "klt";
+    case TrackerKind::kTemplate: return "template";
+  }
+  return "unknown";
+}
+
+void KltOptions::validate() const {
+  if (max_points < 1) throw InvalidInput("klt.max_points: must be >= 1");
+  if (window_px < 3) throw InvalidInput("klt.window_px: must be >= 3");
+  if (pyramid_levels < 0 || pyramid_levels > 6) throw InvalidInput("klt.pyramid_levels: must be in [0, 6]");
+  if (!(quality > 0.0 && quality < 1.0)) throw InvalidInput("klt.quality: must be in (0, 1)");
+  if (!(min_distance_px >= 0.0)) throw InvalidInput("klt.min_distance_px: must be >= 0");
+  if (!(min_points_fraction > 0.0 && min_points_fraction <= 1.0)) {
+    throw InvalidInput("klt.min_points_fraction: must be in (0, 1]");
+  }
+  if (!(min_patch_score > -1.0 && min_patch_score <= 1.0)) throw InvalidInput("klt.min_patch_score: must be in (-1, 1]");
+  if (min_points < 1 || min_points > max_points) throw InvalidInput("klt.min_points: must be in [1, klt.max_points]");
+}
+
+void TemplateOptions::validate() const {
+  if (!(max_residual_grey > 0.0)) throw InvalidInput("template.max_residual_grey: must be > 0");
+  if (max_iterations < 1) throw InvalidInput("template.max_iterations: must be >= 1");
+  if (pyramid_levels < 1 || pyramid_levels > 5) throw InvalidInput("template.pyramid_levels: must be in [1, 5]");
+}
+
+void FeatureTrackerOptions::validate() const {
+  blob.validate();
+  klt.validate();
+  templ.validate();
+  if (!(min_match_score > 0.0 && min_match_score <= 1.0)) throw InvalidInput("min_match_score: must be in (0, 1]");
+  if (default_box_px < 8) throw InvalidInput("box: must be >= 8 px");
+}
+
+std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& options) {
+  options.validate();
+  switch (options.kind) {
+    case TrackerKind::kDot: return std::make_unique<DotTracker>(options.blob);
+    case TrackerKind::kKlt: return std::make_unique<KltTracker>(options);
+    case TrackerKind::kTemplate: return std::make_unique<TemplateTracker>(options);
+  }
+  VINE_DEMAND(false);
+  return nullptr;
+}
+
+}  // namespace vine::nodes

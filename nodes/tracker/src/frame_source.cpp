@@ -1,0 +1,164 @@
+#include "vine/nodes/frame_source.hpp"
+
+#include <visp3/core/vpException.h>
+#include <visp3/io/vpVideoReader.h>
+#include <visp3/sensor/vpV4l2Grabber.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "vine/demand.hpp"
+
+namespace vine::nodes {
+namespace {
+
+constexpr const char* kForms = "lcm, v4l2:DEVICE, video:FILE or images:PATTERN";
+
+/// Frames of a video file or an image sequence, paced by their frame rate.
+class FileFrameSource final : public FrameSource {
+ public:
+  FileFrameSource(const SourceSpec& spec, const FileSourceOptions& options) : name_(describeSpec(spec)) {
+    if (!(options.fps >= 0.0) || !std::isfinite(options.fps)) throw InvalidInput("--fps: must be finite and >= 0");
+    try {
+      reader_.setFileName(spec.path);
+      reader_.open(first_);
+    } catch (const vpException& e) {
+      throw InvalidInput("--source " + name_ + ": cannot open: " + e.getStringMessage());
+    }
+    double fps = options.fps;
+    if (fps == 0.0) fps = spec.kind == SourceSpec::Kind::kVideo ? reader_.getFramerate() : 30.0;
+    if (!(fps > 0.0) || !std::isfinite(fps)) throw InvalidInput("--source " + name_ + ": no frame rate in the file: give --fps");
+    period_us_ = 1e6 / fps;
+    start_utime_us_ = options.start_utime_us;
+  }
+
+  bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override {
+    if (finished_) return false;
+    if (start_utime_us_ == 0) start_utime_us_ = now_us;
+    const std::int64_t due = start_utime_us_ + std::llround(static_cast<double>(index_) * period_us_);
+    if (now_us < due) return false;
+    // open() read the first frame to check the file, then rewound: acquire() starts at it.
+    if (reader_.end()) {
+      finished_ = true;
+      return false;
+    }
+    try {
+      reader_.acquire(grey);
+    } catch (const vpException&) {
+      finished_ = true;
+      return false;
+    }
+    frame_utime_us = due;
+    ++index_;
+    return true;
+  }
+
+  bool finished() const override { return finished_; }
+  std::string describe() const override { return name_; }
+
+ private:
+  static std::string describeSpec(const SourceSpec& spec) {
+    return (spec.kind == SourceSpec::Kind::kVideo ? "video:" : "images:") + spec.path;
+  }
+  std::string name_;
+  vpVideoReader reader_;
+  vpImage<unsigned char> first_;
+  bool finished_ = false;
+  double period_us_ = 0.0;
+  std::int64_t start_utime_us_ = 0;
+  std::int64_t index_ = 0;
+};
+
+/// A V4L2 camera; acquire() blocks until the driver has a frame.
+class V4l2FrameSource final : public FrameSource {
+ public:
+  explicit V4l2FrameSource(const std::string& device) : device_(device) {
+    if (!std::filesystem::exists(device)) throw InvalidInput("--source v4l2:" + device + ": no such device");
+    try {
+      grabber_.setDevice(device);
+      grabber_.setScale(1);
+      grabber_.open(grey_);
+    } catch (const vpException& e) {
+      throw InvalidInput("--source v4l2:" + device + ": cannot open: " + e.getStringMessage());
+    }
+  }
+  bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override {
+    grabber_.acquire(grey);
+    frame_utime_us = now_us;
+    return true;
+  }
+  std::string describe() const override { return "v4l2:" + device_; }
+
+ private:
+  std::string device_;
+  vpV4l2Grabber grabber_;
+  vpImage<unsigned char> grey_;
+};
+
+}  // namespace
+
+SourceSpec parseSourceSpec(const std::string& text) {
+  if (text == "lcm") return SourceSpec{SourceSpec::Kind::kLcm, ""};
+  const std::size_t colon = text.find(':');
+  const std::string kind = text.substr(0, colon), path = colon == std::string::npos ? "" : text.substr(colon + 1);
+  SourceSpec spec;
+  if (kind == "v4l2") {
+    spec.kind = SourceSpec::Kind::kV4l2;
+  } else if (kind == "video") {
+    spec.kind = SourceSpec::Kind::kVideo;
+  } else if (kind == "images") {
+    spec.kind = SourceSpec::Kind::kImages;
+  } else {
+    throw InvalidInput("--source: '" + text + "' is not one of " + kForms);
+  }
+  if (path.empty()) throw InvalidInput("--source: '" + text + "' needs a path after '" + kind + ":'");
+  if (spec.kind == SourceSpec::Kind::kVideo && !std::filesystem::is_regular_file(path)) {
+    throw InvalidInput("--source " + text + ": no such file");
+  }
+  if (spec.kind == SourceSpec::Kind::kImages && path.find('%') == std::string::npos) {
+    throw InvalidInput("--source " + text + ": the pattern needs a printf field such as %04d");
+  }
+  spec.path = path;
+  return spec;
+}
+
+void toGreyImage(const vine_lcm::camera_image_t& frame, vpImage<unsigned char>& out) {
+  out.resize(static_cast<unsigned>(frame.height), static_cast<unsigned>(frame.width));
+  const std::size_t n = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
+  if (frame.channels == 1) {
+    std::copy(frame.data.begin(), frame.data.begin() + static_cast<std::ptrdiff_t>(n), out.bitmap);
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k) {  // BGR -> grey (ITU-R BT.601 weights)
+    const std::uint8_t* p = &frame.data[3 * k];
+    out.bitmap[k] = static_cast<unsigned char>((29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8);
+  }
+}
+
+LcmFrameSource::LcmFrameSource(bus::MessageBus& bus)
+    : frames_(bus, bus::channels::kCamera, [this](const vine_lcm::camera_image_t& f) {
+        pending_ = f;
+        has_pending_ = true;
+      }) {}
+
+bool LcmFrameSource::next(std::int64_t, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) {
+  if (!has_pending_) return false;
+  has_pending_ = false;
+  toGreyImage(pending_, grey);
+  frame_utime_us = pending_.utime;
+  return true;
+}
+
+std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, bus::MessageBus& bus,
+                                             const FileSourceOptions& options) {
+  switch (spec.kind) {
+    case SourceSpec::Kind::kLcm: return std::make_unique<LcmFrameSource>(bus);
+    case SourceSpec::Kind::kV4l2: return std::make_unique<V4l2FrameSource>(spec.path);
+    case SourceSpec::Kind::kVideo:
+    case SourceSpec::Kind::kImages: return std::make_unique<FileFrameSource>(spec, options);
+  }
+  VINE_DEMAND(false);
+  return nullptr;
+}
+
+}  // namespace vine::nodes

@@ -1,0 +1,201 @@
+#include "patch_trackers.hpp"
+
+#include <visp3/core/vpException.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace vine::nodes {
+
+cv::Mat asMat(const vpImage<unsigned char>& image) {
+  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
+                 const_cast<unsigned char*>(image.bitmap));
+}
+
+namespace {
+
+/// The integer corner of the box of side box_px centred at uv.
+cv::Point boxCorner(const Eigen::Vector2d& uv, int box_px) {
+  return {static_cast<int>(std::lround(uv.x() - 0.5 * box_px)), static_cast<int>(std::lround(uv.y() - 0.5 * box_px))};
+}
+
+float median(std::vector<float>& values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+}  // namespace
+
+// ---- PatchTracker: designation and re-acquisition ----
+
+bool PatchTracker::boxInside(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) {
+  const cv::Point c = boxCorner(uv, box_px);
+  return c.x >= 0 && c.y >= 0 && c.x + box_px <= static_cast<int>(image.getWidth()) &&
+         c.y + box_px <= static_cast<int>(image.getHeight());
+}
+
+void PatchTracker::designate(const Designation& designation) {
+  pending_ = designation;
+  tracking_ = false;
+}
+
+bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designation& at) {
+  tracking_ = boxInside(image, at.uv_px, at.box_px) && start(image, at);
+  if (tracking_) ++acquisitions_;
+  return tracking_;
+}
+
+std::optional<TrackedPoint> PatchTracker::track(const vpImage<unsigned char>& image) {
+  if (pending_) {
+    const Designation d = *pending_;
+    pending_.reset();
+    designation_.reset();
+    if (!boxInside(image, d.uv_px, d.box_px)) return std::nullopt;  // nothing to keep
+    const cv::Point corner = boxCorner(d.uv_px, d.box_px);
+    asMat(image)(cv::Rect(corner.x, corner.y, d.box_px, d.box_px)).copyTo(reference_);
+    reference_offset_px_ = d.uv_px - Eigen::Vector2d(corner.x, corner.y);
+    designation_ = d;
+    if (!acquire(image, d)) return std::nullopt;
+    return TrackedPoint{d.uv_px, 1.0};
+  }
+  if (tracking_) {
+    if (std::optional<TrackedPoint> p = follow(image)) return p;
+    tracking_ = false;
+    return std::nullopt;  // the frame that lost it reports the loss
+  }
+  if (!designation_) return std::nullopt;
+  const std::optional<Eigen::Vector2d> found = findReference(image);
+  if (!found) return std::nullopt;
+  Designation again = *designation_;
+  again.uv_px = *found;
+  if (!acquire(image, again)) return std::nullopt;
+  return TrackedPoint{*found, 1.0};
+}
+
+std::optional<Eigen::Vector2d> PatchTracker::findReference(const vpImage<unsigned char>& image) {
+  const cv::Mat frame = asMat(image);
+  if (frame.cols < reference_.cols || frame.rows < reference_.rows) return std::nullopt;
+  cv::matchTemplate(frame, reference_, scores_, cv::TM_CCOEFF_NORMED);
+  double best = 0.0;
+  cv::Point at;
+  cv::minMaxLoc(scores_, nullptr, &best, nullptr, &at);
+  if (!(best >= options_.min_match_score)) return std::nullopt;
+  return Eigen::Vector2d(at.x, at.y) + reference_offset_px_;
+}
+
+double PatchTracker::similarity(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv) {
+  const Eigen::Vector2d corner = uv - reference_offset_px_;
+  const cv::Point2f centre(float(corner.x() + 0.5 * (reference_.cols - 1)), float(corner.y() + 0.5 * (reference_.rows - 1)));
+  cv::getRectSubPix(asMat(image), reference_.size(), centre, candidate_);
+  cv::matchTemplate(candidate_, reference_, score_, cv::TM_CCOEFF_NORMED);
+  return static_cast<double>(score_.at<float>(0, 0));
+}
+
+// ---- KLT ----
+
+KltTracker::KltTracker(const FeatureTrackerOptions& options) : PatchTracker(options) {
+  const KltOptions& o = options_.klt;
+  klt_.setMaxFeatures(o.max_points);
+  klt_.setWindowSize(o.window_px);
+  klt_.setPyramidLevels(o.pyramid_levels);
+  klt_.setQuality(o.quality);
+  klt_.setMinDistance(o.min_distance_px);
+  klt_.setHarrisFreeParameter(0.04);
+  klt_.setBlockSize(7);
+  klt_.setUseHarris(1);
+  start_points_.reserve(static_cast<std::size_t>(o.max_points));
+  du_.reserve(static_cast<std::size_t>(o.max_points));
+  dv_.reserve(static_cast<std::size_t>(o.max_points));
+}
+
+bool KltTracker::start(const vpImage<unsigned char>& image, const Designation& at) {
+  const cv::Mat frame = asMat(image);
+  mask_.create(frame.size(), CV_8UC1);
+  mask_.setTo(0);
+  const cv::Point corner = boxCorner(at.uv_px, at.box_px);
+  mask_(cv::Rect(corner.x, corner.y, at.box_px, at.box_px)).setTo(255);
+  klt_.initTracking(frame, mask_);
+  start_count_ = klt_.getNbFeatures();
+  if (start_count_ < options_.klt.min_points) return false;
+  start_points_.assign(static_cast<std::size_t>(start_count_), cv::Point2f());
+  for (int k = 0; k < start_count_; ++k) {
+    long id = 0;
+    float x = 0, y = 0;
+    klt_.getFeature(k, id, x, y);
+    if (id < 0 || id >= start_count_) return false;  // ids are 0..n-1 after initTracking
+    start_points_[static_cast<std::size_t>(id)] = cv::Point2f(x, y);
+  }
+  start_uv_px_ = at.uv_px;
+  return true;
+}
+
+std::optional<TrackedPoint> KltTracker::follow(const vpImage<unsigned char>& image) {
+  klt_.track(asMat(image));  // drops the points it loses
+  const int n = klt_.getNbFeatures();
+  const double fraction = start_count_ > 0 ? static_cast<double>(n) / start_count_ : 0.0;
+  if (n < options_.klt.min_points || fraction < options_.klt.min_points_fraction) return std::nullopt;
+  du_.clear();
+  dv_.clear();
+  for (int k = 0; k < n; ++k) {
+    long id = 0;
+    float x = 0, y = 0;
+    klt_.getFeature(k, id, x, y);
+    if (id < 0 || id >= static_cast<long>(start_points_.size())) continue;
+    du_.push_back(x - start_points_[static_cast<std::size_t>(id)].x);
+    dv_.push_back(y - start_points_[static_cast<std::size_t>(id)].y);
+  }
+  if (du_.empty()) return std::nullopt;
+  const Eigen::Vector2d uv = start_uv_px_ + Eigen::Vector2d(median(du_), median(dv_));
+  if (!boxInside(image, uv, options_.klt.window_px)) return std::nullopt;  // left the image
+  // Points can stay put on what now covers the target: check its appearance too.
+  if (!(similarity(image, uv) >= options_.klt.min_patch_score)) return std::nullopt;
+  return TrackedPoint{uv, std::min(1.0, fraction)};
+}
+
+// ---- template (SSD, inverse compositional, translation) ----
+
+TemplateTracker::TemplateTracker(const FeatureTrackerOptions& options)
+    : PatchTracker(options), tracker_(&warp_) {
+  tracker_.setSampling(1, 1);
+  tracker_.setLambda(0.001);
+  tracker_.setIterationMax(static_cast<unsigned>(options_.templ.max_iterations));
+  tracker_.setPyramidal(static_cast<unsigned>(options_.templ.pyramid_levels), 0);
+}
+
+bool TemplateTracker::start(const vpImage<unsigned char>& image, const Designation& at) {
+  const cv::Point c = boxCorner(at.uv_px, at.box_px);
+  const double u0 = c.x, v0 = c.y, u1 = c.x + at.box_px - 1, v1 = c.y + at.box_px - 1;
+  // Two triangles covering the box; vpImagePoint is (i = v, j = u).
+  const std::vector<vpImagePoint> corners{{v0, u0}, {v0, u1}, {v1, u1}, {v0, u0}, {v1, u1}, {v1, u0}};
+  try {
+    tracker_.resetTracker();
+    tracker_.initFromPoints(image, corners, false);
+  } catch (const vpException&) {
+    return false;
+  }
+  start_uv_px_ = at.uv_px;
+  box_px_ = at.box_px;
+  cv::getRectSubPix(asMat(image), cv::Size(box_px_, box_px_), cv::Point2f(float(at.uv_px.x()), float(at.uv_px.y())),
+                    reference_f_, CV_32F);
+  return true;
+}
+
+std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>& image) {
+  try {
+    tracker_.track(image);
+  } catch (const vpException&) {
+    return std::nullopt;
+  }
+  const vpColVector p = tracker_.getp();  // translation (u, v) of the box since start
+  const Eigen::Vector2d uv = start_uv_px_ + Eigen::Vector2d(p[0], p[1]);
+  if (!uv.allFinite() || !boxInside(image, uv, box_px_)) return std::nullopt;
+  cv::getRectSubPix(asMat(image), cv::Size(box_px_, box_px_), cv::Point2f(float(uv.x()), float(uv.y())), tracked_f_,
+                    CV_32F);
+  last_residual_ = cv::norm(reference_f_, tracked_f_, cv::NORM_L2) / box_px_;  // RMS over box_px^2 pixels
+  if (!(last_residual_ <= options_.templ.max_residual_grey)) return std::nullopt;
+  return TrackedPoint{uv, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
+}
+
+}  // namespace vine::nodes

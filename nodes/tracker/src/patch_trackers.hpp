@@ -1,0 +1,90 @@
+#pragma once
+// The trackers of a designated patch (KLT, template) share designation handling and
+// re-acquisition: PatchTracker keeps the designated reference patch, initialises the
+// concrete tracker on the frame after a designation, and while lost searches the whole
+// frame for the patch (normalised cross-correlation) to restart there.
+#include <visp3/klt/vpKltOpencv.h>
+#include <visp3/tt/vpTemplateTrackerSSDInverseCompositional.h>
+#include <visp3/tt/vpTemplateTrackerWarpTranslation.h>
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "vine/nodes/feature_tracker.hpp"
+
+namespace vine::nodes {
+
+/// vpImage<unsigned char> as a cv::Mat header (no copy).
+cv::Mat asMat(const vpImage<unsigned char>& image);
+
+class PatchTracker : public FeatureTracker {
+ public:
+  explicit PatchTracker(const FeatureTrackerOptions& options) : options_(options) {}
+  void designate(const Designation& designation) override;
+  std::optional<TrackedPoint> track(const vpImage<unsigned char>& image) override;
+  bool tracking() const override { return tracking_; }
+  int acquisitions() const override { return acquisitions_; }
+
+ protected:
+  /// Starts tracking the box of `at` in `image`; false if it cannot (too little texture).
+  virtual bool start(const vpImage<unsigned char>& image, const Designation& at) = 0;
+  /// The target in the next frame, or nullopt when lost.
+  virtual std::optional<TrackedPoint> follow(const vpImage<unsigned char>& image) = 0;
+  /// Whether the box of side box_px centred at uv lies inside the image.
+  static bool boxInside(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px);
+  /// Normalised cross-correlation in [-1, 1] of the designated patch with the patch that
+  /// would put the designated pixel at uv.
+  double similarity(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
+
+  FeatureTrackerOptions options_;
+
+ private:
+  bool acquire(const vpImage<unsigned char>& image, const Designation& at);
+  std::optional<Eigen::Vector2d> findReference(const vpImage<unsigned char>& image);
+
+  std::optional<Designation> pending_;      // designated, not yet started
+  std::optional<Designation> designation_;  // the last one started
+  cv::Mat reference_;                       // the designated patch (8-bit)
+  Eigen::Vector2d reference_offset_px_ = Eigen::Vector2d::Zero();  // designation - patch corner
+  cv::Mat scores_, candidate_, score_;
+  bool tracking_ = false;
+  int acquisitions_ = 0;
+};
+
+class KltTracker final : public PatchTracker {
+ public:
+  explicit KltTracker(const FeatureTrackerOptions& options);
+  TrackerKind kind() const override { return TrackerKind::kKlt; }
+
+ private:
+  bool start(const vpImage<unsigned char>& image, const Designation& at) override;
+  std::optional<TrackedPoint> follow(const vpImage<unsigned char>& image) override;
+
+  vpKltOpencv klt_;
+  cv::Mat mask_;
+  Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
+  std::vector<cv::Point2f> start_points_;  // by KLT id (ids are 0..n-1 at initTracking)
+  std::vector<float> du_, dv_;
+  int start_count_ = 0;
+};
+
+class TemplateTracker final : public PatchTracker {
+ public:
+  explicit TemplateTracker(const FeatureTrackerOptions& options);
+  TrackerKind kind() const override { return TrackerKind::kTemplate; }
+  /// RMS grey residual of the last tracked frame.
+  double lastResidual() const { return last_residual_; }
+
+ private:
+  bool start(const vpImage<unsigned char>& image, const Designation& at) override;
+  std::optional<TrackedPoint> follow(const vpImage<unsigned char>& image) override;
+
+  vpTemplateTrackerWarpTranslation warp_;
+  vpTemplateTrackerSSDInverseCompositional tracker_;
+  Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
+  int box_px_ = 0;
+  cv::Mat reference_f_, tracked_f_;
+  double last_residual_ = 0.0;
+};
+
+}  // namespace vine::nodes

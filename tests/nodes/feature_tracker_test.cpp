@@ -1,0 +1,147 @@
+// KLT and template trackers on simulator-rendered frames with a textured marker that moves
+// by known sub-pixel steps: error below 1 px, loss when the marker leaves the image or is
+// hidden, re-acquisition when it comes back elsewhere; the dot tracker's designation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <opencv2/imgproc.hpp>
+
+#include "synthetic_frames.hpp"
+#include "vine/demand.hpp"
+#include "vine/nodes/feature_tracker.hpp"
+
+namespace vine::nodes {
+namespace {
+
+using testing::SyntheticFrames;
+
+const SyntheticFrames& frames() {
+  static const SyntheticFrames f;
+  return f;
+}
+
+std::unique_ptr<FeatureTracker> trackerOf(TrackerKind kind) {
+  FeatureTrackerOptions o;
+  o.kind = kind;
+  return makeFeatureTracker(o);
+}
+
+class PatchTrackers : public ::testing::TestWithParam<TrackerKind> {};
+
+// The marker moves 1.5 px right and 0.75 px up per frame for 30 frames.
+TEST_P(PatchTrackers, FollowTheMarkerWithinOnePixel) {
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(GetParam());
+  vpImage<unsigned char> image;
+  const Eigen::Vector2d start(250.3, 260.6), step(1.5, -0.75);
+  tracker->designate(Designation{start, 40});
+  double worst_px = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::Vector2d truth = start + k * step;
+    frames().render(truth, image);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "frame " << k;
+    worst_px = std::max(worst_px, (p->uv_px - truth).norm());
+    EXPECT_GT(p->quality, 0.0);
+  }
+  EXPECT_LT(worst_px, 1.0);
+  EXPECT_EQ(tracker->acquisitions(), 1);
+  RecordProperty("worst_error_px", std::to_string(worst_px));
+  std::cout << trackerKindName(GetParam()) << ": worst tracking error " << worst_px << " px\n";
+}
+
+TEST_P(PatchTrackers, LoseTheMarkerWhenItLeavesTheImage) {
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(GetParam());
+  vpImage<unsigned char> image;
+  const Eigen::Vector2d start(560.0, 200.0), step(6.0, 0.0);
+  tracker->designate(Designation{start, 40});
+  int lost_at = -1;
+  for (int k = 0; k < 30 && lost_at < 0; ++k) {
+    frames().render(start + k * step, image);
+    if (!tracker->track(image)) lost_at = k;
+  }
+  ASSERT_GE(lost_at, 0) << "never lost";
+  const double centre_u_at_loss = start.x() + lost_at * step.x();
+  EXPECT_GT(centre_u_at_loss, frames().width() - 40.0) << "lost too early, at u = " << centre_u_at_loss;
+  EXPECT_FALSE(tracker->tracking());
+}
+
+TEST_P(PatchTrackers, LoseTheHiddenMarkerAndReacquireItElsewhere) {
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(GetParam());
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{{300.0, 240.0}, 40});
+  frames().render({300.0, 240.0}, image);
+  ASSERT_TRUE(tracker->track(image));
+  frames().render({301.0, 240.0}, image);
+  ASSERT_TRUE(tracker->track(image));
+  int lost_frames = 0;
+  for (int k = 0; k < 3; ++k) {  // hidden (an occluder passes)
+    frames().render({0, 0}, image, /*with_marker=*/false);
+    lost_frames += tracker->track(image) ? 0 : 1;
+  }
+  EXPECT_EQ(lost_frames, 3);
+  EXPECT_FALSE(tracker->tracking());
+  const Eigen::Vector2d back(420.4, 150.2);  // reappears far away
+  frames().render(back, image);
+  const std::optional<TrackedPoint> p = tracker->track(image);
+  ASSERT_TRUE(p) << "not re-acquired";
+  EXPECT_LT((p->uv_px - back).norm(), 1.0);
+  frames().render(back + Eigen::Vector2d(1.0, 1.0), image);
+  const std::optional<TrackedPoint> q = tracker->track(image);
+  ASSERT_TRUE(q);
+  EXPECT_LT((q->uv_px - back - Eigen::Vector2d(1.0, 1.0)).norm(), 1.0);
+  EXPECT_EQ(tracker->acquisitions(), 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(KltAndTemplate, PatchTrackers, ::testing::Values(TrackerKind::kKlt, TrackerKind::kTemplate),
+                         [](const auto& info) { return std::string(trackerKindName(info.param)); });
+
+TEST(TemplateTracker, ADifferentPatchIsALossNotATrack) {
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{{300.0, 240.0}, 40});
+  frames().render({300.0, 240.0}, image);
+  ASSERT_TRUE(tracker->track(image));
+  // Another texture in the same place: the SSD residual is far above the threshold.
+  cv::Mat view(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1, image.bitmap);
+  cv::Mat patch = view(cv::Rect(280, 220, 40, 40));
+  cv::flip(patch.clone(), patch, -1);
+  EXPECT_FALSE(tracker->track(image));
+}
+
+TEST(DotTracker, ADesignationPicksTheLightNearIt) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  cv::circle(view, {500, 100}, 9, 255, cv::FILLED);  // the larger light
+  cv::circle(view, {150, 380}, 5, 255, cv::FILLED);
+  std::unique_ptr<FeatureTracker> undesignated = trackerOf(TrackerKind::kDot);
+  ASSERT_TRUE(undesignated->track(image));
+  EXPECT_NEAR(undesignated->track(image)->uv_px.x(), 500.0, 0.5);
+  std::unique_ptr<FeatureTracker> designated = trackerOf(TrackerKind::kDot);
+  designated->designate(Designation{{160.0, 370.0}, 48});
+  const std::optional<TrackedPoint> p = designated->track(image);
+  ASSERT_TRUE(p);
+  EXPECT_NEAR(p->uv_px.x(), 150.0, 0.5);
+  EXPECT_NEAR(p->uv_px.y(), 380.0, 0.5);
+  designated->designate(Designation{{300.0, 240.0}, 48});  // nothing bright there
+  EXPECT_FALSE(designated->track(image));
+}
+
+TEST(FeatureTrackerOptions, BadValuesNameTheField) {
+  EXPECT_THROW(parseTrackerKind("sift"), InvalidInput);
+  try {
+    parseTrackerKind("sift");
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("'sift' is not one of dot, klt, template"), std::string::npos);
+  }
+  FeatureTrackerOptions o;
+  o.klt.min_points = 0;
+  try {
+    makeFeatureTracker(o);
+    ADD_FAILURE() << "accepted klt.min_points = 0";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("klt.min_points"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace vine::nodes
