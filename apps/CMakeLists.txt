@@ -14,7 +14,7 @@ foreach(name valves imu sim tracker servo)
 endforeach()
 target_link_libraries(process_sim PRIVATE vine::sim_node)
 target_link_libraries(process_tracker PRIVATE vine::tracker_node vine::visp)
-target_link_libraries(process_servo PRIVATE vine::servo_node)
+target_link_libraries(process_servo PRIVATE vine::eye_in_hand vine::visp)
 
 add_executable(vine_cli
   vine/main.cpp

@@ -41,4 +41,5 @@ waypoints:
   aligned_dwell_s: 1.0          # ... for this long
   advance_when_aligned: true    # then switch to the next waypoint (else wait for the operator)
 target_lost_timeout_s: 0.5      # servoing without the target this long: target lost (hold)
+manual_timeout_s: 0.5           # manual steering: a heading rate older than this counts as zero
 desired_feature_px: principal_point       # s*: principal_point or [u, v] in fisheye pixels

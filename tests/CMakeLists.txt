@@ -73,6 +73,17 @@ if(VINE_BUILD_APPS)
   target_compile_definitions(vine_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
 
+  # The eye-in-hand servo with its own tracker on simulator-rendered video; the vine-servo and
+  # vine-tracker processes on file sources (memq://).
+  add_executable(vine_eye_in_hand_tests nodes/eye_in_hand_test.cpp)
+  target_include_directories(vine_eye_in_hand_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_eye_in_hand_tests PRIVATE vine::eye_in_hand vine::sim vine::io vine::visp
+                        vine_test_support GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_eye_in_hand_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_servo>")
+  add_dependencies(vine_eye_in_hand_tests process_servo process_tracker)
+  gtest_discover_tests(vine_eye_in_hand_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)

@@ -1,19 +1,59 @@
-// vine-servo: the visual servo (start-up Jacobian calibration, Eqs. 43-51) on LCM features.
+// vine-servo: the eye-in-hand visual servo (start-up Jacobian calibration, Eqs. 43-51) on
+// the tracker's LCM features, or with its own camera and tracker in-process; pause, manual
+// steering (keyboard or VINE_MANUAL) and an optional display.
+#include <memory>
+#include <sstream>
+
 #include "process_main.hpp"
+#include "tracking_cli.hpp"
 #include "vine/io/camera_yaml.hpp"
+#include "vine/io/csv.hpp"
+#include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
-#include "vine/nodes/servo_node.hpp"
+#include "vine/nodes/eye_in_hand.hpp"
+#include "vine/visp/camera.hpp"
+
+namespace {
+
+/// The commands the servo sent, as CSV (for --record-commands).
+class CommandRecord {
+ public:
+  void add(const vine::servo::ServoOutput& out) {
+    if (out.command.sequence == last_sequence_) return;
+    last_sequence_ = out.command.sequence;
+    text_ << out.command.utime_us << ',' << out.command.sequence << ',' << out.command.frame_utime_us << ','
+          << static_cast<int>(out.status.state);
+    for (int i = 0; i < 3; ++i) text_ << ',' << vine::io::formatNumber(out.command.setpoint_kpa[i]);
+    text_ << ',' << vine::io::formatNumber(out.status.angular_error_deg) << '\n';
+  }
+  std::string text() const {
+    return "utime_us,sequence,answered_frame_utime_us,state,p1_kpa,p2_kpa,p3_kpa,angular_error_deg\n" + text_.str();
+  }
+
+ private:
+  std::int64_t last_sequence_ = 0;
+  std::ostringstream text_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"vine-servo: the visual servo of Sec. IV on VINE_FEATURE, VINE_IMU, VINE_PRESSURE_STATE"};
+  CLI::App cli{"vine-servo: the visual servo of Sec. IV on VINE_FEATURE (or its own camera and tracker), VINE_IMU, "
+               "VINE_PRESSURE_STATE"};
   std::string robot_path = "config/robot.yaml", servo_path = "config/servo.yaml";
-  std::string camera_path = "config/cameras/tip_fisheye_170.yaml", lcm_url;
+  std::string camera_path = "config/cameras/tip_fisheye_170.yaml", lcm_url, record_path;
   double rate_hz = 100.0;
+  vine::app::TrackingCli tracking;
+  tracking.source = "features";
   cli.add_option("--robot", robot_path, "The controller's robot model")->capture_default_str();
   cli.add_option("--config", servo_path, "Servo YAML")->capture_default_str();
   cli.add_option("--camera", camera_path, "Camera YAML")->capture_default_str();
+  vine::app::addTrackingOptions(cli, tracking,
+                                "features (VINE_FEATURE from vine-tracker), or its own camera: lcm, v4l2:DEVICE, "
+                                "video:FILE, images:PATTERN");
   cli.add_option("--rate", rate_hz, "Step rate [Hz] (features drive the law; this bounds latency)")->capture_default_str();
+  cli.add_option("--record-commands", record_path, "Write the commands sent to this CSV at exit");
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-servo", cli, argc, argv, lcm_url, [&] {
     const vine::RobotParameters robot = vine::io::loadRobotYaml(robot_path);
@@ -23,7 +63,36 @@ int main(int argc, char** argv) {
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    const bool own_tracker = tracking.source != "features";
+    std::unique_ptr<vine::nodes::TrackerNode> tracker;
+    if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
+    options.subscribe_features = !own_tracker;
     vine::nodes::ServoNode node(options, robot, k, bus);
-    vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) { node.step(now); });
+    if (own_tracker) {  // the command line chose the target: it is the first waypoint
+      vine::servo::Waypoint w;
+      w.target_id = tracking.target_id;
+      w.kind = vine::servo::DesignationKind::kObject;
+      node.controller().addWaypoint(w);
+      std::cout << "source: " << tracker->source().describe() << ", tracker: " << tracking.tracker << std::endl;
+    }
+    std::unique_ptr<vine::nodes::CameraDisplay> display;
+    if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-servo");
+    CommandRecord record;
+    vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) {
+      const bool new_frame = own_tracker ? vine::nodes::stepWithOwnTracker(*tracker, node, now) : (node.step(now), false);
+      if (!record_path.empty()) record.add(node.output());
+      if (display && new_frame) {
+        display->show(tracker->lastImage(), vine::nodes::servoOverlay(node, &tracker->lastFeature()));
+        if (const std::optional<Eigen::Vector2d> click = display->click()) {
+          tracker->designate(vine::nodes::Designation{*click, tracking.box_px}, tracking.target_id);
+        }
+        if (!vine::nodes::applyOperatorKey(display->key(), node, now)) vine::app::requestStop();
+      }
+      if (own_tracker && tracker->source().finished()) vine::app::requestStop();
+    });
+    if (!record_path.empty()) vine::io::writeTextFileAtomically(record_path, record.text());
+    std::cout << "vine-servo: state " << vine::servo::servoStateName(node.controller().state()) << ", "
+              << node.output().command.sequence << " commands" << (own_tracker ? ", " + std::to_string(tracker->published()) + " features" : "")
+              << (display && display->opened() ? ", display opened" : "") << std::endl;
   });
 }

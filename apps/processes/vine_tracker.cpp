@@ -1,22 +1,59 @@
-// vine-tracker: vpDot2 on the tip camera's frames (VINE_CAMERA) -> VINE_FEATURE.
+// vine-tracker: a ViSP tracker (vpDot2, KLT or SSD template) on the tip camera's frames
+// (VINE_CAMERA, a V4L2 camera, a video file or an image sequence) -> VINE_FEATURE.
+#include <cstdio>
+
 #include "process_main.hpp"
+#include "tracking_cli.hpp"
 #include "vine/io/camera_yaml.hpp"
-#include "vine/nodes/tracker_node.hpp"
+#include "vine/nodes/camera_display.hpp"
 #include "vine/visp/camera.hpp"
 
+namespace {
+
+vine::nodes::DisplayOverlay trackerOverlay(const vine::nodes::TrackerNode& node) {
+  const vine_lcm::image_feature_t& f = node.lastFeature();
+  vine::nodes::DisplayOverlay overlay;
+  if (f.valid) overlay.feature_uv_px = Eigen::Vector2d(f.pixel_uv[0], f.pixel_uv[1]);
+  overlay.feature_valid = f.valid;
+  char line[96];
+  std::snprintf(line, sizeof line, "%s: %s, quality %.2f, target %d", vine::nodes::trackerKindName(node.tracker().kind()),
+                f.valid ? "tracking" : "lost", f.quality, f.target_id);
+  overlay.lines.emplace_back(line);
+  overlay.lines.emplace_back("click: designate, q: quit");
+  return overlay;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App cli{"vine-tracker: the target light in the tip camera (vpDot2), features on VINE_FEATURE"};
+  CLI::App cli{"vine-tracker: the target in the tip camera (vpDot2, KLT or template), features on VINE_FEATURE"};
   std::string camera_path = "config/cameras/tip_fisheye_170.yaml", lcm_url;
-  vine::nodes::TrackerNodeOptions options;
+  vine::app::TrackingCli tracking;
+  double rate_hz = 200.0;
   cli.add_option("--camera", camera_path, "Camera YAML (Kannala-Brandt intrinsics)")->capture_default_str();
-  cli.add_option("--min-grey", options.blob.min_grey_level, "Acquisition threshold (0-255)")->capture_default_str();
+  vine::app::addTrackingOptions(cli, tracking, "lcm, v4l2:DEVICE, video:FILE or images:PATTERN (printf, e.g. f_%04d.png)");
+  cli.add_option("--rate", rate_hz, "Poll rate [Hz] (frames are tracked as they come)")->capture_default_str();
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-tracker", cli, argc, argv, lcm_url, [&] {
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
-    std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << std::endl;
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
-    vine::nodes::TrackerNode node(options, vine::visp::toVispCamera(k), bus);
-    vine::app::runAtRate(bus, 200.0, [&](std::int64_t now) { node.step(now); });
+    std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
+    std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << "\nsource: "
+              << node->source().describe() << "\ntracker: " << tracking.tracker << std::endl;
+    std::unique_ptr<vine::nodes::CameraDisplay> display;
+    if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-tracker");
+    vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) {
+      if (node->step(now) && display) {
+        display->show(node->lastImage(), trackerOverlay(*node));
+        if (const std::optional<Eigen::Vector2d> click = display->click()) {
+          node->designate(vine::nodes::Designation{*click, tracking.box_px}, tracking.target_id);
+        }
+        if (display->key() == vine::nodes::OperatorKey::kQuit) vine::app::requestStop();
+      }
+      if (node->source().finished()) vine::app::requestStop();
+    });
+    std::cout << "vine-tracker: " << node->published() << " features, " << node->tracker().acquisitions()
+              << " acquisitions" << (display && display->opened() ? ", display opened" : "") << std::endl;
   });
 }

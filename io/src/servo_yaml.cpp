@@ -125,6 +125,7 @@ servo::ServoOptions readOptions(YamlDocument& document) {
     m.read("advance_when_aligned", o.waypoints.advance_when_aligned);
   });
   top.read("target_lost_timeout_s", o.target_lost_timeout_s);
+  top.read("manual_timeout_s", o.manual_timeout_s);
   if (top.has("desired_feature_px")) {
     const YAML::Node node = top.node()["desired_feature_px"];
     if (node.IsScalar() && node.Scalar() == "principal_point") {
@@ -220,6 +221,8 @@ std::string servoYamlText(const servo::ServoOptions& o) {
   line(out, "advance_when_aligned", o.waypoints.advance_when_aligned);
   out += "target_lost_timeout_s: ";
   appendNumber(out, o.target_lost_timeout_s);
+  out += "\nmanual_timeout_s: ";
+  appendNumber(out, o.manual_timeout_s);
   out += "\ndesired_feature_px: ";
   if (o.desired_feature_px) {
     out += "[";

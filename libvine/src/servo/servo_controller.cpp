@@ -43,6 +43,9 @@ void ServoOptions::validate(const RobotParameters& robot) const {
   if (!std::isfinite(target_lost_timeout_s) || target_lost_timeout_s <= 0.0) {
     throw InvalidInput("target_lost_timeout_s: must be finite and > 0");
   }
+  if (!std::isfinite(manual_timeout_s) || manual_timeout_s <= 0.0) {
+    throw InvalidInput("manual_timeout_s: must be finite and > 0");
+  }
   if (desired_feature_px && !desired_feature_px->allFinite()) {
     throw InvalidInput("desired_feature_px: must be finite");
   }
@@ -56,6 +59,7 @@ const char* servoStateName(ServoState state) {
     case ServoState::kAligned: return "aligned";
     case ServoState::kHolding: return "holding";
     case ServoState::kTargetLost: return "target lost";
+    case ServoState::kManual: return "manual";
     case ServoState::kCalibrationFailed: return "calibration failed";
   }
   return "unknown";
@@ -78,6 +82,13 @@ ServoController::ServoController(const ServoOptions& options, const RobotParamet
 
 bool ServoController::addWaypoint(const Waypoint& waypoint) { return waypoints_.push(waypoint); }
 
+void ServoController::setDesiredFeaturePx(const Eigen::Vector2d& uv_px) {
+  if (!uv_px.allFinite()) throw InvalidInput("desired_feature_px: must be finite");
+  uv_desired_px_ = uv_px;
+  s_desired_ = normalizedFromPixel(camera_, uv_desired_px_);
+  alignment_.reset();
+}
+
 void ServoController::useCalibration(const CalibratedJacobian& calibration) {
   calibration_ = calibration;
   spin_ = SpinEstimator(options_.spin);
@@ -91,6 +102,7 @@ const ServoOutput& ServoController::step(std::int64_t now_us, const ServoInputs&
   recordInputs(now_us, in);
   const Joints joints = currentJoints(in);
   applyCommand(now_us, in.command, joints);
+  updateManual(now_us, in.manual);
   updateSpin(now_us, in.imu, joints);
   const bool new_frame = in.feature.received && in.feature.sequence != last_feature_sequence_;
   if (new_frame) last_feature_sequence_ = in.feature.sequence;
@@ -101,6 +113,7 @@ const ServoOutput& ServoController::step(std::int64_t now_us, const ServoInputs&
     case ServoState::kServoing:
     case ServoState::kAligned:
     case ServoState::kTargetLost: stepServo(now_us, in.feature, visible, joints); break;
+    case ServoState::kManual: stepManual(now_us, in.manual, joints); break;
     case ServoState::kIdle:
     case ServoState::kHolding:
     case ServoState::kCalibrationFailed: break;  // hold the set-point
@@ -259,17 +272,19 @@ void ServoController::stepServo(std::int64_t now_us, const FeatureInput& feature
 ImageJacobian ServoController::currentJacobian(const Eigen::Vector2d& s,
                                                const Joints& joints) const {
   const double beta_rad = spin_.estimate().beta_rad;
-  if (options_.law.jacobian == JacobianSource::kModel) {
-    ImageJacobianPoint at;
-    at.alpha = joints.alpha;
-    at.pressures_kpa = joints.pressures_kpa;
-    at.s = s;
-    at.inverse_depth_per_m = options_.law.target_inverse_depth_per_m;
-    at.beta_rad = beta_rad;
-    return modelImageJacobian(model_, at);  // Eq. 34 with cV_f(beta)
-  }
+  if (options_.law.jacobian == JacobianSource::kModel) return modelJacobianAt(s, joints);
   VINE_DEMAND(calibration_.has_value());
   return compensateSpin(calibration_->D_p_s, beta_rad);  // Eq. 51
+}
+
+ImageJacobian ServoController::modelJacobianAt(const Eigen::Vector2d& s, const Joints& joints) const {
+  ImageJacobianPoint at;
+  at.alpha = joints.alpha;
+  at.pressures_kpa = joints.pressures_kpa;
+  at.s = s;
+  at.inverse_depth_per_m = options_.law.target_inverse_depth_per_m;
+  at.beta_rad = spin_.estimate().beta_rad;
+  return modelImageJacobian(model_, at);  // Eq. 34 with cV_f(beta)
 }
 
 // The law on one new frame; returns the angular error [rad].
@@ -315,6 +330,46 @@ void ServoController::updateAlignment(std::int64_t now_us, double error_rad) {
     return;
   }
   state_ = ServoState::kAligned;
+}
+
+// A new manual command switches into or out of Manual (see the state diagram above).
+void ServoController::updateManual(std::int64_t now_us, const ManualInput& manual) {
+  if (!manual.received || manual.sequence == last_manual_sequence_) return;
+  last_manual_sequence_ = manual.sequence;
+  if (manual.enable && state_ != ServoState::kManual) {
+    state_ = ServoState::kManual;
+    has_last_update_ = false;
+    law_.reset();
+  } else if (!manual.enable && state_ == ServoState::kManual) {
+    const bool has_jacobian = calibration_ || options_.law.jacobian == JacobianSource::kModel;
+    if (has_jacobian && waypoints_.current()) {
+      enterServoing(now_us, /*continuous=*/false);
+    } else {
+      state_ = ServoState::kIdle;
+    }
+  }
+}
+
+// Manual steering: the bounded solve of Eq. 44 with e = the operator's heading rate.
+void ServoController::stepManual(std::int64_t now_us, const ManualInput& manual, const Joints& joints) {
+  const LawOptions& law = options_.law;
+  const double dt_s = has_last_update_ ? std::clamp(secondsBetween(last_update_us_, now_us),
+                                                    kMinStepInterval_s, law.max_step_interval_s)
+                                       : law.control_period_s;
+  const bool fresh = manual.heading_rate_per_s.allFinite() &&
+                     secondsBetween(manual.utime_us, now_us) <= options_.manual_timeout_s;
+  const Eigen::Vector2d rate = fresh ? manual.heading_rate_per_s : Eigen::Vector2d::Zero();
+  const ImageJacobian J = calibration_ ? compensateSpin(calibration_->D_p_s, spin_.estimate().beta_rad)
+                                       : modelJacobianAt(s_desired_, joints);
+  const LawStep& result = law_.stepRate(J, rate, setpoint_kpa_, dt_s);
+  setpoint_kpa_ = result.setpoint_kpa;
+  has_last_update_ = true;
+  last_update_us_ = now_us;
+  ServoStatus& status = output_.status;
+  status.error_rate = result.error_rate;
+  status.image_jacobian = J;
+  status.q_dot_kpa_per_s = result.q_dot_kpa_per_s;
+  status.solver_iterations = result.iterations;
 }
 
 void ServoController::finishOutput(std::int64_t now_us) {

@@ -30,7 +30,12 @@ ServoLaw::ServoLaw(const LawOptions& options, double max_pressure_kpa)
 const LawStep& ServoLaw::step(const ImageJacobian& J, const Eigen::Vector2d& s_desired,
                               const Eigen::Vector2d& s, const Eigen::Vector2d& s_dot,
                               const Gains& gains, const Pressures& setpoint_kpa, double dt_s) {
-  last_.error_rate = dampedError(s_desired, s, s_dot, gains);
+  return stepRate(J, dampedError(s_desired, s, s_dot, gains), setpoint_kpa, dt_s);
+}
+
+const LawStep& ServoLaw::stepRate(const ImageJacobian& J, const Eigen::Vector2d& error_rate,
+                                  const Pressures& setpoint_kpa, double dt_s) {
+  last_.error_rate = error_rate;
   const RateBounds bounds =
       stepRateBounds(setpoint_kpa, max_pressure_kpa_, dt_s, options_.rate_limit_kpa_per_s);
   if (options_.solver == RateSolver::kClippedPseudoInverse) {

@@ -28,17 +28,6 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
     : options_(options),
       controller_(options.servo, robot, camera),
       bus_(bus),
-      features_(bus, bus::channels::kFeature,
-                [this](const vine_lcm::image_feature_t& f) {
-                  servo::FeatureInput& in = inputs_.feature;
-                  in.received = true;
-                  in.sequence = f.sequence;
-                  in.frame_utime_us = f.frame_utime;
-                  in.target_id = f.target_id;
-                  in.valid = f.valid;
-                  in.s = Eigen::Vector2d(f.normalised_xy[0], f.normalised_xy[1]);
-                  in.uv_px = Eigen::Vector2d(f.pixel_uv[0], f.pixel_uv[1]);
-                }),
       imu_(bus, bus::channels::kImu,
            [this](const vine_lcm::imu_t& m) {
              inputs_.imu.received = true;
@@ -65,8 +54,34 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                  [this](const vine_lcm::waypoint_list_t& list) {
                    for (const vine_lcm::designation_t& d : list.waypoints) addWaypoint(d);
                  }),
-      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }) {
+      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }),
+      manual_(bus, bus::channels::kManual, [this](const vine_lcm::manual_command_t& m) {
+        manual(m.enable, Eigen::Vector2d(m.heading_rate_xy[0], m.heading_rate_xy[1]), m.utime);
+      }) {
   options_.validate(robot);
+  if (options_.subscribe_features) {
+    features_.emplace(bus, bus::channels::kFeature, [this](const vine_lcm::image_feature_t& f) { feedFeature(f); });
+  }
+}
+
+void ServoNode::feedFeature(const vine_lcm::image_feature_t& f) {
+  servo::FeatureInput& in = inputs_.feature;
+  in.received = true;
+  in.sequence = f.sequence;
+  in.frame_utime_us = f.frame_utime;
+  in.target_id = f.target_id;
+  in.valid = f.valid;
+  in.s = Eigen::Vector2d(f.normalised_xy[0], f.normalised_xy[1]);
+  in.uv_px = Eigen::Vector2d(f.pixel_uv[0], f.pixel_uv[1]);
+}
+
+void ServoNode::manual(bool enable, const Eigen::Vector2d& heading_rate_per_s, std::int64_t now_us) {
+  servo::ManualInput& in = inputs_.manual;
+  in.received = true;
+  in.sequence = ++manual_inputs_;
+  in.utime_us = now_us;
+  in.enable = enable;
+  in.heading_rate_per_s = heading_rate_per_s;
 }
 
 void ServoNode::addWaypoint(const vine_lcm::designation_t& d) {
@@ -78,7 +93,7 @@ void ServoNode::addWaypoint(const vine_lcm::designation_t& d) {
 }
 
 std::int64_t ServoNode::inputsDropped() const {
-  return features_.counters().dropped() + imu_.counters().dropped() + pressure_.counters().dropped() +
+  return (features_ ? features_->counters().dropped() : 0) + manual_.counters().dropped() + imu_.counters().dropped() + pressure_.counters().dropped() +
          growth_.counters().dropped() + waypoints_.counters().dropped() + designation_.counters().dropped();
 }
 

@@ -7,8 +7,17 @@
 //                        v                                          lost v  | acquired
 //                      CalibrationFailed (straight)                  TargetLost (hold)
 //   Aligned for the dwell: the next waypoint (if enabled). Operator: Hold (Holding keeps the
-//   set-point), Resume, NextWaypoint, Recalibrate (back to Calibrating). With the model
-//   Jacobian there are no strokes: Idle goes straight to Servoing.
+//   set-point; the operator's pause), Resume, NextWaypoint, Recalibrate (back to
+//   Calibrating). With the model Jacobian there are no strokes: Idle goes straight to
+//   Servoing.
+//
+//   Manual (from any state, by a ManualInput with enable): the operator steers the heading.
+//   The input's heading rate is the desired feature velocity; the law's bounded solve
+//   (Eq. 44) runs with e = that rate on every step, so the same pressure bounds hold:
+//       q_dot = argmin_{bounds} |J_s q_dot - heading_rate|^2,  p_k+1 = p_k + dt q_dot
+//   with the calibrated J_s turned by beta (Eq. 51), or without a calibration the model's
+//   (Eq. 34) at s*. A rate older than manual_timeout_s counts as zero (hold). Leaving
+//   manual (enable false): Servoing if a Jacobian and a waypoint exist, else Idle.
 //
 // Every step: spin beta from the newest IMU sample (spin_estimator.hpp), then on a new frame
 // of the current target the law (servo_law.hpp) with one Jacobian: the calibrated one turned
@@ -40,6 +49,7 @@ struct ServoOptions {
   SpinOptions spin;
   WaypointOptions waypoints;
   double target_lost_timeout_s = 0.5;
+  double manual_timeout_s = 0.5;  // a manual heading rate older than this counts as zero
   /// s* in fisheye pixels; nullopt: the principal point (the optical axis).
   std::optional<Eigen::Vector2d> desired_feature_px;
 
@@ -78,6 +88,14 @@ struct GrowthInput {  // VINE_GROWTH_STATE
   double alpha = 1.0;
 };
 
+struct ManualInput {  // VINE_MANUAL or the keyboard
+  bool received = false;
+  std::int64_t sequence = -1;  // a new sequence is a new command
+  std::int64_t utime_us = 0;
+  bool enable = false;
+  Eigen::Vector2d heading_rate_per_s = Eigen::Vector2d::Zero();  // normalised units per second
+};
+
 enum class OperatorCommand : std::uint8_t { kNone, kNextWaypoint, kHold, kResume, kRecalibrate };
 
 struct ServoInputs {
@@ -85,6 +103,7 @@ struct ServoInputs {
   ImuInput imu;
   PressureStateInput pressure;
   GrowthInput growth;
+  ManualInput manual;
   OperatorCommand command = OperatorCommand::kNone;
 };
 
@@ -98,6 +117,7 @@ enum class ServoState : std::uint8_t {
   kAligned = 3,
   kHolding = 4,            // operator hold
   kTargetLost = 5,
+  kManual = 6,             // the operator steers (ManualInput)
   kCalibrationFailed = 8,  // refused; straight until Recalibrate
 };
 
@@ -174,6 +194,8 @@ class ServoController {
   ServoState state() const { return state_; }
   const Eigen::Vector2d& desiredFeature() const { return s_desired_; }
   const Eigen::Vector2d& desiredFeaturePx() const { return uv_desired_px_; }
+  /// Moves s* (an operator's nudge); vine::InvalidInput if not finite.
+  void setDesiredFeaturePx(const Eigen::Vector2d& uv_px);
   const KinematicsModel& model() const { return model_; }
 
  private:
@@ -198,9 +220,12 @@ class ServoController {
   void stepServo(std::int64_t now_us, const FeatureInput& feature, bool visible,
                  const Joints& joints);
   ImageJacobian currentJacobian(const Eigen::Vector2d& s, const Joints& joints) const;
+  ImageJacobian modelJacobianAt(const Eigen::Vector2d& s, const Joints& joints) const;
   double updateLaw(std::int64_t now_us, const FeatureInput& feature, const Joints& joints);
   void updateAlignment(std::int64_t now_us, double error_rad);
   void finishOutput(std::int64_t now_us);
+  void updateManual(std::int64_t now_us, const ManualInput& manual);
+  void stepManual(std::int64_t now_us, const ManualInput& manual, const Joints& joints);
 
   ServoOptions options_;
   KinematicsModel model_;
@@ -219,6 +244,7 @@ class ServoController {
   Pressures setpoint_kpa_ = Pressures::Zero();
   std::int64_t last_feature_sequence_ = -1;
   std::int64_t last_imu_sequence_ = -1;
+  std::int64_t last_manual_sequence_ = -1;
   std::int64_t last_frame_utime_us_ = 0;
   std::int64_t last_visible_us_ = 0;
   std::int64_t last_update_us_ = 0;

@@ -58,6 +58,11 @@ class ServoLaw {
                       const Eigen::Vector2d& s, const Eigen::Vector2d& s_dot, const Gains& gains,
                       const Pressures& setpoint_kpa, double dt_s);
 
+  /// The same update for a given error rate e (manual steering: e = the operator's
+  /// heading rate, the desired feature velocity).
+  const LawStep& stepRate(const ImageJacobian& J, const Eigen::Vector2d& error_rate,
+                          const Pressures& setpoint_kpa, double dt_s);
+
   /// Forgets the solver's warm start.
   void reset() { has_warm_start_ = false; }
 

@@ -4,7 +4,9 @@
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
 // VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
 // calibration's result on VINE_JACOBIAN_CALIBRATION. Waypoints arrive on VINE_WAYPOINTS or one
-// at a time on VINE_DESIGNATION.
+// at a time on VINE_DESIGNATION. Manual steering (manual_command_t) arrives on VINE_MANUAL or
+// from manual() (a keyboard). Features come from VINE_FEATURE, or (subscribe_features false:
+// the servo runs its own tracker) only through feedFeature().
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
@@ -15,6 +17,7 @@ namespace vine::nodes {
 struct ServoNodeOptions {
   servo::ServoOptions servo;
   double main_tube_kpa = 10.0;  // within the robot's main-tube band
+  bool subscribe_features = true;
   void validate(const RobotParameters& robot) const;
 };
 
@@ -25,7 +28,13 @@ class ServoNode {
   void step(std::int64_t now_us);
   /// Operator commands from the scenario driver or a keyboard (hold, resume, next, recalibrate).
   void command(servo::OperatorCommand c) { pending_command_ = c; }
+  /// Manual steering from the keyboard (as a manual_command_t on VINE_MANUAL would).
+  void manual(bool enable, const Eigen::Vector2d& heading_rate_per_s, std::int64_t now_us);
+  /// A feature from an in-process tracker (as one on VINE_FEATURE would).
+  void feedFeature(const vine_lcm::image_feature_t& f);
+  const servo::ServoInputs& inputs() const { return inputs_; }
   servo::ServoController& controller() { return controller_; }
+  const servo::ServoController& controller() const { return controller_; }
   const servo::ServoOutput& output() const { return controller_.output(); }
   std::int64_t inputsDropped() const;
 
@@ -39,13 +48,15 @@ class ServoNode {
   servo::ServoInputs inputs_;
   servo::OperatorCommand pending_command_ = servo::OperatorCommand::kNone;
   std::int64_t last_published_command_ = 0;
+  std::int64_t manual_inputs_ = 0;
   bool calibration_published_ = false;
-  bus::Subscription<vine_lcm::image_feature_t> features_;
+  std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;
   bus::Subscription<vine_lcm::growth_state_t> growth_;
   bus::Subscription<vine_lcm::waypoint_list_t> waypoints_;
   bus::Subscription<vine_lcm::designation_t> designation_;
+  bus::Subscription<vine_lcm::manual_command_t> manual_;
 };
 
 }  // namespace vine::nodes

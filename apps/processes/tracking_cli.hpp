@@ -1,0 +1,70 @@
+#pragma once
+// The camera and tracker options that vine-tracker and vine-servo share (--source,
+// --tracker, --designate, --box, --fps, --display, --min-grey), and building a TrackerNode
+// from them. docs/tracker_and_servo.md describes them.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vine/demand.hpp"
+#include "vine/io/numbers.hpp"
+#include "vine/nodes/tracker_node.hpp"
+
+namespace vine::app {
+
+struct TrackingCli {
+  std::string source = "lcm";
+  std::string tracker = "dot";
+  std::string designate;  // "U,V" in pixels
+  int box_px = 48;
+  int target_id = 0;
+  double fps = 0.0;
+  int min_grey = 200;
+  bool display = false;
+};
+
+inline void addTrackingOptions(CLI::App& cli, TrackingCli& t, const std::string& source_help) {
+  cli.add_option("--source", t.source, source_help)->capture_default_str();
+  cli.add_option("--tracker", t.tracker, "dot (vpDot2: a light), klt (vpKltOpencv) or template (SSD)")
+      ->capture_default_str();
+  cli.add_option("--designate", t.designate, "Track the object at pixel U,V (klt, template; dot: the light near it)");
+  cli.add_option("--box", t.box_px, "Side of the designated box [px]")->capture_default_str();
+  cli.add_option("--target-id", t.target_id, "Target id of the features")->capture_default_str();
+  cli.add_option("--fps", t.fps, "Frame rate of a file source (0: the video's own; images: 30)")->capture_default_str();
+  cli.add_option("--min-grey", t.min_grey, "dot: acquisition threshold (1-255)")->capture_default_str();
+  cli.add_flag("--display", t.display, "Show the camera in an X window (click: designate)");
+}
+
+/// "U,V" -> pixel; vine::InvalidInput naming --designate.
+inline Eigen::Vector2d parsePixel(const std::string& text) {
+  std::vector<std::string_view> fields;
+  io::splitCsvLine(text, fields);
+  const std::optional<double> u = fields.size() == 2 ? io::parseNumber(fields[0]) : std::nullopt;
+  const std::optional<double> v = fields.size() == 2 ? io::parseNumber(fields[1]) : std::nullopt;
+  if (!u || !v) throw InvalidInput("--designate: expected a pixel U,V, got '" + text + "'");
+  return {*u, *v};
+}
+
+inline nodes::TrackerNodeOptions trackerOptions(const TrackingCli& t) {
+  nodes::TrackerNodeOptions o;
+  o.tracker.kind = nodes::parseTrackerKind(t.tracker);
+  o.tracker.blob.min_grey_level = t.min_grey;
+  o.tracker.default_box_px = t.box_px;
+  o.target_id = t.target_id;
+  if (!t.designate.empty()) o.designation = nodes::Designation{parsePixel(t.designate), t.box_px};
+  o.tracker.validate();
+  return o;
+}
+
+/// The tracker node on the chosen source (files and devices checked now).
+inline std::unique_ptr<nodes::TrackerNode> makeTrackerNode(const TrackingCli& t, const vpCameraParameters& camera,
+                                                          bus::MessageBus& bus) {
+  nodes::FileSourceOptions file;
+  file.fps = t.fps;
+  const nodes::TrackerNodeOptions options = trackerOptions(t);
+  return std::make_unique<nodes::TrackerNode>(options, camera, bus,
+                                              nodes::openFrameSource(nodes::parseSourceSpec(t.source), bus, file));
+}
+
+}  // namespace vine::app
