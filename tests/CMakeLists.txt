@@ -84,6 +84,20 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_eye_in_hand_tests process_servo process_tracker)
   gtest_discover_tests(vine_eye_in_hand_tests DISCOVERY_TIMEOUT 60)
 
+  # The ViSP display under a virtual X server (xvfb-run, Debian's xvfb package).
+  add_executable(vine_display_tests nodes/display_test.cpp)
+  target_include_directories(vine_display_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_display_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_display_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_tracker>")
+  add_dependencies(vine_display_tests process_tracker)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME display_under_xvfb COMMAND ${XVFB_RUN} -a $<TARGET_FILE:vine_display_tests>)
+    set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
+  endif()
+
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)

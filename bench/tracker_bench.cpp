@@ -1,0 +1,64 @@
+// Per-frame tracking time at 640x480 (the tip camera's size) for the three trackers of
+// vine-tracker: vpDot2 on a light, KLT and SSD template on a textured marker, both over the
+// simulator's rendering of the fig. 19 scene (tests/nodes/synthetic_frames.hpp). The target
+// moves 1 px per frame, back and forth, so it never leaves the image. Target: well under the
+// 33 ms frame period of a 30 Hz camera, on one core.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+#include <vector>
+
+#include "nodes/synthetic_frames.hpp"
+#include "vine/nodes/feature_tracker.hpp"
+
+namespace vine::nodes {
+namespace {
+
+constexpr int kFrames = 64;
+
+Eigen::Vector2d pathAt(int k) {
+  const int t = k < kFrames / 2 ? k : kFrames - 1 - k;  // out and back
+  return Eigen::Vector2d(280.0 + t, 250.0 - 0.5 * t);
+}
+
+std::vector<vpImage<unsigned char>> frames(TrackerKind kind) {
+  static const vine::testing::SyntheticFrames synthetic;
+  std::vector<vpImage<unsigned char>> out(kFrames);
+  for (int k = 0; k < kFrames; ++k) {
+    synthetic.render(pathAt(k), out[k], /*with_marker=*/kind != TrackerKind::kDot);
+    if (kind == TrackerKind::kDot) {
+      cv::Mat view(static_cast<int>(out[k].getHeight()), static_cast<int>(out[k].getWidth()), CV_8UC1, out[k].bitmap);
+      cv::circle(view, cv::Point2d(pathAt(k).x(), pathAt(k).y()), 8, 255, cv::FILLED, cv::LINE_AA);
+    }
+  }
+  return out;
+}
+
+void trackFrames(benchmark::State& state, TrackerKind kind) {
+  const std::vector<vpImage<unsigned char>> images = frames(kind);
+  FeatureTrackerOptions options;
+  options.kind = kind;
+  std::unique_ptr<FeatureTracker> tracker = makeFeatureTracker(options);
+  tracker->designate(Designation{pathAt(0), 40});
+  tracker->track(images[0]);
+  int k = 1, lost = 0;
+  for (auto _ : state) {
+    const std::optional<TrackedPoint> p = tracker->track(images[k]);
+    lost += p ? 0 : 1;
+    benchmark::DoNotOptimize(p);
+    k = (k + 1) % kFrames;
+  }
+  state.counters["lost_frames"] = lost;
+  state.counters["acquisitions"] = tracker->acquisitions();
+}
+
+void BM_TrackDot640x480(benchmark::State& state) { trackFrames(state, TrackerKind::kDot); }
+void BM_TrackKlt640x480(benchmark::State& state) { trackFrames(state, TrackerKind::kKlt); }
+void BM_TrackTemplate640x480(benchmark::State& state) { trackFrames(state, TrackerKind::kTemplate); }
+
+BENCHMARK(BM_TrackDot640x480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrackKlt640x480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrackTemplate640x480)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace vine::nodes
