@@ -22,7 +22,7 @@ Eigen::Vector2d pathAt(int k) {
 }
 
 std::vector<vpImage<unsigned char>> frames(TrackerKind kind) {
-  static const vine::testing::SyntheticFrames synthetic;
+  const vine::testing::SyntheticFrames& synthetic = vine::testing::frames();
   std::vector<vpImage<unsigned char>> out(kFrames);
   for (int k = 0; k < kFrames; ++k) {
     synthetic.render(pathAt(k), out[k], /*with_marker=*/kind != TrackerKind::kDot);

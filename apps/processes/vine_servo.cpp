@@ -64,6 +64,9 @@ int main(int argc, char** argv) {
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     const bool own_tracker = tracking.source != "features";
+    if (tracking.display && !own_tracker) {
+      throw vine::InvalidInput("--display: needs the servo's own camera (--source lcm, v4l2:, video: or images:)");
+    }
     std::unique_ptr<vine::nodes::TrackerNode> tracker;
     if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
     options.subscribe_features = !own_tracker;

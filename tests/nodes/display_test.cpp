@@ -15,7 +15,7 @@ namespace {
 
 TEST(CameraDisplay, OpensAndDrawsTheFeatureAndTheTarget) {
   ASSERT_NE(std::getenv("DISPLAY"), nullptr) << "run under xvfb-run";
-  const vine::testing::SyntheticFrames frames;
+  const vine::testing::SyntheticFrames& frames = vine::testing::frames();
   vpImage<unsigned char> image;
   frames.render({300.0, 240.0}, image);
   CameraDisplay display("vine display test");
@@ -60,7 +60,7 @@ TEST(CameraDisplay, WithoutAnXServerSaysSo) {
 }
 
 TEST(TrackerProcess, ShowsItsDisplayOnAFileSource) {
-  const vine::testing::SyntheticFrames frames;
+  const vine::testing::SyntheticFrames& frames = vine::testing::frames();
   const std::string dir = vine::testing::makeTemporaryDirectory("vine_display_process");
   vpImage<unsigned char> image;
   for (int k = 0; k < 5; ++k) {

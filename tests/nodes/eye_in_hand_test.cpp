@@ -208,6 +208,21 @@ TEST(EyeInHand, AManualCommandOnTheBusEntersManual) {
   EXPECT_GT(rig.servo->output().command.setpoint_kpa.maxCoeff(), 0.0);
 }
 
+TEST(EyeInHand, ALatchedDesignationRepeatIsNotANewWaypoint) {
+  EyeInHandRig rig;  // one waypoint already (the tracker's target)
+  vine_lcm::designation_t d{};
+  d.sequence = 5;
+  d.target_id = 1;
+  d.kind = vine_lcm::designation_t::KIND_OBJECT;
+  for (int k = 0; k < 3; ++k) bus::publish(rig.bus, bus::channels::kDesignation, d);  // as vine-sim repeats it
+  rig.bus.dispatch(0);
+  EXPECT_EQ(rig.servo->controller().waypoints().size(), 2);
+  d.sequence = 6;  // a new designation
+  bus::publish(rig.bus, bus::channels::kDesignation, d);
+  rig.bus.dispatch(0);
+  EXPECT_EQ(rig.servo->controller().waypoints().size(), 3);
+}
+
 // ---- the processes ----
 
 std::string binary(const char* name) { return std::string(VINE_BIN_DIR) + "/" + name; }
@@ -279,6 +294,7 @@ TEST(TrackerProcess, BadSourcesAndTrackersExitTwoNamingThem) {
       {binary("vine-tracker") + " --tracker sift --lcm-url memq://", "tracker: 'sift' is not one of dot, klt, template"},
       {binary("vine-tracker") + " --designate 10 --lcm-url memq://", "--designate: expected a pixel U,V, got '10'"},
       {binary("vine-servo") + " --source images:nopattern.png --lcm-url memq://", "printf field"},
+      {binary("vine-servo") + " --display --lcm-url memq://", "--display: needs the servo's own camera"},
   };
   for (const Case& c : cases) {
     const vine::testing::CommandResult r = vine::testing::runCommand(cd + c.command);

@@ -13,12 +13,7 @@
 namespace vine::nodes {
 namespace {
 
-using testing::SyntheticFrames;
-
-const SyntheticFrames& frames() {
-  static const SyntheticFrames f;
-  return f;
-}
+using testing::frames;
 
 std::unique_ptr<FeatureTracker> trackerOf(TrackerKind kind) {
   FeatureTrackerOptions o;

@@ -15,12 +15,7 @@
 namespace vine::nodes {
 namespace {
 
-using testing::SyntheticFrames;
-
-const SyntheticFrames& frames() {
-  static const SyntheticFrames f;
-  return f;
-}
+using testing::frames;
 
 Eigen::Vector2d markerAt(int k) { return Eigen::Vector2d(200.0 + 2.0 * k, 300.0 - 1.0 * k); }
 
@@ -65,13 +60,17 @@ std::vector<std::int64_t> drain(FrameSource& source, std::int64_t from_us, std::
   return utimes;
 }
 
-TEST(FrameSource, ImageSequenceGivesEveryFrameWithUtimesFromItsRate) {
-  const std::string pattern = writeSequence("vine_images_source", 12);
-  bus::InMemoryBus bus;
+/// An image sequence of n frames at fps, its first frame at 1 s.
+std::unique_ptr<FrameSource> imageSource(const std::string& name, int n, double fps, bus::MessageBus& bus) {
   FileSourceOptions o;
-  o.fps = 30.0;
+  o.fps = fps;
   o.start_utime_us = 1'000'000;
-  std::unique_ptr<FrameSource> source = openFrameSource(parseSourceSpec("images:" + pattern), bus, o);
+  return openFrameSource(parseSourceSpec("images:" + writeSequence(name, n)), bus, o);
+}
+
+TEST(FrameSource, ImageSequenceGivesEveryFrameWithUtimesFromItsRate) {
+  bus::InMemoryBus bus;
+  std::unique_ptr<FrameSource> source = imageSource("vine_images_source", 12, 30.0, bus);
   // Stepped every 10 ms from the start: each frame once, when its utime is due.
   const std::vector<std::int64_t> utimes = drain(*source, 1'000'000, 10'000, 100);
   ASSERT_EQ(utimes.size(), 12u);
@@ -89,12 +88,8 @@ TEST(FrameSource, VideoFileUsesItsOwnFrameRate) {
 }
 
 TEST(FrameSource, FramesAreNotDeliveredBeforeTheirTime) {
-  const std::string pattern = writeSequence("vine_images_pacing", 3);
   bus::InMemoryBus bus;
-  FileSourceOptions o;
-  o.fps = 10.0;
-  o.start_utime_us = 1'000'000;
-  std::unique_ptr<FrameSource> source = openFrameSource(parseSourceSpec("images:" + pattern), bus, o);
+  std::unique_ptr<FrameSource> source = imageSource("vine_images_pacing", 3, 10.0, bus);
   vpImage<unsigned char> grey;
   std::int64_t utime = 0;
   EXPECT_TRUE(source->next(1'000'000, grey, utime));

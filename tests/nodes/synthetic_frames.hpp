@@ -60,4 +60,10 @@ class SyntheticFrames {
   cv::Mat background_, marker_;
 };
 
+/// One set of frames per test executable (rendering the background takes a moment).
+inline const SyntheticFrames& frames() {
+  static const SyntheticFrames f;
+  return f;
+}
+
 }  // namespace vine::testing

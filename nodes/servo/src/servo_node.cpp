@@ -54,7 +54,12 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                  [this](const vine_lcm::waypoint_list_t& list) {
                    for (const vine_lcm::designation_t& d : list.waypoints) addWaypoint(d);
                  }),
-      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }),
+      designation_(bus, bus::channels::kDesignation,
+                   [this](const vine_lcm::designation_t& d) {
+                     if (d.sequence == last_designation_sequence_) return;  // a latched repeat
+                     last_designation_sequence_ = d.sequence;
+                     addWaypoint(d);
+                   }),
       manual_(bus, bus::channels::kManual, [this](const vine_lcm::manual_command_t& m) {
         manual(m.enable, Eigen::Vector2d(m.heading_rate_xy[0], m.heading_rate_xy[1]), m.utime);
       }) {

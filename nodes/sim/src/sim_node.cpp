@@ -13,6 +13,7 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
       frames_(options.frame_rate_hz),
       growth_state_(options.growth_state_rate_hz),
       truth_(options.truth_rate_hz),
+      designation_(options.designation_rate_hz),
       valves_(bus, bus::channels::kValveOutput,
               [this](const vine_lcm::valve_output_t& m) {
                 sim::ValveOutputs out;
@@ -43,17 +44,23 @@ void SimNode::step(std::int64_t now_us) {
   }
   if (operator_.designatedTarget() != last_designated_) {
     last_designated_ = operator_.designatedTarget();
-    if (last_designated_ >= 0) {
-      vine_lcm::designation_t d{};
-      d.utime = now_us;
-      d.sequence = ++designation_sequence_;
-      d.target_id = static_cast<std::int32_t>(last_designated_);
-      d.kind = vine_lcm::designation_t::KIND_OBJECT;
-      bus::publish(bus_, bus::channels::kDesignation, d);
-    }
+    ++designation_sequence_;
+    publishDesignation(now_us);
+  } else if (designation_.due(now_us)) {
+    publishDesignation(now_us);  // latched: the same designation (sequence) for late starters
   }
   if (options_.publish_frames && frames_.due(now_us)) publishFrame(now_us);
   if (truth_.due(now_us)) publishTruth(now_us);
+}
+
+void SimNode::publishDesignation(std::int64_t now_us) {
+  if (last_designated_ < 0) return;
+  vine_lcm::designation_t d{};
+  d.utime = now_us;
+  d.sequence = designation_sequence_;
+  d.target_id = static_cast<std::int32_t>(last_designated_);
+  d.kind = vine_lcm::designation_t::KIND_OBJECT;
+  bus::publish(bus_, bus::channels::kDesignation, d);
 }
 
 void SimNode::publishSensors(std::int64_t now_us) {

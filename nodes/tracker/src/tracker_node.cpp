@@ -27,6 +27,8 @@ void TrackerNode::designate(const Designation& designation, int target_id) {
 }
 
 void TrackerNode::onDesignation(const vine_lcm::designation_t& d) {
+  if (d.sequence == last_designation_sequence_) return;  // the publisher's latched repeat
+  last_designation_sequence_ = d.sequence;
   if (d.kind == vine_lcm::designation_t::KIND_PIXEL) {
     designate(Designation{Eigen::Vector2d(d.pixel_uv[0], d.pixel_uv[1]), options_.tracker.default_box_px}, d.target_id);
   } else {

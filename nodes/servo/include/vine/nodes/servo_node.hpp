@@ -4,7 +4,8 @@
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
 // VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
 // calibration's result on VINE_JACOBIAN_CALIBRATION. Waypoints arrive on VINE_WAYPOINTS or one
-// at a time on VINE_DESIGNATION. Manual steering (manual_command_t) arrives on VINE_MANUAL or
+// at a time on VINE_DESIGNATION (a designation repeating the last one's sequence is the
+// publisher's latched repeat, not a new waypoint). Manual steering (manual_command_t) arrives on VINE_MANUAL or
 // from manual() (a keyboard). Features come from VINE_FEATURE, or (subscribe_features false:
 // the servo runs its own tracker) only through feedFeature().
 #include <optional>
@@ -49,6 +50,7 @@ class ServoNode {
   servo::OperatorCommand pending_command_ = servo::OperatorCommand::kNone;
   std::int64_t last_published_command_ = 0;
   std::int64_t manual_inputs_ = 0;
+  std::int64_t last_designation_sequence_ = -1;
   bool calibration_published_ = false;
   std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;

@@ -5,7 +5,8 @@
 // utime, one feature per frame. Loss is reported (valid = false) and the target
 // re-acquired on a later frame. Designations: a pixel designation_t on VINE_DESIGNATION
 // (or designate(), from a click or the config) moves the tracker there; an object
-// designation relabels the current track with its target id.
+// designation relabels the current track with its target id. A designation repeating the
+// last one's sequence (a latched repeat) changes nothing.
 #include <visp3/core/vpCameraParameters.h>
 
 #include <memory>
@@ -59,6 +60,7 @@ class TrackerNode {
   vpImage<unsigned char> grey_;
   vine_lcm::image_feature_t feature_{};
   int target_id_ = 0;
+  std::int64_t last_designation_sequence_ = -1;
   std::int64_t sequence_ = 0;
   bus::Subscription<vine_lcm::designation_t> designations_;
 };
