@@ -346,5 +346,49 @@ TEST(ServoController, BadOptionsNameTheField) {
   EXPECT_THROW(options.validate(plant_options.robot), InvalidInput);
 }
 
+// Manual steering without a calibration (the model's J_s at s*): the heading rate is the
+// feature velocity the operator asks for, so a far target ahead moves that way in the image;
+// pushing on for long never takes a set-point past the limits; a stale rate holds; leaving
+// manual without a Jacobian goes back to idle.
+TEST(ServoController, ManualSteersTheHeadingWithinTheLimits) {
+  PlantOptions plant_options;
+  SimulatedVine plant(plant_options);
+  ServoController servo(ServoOptions{}, plant_options.robot, plant_options.camera);
+  const double p_max = plant_options.robot.limits.max_pressure_kpa;
+  const Eigen::Vector3d ahead = testing::directionOffAxis(0.0, 0.0);
+  ServoInputs in;
+  in.manual = {true, 1, 0, true, Eigen::Vector2d(0.1, 0.0)};
+  std::int64_t now = 0;
+  const auto run = [&](double seconds) {
+    for (int k = 0; k < static_cast<int>(seconds * 30); ++k, now += 33'333) {
+      in.pressure = plant.pressureState(now);
+      const Pressures& p = servo.step(now, in).command.setpoint_kpa;
+      ASSERT_TRUE((p.array() >= 0.0).all() && (p.array() <= p_max).all()) << p.transpose();
+      plant.advance(1.0 / 30.0, p);
+    }
+  };
+  in.manual.utime_us = now;
+  run(1.0);
+  EXPECT_EQ(servo.state(), ServoState::kManual);
+  EXPECT_STREQ(servoStateName(ServoState::kManual), "manual");
+  const FeatureInput f = plant.feature(ahead, 1, 1, now);
+  EXPECT_GT(f.s.x(), 0.02) << f.s.transpose();  // moved right, as asked
+  EXPECT_LT(std::abs(f.s.y()), 0.3 * f.s.x()) << f.s.transpose();
+  // Keep pushing (refreshing the command): the set-points saturate at the limits.
+  for (int k = 0; k < 20; ++k) {
+    in.manual = {true, in.manual.sequence + 1, now, true, Eigen::Vector2d(2.0, 0.0)};
+    run(0.4);
+  }
+  EXPECT_GT(servo.output().command.setpoint_kpa.maxCoeff(), 0.9 * p_max);
+  // Not refreshed: the rate is stale after manual_timeout_s and the set-point holds.
+  run(0.6);
+  const Pressures held = servo.output().command.setpoint_kpa;
+  run(0.5);
+  EXPECT_MATRIX_NEAR(servo.output().command.setpoint_kpa, held, 0.0);
+  in.manual = {true, in.manual.sequence + 1, now, false, Eigen::Vector2d::Zero()};
+  run(0.1);
+  EXPECT_EQ(servo.state(), ServoState::kIdle);  // no waypoint, no calibration
+}
+
 }  // namespace
 }  // namespace vine::servo
