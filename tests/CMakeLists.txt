@@ -59,6 +59,10 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(demo_processes_udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  add_test(NAME tracker_servo_processes_udpm
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/tracker_servo_process_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tracker_servo_processes_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   add_test(NAME launcher_restart_and_log
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
