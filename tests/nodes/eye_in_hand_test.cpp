@@ -223,6 +223,32 @@ TEST(EyeInHand, ALatchedDesignationRepeatIsNotANewWaypoint) {
   EXPECT_EQ(rig.servo->controller().waypoints().size(), 3);
 }
 
+TEST(EyeInHand, TheOverlayShowsFeatureTargetErrorsAndPressures) {
+  EyeInHandRig rig;
+  std::int64_t now = 1'000'000;
+  for (int k = 0; k < 3; ++k, now += 33'333) stepWithOwnTracker(*rig.tracker, *rig.servo, now);
+  DisplayOverlay overlay = servoOverlay(*rig.servo, &rig.tracker->lastFeature());
+  ASSERT_TRUE(overlay.feature_uv_px);
+  EXPECT_NEAR(overlay.feature_uv_px->x(), rig.tracker->lastFeature().pixel_uv[0], 1e-12);
+  ASSERT_TRUE(overlay.target_uv_px);
+  EXPECT_NEAR(overlay.target_uv_px->x(), rig.camera.u0, 1e-9);  // s* = the principal point
+  const auto has = [&](const std::string& text) {
+    return std::any_of(overlay.lines.begin(), overlay.lines.end(),
+                       [&](const std::string& line) { return line.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(has("state: servoing"));
+  EXPECT_TRUE(has("error: "));
+  EXPECT_TRUE(has("set-point: "));
+  EXPECT_FALSE(has("measured: "));  // no VINE_PRESSURE_STATE yet
+  vine_lcm::pressure_state_t p{};
+  p.utime = now;
+  p.measured_spam_pressure_kpa[0] = 1.25;
+  bus::publish(rig.bus, bus::channels::kPressureState, p);
+  rig.bus.dispatch(0);
+  overlay = servoOverlay(*rig.servo, &rig.tracker->lastFeature());
+  EXPECT_TRUE(has("measured: 1.25 0.00 0.00 kPa"));
+}
+
 // ---- the processes ----
 
 std::string binary(const char* name) { return std::string(VINE_BIN_DIR) + "/" + name; }
