@@ -80,14 +80,48 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(demo_processes_udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  add_test(NAME tracker_servo_processes_udpm
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/tracker_servo_process_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tracker_servo_processes_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   add_test(NAME launcher_restart_and_log
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
-  add_executable(vine_tracker_tests nodes/tracker_node_test.cpp)
-  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node GTest::gtest_main vine_warnings)
+  # Trackers, frame sources and the tracker node, on simulator-rendered frames.
+  add_executable(vine_tracker_tests nodes/tracker_node_test.cpp nodes/feature_tracker_test.cpp
+    nodes/frame_source_test.cpp)
+  target_include_directories(vine_tracker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
+
+  # The eye-in-hand servo with its own tracker on simulator-rendered video; the vine-servo and
+  # vine-tracker processes on file sources (memq://).
+  add_executable(vine_eye_in_hand_tests nodes/eye_in_hand_test.cpp)
+  target_include_directories(vine_eye_in_hand_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_eye_in_hand_tests PRIVATE vine::eye_in_hand vine::sim vine::io vine::visp
+                        vine_test_support GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_eye_in_hand_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_servo>")
+  add_dependencies(vine_eye_in_hand_tests process_servo process_tracker)
+  gtest_discover_tests(vine_eye_in_hand_tests DISCOVERY_TIMEOUT 60)
+
+  # The ViSP display under a virtual X server (xvfb-run, Debian's xvfb package).
+  add_executable(vine_display_tests nodes/display_test.cpp)
+  target_include_directories(vine_display_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_display_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_display_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_tracker>")
+  add_dependencies(vine_display_tests process_tracker)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME display_under_xvfb COMMAND ${XVFB_RUN} -a $<TARGET_FILE:vine_display_tests>)
+    set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
+  endif()
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
