@@ -1,7 +1,7 @@
 add_subdirectory(plot)
 
 # vine::app: process loop, signals, process configs (shared by every process main).
-add_library(vine_app common/src/process_loop.cpp common/src/node_configs.cpp)
+add_library(vine_app common/src/process_loop.cpp common/src/node_configs.cpp common/src/private_netns.cpp)
 add_library(vine::app ALIAS vine_app)
 target_include_directories(vine_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_link_libraries(vine_app PUBLIC vine::nodes vine::io PRIVATE vine_warnings)
@@ -27,12 +27,18 @@ add_executable(vine_cli
   vine/hardware_command.cpp
   vine/imu_command.cpp
   vine/demo_command.cpp
+  vine/demo_monitor.cpp
   vine/run_plots.cpp
 )
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
-target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine::system opencv_videoio CLI11::CLI11
+target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine_launcher vine::system opencv_videoio CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
 
-add_executable(vine_launch launcher/main.cpp launcher/launcher.cpp)
+# The launcher as a library (vine-launch, and `vine demo` which runs the processes itself).
+add_library(vine_launcher launcher/launcher.cpp)
+target_include_directories(vine_launcher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launcher)
+target_link_libraries(vine_launcher PUBLIC vine::app PRIVATE vine_warnings)
+
+add_executable(vine_launch launcher/main.cpp)
 set_target_properties(vine_launch PROPERTIES OUTPUT_NAME vine-launch)
-target_link_libraries(vine_launch PRIVATE vine::app CLI11::CLI11 vine_warnings)
+target_link_libraries(vine_launch PRIVATE vine_launcher CLI11::CLI11 vine_warnings)

@@ -1,10 +1,12 @@
 #include "launcher.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -45,12 +47,21 @@ std::string resolveExecutable(const std::string& name, const std::string& execut
   return name;  // execvp searches PATH
 }
 
-pid_t spawn(const std::vector<std::string>& argv, const std::string& lcm_url) {
+// `output_path` non-empty: the child's stdout and stderr are appended to that file.
+pid_t spawn(const std::vector<std::string>& argv, const std::string& lcm_url, const std::string& output_path = "") {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the launcher only
     setenv("LCM_DEFAULT_URL", lcm_url.c_str(), 1);
+    if (!output_path.empty()) {
+      const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+      if (fd >= 0) {
+        dup2(fd, STDOUT_FILENO);
+        dup2(fd, STDERR_FILENO);
+        close(fd);
+      }
+    }
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
@@ -59,6 +70,10 @@ pid_t spawn(const std::vector<std::string>& argv, const std::string& lcm_url) {
     _exit(127);
   }
   return pid;
+}
+
+std::string outputPath(const LaunchConfig& config, const std::string& name) {
+  return config.output_directory.empty() ? "" : config.output_directory + "/" + name + ".log";
 }
 
 int exitStatusOf(int status) {
@@ -104,6 +119,7 @@ LaunchConfig loadLaunchConfig(const std::string& path) {
     io::StrictYamlMap log = root.map("log");
     log.read("enabled", config.log_enabled);
     log.read("directory", config.log_directory);
+    log.read("channels", config.log_channels);
     log.rejectUnknownKeys();
   }
   const YAML::Node list = root.child("processes");
@@ -127,8 +143,35 @@ LaunchConfig loadLaunchConfig(const std::string& path) {
   return config;
 }
 
+ToolDirectories toolDirectoriesOfThisExecutable() {
+  const std::filesystem::path self = std::filesystem::canonical("/proc/self/exe").parent_path();
+  return {self.string(), (self.parent_path().parent_path() / ".venv" / "bin").string()};
+}
+
+void setProcessOption(LaunchConfig& config, const std::string& process, const std::string& option,
+                      const std::string& value) {
+  for (ProcessSpec& p : config.processes) {
+    if (p.name != process) continue;
+    auto it = std::find(p.command.begin(), p.command.end(), option);
+    if (it != p.command.end() && it + 1 != p.command.end()) {
+      *(it + 1) = value;
+    } else {
+      p.command.insert(p.command.end(), {option, value});
+    }
+    return;
+  }
+  throw InvalidInput("launch file: no process named '" + process + "' (for " + option + " " + value + ")");
+}
+
+const ProcessRecord* findProcess(const LaunchResult& result, const std::string& name) {
+  for (const ProcessRecord& p : result.processes) {
+    if (p.spec.name == name) return &p;
+  }
+  return nullptr;
+}
+
 LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable_dir,
-                       const std::string& venv_bin_dir) {
+                       const std::string& venv_bin_dir, const std::function<bool()>& poll) {
   LaunchResult result;
   result.run_directory = (std::filesystem::path(config.log_directory) /
                           (config.run_name.empty() ? utcStamp() : config.run_name)).string();
@@ -137,7 +180,8 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
   if (config.log_enabled) {
     result.log_path = result.run_directory + "/vine.lcmlog";
     logger.spec = {"lcm-logger", {resolveExecutable("lcm-logger", executable_dir, venv_bin_dir), "--quiet",
-                                  "--lcm-url=" + config.lcm_url, "--force", result.log_path}};
+                                  "--lcm-url=" + config.lcm_url, "--channel=" + config.log_channels, "--force",
+                                  result.log_path}};
     logger.pid = spawn(logger.spec.command, config.lcm_url);
     logger.running = true;
   }
@@ -145,9 +189,9 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
     ProcessRecord p;
     p.spec = spec;
     p.spec.command[0] = resolveExecutable(spec.command[0], executable_dir, venv_bin_dir);
-    p.pid = spawn(p.spec.command, config.lcm_url);
+    p.pid = spawn(p.spec.command, config.lcm_url, outputPath(config, spec.name));
     p.running = true;
-    std::cout << "vine-launch: started " << spec.name << " (pid " << p.pid << ")" << std::endl;
+    *config.report << "vine-launch: started " << spec.name << " (pid " << p.pid << ")" << std::endl;
     result.processes.push_back(p);
   }
   const auto start = Clock::now();
@@ -159,20 +203,24 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
       if (p.running && waitpid(p.pid, &status, WNOHANG) == p.pid) {
         p.running = false;
         p.last_exit_status = exitStatusOf(status);
-        std::cout << "vine-launch: " << p.spec.name << " exited with " << p.last_exit_status << std::endl;
+        *config.report << "vine-launch: " << p.spec.name << " exited with " << p.last_exit_status << std::endl;
         if (shouldRestart(p)) p.restart_at_s = elapsed() + p.spec.restart_delay_s;
       }
       if (!p.running && p.restart_at_s >= 0 && elapsed() >= p.restart_at_s) {
-        p.pid = spawn(p.spec.command, config.lcm_url);
+        p.pid = spawn(p.spec.command, config.lcm_url, outputPath(config, p.spec.name));
         p.running = true;
         p.restart_at_s = -1.0;
         ++p.restarts;
-        std::cout << "vine-launch: restarted " << p.spec.name << " (pid " << p.pid << ", restart " << p.restarts << ")" << std::endl;
+        *config.report << "vine-launch: restarted " << p.spec.name << " (pid " << p.pid << ", restart " << p.restarts << ")" << std::endl;
       }
       any_alive |= p.running || p.restart_at_s >= 0;
     }
     if (!any_alive) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!poll) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    } else if (!poll()) {
+      break;
+    }
   }
   for (ProcessRecord& p : result.processes) stopProcess(p, SIGTERM, config.stop_timeout_s);
   if (logger.running) {

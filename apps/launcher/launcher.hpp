@@ -6,6 +6,8 @@
 #include <sys/types.h>
 
 #include <cstdint>
+#include <functional>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -25,9 +27,12 @@ struct LaunchConfig {
   std::string lcm_url = "udpm://239.255.76.67:7667?ttl=0";
   bool log_enabled = true;
   std::string log_directory = "runs";  // the run folder is <log_directory>/<run_name>
+  std::string log_channels = ".*";     // lcm-logger's channel regex (LCM anchors it)
   std::string run_name;                // default: UTC time stamp
   double stop_timeout_s = 3.0;
   double duration_s = 0.0;             // 0: until a signal
+  std::string output_directory;        // set: each process's stdout and stderr go to <dir>/<name>.log
+  std::ostream* report = &std::cout;   // starts, exits, restarts
   std::vector<ProcessSpec> processes;
 };
 
@@ -49,9 +54,28 @@ struct LaunchResult {
   std::vector<ProcessRecord> processes;
 };
 
-/// Runs until duration_s elapses, a signal arrives, or every process has exited for good.
-/// `executable_dir` is where vine-launch lives (to find sibling tools).
+/// Runs until duration_s elapses, a signal arrives, `poll` returns false, or every process
+/// has exited for good. `executable_dir` is where vine-launch lives (to find sibling tools).
+/// `poll` (optional) is called about every 20 ms between supervision rounds and may block that
+/// long (e.g. dispatching a bus); without it the launcher sleeps. Starts, exits and restarts
+/// are printed on stdout ("vine-launch: restarted tracker (pid 12, restart 1)").
 LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable_dir,
-                       const std::string& venv_bin_dir);
+                       const std::string& venv_bin_dir, const std::function<bool()>& poll = {});
+
+/// Where the tools are for a launcher running as this executable: its own folder (the
+/// build's bin/) and the project's .venv/bin (lcm-logger), two levels up.
+struct ToolDirectories {
+  std::string executable_dir;
+  std::string venv_bin_dir;
+};
+ToolDirectories toolDirectoriesOfThisExecutable();
+
+/// Sets `option`'s value in the command of the process named `process` (appends the pair if
+/// the command lacks it). Throws vine::InvalidInput if there is no such process.
+void setProcessOption(LaunchConfig& config, const std::string& process, const std::string& option,
+                      const std::string& value);
+
+/// The process record named `name` (nullptr if none).
+const ProcessRecord* findProcess(const LaunchResult& result, const std::string& name);
 
 }  // namespace vine::launcher

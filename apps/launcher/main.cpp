@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   cli.add_option("--run-name", run_name, "Run folder name (default: UTC time stamp)");
   cli.add_option("--log-dir", log_directory, "Override log.directory");
   cli.add_option("--lcm-url", lcm_url, "Override lcm_url");
+  std::string log_channels;
+  cli.add_option("--log-channels", log_channels, "Override log.channels (lcm-logger's channel regex, e.g. '.*')");
   cli.add_option("--duration", duration_s, "Stop after this many seconds (default: the file's, 0 = until a signal)");
   try {
     cli.parse(argc, argv);
@@ -22,11 +24,11 @@ int main(int argc, char** argv) {
     if (!run_name.empty()) config.run_name = run_name;
     if (!log_directory.empty()) config.log_directory = log_directory;
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
+    if (!log_channels.empty()) config.log_channels = log_channels;
     if (duration_s >= 0) config.duration_s = duration_s;
     vine::app::installStopSignals();
-    const std::filesystem::path self = std::filesystem::canonical("/proc/self/exe").parent_path();
-    const std::filesystem::path venv_bin = self.parent_path().parent_path() / ".venv" / "bin";
-    const auto result = vine::launcher::runLaunch(config, self.string(), venv_bin.string());
+    const vine::launcher::ToolDirectories tools = vine::launcher::toolDirectoriesOfThisExecutable();
+    const auto result = vine::launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir);
     std::cout << "vine-launch: run folder " << result.run_directory << std::endl;
     for (const auto& p : result.processes) {
       std::cout << "  " << p.spec.name << ": restarts " << p.restarts << ", last exit " << p.last_exit_status << std::endl;

@@ -27,8 +27,11 @@ int main(int argc, char** argv) {
     vine::nodes::ImuNode node(config.imu, bus, *source);
     vine::app::installStopSignals();
     // Poll the chip faster than the publish rate so a request/response fits in each period.
-    const auto stats = vine::app::runAtRate(bus, 4.0 * config.imu.publish_rate_hz,
-                                            [&](std::int64_t now) { node.step(now); });
+    vine::app::LoopOptions loop;
+    loop.rate_hz = 4.0 * config.imu.publish_rate_hz;
+    loop.health = {"vine-imu", [&] { return source->errors(); },
+                   [&] { return std::string(node.published() == 0 ? "waiting" : "ok"); }};
+    const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
     std::cout << "vine-imu: stopped after " << stats.ticks << " ticks, " << node.published()
               << " samples, " << source->errors() << " errors" << std::endl;
     return 0;

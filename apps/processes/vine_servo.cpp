@@ -9,11 +9,11 @@ int main(int argc, char** argv) {
   CLI::App cli{"vine-servo: the visual servo of Sec. IV on VINE_FEATURE, VINE_IMU, VINE_PRESSURE_STATE"};
   std::string robot_path = "config/robot.yaml", servo_path = "config/servo.yaml";
   std::string camera_path = "config/cameras/tip_fisheye_170.yaml", lcm_url;
-  double rate_hz = 100.0;
+  double rate_hz = 100.0;  // periodic steps: holding states, watchdog feed
   cli.add_option("--robot", robot_path, "The controller's robot model")->capture_default_str();
   cli.add_option("--config", servo_path, "Servo YAML")->capture_default_str();
   cli.add_option("--camera", camera_path, "Camera YAML")->capture_default_str();
-  cli.add_option("--rate", rate_hz, "Step rate [Hz] (features drive the law; this bounds latency)")->capture_default_str();
+  cli.add_option("--rate", rate_hz, "Periodic step rate [Hz] (a feature steps the servo at once; periodic steps keep the command stream alive)")->capture_default_str();
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-servo", cli, argc, argv, lcm_url, [&] {
     const vine::RobotParameters robot = vine::io::loadRobotYaml(robot_path);
@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     vine::nodes::ServoNode node(options, robot, k, bus);
-    vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) { node.step(now); });
+    vine::app::LoopOptions loop;
+    loop.rate_hz = rate_hz;
+    loop.input_ready = [&] { return node.featurePending(); };
+    loop.health = {"vine-servo", [&] { return node.inputsDropped(); },
+                   [&] { return std::string(vine::servo::servoStateName(node.controller().state())); }};
+    vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
   });
 }

@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
     node.holdGrowth(hold);
     vine::bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
         bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdGrowth(false); });
-    vine::app::runAtRate(bus, 1000.0, [&](std::int64_t now) { node.step(now); });
+    vine::app::LoopOptions loop;
+    loop.rate_hz = 1000.0;
+    loop.health = {"vine-sim", [&] { return node.inputsDropped(); },
+                   [&] { return std::string(node.growthHeld() ? "growth held" : "running"); }};
+    vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
   });
 }

@@ -17,6 +17,12 @@ int main(int argc, char** argv) {
     std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << std::endl;
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     vine::nodes::TrackerNode node(options, vine::visp::toVispCamera(k), bus);
-    vine::app::runAtRate(bus, 200.0, [&](std::int64_t now) { node.step(now); });
+    // On frame arrival (event-driven); the periodic step only keeps the health ticking.
+    vine::app::LoopOptions loop;
+    loop.rate_hz = 50.0;
+    loop.input_ready = [&] { return node.framePending(); };
+    loop.health = {"vine-tracker", [&] { return node.cameraCounters().dropped(); },
+                   [&] { return std::string(node.published() == 0 ? "waiting" : node.tracker().tracking() ? "tracking" : "lost"); }};
+    vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
   });
 }

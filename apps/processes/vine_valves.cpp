@@ -9,6 +9,18 @@
 #include "vine/nodes/serial_valve_backend.hpp"
 #include "vine/nodes/sim_valve_backend.hpp"
 
+namespace {
+
+// The watchdog's state and any faults, for VINE_HEALTH.
+std::string watchdogStatus(const vine::nodes::ValveControllerState& s) {
+  static const char* const kNames[] = {"ok", "holding", "vented", "emergency"};
+  std::string status = kNames[static_cast<int>(s.watchdog)];
+  if (s.faults != 0) status += " faults " + std::to_string(s.faults);
+  return status;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App cli{"vine-valves: sPAM and main-tube pressure controller (500 Hz), with watchdog and limits"};
   std::string config_path = "config/valves.yaml", lcm_url;
@@ -28,12 +40,16 @@ int main(int argc, char** argv) {
     }
     vine::nodes::ValveController controller(config.controller, bus, *backend);
     vine::app::installStopSignals();
-    const auto stats = vine::app::runAtRate(bus, config.controller.loop_rate_hz,
-                                            [&](std::int64_t now) { controller.step(now); });
+    vine::app::LoopOptions loop;  // fixed rate: the pressure loop (no input steps it)
+    loop.rate_hz = config.controller.loop_rate_hz;
+    loop.health = {"vine-valves", [&] { return controller.state().commands_dropped + backend->droppedReadings(); },
+                   [&] { return watchdogStatus(controller.state()); }};
+    const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) { controller.step(now); });
     // Leaving: vent the sPAMs once more so a stopped controller leaves nothing pressurised.
     backend->write(vine::nodes::ValveDrive{{-1.0, -1.0, -1.0}, 0.0}, vine::app::wallClockUtime());
-    std::cout << "vine-valves: stopped after " << stats.ticks << " ticks, max lateness "
-              << stats.max_lateness_us << " us" << std::endl;
+    std::cout << "vine-valves: stopped after " << stats.ticks << " ticks, lateness mean " << stats.lateness.meanUs()
+              << " us, p99 " << stats.lateness.quantileUs(0.99) << " us, max " << stats.max_lateness_us << " us"
+              << std::endl;
     return 0;
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return cli.exit(e);

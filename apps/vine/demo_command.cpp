@@ -1,16 +1,24 @@
 // `vine demo`: the closed loop on a simulated robot (default scenario: grow to a light,
-// Fig. 19). --lockstep runs every node in one process on a simulated clock.
+// Fig. 19). Without --lockstep: simulator, valves, IMU, tracker and servo run as separate
+// processes over LCM multicast (the launcher with config/launch/demo.yaml, recorded by
+// lcm-logger) inside a private network namespace that `vine demo` makes for itself.
+// --lockstep runs every node in one process on a simulated clock.
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli_support.hpp"
+#include "demo_monitor.hpp"
+#include "launcher.hpp"
 #include "run_plots.hpp"
+#include "vine/app/private_netns.hpp"
+#include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/lockstep_system.hpp"
+#include "vine/nodes/recorded_run.hpp"
 
 namespace vine::cli {
 namespace {
@@ -18,8 +26,10 @@ namespace {
 struct DemoOptions {
   std::string scenario_path = "config/scenarios/fig19_grow_to_light.yaml";
   std::string servo_config_path = "config/servo.yaml";
+  std::string launch_path = "config/launch/demo.yaml";
   std::string out_dir = "out/demo";
   bool lockstep = false;
+  double max_calibration_s = 90.0;
 };
 
 nlohmann::json summaryJson(const nodes::RunSummary& s) {
@@ -39,21 +49,10 @@ nlohmann::json summaryJson(const nodes::RunSummary& s) {
           {"wall_s", s.wall_s}};
 }
 
-void runDemo(const DemoOptions& o) {
-  const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
-  nodes::LockstepOptions options;
-  options.servo = io::loadServoYaml(o.servo_config_path, scenario.robot);
-  if (!o.lockstep) {
-    std::cerr << "vine demo: multi-process mode needs a private network namespace; running --lockstep "
-                 "(the same nodes in one process). See docs/system.md for the multi-process demo."
-              << std::endl;
-  }
-  std::filesystem::create_directories(o.out_dir);
-  nodes::LockstepSystem system(scenario, options);
-  const nodes::RunSummary summary = system.run();
-  nodes::writeLcmLog(system.recorded(), o.out_dir + "/vine.lcmlog");
-  const std::vector<std::string> plots = writeRunPlots(system.recorded(), o.out_dir);
-  nlohmann::json json = summaryJson(summary);
+void writeSummary(const DemoOptions& o, const nodes::RunSummary& summary, nlohmann::json json,
+                  const std::vector<std::string>& plots) {
+  json.update(summaryJson(summary));
+  json["mode"] = o.lockstep ? "lockstep" : "processes";
   json["scenario"] = o.scenario_path;
   json["log"] = o.out_dir + "/vine.lcmlog";
   json["plots"] = plots;
@@ -62,15 +61,86 @@ void runDemo(const DemoOptions& o) {
   if (!summary.allReached()) throw CheckFailed();
 }
 
+void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
+  nodes::LockstepOptions options;
+  options.servo = io::loadServoYaml(o.servo_config_path, scenario.robot);
+  options.max_calibration_s = o.max_calibration_s;
+  std::filesystem::create_directories(o.out_dir);
+  nodes::LockstepSystem system(scenario, options);
+  const nodes::RunSummary summary = system.run();
+  nodes::writeLcmLog(system.recorded(), o.out_dir + "/vine.lcmlog");
+  writeSummary(o, summary, nlohmann::json::object(), writeRunPlots(system.recorded(), o.out_dir));
+}
+
+nlohmann::json processesJson(const launcher::LaunchResult& result) {
+  nlohmann::json processes = nlohmann::json::object();
+  for (const launcher::ProcessRecord& p : result.processes) {
+    processes[p.spec.name] = {{"restarts", p.restarts}, {"last_exit_status", p.last_exit_status}};
+  }
+  return processes;
+}
+
+void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
+  io::loadServoYaml(o.servo_config_path, scenario.robot);  // bad input before anything starts
+  launcher::LaunchConfig config = launcher::loadLaunchConfig(o.launch_path);
+  launcher::setProcessOption(config, "sim", "--scenario", o.scenario_path);
+  launcher::setProcessOption(config, "servo", "--config", o.servo_config_path);
+  try {
+    app::enterPrivateNetworkNamespace();  // before any LCM instance or process: no host multicast
+  } catch (const app::NetnsUnavailable& e) {
+    std::cerr << "vine demo: the multi-process demo runs over LCM multicast only inside a private network "
+                 "namespace, and none could be made ("
+              << e.what() << "). Run it as root, or run `vine demo --lockstep` (the same nodes in one process)."
+              << std::endl;
+    throw CheckFailed();
+  }
+  const std::string process_logs = o.out_dir + "/processes";
+  std::filesystem::create_directories(process_logs);
+  config.log_directory = o.out_dir;
+  config.run_name = ".";
+  config.output_directory = process_logs;
+  config.duration_s = 0.0;  // the monitor ends the run
+  config.report = &std::cerr;
+  app::installStopSignals();
+  bus::LcmBus bus(config.lcm_url);
+  DemoMonitor monitor(bus, scenario.duration_s, o.max_calibration_s);
+  const launcher::ToolDirectories tools = launcher::toolDirectoriesOfThisExecutable();
+  const launcher::LaunchResult result = launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir,
+                                                            [&] { return monitor.poll(); });
+  const std::vector<nodes::RecordedMessage> messages = nodes::readLcmLog(o.out_dir + "/vine.lcmlog");
+  nodes::RunSummary summary = nodes::summarizeRecording(messages, scenario);
+  for (const auto& [channel, count] : monitor.counts()) {  // unlogged channels (camera frames)
+    if (summary.messages_per_channel.count(channel) == 0) summary.messages_per_channel[channel] = count;
+  }
+  summary.wall_s = monitor.elapsedS();
+  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs}};
+  writeSummary(o, summary, json, writeRunPlots(messages, o.out_dir));
+}
+
+void runDemo(const DemoOptions& o) {
+  const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
+  if (o.lockstep) {
+    runLockstepDemo(o, scenario);
+  } else {
+    runProcessDemo(o, scenario);
+  }
+}
+
 }  // namespace
 
 void addDemoCommands(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
-  CLI::App* demo = app.add_subcommand("demo", "Closed-loop demo on the simulator: writes summary.json, the LCM log and "
-                                              "plots; exit 0 when every target was reached");
+  CLI::App* demo = app.add_subcommand("demo", "Closed-loop demo on the simulator: simulator, valves, IMU, tracker and "
+                                              "servo as separate processes over LCM in a private network namespace "
+                                              "(needs root; --lockstep: one process). Writes summary.json, the LCM log "
+                                              "and plots; exit 0 when every target was reached");
   demo->add_option("--scenario", o->scenario_path, "Scenario YAML (config/scenarios/)")->capture_default_str();
   demo->add_option("--servo-config", o->servo_config_path, "Servo YAML")->capture_default_str();
+  demo->add_option("--launch", o->launch_path, "Launch YAML of the processes (its sim and servo get --scenario and "
+                                               "--servo-config)")->capture_default_str();
   demo->add_option("--out", o->out_dir, "Output folder")->capture_default_str();
+  demo->add_option("--max-calibration-s", o->max_calibration_s, "Longest start-up calibration before the scenario starts")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   demo->add_flag("--lockstep", o->lockstep, "All nodes in one process over memq on a simulated clock (deterministic, fast)");
   demo->callback([o] { runDemo(*o); });
 }

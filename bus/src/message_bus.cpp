@@ -2,6 +2,9 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include <sys/select.h>
+
+#include <algorithm>
 #include <cstdlib>
 
 #include "vine/demand.hpp"
@@ -40,6 +43,18 @@ int LcmBus::dispatch(int timeout_ms) {
   int delivered = 0;
   while (lcm_->handleTimeout(delivered == 0 ? timeout_ms : 0) > 0) ++delivered;
   return delivered;
+}
+
+int LcmBus::dispatchMicros(std::int64_t timeout_us) {
+  const int fd = lcm_->getFileno();
+  fd_set readable;
+  FD_ZERO(&readable);
+  FD_SET(fd, &readable);
+  timeval timeout{};
+  timeout.tv_sec = static_cast<time_t>(std::max<std::int64_t>(0, timeout_us) / 1'000'000);
+  timeout.tv_usec = static_cast<suseconds_t>(std::max<std::int64_t>(0, timeout_us) % 1'000'000);
+  if (select(fd + 1, &readable, nullptr, nullptr, &timeout) <= 0) return 0;  // timeout or EINTR
+  return dispatch(0);
 }
 
 int LcmBus::fileno() const { return lcm_->getFileno(); }

@@ -89,7 +89,10 @@ bool isWellFormed(const vine_lcm::jacobian_calibration_t& m) {
   }
   return allFinite(m.spam_pressure_kpa) && std::isfinite(m.alpha);
 }
-bool isWellFormed(const vine_lcm::process_health_t&) { return true; }
+bool isWellFormed(const vine_lcm::process_health_t& m) {
+  return allFinite({m.uptime_s, m.nominal_rate_hz, m.step_rate_hz, m.lateness_mean_us, m.lateness_p99_us,
+                    m.lateness_max_us});
+}
 bool isWellFormed(const vine_lcm::sim_truth_t& m) {
   return allFinite(m.tip_position_m) && allFinite(m.spam_pressure_kpa) &&
          allFinite({m.alpha, m.beta_rad, m.target_off_axis_deg, m.target_distance_m});

@@ -1,8 +1,10 @@
-# The closed-loop demo as separate processes over LCM (run it inside a private network
-# namespace on a shared machine; docs in README). Growth is held until the servo's start-up
-# calibration is done, then the scenario's operator grows the robot toward the light.
+# The closed-loop demo as separate processes over LCM (`vine demo` runs it in a private
+# network namespace of its own; by hand, run vine-launch inside one: docs/system.md). Growth is
+# held until the servo's start-up calibration is done, then the scenario's operator grows the
+# robot toward the light. The tracker steps on each frame, the servo on each feature.
 lcm_url: udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608   # camera frames need a large receive buffer
-log: {enabled: true, directory: runs}
+# Every channel but the camera frames (9 MB/s); channels: ".*" (or --log-channels '.*') keeps them.
+log: {enabled: true, directory: runs, channels: "VINE_([^C]|C[^A]).*"}
 stop_timeout_s: 3
 processes:
   - name: sim

@@ -21,16 +21,17 @@ def in_netns(name, argv):
     return ["ip", "netns", "exec", name] + list(argv)
 
 
-def run_test_in_netns(tag, script, inner):
-    """The main() of a multi-process test: `script BUILD SOURCE` re-runs itself with --inner
-    inside a fresh private namespace; there it calls inner(build_dir, source_dir)."""
+def run_test_in_netns(tag, script, inner, timeout_s=120):
+    """The main() of a multi-process test: `script BUILD SOURCE [ARGS]` re-runs itself with
+    --inner (and ARGS) inside a fresh private namespace; there it calls inner(build_dir,
+    source_dir)."""
     import sys
     build_dir, source_dir = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     if len(sys.argv) > 3 and sys.argv[3] == "--inner":
         return inner(build_dir, source_dir)
     with private_netns(tag) as ns:
-        subprocess.run(in_netns(ns, [sys.executable, os.path.abspath(script), build_dir, source_dir, "--inner"]),
-                       check=True, timeout=120)
+        subprocess.run(in_netns(ns, [sys.executable, os.path.abspath(script), build_dir, source_dir, "--inner"] + sys.argv[3:]),
+                       check=True, timeout=timeout_s)
 
 
 def import_lcm_types(source_dir):

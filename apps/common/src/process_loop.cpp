@@ -1,17 +1,57 @@
 #include "vine/app/process_loop.hpp"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
-#include <thread>
+
+#include "vine/bus/typed_channel.hpp"
 
 namespace vine::app {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 std::atomic<bool> g_stop{false};
 
 void onSignal(int) { g_stop = true; }
+
+double microsBetween(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+// The health window: what happened since the previous VINE_HEALTH message.
+struct HealthWindow {
+  Clock::time_point started = Clock::now();
+  std::int64_t steps = 0;
+  std::int64_t input_steps = 0;
+  LatenessHistogram lateness;
+};
+
+void publishHealth(bus::MessageBus& bus, const LoopOptions& options, const LoopStatistics& stats,
+                   const HealthWindow& window, Clock::time_point run_started, Clock::time_point now) {
+  const HealthOptions& h = options.health;
+  vine_lcm::process_health_t m{};
+  m.utime = wallClockUtime();
+  m.process = h.process;
+  m.pid = static_cast<std::int32_t>(getpid());
+  m.messages_received = stats.messages;
+  m.messages_dropped = h.dropped ? h.dropped() : 0;
+  m.status = h.status ? h.status() : "ok";
+  m.uptime_s = microsBetween(run_started, now) * 1e-6;
+  m.nominal_rate_hz = options.rate_hz;
+  const double window_s = std::max(1e-6, microsBetween(window.started, now) * 1e-6);
+  m.step_rate_hz = static_cast<double>(window.steps) / window_s;
+  m.input_steps = window.input_steps;
+  m.lateness_mean_us = window.lateness.meanUs();
+  m.lateness_p99_us = window.lateness.quantileUs(0.99);
+  m.lateness_max_us = window.lateness.maxUs();
+  bus::publish(bus, bus::channels::kHealth, m);
+}
 
 }  // namespace
 
@@ -32,36 +72,79 @@ std::int64_t wallClockUtime() {
       .count();
 }
 
-LoopStatistics runAtRate(bus::MessageBus& bus, double rate_hz,
-                         const std::function<void(std::int64_t)>& step) {
-  using Clock = std::chrono::steady_clock;
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
+void LatenessHistogram::add(double lateness_us) {
+  const double clamped = std::max(0.0, lateness_us);
+  const int bin = std::min(kBins - 1, static_cast<int>(clamped / kBinUs));
+  ++bins_[static_cast<std::size_t>(bin)];
+  ++count_;
+  sum_us_ += clamped;
+  max_us_ = std::max(max_us_, clamped);
+}
+
+double LatenessHistogram::quantileUs(double q) const {
+  if (count_ == 0) return 0.0;
+  const auto rank = static_cast<std::int64_t>(std::ceil(q * static_cast<double>(count_)));
+  std::int64_t seen = 0;
+  for (int b = 0; b < kBins - 1; ++b) {
+    seen += bins_[static_cast<std::size_t>(b)];
+    if (seen >= rank) return std::min(max_us_, (b + 1) * kBinUs);
+  }
+  return max_us_;
+}
+
+LoopStatistics runLoop(bus::MessageBus& bus, const LoopOptions& options,
+                       const std::function<void(std::int64_t)>& step) {
+  prctl(PR_SET_TIMERSLACK, 1UL);  // wake-ups within a microsecond, not the default 50 us
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz));
+  const auto health_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.health.period_s));
   LoopStatistics stats;
-  auto due = Clock::now();
+  HealthWindow window;
+  const auto run_started = Clock::now();
+  auto due = run_started;
+  auto health_due = run_started + health_period;
   auto previous = due;
   while (!stopRequested()) {
-    // Dispatch until the tick is due; sleep-free waiting inside LCM's select.
-    while (true) {
+    // Until the periodic step is due: wait on the bus; an input that is ready steps at once.
+    while (!stopRequested()) {
       const auto remaining = std::chrono::duration_cast<std::chrono::microseconds>(due - Clock::now()).count();
-      if (remaining <= 0 || stopRequested()) break;
-      if (bus.dispatch(static_cast<int>(std::max<std::int64_t>(0, remaining / 1000))) == 0 && remaining < 1000) {
-        std::this_thread::sleep_until(due);
+      if (remaining <= 0) break;
+      const int delivered = bus.dispatchMicros(remaining);
+      stats.messages += delivered;
+      if (delivered > 0 && options.input_ready && options.input_ready()) {
+        step(wallClockUtime());
+        ++stats.input_steps;
+        ++window.input_steps;
+        ++window.steps;
       }
     }
+    if (stopRequested()) break;
     const auto started = Clock::now();
     step(wallClockUtime());
-    const double lateness_us = std::chrono::duration<double, std::micro>(started - due).count();
+    const double lateness_us = microsBetween(due, started);
+    stats.lateness.add(lateness_us);
+    window.lateness.add(lateness_us);
     stats.max_lateness_us = std::max(stats.max_lateness_us, lateness_us);
-    if (stats.ticks > 0) {
-      const double period_us = std::chrono::duration<double, std::micro>(started - previous).count();
-      stats.sum_abs_period_error_us += std::abs(period_us - 1e6 / rate_hz);
-    }
+    if (stats.ticks > 0) stats.sum_abs_period_error_us += std::abs(microsBetween(previous, started) - 1e6 / options.rate_hz);
     previous = started;
     ++stats.ticks;
+    ++window.steps;
     due += period;
     if (started - due > 10 * period) due = started + period;  // far behind: resynchronise
+    if (!options.health.process.empty() && started >= health_due) {
+      publishHealth(bus, options, stats, window, run_started, started);
+      window = HealthWindow{};
+      health_due += health_period;
+      if (health_due < started) health_due = started + health_period;
+    }
   }
   return stats;
+}
+
+LoopStatistics runAtRate(bus::MessageBus& bus, double rate_hz,
+                         const std::function<void(std::int64_t)>& step) {
+  LoopOptions options;
+  options.rate_hz = rate_hz;
+  return runLoop(bus, options, step);
 }
 
 }  // namespace vine::app

@@ -31,6 +31,7 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
       features_(bus, bus::channels::kFeature,
                 [this](const vine_lcm::image_feature_t& f) {
                   servo::FeatureInput& in = inputs_.feature;
+                  feature_pending_ = true;
                   in.received = true;
                   in.sequence = f.sequence;
                   in.frame_utime_us = f.frame_utime;
@@ -83,6 +84,7 @@ std::int64_t ServoNode::inputsDropped() const {
 }
 
 void ServoNode::step(std::int64_t now_us) {
+  feature_pending_ = false;
   inputs_.command = pending_command_;
   pending_command_ = servo::OperatorCommand::kNone;
   controller_.step(now_us, inputs_);

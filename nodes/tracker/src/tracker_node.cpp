@@ -23,13 +23,15 @@ TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParame
       camera_(camera),
       bus_(bus),
       tracker_(options.blob),
-      frames_(bus, bus::channels::kCamera, [this](const vine_lcm::camera_image_t& f) { pending_ = f; }) {}
+      frames_(bus, bus::channels::kCamera, [this](const vine_lcm::camera_image_t& f) {
+        toGreyImage(f, grey_);  // straight into the image (no copy of the message)
+        pending_frame_utime_ = f.utime;
+      }) {}
 
 void TrackerNode::step(std::int64_t now_us) {
-  if (!pending_) return;
-  toGreyImage(*pending_, grey_);
-  const std::int64_t frame_utime = pending_->utime;
-  pending_.reset();
+  if (!pending_frame_utime_) return;
+  const std::int64_t frame_utime = *pending_frame_utime_;
+  pending_frame_utime_.reset();
   processFrame(grey_, frame_utime, now_us);
 }
 

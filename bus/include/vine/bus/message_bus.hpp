@@ -34,6 +34,9 @@ class MessageBus {
   /// Delivers pending messages to their handlers, waiting up to `timeout_ms` for the first
   /// (0: do not wait). Returns the number delivered.
   virtual int dispatch(int timeout_ms) = 0;
+  /// As dispatch(), with a microsecond timeout (the process loops' event wait). The default
+  /// rounds down to whole milliseconds.
+  virtual int dispatchMicros(std::int64_t timeout_us) { return dispatch(static_cast<int>(timeout_us / 1000)); }
 };
 
 /// A real LCM instance. Throws vine::InvalidInput naming the URL if LCM cannot start.
@@ -44,6 +47,8 @@ class LcmBus final : public MessageBus {
   void publishRaw(const std::string& channel, const void* data, std::size_t size) override;
   void subscribeRaw(const std::string& channel, RawHandler handler) override;
   int dispatch(int timeout_ms) override;
+  /// Waits on LCM's file descriptor with select() (microsecond resolution), then drains.
+  int dispatchMicros(std::int64_t timeout_us) override;
   int fileno() const;
 
  private:

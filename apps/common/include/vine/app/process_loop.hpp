@@ -1,10 +1,16 @@
 #pragma once
-// The loop of every Vine process: a fixed-rate tick that dispatches the bus until the next
-// tick is due, then steps the node with the current time; SIGINT/SIGTERM end it cleanly.
+// The loop of every Vine process: periodic steps at a fixed rate and, for the nodes that
+// answer an input (the tracker on a camera frame, the servo on a feature), a step as soon as
+// that input arrives (the bus is waited on with select() between steps, so an arrival wakes
+// the loop at once). Once a second the process's health (process_health_t on VINE_HEALTH):
+// step rate, lateness of the periodic steps (mean, p99, max), messages received and dropped,
+// the node's state. SIGINT/SIGTERM end it cleanly.
 // Time: utime = microseconds since the Unix epoch (LCM's convention), scheduling on the
 // steady clock so a wall-clock jump does not stall the loop.
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "vine/bus/message_bus.hpp"
 
@@ -17,14 +23,57 @@ void requestStop();
 
 std::int64_t wallClockUtime();
 
-struct LoopStatistics {
-  std::int64_t ticks = 0;
-  double max_lateness_us = 0.0;  // how late a tick started after its due time
-  double sum_abs_period_error_us = 0.0;
+/// Lateness of periodic steps (how late a step started after its due time) in a fixed
+/// histogram of 10 us bins up to 50 ms (no allocation per step).
+class LatenessHistogram {
+ public:
+  void add(double lateness_us);
+  void reset() { *this = LatenessHistogram{}; }
+  std::int64_t count() const { return count_; }
+  double meanUs() const { return count_ > 0 ? sum_us_ / static_cast<double>(count_) : 0.0; }
+  double maxUs() const { return max_us_; }
+  /// The q-quantile (upper edge of its bin; the maximum if it lies in the overflow bin).
+  double quantileUs(double q) const;
+
+ private:
+  static constexpr int kBins = 5000;
+  static constexpr double kBinUs = 10.0;
+  std::array<std::int32_t, kBins> bins_{};
+  std::int64_t count_ = 0;
+  double sum_us_ = 0.0;
+  double max_us_ = 0.0;
 };
 
-/// Runs `step(now_utime)` at `rate_hz` until a stop is requested; between ticks the bus is
-/// dispatched (its handlers run on this thread). Returns the loop's timing statistics.
+struct LoopStatistics {
+  std::int64_t ticks = 0;          // periodic steps
+  std::int64_t input_steps = 0;    // steps on input arrival
+  std::int64_t messages = 0;       // delivered by the bus
+  double max_lateness_us = 0.0;    // periodic steps, whole run
+  double sum_abs_period_error_us = 0.0;
+  LatenessHistogram lateness;      // periodic steps, whole run
+};
+
+/// What the process reports on VINE_HEALTH once a second.
+struct HealthOptions {
+  std::string process;                     // e.g. "vine-valves"; empty: no health messages
+  std::function<std::int64_t()> dropped;   // the node's dropped-message count (cumulative)
+  std::function<std::string()> status;     // the node's state ("ok", "holding", ...)
+  double period_s = 1.0;
+};
+
+struct LoopOptions {
+  double rate_hz = 100.0;                  // periodic steps
+  /// Optional: checked after every dispatch; true steps the node at once.
+  std::function<bool()> input_ready;
+  HealthOptions health;
+};
+
+/// Runs `step(now_utime)` periodically and on input (see LoopOptions) until a stop is
+/// requested; the bus's handlers run on this thread. Returns the loop's timing statistics.
+LoopStatistics runLoop(bus::MessageBus& bus, const LoopOptions& options,
+                       const std::function<void(std::int64_t now_utime)>& step);
+
+/// runLoop with periodic steps only and no health messages.
 LoopStatistics runAtRate(bus::MessageBus& bus, double rate_hz,
                          const std::function<void(std::int64_t now_utime)>& step);
 

@@ -28,6 +28,8 @@ class ServoNode {
   servo::ServoController& controller() { return controller_; }
   const servo::ServoOutput& output() const { return controller_.output(); }
   std::int64_t inputsDropped() const;
+  /// A feature arrived since the last step (the process steps at once: event-driven).
+  bool featurePending() const { return feature_pending_; }
 
  private:
   void publishOutputs(std::int64_t now_us);
@@ -40,6 +42,7 @@ class ServoNode {
   servo::OperatorCommand pending_command_ = servo::OperatorCommand::kNone;
   std::int64_t last_published_command_ = 0;
   bool calibration_published_ = false;
+  bool feature_pending_ = false;
   bus::Subscription<vine_lcm::image_feature_t> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;

@@ -29,6 +29,8 @@ class SimNode {
   sim::Simulator& simulator() { return simulator_; }
   const sim::ScenarioOperator& scenarioOperator() const { return operator_; }
   std::int64_t framesPublished() const { return frame_sequence_; }
+  std::int64_t inputsDropped() const { return valves_.counters().dropped() + growth_.counters().dropped(); }
+  bool growthHeld() const { return hold_growth_; }
   /// Holds growth at zero whatever the scenario's operator says (start-up calibration).
   void holdGrowth(bool hold) { hold_growth_ = hold; }
 

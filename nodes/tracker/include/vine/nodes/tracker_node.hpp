@@ -23,6 +23,8 @@ class TrackerNode {
   void step(std::int64_t now_us);
   /// Tracks one frame directly (video-file and image-sequence sources).
   void processFrame(const vpImage<unsigned char>& image, std::int64_t frame_utime_us, std::int64_t now_us);
+  /// A frame arrived since the last step (the process steps at once: event-driven).
+  bool framePending() const { return pending_frame_utime_.has_value(); }
   const bus::ChannelCounters& cameraCounters() const { return frames_.counters(); }
   std::int64_t published() const { return sequence_; }
   const BlobTracker& tracker() const { return tracker_; }
@@ -32,7 +34,7 @@ class TrackerNode {
   vpCameraParameters camera_;
   bus::MessageBus& bus_;
   BlobTracker tracker_;
-  std::optional<vine_lcm::camera_image_t> pending_;
+  std::optional<std::int64_t> pending_frame_utime_;  // the newest frame, already in grey_
   vpImage<unsigned char> grey_;
   std::int64_t sequence_ = 0;
   bus::Subscription<vine_lcm::camera_image_t> frames_;

@@ -1,0 +1,42 @@
+#!/usr/bin/env python3
+"""Frame-to-command latency of the multi-process system and the valve loop's period jitter,
+over udpm inside a private network namespace that this script makes and removes (needs
+root; never multicasts in the host namespace). Runs config/launch/demo.yaml (simulator
+with 640x480 frames, valves, IMU, tracker on vpDot2, servo) for --duration seconds with
+vine-launch, then reads the run's LCM log: latency from each frame's utime to the first
+command answering it (made: the command's utime; delivered: lcm-logger's receive time), the
+tracker and servo stages, and every process's VINE_HEALTH (step rate, lateness of the
+periodic steps: mean, p99, max). Prints one JSON object.
+Usage: bench/latency.py BUILD_DIR SOURCE_DIR [--duration S]   (docs/system.md)"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "tests", "system"))
+from log_stats import lateness, run_statistics  # noqa: E402
+from netns import import_lcm_types, run_test_in_netns  # noqa: E402
+
+
+def duration_arg(default=25.0):
+    return float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in sys.argv else default
+
+
+def inner(build_dir, source_dir):
+    import_lcm_types(source_dir)
+    with tempfile.TemporaryDirectory() as tmp:
+        r = subprocess.run([os.path.join(build_dir, "bin", "vine-launch"), os.path.join(source_dir, "config/launch/demo.yaml"),
+                            "--run-name", "bench", "--log-dir", tmp, "--duration", str(duration_arg())],
+                           cwd=source_dir, capture_output=True, text=True, timeout=600)
+        if r.returncode != 0:
+            sys.exit(f"vine-launch failed ({r.returncode}):\n{r.stderr[-3000:]}")
+        stats = run_statistics(os.path.join(tmp, "bench", "vine.lcmlog"))
+    result = {"latency_ms": stats["latency_ms"],
+              "lateness_us": {p: lateness(h) for p, h in sorted(stats["health"].items())}}
+    print(json.dumps(result, indent=1))
+
+
+if __name__ == "__main__":
+    run_test_in_netns("bench", __file__, inner, timeout_s=duration_arg() + 120)

@@ -1,0 +1,100 @@
+#include "vine/nodes/recorded_run.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <algorithm>
+
+#include "vine/bus/typed_channel.hpp"
+#include "vine/demand.hpp"
+
+namespace vine::nodes {
+namespace {
+
+namespace ch = bus::channels;
+
+struct Accumulator {
+  explicit Accumulator(const sim::Scenario& s) : scenario(s) {
+    for (const sim::TargetSpec& t : s.targets) summary.targets.push_back({t.name});
+  }
+
+  void truth(const vine_lcm::sim_truth_t& m) {
+    if (first_truth_us < 0) first_truth_us = m.utime;
+    last_truth_us = m.utime;
+    const Eigen::Vector3d tip(m.tip_position_m[0], m.tip_position_m[1], m.tip_position_m[2]);
+    for (std::size_t i = 0; i < summary.targets.size(); ++i) {
+      TargetOutcome& t = summary.targets[i];
+      const double distance_m = (tip - scenario.targets[i].position_m).norm();  // Base frame
+      t.closest_approach_m = std::min(t.closest_approach_m, distance_m);
+      if (!t.reached && distance_m <= scenario.targets[i].reach_radius_m) {
+        t.reached = true;
+        t.time_s = (m.utime - first_truth_us) * 1e-6;
+      }
+    }
+  }
+
+  void calibration(const vine_lcm::jacobian_calibration_t& m) {
+    summary.calibration_ok = m.ok;
+    calibration_us = m.utime;
+    for (int r = 0; r < 2; ++r) {
+      for (int c = 0; c < 3; ++c) summary.calibrated_jacobian(r, c) = m.image_jacobian[r][c];
+    }
+  }
+
+  void add(const RecordedMessage& r) {
+    ++summary.messages_per_channel[r.channel];
+    const std::uint8_t* data = r.bytes.data();
+    const std::size_t size = r.bytes.size();
+    if (r.channel == ch::kSimTruth) {
+      if (auto m = bus::decodeChecked<vine_lcm::sim_truth_t>(data, size, counters)) truth(*m);
+    } else if (r.channel == ch::kServoStatus) {
+      if (auto m = bus::decodeChecked<vine_lcm::servo_status_t>(data, size, counters)) {
+        summary.final_angular_error_deg = m->angular_error_deg;
+        summary.final_pixel_error_px = m->pixel_error_px;
+      }
+    } else if (r.channel == ch::kPressureState) {
+      if (auto m = bus::decodeChecked<vine_lcm::pressure_state_t>(data, size, counters)) {
+        for (double p : m->setpoint_spam_pressure_kpa) summary.max_pressure_kpa = std::max(summary.max_pressure_kpa, p);
+      }
+    } else if (r.channel == ch::kJacobianCalibration) {
+      if (auto m = bus::decodeChecked<vine_lcm::jacobian_calibration_t>(data, size, counters)) calibration(*m);
+    } else if (r.channel == ch::kHealth) {
+      if (auto m = bus::decodeChecked<vine_lcm::process_health_t>(data, size, counters)) {
+        summary.drops_per_channel[m->process] = m->messages_dropped;
+      }
+    }
+  }
+
+  RunSummary finish() {
+    if (calibration_us > 0 && first_truth_us >= 0) summary.calibration_s = (calibration_us - first_truth_us) * 1e-6;
+    if (first_truth_us >= 0) summary.simulated_s = (last_truth_us - first_truth_us) * 1e-6;
+    summary.drops_per_channel["log"] = counters.dropped();
+    return summary;
+  }
+
+  const sim::Scenario& scenario;
+  RunSummary summary;
+  bus::ChannelCounters counters;
+  std::int64_t first_truth_us = -1, last_truth_us = -1, calibration_us = -1;
+};
+
+}  // namespace
+
+std::vector<RecordedMessage> readLcmLog(const std::string& path, const std::set<std::string>& skip) {
+  lcm::LogFile log(path, "r");
+  if (!log.good()) throw InvalidInput(path + ": cannot open the LCM log");
+  std::vector<RecordedMessage> messages;
+  while (const lcm::LogEvent* e = log.readNextEvent()) {
+    if (skip.count(e->channel) != 0) continue;
+    const auto* bytes = static_cast<const std::uint8_t*>(e->data);
+    messages.push_back({e->timestamp, e->channel, std::vector<std::uint8_t>(bytes, bytes + e->datalen)});
+  }
+  return messages;
+}
+
+RunSummary summarizeRecording(const std::vector<RecordedMessage>& messages, const sim::Scenario& scenario) {
+  Accumulator accumulator(scenario);
+  for (const RecordedMessage& m : messages) accumulator.add(m);
+  return accumulator.finish();
+}
+
+}  // namespace vine::nodes
