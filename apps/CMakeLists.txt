@@ -28,6 +28,7 @@ add_executable(vine_cli
   vine/imu_command.cpp
   vine/demo_command.cpp
   vine/demo_monitor.cpp
+  vine/op_command.cpp
   vine/run_plots.cpp
 )
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)

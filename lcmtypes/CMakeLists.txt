@@ -11,6 +11,7 @@ lcm_wrap_types(
   imu_t.lcm
   jacobian_calibration_t.lcm
   manual_command_t.lcm
+  operator_command_t.lcm
   pressure_command_t.lcm
   pressure_state_t.lcm
   process_health_t.lcm

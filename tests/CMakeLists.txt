@@ -59,10 +59,19 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(demo_processes_udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  add_test(NAME operator_commands_udpm
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/operator_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(operator_commands_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   add_test(NAME launcher_restart_and_log
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+  add_executable(vine_servo_operator_tests nodes/servo_operator_test.cpp)
+  target_link_libraries(vine_servo_operator_tests PRIVATE vine::servo_node vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_servo_operator_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_servo_operator_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(vine_tracker_tests nodes/tracker_node_test.cpp)
   target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node GTest::gtest_main vine_warnings)

@@ -10,22 +10,23 @@
 
 namespace vine::cli {
 
-Pressures parsePressureList(const std::string& text, const std::string& option) {
+std::vector<double> parseNumberList(const std::string& text, const std::string& option,
+                                    const std::vector<std::string>& names, const std::string& expected) {
   std::vector<std::string_view> fields;
   io::splitCsvLine(text, fields);
-  if (fields.size() != 3) {
-    throw InvalidInput(option + ": expected three pressures P1,P2,P3 in kPa, got '" + text + "'");
-  }
-  Pressures p;
-  for (int i = 0; i < 3; ++i) {
+  if (fields.size() != names.size()) throw InvalidInput(option + ": expected " + expected + ", got '" + text + "'");
+  std::vector<double> values;
+  for (std::size_t i = 0; i < names.size(); ++i) {
     const std::optional<double> value = io::parseNumber(fields[i]);
-    if (!value) {
-      throw InvalidInput(option + ": p" + std::to_string(i + 1) + " '" + std::string(fields[i]) +
-                         "' is not a number");
-    }
-    p[i] = *value;
+    if (!value) throw InvalidInput(option + ": " + names[i] + " '" + std::string(fields[i]) + "' is not a number");
+    values.push_back(*value);
   }
-  return p;
+  return values;
+}
+
+Pressures parsePressureList(const std::string& text, const std::string& option) {
+  const std::vector<double> v = parseNumberList(text, option, {"p1", "p2", "p3"}, "three pressures P1,P2,P3 in kPa");
+  return Pressures(v[0], v[1], v[2]);
 }
 
 void printJson(const nlohmann::json& object) { std::cout << object.dump() << std::endl; }

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "vine/kinematics.hpp"
 
@@ -12,6 +13,11 @@ namespace vine::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;    // the run itself failed (e.g. calibration diverged)
 inline constexpr int kExitBadInput = 2;   // bad input: a message names the file/line/key
+
+/// Comma-separated numbers, one per name; throws vine::InvalidInput naming `option` and the
+/// field ("--pixel: v 'x' is not a number") or `expected` ("expected two pixels U,V").
+std::vector<double> parseNumberList(const std::string& text, const std::string& option,
+                                    const std::vector<std::string>& names, const std::string& expected);
 
 /// "P1,P2,P3" in kPa; throws vine::InvalidInput naming `option`.
 Pressures parsePressureList(const std::string& text, const std::string& option);
@@ -47,5 +53,6 @@ void addHardwareCommands(CLI::App& app);
 void addImuCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
+void addOperatorCommands(CLI::App& app);
 
 }  // namespace vine::cli

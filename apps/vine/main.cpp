@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   vine::cli::addImuCommands(app);
   vine::cli::addDemoCommands(app);
   vine::cli::addCalibrateCommands(app);
+  vine::cli::addOperatorCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -77,6 +77,10 @@ bool isWellFormed(const vine_lcm::waypoint_list_t& m) {
 }
 bool isWellFormed(const vine_lcm::emergency_vent_t&) { return true; }
 bool isWellFormed(const vine_lcm::manual_command_t& m) { return allFinite(m.heading_rate_xy); }
+bool isWellFormed(const vine_lcm::operator_command_t& m) {
+  return m.command >= vine_lcm::operator_command_t::COMMAND_HOLD &&
+         m.command <= vine_lcm::operator_command_t::COMMAND_RECALIBRATE;
+}
 bool isWellFormed(const vine_lcm::servo_status_t& m) {
   for (const auto& row : m.image_jacobian) {
     if (!allFinite(row)) return false;

@@ -1,51 +1,113 @@
 #!/usr/bin/env python3
-"""The multi-process demo over udpm inside a private network namespace: vine-launch starts
-simulator, valves, IMU, tracker and servo from config/launch/demo.yaml; the servo
-calibrates and servos (the light is reached in the lockstep test: real time on a loaded
-2-core machine is not repeatable enough to require it here). From the LCM log: end-to-end
-latency from a frame's utime to the command that answers it (median, 99th percentile).
+"""`vine demo` as a user runs it (no --lockstep): simulator, valves, IMU, tracker and servo as
+separate processes over udpm in the private network namespace that vine demo makes itself.
+Mid-run (after the start-up calibration) the tracker is killed: the launcher restarts it and
+the run still reaches the light. Checks summary.json (targets, calibration, pressures,
+messages, drops, restarts), the LCM log (readable by LCM's own reader; VINE_HEALTH from all
+five processes at ~1 Hz, the restarted tracker under a new pid, the valve loop at 500 Hz),
+and prints the frame-to-command latency (median, p99) and the valve loop's lateness. Without
+root, vine demo refuses (exit 1, suggesting --lockstep) and writes nothing.
 Usage: demo_processes_test.py BUILD_DIR SOURCE_DIR"""
+import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import threading
+import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from netns import import_lcm_types, run_test_in_netns  # noqa: E402
+from log_stats import lateness, run_statistics  # noqa: E402
+from netns import children_named, import_lcm_types  # noqa: E402
+
+PROCESSES = ("vine-valves", "vine-imu", "vine-sim", "vine-tracker", "vine-servo")
 
 
-def inner(build_dir, source_dir):
-    import lcm
-    import_lcm_types(source_dir)
-    from vine_lcm import jacobian_calibration_t, pressure_command_t, servo_status_t, sim_truth_t
+def run_demo_killing_tracker(vine, source, out):
+    demo = subprocess.Popen([vine, "demo", "--out", out], cwd=source, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    killed, err_lines = [], []
+
+    def watch_stderr():
+        for line in demo.stderr:
+            err_lines.append(line)
+            if line.startswith("vine demo: calibration ok") and not killed:
+                time.sleep(2.0)
+                pids = children_named(demo.pid, "vine-tracker")
+                assert len(pids) == 1, pids
+                os.kill(pids[0], signal.SIGKILL)
+                killed.append(pids[0])
+
+    watcher = threading.Thread(target=watch_stderr)
+    watcher.start()
+    out_text = demo.stdout.read()
+    demo.wait(timeout=150)
+    watcher.join()
+    err = "".join(err_lines)
+    assert demo.returncode == 0, (demo.returncode, err[-3000:])
+    assert killed, err[-3000:]
+    assert "vine-launch: restarted tracker" in err, err[-3000:]
+    return json.loads(out_text.strip().splitlines()[-1])
+
+
+def check_summary(s, out):
+    with open(os.path.join(out, "summary.json")) as f:
+        assert json.load(f) == s
+    assert s["mode"] == "processes", s["mode"]
+    assert all(t["reached"] for t in s["targets"]), s["targets"]
+    assert s["targets"][0]["closest_approach_m"] < 0.05, s["targets"]
+    assert s["calibration"]["ok"], s["calibration"]
+    assert 0.0 < s["max_pressure_kpa"] <= 13.8, s["max_pressure_kpa"]
+    assert s["processes"]["tracker"]["restarts"] == 1, s["processes"]
+    assert all(p["restarts"] == 0 for n, p in s["processes"].items() if n != "tracker"), s["processes"]
+    for channel in ("VINE_CAMERA", "VINE_FEATURE", "VINE_PRESSURE_CMD", "VINE_SIM_TRUTH", "VINE_HEALTH"):
+        assert s["messages"].get(channel, 0) > 0, (channel, s["messages"])
+    assert set(PROCESSES) <= set(s["drops"]), s["drops"]
+    for plot in ("angular_error.png", "pressures.png", "tip_path.png"):
+        assert os.path.getsize(os.path.join(out, plot)) > 1000, plot
+
+
+def check_health(health, killed_pid_count_min=2):
+    assert set(PROCESSES) <= set(health), sorted(health)
+    for name in PROCESSES:
+        h = health[name]
+        span_s = (h[-1].utime - h[0].utime) * 1e-6
+        assert len(h) >= 0.7 * span_s, (name, len(h), span_s)  # ~1 Hz (the tracker's gap: restart)
+        assert all(m.status for m in h), name
+    assert len({m.pid for m in health["vine-tracker"]}) >= killed_pid_count_min, "restarted tracker: new pid"
+    assert lateness(health["vine-valves"])["step_rate_hz"] > 450, lateness(health["vine-valves"])
+    assert sum(m.input_steps for m in health["vine-tracker"]) > 100, "tracker steps on frames"
+    assert sum(m.input_steps for m in health["vine-servo"]) > 100, "servo steps on features"
+    assert {m.status for m in health["vine-valves"]} & {"ok"}, {m.status for m in health["vine-valves"]}
+
+
+def check_refused_without_root(vine, source, out):
+    r = subprocess.run(["setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", vine, "demo", "--out", out],
+                       cwd=source, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1, (r.returncode, r.stderr)
+    assert "private network namespace" in r.stderr and "--lockstep" in r.stderr, r.stderr
+    assert not os.path.exists(os.path.join(out, "summary.json")), "wrote a summary"
+
+
+def main():
+    build, source = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    vine = os.path.join(build, "bin", "vine")
+    import_lcm_types(source)
     with tempfile.TemporaryDirectory() as tmp:
-        r = subprocess.run([os.path.join(build_dir, "bin", "vine-launch"), os.path.join(source_dir, "config/launch/demo.yaml"),
-                            "--run-name", "demo", "--log-dir", tmp, "--duration", "38"],
-                           cwd=source_dir, capture_output=True, text=True, timeout=120)
-        assert r.returncode == 0, (r.stdout[-3000:], r.stderr[-3000:])
-        calibrated, closest, latencies_ms, states, last_frame = False, 1e9, [], set(), 0
-        for e in lcm.EventLog(os.path.join(tmp, "demo", "vine.lcmlog"), "r"):
-            if e.channel == "VINE_JACOBIAN_CALIBRATION":
-                calibrated = jacobian_calibration_t.decode(e.data).ok
-            elif e.channel == "VINE_SIM_TRUTH":
-                closest = min(closest, sim_truth_t.decode(e.data).target_distance_m)
-            elif e.channel == "VINE_SERVO_STATUS":
-                states.add(servo_status_t.decode(e.data).state)
-            elif e.channel == "VINE_PRESSURE_CMD":
-                c = pressure_command_t.decode(e.data)
-                if c.answered_frame_utime > last_frame:  # the first command answering a frame
-                    last_frame = c.answered_frame_utime
-                    latencies_ms.append((c.utime - c.answered_frame_utime) / 1000.0)
-        assert calibrated, r.stdout[-2000:]
-        assert closest < 1.0, closest
-        latencies_ms.sort()
-        median = latencies_ms[len(latencies_ms) // 2]
-        p99 = latencies_ms[int(0.99 * (len(latencies_ms) - 1))]
-        print(f"ok: closest approach {closest:.3f} m, frame-to-command latency median {median:.1f} ms, "
-              f"p99 {p99:.1f} ms over {len(latencies_ms)} commands")
-        assert servo_status_t.STATE_ALIGNED in states or servo_status_t.STATE_SERVOING in states, states
-        assert len(latencies_ms) > 100, len(latencies_ms)
+        os.chmod(tmp, 0o777)
+        check_refused_without_root(vine, source, os.path.join(tmp, "refused"))
+        out = os.path.join(tmp, "demo")
+        s = run_demo_killing_tracker(vine, source, out)
+        check_summary(s, out)
+        stats = run_statistics(os.path.join(out, "vine.lcmlog"))
+        check_health(stats["health"])
+        made, valves = stats["latency_ms"]["made"], lateness(stats["health"]["vine-valves"])
+        print(f"ok: reached {s['targets'][0]['time_s']:.1f} s, frame-to-command latency median {made['median']:.1f} ms, "
+              f"p99 {made['p99']:.1f} ms over {made['count']} frames; valve loop lateness mean {valves['mean_us']:.0f} us, "
+              f"p99 {valves['p99_us']:.0f} us, max {valves['max_us']:.0f} us; tracker restarted, wall {s['wall_s']:.0f} s")
+        assert made["count"] > 100, made
 
 
 if __name__ == "__main__":
-    run_test_in_netns("demo", __file__, inner)
+    main()

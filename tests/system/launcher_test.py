@@ -11,7 +11,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from netns import run_test_in_netns  # noqa: E402
+from netns import children_named, run_test_in_netns  # noqa: E402
 
 
 def inner(build_dir, source_dir):
@@ -37,16 +37,19 @@ processes:
                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         time.sleep(3.0)
         # Kill the valve controller outright: the launcher must restart it (exit 128 + 9).
-        valves_pid = int(subprocess.check_output(["pgrep", "-f", "vine-valves --config"]).split()[0])
-        os.kill(valves_pid, signal.SIGKILL)
+        valves_pids = children_named(launcher.pid, "vine-valves")
+        assert len(valves_pids) == 1, valves_pids
+        os.kill(valves_pids[0], signal.SIGKILL)
         time.sleep(2.0)
+        running = children_named(launcher.pid, "vine-valves")
+        assert len(running) == 1 and running != valves_pids, (running, valves_pids)
         launcher.send_signal(signal.SIGTERM)
         out, err = launcher.communicate(timeout=20)
         assert launcher.returncode == 0, (launcher.returncode, out, err)
         assert "restarted valves" in out, out
         assert open(crash_marker).read().count("x") == 3, "crasher: 1 start + 2 restarts"
         assert "crasher: restarts 2, last exit 3" in out, out
-        assert subprocess.run(["pgrep", "-f", "vine-valves --config"], capture_output=True).returncode != 0, "left running"
+        assert not os.path.exists(f"/proc/{running[0]}"), "the restarted vine-valves was left running"
         log_path = os.path.join(tmp, "runs", "t", "vine.lcmlog")
         channels = {}
         for event in lcm.EventLog(log_path, "r"):

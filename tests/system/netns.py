@@ -45,3 +45,22 @@ def import_lcm_types(source_dir):
     files = [os.path.join(lcm_dir, f) for f in sorted(os.listdir(lcm_dir)) if f.endswith(".lcm")]
     subprocess.run([lcm_gen, "--python", "--ppath", out_dir] + files, check=True)
     sys.path.insert(0, out_dir)
+
+
+def children_named(parent_pid, name):
+    """Pids of the direct children of `parent_pid` whose command name is `name` (from /proc:
+    never another user's process of the same name on a shared machine)."""
+    pids = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as f:
+                stat = f.read()
+        except OSError:
+            continue
+        comm = stat[stat.index("(") + 1:stat.rindex(")")]
+        ppid = int(stat[stat.rindex(")") + 2:].split()[1])
+        if ppid == parent_pid and comm == name[:15]:
+            pids.append(int(entry))
+    return pids

@@ -14,6 +14,17 @@ void copyJacobian(const Matrix& J, double (&out)[2][3]) {
   }
 }
 
+// operator_command_t::COMMAND_* (checked on receipt) to the controller's command.
+servo::OperatorCommand operatorCommandOf(std::int8_t command) {
+  switch (command) {
+    case vine_lcm::operator_command_t::COMMAND_HOLD: return servo::OperatorCommand::kHold;
+    case vine_lcm::operator_command_t::COMMAND_RESUME: return servo::OperatorCommand::kResume;
+    case vine_lcm::operator_command_t::COMMAND_NEXT_WAYPOINT: return servo::OperatorCommand::kNextWaypoint;
+    case vine_lcm::operator_command_t::COMMAND_RECALIBRATE: return servo::OperatorCommand::kRecalibrate;
+    default: return servo::OperatorCommand::kNone;
+  }
+}
+
 }  // namespace
 
 void ServoNodeOptions::validate(const RobotParameters& robot) const {
@@ -66,7 +77,9 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                  [this](const vine_lcm::waypoint_list_t& list) {
                    for (const vine_lcm::designation_t& d : list.waypoints) addWaypoint(d);
                  }),
-      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }) {
+      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }),
+      operator_(bus, bus::channels::kOperator,
+                [this](const vine_lcm::operator_command_t& m) { command(operatorCommandOf(m.command)); }) {
   options_.validate(robot);
 }
 
@@ -80,7 +93,8 @@ void ServoNode::addWaypoint(const vine_lcm::designation_t& d) {
 
 std::int64_t ServoNode::inputsDropped() const {
   return features_.counters().dropped() + imu_.counters().dropped() + pressure_.counters().dropped() +
-         growth_.counters().dropped() + waypoints_.counters().dropped() + designation_.counters().dropped();
+         growth_.counters().dropped() + waypoints_.counters().dropped() + designation_.counters().dropped() +
+         operator_.counters().dropped();
 }
 
 void ServoNode::step(std::int64_t now_us) {

@@ -15,6 +15,7 @@
 #include "vine_lcm/imu_t.hpp"
 #include "vine_lcm/jacobian_calibration_t.hpp"
 #include "vine_lcm/manual_command_t.hpp"
+#include "vine_lcm/operator_command_t.hpp"
 #include "vine_lcm/pressure_command_t.hpp"
 #include "vine_lcm/pressure_state_t.hpp"
 #include "vine_lcm/process_health_t.hpp"
@@ -39,6 +40,7 @@ bool isWellFormed(const vine_lcm::designation_t& m);
 bool isWellFormed(const vine_lcm::waypoint_list_t& m);
 bool isWellFormed(const vine_lcm::emergency_vent_t& m);
 bool isWellFormed(const vine_lcm::manual_command_t& m);
+bool isWellFormed(const vine_lcm::operator_command_t& m);
 bool isWellFormed(const vine_lcm::servo_status_t& m);
 bool isWellFormed(const vine_lcm::jacobian_calibration_t& m);
 bool isWellFormed(const vine_lcm::process_health_t& m);

@@ -89,6 +89,7 @@ inline constexpr const char* kDesignation = "VINE_DESIGNATION";
 inline constexpr const char* kWaypoints = "VINE_WAYPOINTS";
 inline constexpr const char* kEmergencyVent = "VINE_EMERGENCY_VENT";
 inline constexpr const char* kManual = "VINE_MANUAL";
+inline constexpr const char* kOperator = "VINE_OPERATOR";
 inline constexpr const char* kServoStatus = "VINE_SERVO_STATUS";
 inline constexpr const char* kJacobianCalibration = "VINE_JACOBIAN_CALIBRATION";
 inline constexpr const char* kHealth = "VINE_HEALTH";

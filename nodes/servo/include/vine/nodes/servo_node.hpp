@@ -4,7 +4,8 @@
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
 // VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
 // calibration's result on VINE_JACOBIAN_CALIBRATION. Waypoints arrive on VINE_WAYPOINTS or one
-// at a time on VINE_DESIGNATION.
+// at a time on VINE_DESIGNATION; operator commands (pause, resume, next, recalibrate) on
+// VINE_OPERATOR.
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
@@ -49,6 +50,7 @@ class ServoNode {
   bus::Subscription<vine_lcm::growth_state_t> growth_;
   bus::Subscription<vine_lcm::waypoint_list_t> waypoints_;
   bus::Subscription<vine_lcm::designation_t> designation_;
+  bus::Subscription<vine_lcm::operator_command_t> operator_;
 };
 
 }  // namespace vine::nodes
