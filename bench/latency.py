@@ -2,12 +2,12 @@
 """Frame-to-command latency of the multi-process system and the valve loop's period jitter,
 over udpm inside a private network namespace that this script makes and removes (needs
 root; never multicasts in the host namespace). Runs config/launch/demo.yaml (simulator
-with 640x480 frames, valves, IMU, tracker on vpDot2, servo) for --duration seconds with
-vine-launch, then reads the run's LCM log: latency from each frame's utime to the first
+with 640x480 frames, valves, IMU, tracker on vpDot2, servo; or --launch FILE) for
+--duration seconds with vine-launch, recording every channel (frames included), then reads the run's LCM log: latency from each frame's utime to the first
 command answering it (made: the command's utime; delivered: lcm-logger's receive time), the
 tracker and servo stages, and every process's VINE_HEALTH (step rate, lateness of the
 periodic steps: mean, p99, max). Prints one JSON object.
-Usage: bench/latency.py BUILD_DIR SOURCE_DIR [--duration S]   (docs/system.md)"""
+Usage: bench/latency.py BUILD_DIR SOURCE_DIR [--duration S] [--launch FILE]   (docs/system.md)"""
 import json
 import os
 import subprocess
@@ -24,10 +24,15 @@ def duration_arg(default=25.0):
     return float(sys.argv[sys.argv.index("--duration") + 1]) if "--duration" in sys.argv else default
 
 
+def launch_arg():
+    return os.path.abspath(sys.argv[sys.argv.index("--launch") + 1]) if "--launch" in sys.argv else None
+
+
 def inner(build_dir, source_dir):
     import_lcm_types(source_dir)
+    launch = launch_arg() or os.path.join(source_dir, "config/launch/demo.yaml")
     with tempfile.TemporaryDirectory() as tmp:
-        r = subprocess.run([os.path.join(build_dir, "bin", "vine-launch"), os.path.join(source_dir, "config/launch/demo.yaml"),
+        r = subprocess.run([os.path.join(build_dir, "bin", "vine-launch"), launch, "--log-channels", ".*",
                             "--run-name", "bench", "--log-dir", tmp, "--duration", str(duration_arg())],
                            cwd=source_dir, capture_output=True, text=True, timeout=600)
         if r.returncode != 0:

@@ -3,6 +3,7 @@ robot: robot.yaml                 # relative to this file
 backend: sim                      # sim (VINE_VALVE_OUTPUT / VINE_SENSOR_PRESSURES) | serial
 serial: {device: /dev/ttyACM0, baud: 115200}   # the valve board (docs/valve_board_protocol.md)
 loop_rate_hz: 500
+realtime_priority: 20             # SCHED_FIFO for the loop (0: normal scheduling; needs root or CAP_SYS_NICE)
 state_rate_hz: 100                # VINE_PRESSURE_STATE
 watchdog:
   hold_after_ms: 250              # no valid command: hold the last set-points

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   cli.add_option("--config", servo_path, "Servo YAML")->capture_default_str();
   cli.add_option("--camera", camera_path, "Camera YAML")->capture_default_str();
   cli.add_option("--rate", rate_hz, "Periodic step rate [Hz] (a feature steps the servo at once; periodic steps keep the command stream alive)")->capture_default_str();
+  int realtime_priority = 0;
+  cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-servo", cli, argc, argv, lcm_url, [&] {
     const vine::RobotParameters robot = vine::io::loadRobotYaml(robot_path);
@@ -26,6 +29,7 @@ int main(int argc, char** argv) {
     vine::nodes::ServoNode node(options, robot, k, bus);
     vine::app::LoopOptions loop;
     loop.rate_hz = rate_hz;
+    loop.realtime_priority = realtime_priority;
     loop.input_ready = [&] { return node.featurePending(); };
     loop.health = {"vine-servo", [&] { return node.inputsDropped(); },
                    [&] { return std::string(vine::servo::servoStateName(node.controller().state())); }};

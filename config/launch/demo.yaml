@@ -15,6 +15,7 @@ processes:
   - name: imu
     command: [vine-imu, --config, config/imu.yaml]
   - name: tracker
-    command: [vine-tracker, --camera, config/cameras/tip_fisheye_170.yaml]
+    command: [vine-tracker, --camera, config/cameras/tip_fisheye_170.yaml, --realtime-priority, "10"]
   - name: servo
-    command: [vine-servo, --robot, config/robot.yaml, --config, config/servo.yaml, --camera, config/cameras/tip_fisheye_170.yaml]
+    command: [vine-servo, --robot, config/robot.yaml, --config, config/servo.yaml, --camera, config/cameras/tip_fisheye_170.yaml,
+              --realtime-priority, "10"]

@@ -19,13 +19,14 @@ def run_statistics(log_path, skip_s=2.0):
     """Latency [ms] per answered frame, from the first command answering it: `made` = the
     command's utime minus the frame's utime, `delivered` = lcm-logger's receive time minus
     the frame's utime; stages: frame -> received by lcm-logger (camera: rendering,
-    publishing, transport; only if frames are logged), frame -> feature published (tracker,
+    publishing, transport; only if frames are logged), frame received -> command made
+    (after_publication: the tracker and servo processes), frame -> feature published (tracker,
     camera stage included), feature -> command (servo). Health: per process, the last VINE_HEALTH message and the windows seen. The
     first `skip_s` after the first command are start-up and left out."""
     import lcm
     from vine_lcm import image_feature_t, pressure_command_t, process_health_t
     feature_utime, frame_received = {}, {}
-    made, delivered, camera, tracker, servo = [], [], [], [], []
+    made, delivered, camera, stack, tracker, servo = [], [], [], [], [], []
     health = {}
     last_frame, first_command = 0, None
     for e in lcm.EventLog(log_path, "r"):
@@ -47,13 +48,15 @@ def run_statistics(log_path, skip_s=2.0):
                     f_utime = feature_utime[c.answered_frame_utime]
                     tracker.append((f_utime - c.answered_frame_utime) / 1000.0)
                     if c.answered_frame_utime in frame_received:
-                        camera.append((frame_received[c.answered_frame_utime] - c.answered_frame_utime) / 1000.0)
+                        received = frame_received[c.answered_frame_utime]
+                        camera.append((received - c.answered_frame_utime) / 1000.0)
+                        stack.append((c.utime - received) / 1000.0)
                     servo.append((c.utime - f_utime) / 1000.0)
         elif e.channel == "VINE_HEALTH":
             h = process_health_t.decode(e.data)
             health.setdefault(h.process, []).append(h)
     return {"latency_ms": {"made": summary(made), "delivered": summary(delivered),
-                           "camera": summary(camera), "tracker": summary(tracker), "servo": summary(servo)},
+                           "camera": summary(camera), "after_publication": summary(stack), "tracker": summary(tracker), "servo": summary(servo)},
             "health": health}
 
 

@@ -58,6 +58,10 @@ ValvesProcessConfig loadValvesConfig(const std::string& path) {
   readSerial(root, config.serial);
   nodes::ValveControllerOptions& c = config.controller;
   root.read("loop_rate_hz", c.loop_rate_hz);
+  root.read("realtime_priority", config.realtime_priority);
+  if (config.realtime_priority < 0 || config.realtime_priority > 99) {
+    root.fail(root.node()["realtime_priority"], "realtime_priority: must be in 0..99 (0: normal scheduling)");
+  }
   root.read("state_rate_hz", c.state_rate_hz);
   if (root.has("watchdog")) {
     io::StrictYamlMap watchdog = root.map("watchdog");
@@ -105,7 +109,7 @@ std::string effectiveYaml(const ValvesProcessConfig& config) {
   std::ostringstream out;
   out << "robot: " << config.robot_path << "\nbackend: " << config.backend << "\nserial: {device: "
       << config.serial.device << ", baud: " << config.serial.baud << "}\nloop_rate_hz: " << num(c.loop_rate_hz)
-      << "\nstate_rate_hz: " << num(c.state_rate_hz) << "\nwatchdog: {hold_after_ms: " << num(c.hold_after_ms)
+      << "\nrealtime_priority: " << config.realtime_priority << "\nstate_rate_hz: " << num(c.state_rate_hz) << "\nwatchdog: {hold_after_ms: " << num(c.hold_after_ms)
       << ", vent_after_ms: " << num(c.vent_after_ms) << "}\nsensor_timeout_ms: " << num(c.sensor_timeout_ms)
       << "\noverpressure_margin_kpa: " << num(c.overpressure_margin_kpa)
       << "\nmain_tube_safe_kpa: " << num(c.main_tube_safe_kpa) << "\nspam_gains: {kp_per_kpa: "

@@ -1,13 +1,17 @@
 #include "vine/app/process_loop.hpp"
 
+#include <sched.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstring>
+#include <iostream>
 
 #include "vine/bus/typed_channel.hpp"
 
@@ -53,6 +57,16 @@ void publishHealth(bus::MessageBus& bus, const LoopOptions& options, const LoopS
   bus::publish(bus, bus::channels::kHealth, m);
 }
 
+void useRealtimePriority(int priority) {
+  if (priority <= 0) return;
+  sched_param param{};
+  param.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
+    std::cerr << "warning: realtime priority " << priority << " refused (" << std::strerror(errno)
+              << "): normal scheduling" << std::endl;
+  }
+}
+
 }  // namespace
 
 void installStopSignals() {
@@ -95,6 +109,7 @@ double LatenessHistogram::quantileUs(double q) const {
 LoopStatistics runLoop(bus::MessageBus& bus, const LoopOptions& options,
                        const std::function<void(std::int64_t)>& step) {
   prctl(PR_SET_TIMERSLACK, 1UL);  // wake-ups within a microsecond, not the default 50 us
+  useRealtimePriority(options.realtime_priority);
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz));
   const auto health_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.health.period_s));
   LoopStatistics stats;

@@ -17,6 +17,7 @@ struct ValvesProcessConfig {
   std::string robot_path;          // resolved; limits come from the robot file
   std::string backend = "sim";     // sim | serial
   SerialConfig serial;
+  int realtime_priority = 0;       // SCHED_FIFO priority of the loop (0: normal scheduling)
   nodes::ValveControllerOptions controller;
 };
 

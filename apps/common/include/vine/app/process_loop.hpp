@@ -66,6 +66,10 @@ struct LoopOptions {
   /// Optional: checked after every dispatch; true steps the node at once.
   std::function<bool()> input_ready;
   HealthOptions health;
+  /// > 0: SCHED_FIFO at this priority (1..99) for the loop's thread, so other work on the
+  /// machine does not delay its steps (the valve loop's jitter; needs root or CAP_SYS_NICE,
+  /// else a warning and normal scheduling). 0: normal scheduling.
+  int realtime_priority = 0;
 };
 
 /// Runs `step(now_utime)` periodically and on input (see LoopOptions) until a stop is
