@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The README's main job: sets up, builds, and runs the closed-loop demo on the simulator
-# (calibrate the image Jacobian at start-up, then grow to a light, Fig. 19), after a short
+# The README's main job: sets up, builds, and runs the closed-loop demo on the simulator as
+# separate processes (calibrate the image Jacobian at start-up, then grow to a light, Fig. 19;
+# lockstep in one process as the fallback), after a short
 # kinematics tour (a few configurations as JSON and the 2 m robot's workspace of Fig. 8).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +22,22 @@ echo "== workspace of the 2 m robot (Fig. 8) =="
 $vine kinematics workspace --robot config/robots/robot_2m.yaml --samples 400000 \
   --output out/workspace_2m.ply --plot out/workspace_2m.png
 echo "wrote out/workspace_2m.ply and out/workspace_2m.png"
+# The main job is the multi-process demo (`vine demo`: five processes over LCM in a private
+# network namespace it makes, which needs root). Without root, or if it fails, the same nodes
+# run in one process on a simulated clock (`vine demo --lockstep`, deterministic).
+summarise() {
+  python3 -c "import json, sys; s=json.load(open(sys.argv[1])); print(json.dumps({k: s[k] for k in ('mode', 'targets', 'calibration_s', 'final_angular_error_deg', 'max_pressure_kpa', 'wall_s') if k in s}, indent=1))" "$1"
+}
+if [ "$(id -u)" -eq 0 ]; then
+  echo "== closed loop: vine demo (separate processes over LCM; grow to a light, Fig. 19) =="
+  if $vine demo --out out/demo > out/demo_stdout.json; then
+    summarise out/demo/summary.json
+    echo "wrote out/demo/summary.json, out/demo/vine.lcmlog, plots in out/demo/, process output in out/demo/processes/"
+    exit 0
+  fi
+  echo "the multi-process demo did not succeed (out/demo/summary.json, out/demo/processes/); lockstep instead" >&2
+fi
 echo "== closed loop: vine demo --lockstep (grow to a light, Fig. 19) =="
-$vine demo --lockstep --out out/demo > out/demo_stdout.json
-python3 -c "import json; s=json.load(open('out/demo/summary.json')); print(json.dumps({k: s[k] for k in ('targets', 'calibration_s', 'final_angular_error_deg', 'max_pressure_kpa', 'wall_s')}, indent=1))"
-echo "wrote out/demo/summary.json, out/demo/vine.lcmlog and plots in out/demo/"
+$vine demo --lockstep --out out/demo_lockstep > out/demo_lockstep_stdout.json
+summarise out/demo_lockstep/summary.json
+echo "wrote out/demo_lockstep/summary.json, out/demo_lockstep/vine.lcmlog and plots in out/demo_lockstep/"
