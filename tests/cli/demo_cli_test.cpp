@@ -1,0 +1,60 @@
+// `vine demo` (multi-process) and `vine op` on bad input, as a user runs them: exit status 2,
+// one message naming the file and key (or option), nothing started, nothing written.
+#include <gtest/gtest.h>
+
+#include "support/run_command.hpp"
+
+namespace vine {
+namespace {
+
+using testing::CommandResult;
+
+const std::string kSource = VINE_SOURCE_DIR;
+
+CommandResult vine(const std::string& args) { return testing::runCommand("cd " + kSource + " && " VINE_CLI " " + args); }
+
+void expectBadInput(const CommandResult& r, const std::string& message_part) {
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find(message_part), std::string::npos) << "stderr: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+std::string launchFile(const std::string& text) {
+  const std::string path = testing::makeTemporaryDirectory("launch") + "/launch.yaml";
+  testing::writeFile(path, text);
+  return path;
+}
+
+TEST(CliDemo, BadLaunchFileNamesFileAndKeyAndWritesNothing) {
+  const std::string out = testing::makeTemporaryDirectory("demo") + "/out";
+  const std::string launch = launchFile("processes:\n  - {name: sim, command: [vine-sim], restart: sometimes}\n");
+  expectBadInput(vine("demo --launch " + launch + " --out " + out), "launch.yaml:2");
+  EXPECT_FALSE(testing::fileExists(out));
+  const std::string no_servo = launchFile("processes:\n  - {name: sim, command: [vine-sim]}\n");
+  expectBadInput(vine("demo --launch " + no_servo + " --out " + out), "no process named 'servo'");
+  EXPECT_FALSE(testing::fileExists(out));
+}
+
+TEST(CliDemo, BadScenarioIsBadInputBeforeAnythingStarts) {
+  const std::string out = testing::makeTemporaryDirectory("demo") + "/out";
+  expectBadInput(vine("demo --scenario no_such_scenario.yaml --out " + out), "no_such_scenario.yaml");
+  EXPECT_FALSE(testing::fileExists(out));
+}
+
+TEST(CliOp, BadInputNamesTheOption) {
+  expectBadInput(vine("op grow --rate -0.1 --lcm-url memq://"), "--rate must be >= 0");
+  expectBadInput(vine("op grow --rate 0.1 --duration -1 --lcm-url memq://"), "--duration must be >= 0");
+  expectBadInput(vine("op designate --lcm-url memq://"), "exactly one of --pixel");
+  expectBadInput(vine("op designate --pixel 1 --lcm-url memq://"), "--pixel: expected a pixel U,V");
+  expectBadInput(vine("op designate --pixel 1,2 --target-id 3 --lcm-url memq://"), "excludes");
+}
+
+TEST(CliOp, PublishesAndReportsWhatItSent) {
+  const CommandResult r = vine("op vent --lcm-url memq://");  // memq: stays in the process
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("\"channel\":\"VINE_EMERGENCY_VENT\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"reset\":false"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace vine
