@@ -69,6 +69,10 @@ if(VINE_BUILD_APPS)
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
+  add_executable(vine_process_loop_tests nodes/process_loop_test.cpp)
+  target_link_libraries(vine_process_loop_tests PRIVATE vine::app GTest::gtest_main vine_warnings)
+  gtest_discover_tests(vine_process_loop_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(vine_servo_operator_tests nodes/servo_operator_test.cpp)
   target_link_libraries(vine_servo_operator_tests PRIVATE vine::servo_node vine::io GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_servo_operator_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -79,6 +79,7 @@ void installStopSignals() {
 
 bool stopRequested() { return g_stop.load(); }
 void requestStop() { g_stop = true; }
+void clearStopRequest() { g_stop = false; }
 
 std::int64_t wallClockUtime() {
   return std::chrono::duration_cast<std::chrono::microseconds>(

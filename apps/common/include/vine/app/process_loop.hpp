@@ -20,6 +20,7 @@ namespace vine::app {
 void installStopSignals();
 bool stopRequested();
 void requestStop();
+void clearStopRequest();  // for tests that run several loops in one process
 
 std::int64_t wallClockUtime();
 

@@ -1,0 +1,79 @@
+// The process loop (apps/common/process_loop.hpp): periodic steps at the rate, a step at once
+// when an input arrives (input_ready), health on VINE_HEALTH with step rate and lateness; the
+// lateness histogram's statistics. In-memory bus.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "vine/app/process_loop.hpp"
+#include "vine/bus/typed_channel.hpp"
+
+namespace vine::app {
+namespace {
+
+TEST(LatenessHistogram, MeanQuantileAndMaximum) {
+  LatenessHistogram h;
+  EXPECT_EQ(h.quantileUs(0.99), 0.0);
+  for (int us = 1; us <= 100; ++us) h.add(us);
+  EXPECT_EQ(h.count(), 100);
+  EXPECT_DOUBLE_EQ(h.meanUs(), 50.5);
+  EXPECT_DOUBLE_EQ(h.maxUs(), 100.0);
+  EXPECT_DOUBLE_EQ(h.quantileUs(0.99), 100.0);  // 99 lies in the 10 us bin [90, 100)
+  EXPECT_GE(h.quantileUs(0.5), 50.0);
+  EXPECT_LE(h.quantileUs(0.5), 60.0);
+  h.add(1e6);  // beyond the last bin: the maximum
+  EXPECT_DOUBLE_EQ(h.quantileUs(1.0), 1e6);
+  h.add(-5.0);  // early counts as on time
+  EXPECT_EQ(h.count(), 102);
+  h.reset();
+  EXPECT_EQ(h.count(), 0);
+}
+
+TEST(ProcessLoop, StepsAtOnceOnInputAndPublishesHealth) {
+  clearStopRequest();
+  bus::InMemoryBus bus;
+  bool pending = false;
+  bus::Subscription<vine_lcm::growth_command_t> input(bus, "IN", [&](const vine_lcm::growth_command_t&) { pending = true; });
+  std::vector<vine_lcm::process_health_t> health;
+  bus::Subscription<vine_lcm::process_health_t> health_sub(bus, bus::channels::kHealth,
+                                                           [&](const vine_lcm::process_health_t& m) { health.push_back(m); });
+  LoopOptions options;
+  options.rate_hz = 200.0;
+  options.input_ready = [&] { return pending; };
+  options.health = {"vine-test", [] { return std::int64_t{3}; }, [] { return std::string("fine"); }, 0.05};
+  int periodic = 0, on_input = 0, published = 0;
+  bool expect_input = false;
+  const LoopStatistics stats = runLoop(bus, options, [&](std::int64_t) {
+    if (pending) {  // the step right after the input arrived, not the next periodic one
+      EXPECT_TRUE(expect_input);
+      pending = expect_input = false;
+      ++on_input;
+      return;
+    }
+    ++periodic;
+    if (periodic % 5 == 0) {  // an input arrives between periodic steps
+      bus::publish(bus, "IN", vine_lcm::growth_command_t{});
+      ++published;
+      expect_input = true;
+    }
+    if (periodic == 60) requestStop();
+  });
+  clearStopRequest();
+  EXPECT_EQ(stats.ticks, 60);
+  EXPECT_EQ(stats.input_steps, published - 1);  // the last input arrives after the stop
+  EXPECT_EQ(on_input, published - 1);
+  EXPECT_EQ(stats.lateness.count(), 60);
+  ASSERT_GE(health.size(), 3u);
+  const vine_lcm::process_health_t& h = health.back();
+  EXPECT_EQ(h.process, "vine-test");
+  EXPECT_EQ(h.status, "fine");
+  EXPECT_EQ(h.messages_dropped, 3);
+  EXPECT_GT(h.messages_received, 0);
+  EXPECT_EQ(h.nominal_rate_hz, 200.0);
+  EXPECT_GT(h.step_rate_hz, 150.0);
+  EXPECT_GT(h.input_steps, 0);
+  EXPECT_GE(h.lateness_max_us, h.lateness_p99_us);
+}
+
+}  // namespace
+}  // namespace vine::app
