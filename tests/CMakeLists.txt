@@ -38,6 +38,7 @@ if(VINE_BUILD_APPS)
 
   vine_cli_test(vine_cli_tests SOURCES cli/cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_demo_cli_tests SOURCES cli/demo_cli_test.cpp)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
   # The chessboard views the camera calibration tests share, rendered once per ctest run
   # (the tests render them themselves when run outside ctest).
@@ -84,10 +85,24 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/tracker_servo_process_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(tracker_servo_processes_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+  add_test(NAME operator_commands_udpm
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/operator_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(operator_commands_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   add_test(NAME launcher_restart_and_log
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+  add_executable(vine_process_loop_tests nodes/process_loop_test.cpp)
+  target_link_libraries(vine_process_loop_tests PRIVATE vine::app GTest::gtest_main vine_warnings)
+  gtest_discover_tests(vine_process_loop_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(vine_servo_operator_tests nodes/servo_operator_test.cpp)
+  target_link_libraries(vine_servo_operator_tests PRIVATE vine::servo_node vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_servo_operator_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_servo_operator_tests DISCOVERY_TIMEOUT 60)
 
   # Trackers, frame sources and the tracker node, on simulator-rendered frames.
   add_executable(vine_tracker_tests nodes/tracker_node_test.cpp nodes/feature_tracker_test.cpp

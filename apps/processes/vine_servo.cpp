@@ -52,8 +52,11 @@ int main(int argc, char** argv) {
   vine::app::addTrackingOptions(cli, tracking,
                                 "features (VINE_FEATURE from vine-tracker), or its own camera: lcm, v4l2:DEVICE, "
                                 "video:FILE, images:PATTERN");
-  cli.add_option("--rate", rate_hz, "Step rate [Hz] (features drive the law; this bounds latency)")->capture_default_str();
+  cli.add_option("--rate", rate_hz, "Periodic step rate [Hz] (a feature steps the servo at once; periodic steps keep the command stream alive)")->capture_default_str();
   cli.add_option("--record-commands", record_path, "Write the commands sent to this CSV at exit");
+  int realtime_priority = 0;
+  cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-servo", cli, argc, argv, lcm_url, [&] {
     const vine::RobotParameters robot = vine::io::loadRobotYaml(robot_path);
@@ -81,7 +84,13 @@ int main(int argc, char** argv) {
     std::unique_ptr<vine::nodes::CameraDisplay> display;
     if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-servo");
     CommandRecord record;
-    vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) {
+    vine::app::LoopOptions loop;
+    loop.rate_hz = rate_hz;
+    loop.realtime_priority = realtime_priority;
+    loop.input_ready = [&] { return own_tracker ? tracker->framePending() : node.featurePending(); };
+    loop.health = {"vine-servo", [&] { return node.inputsDropped(); },
+                   [&] { return std::string(vine::servo::servoStateName(node.controller().state())); }};
+    vine::app::runLoop(bus, loop, [&](std::int64_t now) {
       const bool new_frame = own_tracker ? vine::nodes::stepWithOwnTracker(*tracker, node, now) : (node.step(now), false);
       if (!record_path.empty()) record.add(node.output());
       if (display && new_frame) {

@@ -32,7 +32,10 @@ int main(int argc, char** argv) {
   double rate_hz = 200.0;
   cli.add_option("--camera", camera_path, "Camera YAML (Kannala-Brandt intrinsics)")->capture_default_str();
   vine::app::addTrackingOptions(cli, tracking, "lcm, v4l2:DEVICE, video:FILE or images:PATTERN (printf, e.g. f_%04d.png)");
-  cli.add_option("--rate", rate_hz, "Poll rate [Hz] (frames are tracked as they come)")->capture_default_str();
+  cli.add_option("--rate", rate_hz, "Poll rate [Hz] for file and camera sources (LCM frames are tracked on arrival)")->capture_default_str();
+  int realtime_priority = 0;
+  cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
+      ->capture_default_str()->check(CLI::Range(0, 99));
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   return vine::app::runProcessMain("vine-tracker", cli, argc, argv, lcm_url, [&] {
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
@@ -43,7 +46,13 @@ int main(int argc, char** argv) {
               << node->source().describe() << "\ntracker: " << tracking.tracker << std::endl;
     std::unique_ptr<vine::nodes::CameraDisplay> display;
     if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-tracker");
-    vine::app::runAtRate(bus, rate_hz, [&](std::int64_t now) {
+    vine::app::LoopOptions loop;
+    loop.rate_hz = rate_hz;
+    loop.realtime_priority = realtime_priority;
+    loop.input_ready = [&] { return node->framePending(); };
+    loop.health = {"vine-tracker", [&] { return node->cameraCounters().dropped(); },
+                   [&] { return std::string(node->published() == 0 ? "waiting" : node->tracker().tracking() ? "tracking" : "lost"); }};
+    vine::app::runLoop(bus, loop, [&](std::int64_t now) {
       if (node->step(now) && display) {
         display->show(node->lastImage(), trackerOverlay(*node));
         if (const std::optional<Eigen::Vector2d> click = display->click()) {

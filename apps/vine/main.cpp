@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   vine::cli::addDemoCommands(app);
   vine::cli::addCalibrateCommands(app);
   vine::cli::addCameraCommands(app);
+  vine::cli::addOperatorCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

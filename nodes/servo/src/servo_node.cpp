@@ -14,6 +14,17 @@ void copyJacobian(const Matrix& J, double (&out)[2][3]) {
   }
 }
 
+// operator_command_t::COMMAND_* (checked on receipt) to the controller's command.
+servo::OperatorCommand operatorCommandOf(std::int8_t command) {
+  switch (command) {
+    case vine_lcm::operator_command_t::COMMAND_HOLD: return servo::OperatorCommand::kHold;
+    case vine_lcm::operator_command_t::COMMAND_RESUME: return servo::OperatorCommand::kResume;
+    case vine_lcm::operator_command_t::COMMAND_NEXT_WAYPOINT: return servo::OperatorCommand::kNextWaypoint;
+    case vine_lcm::operator_command_t::COMMAND_RECALIBRATE: return servo::OperatorCommand::kRecalibrate;
+    default: return servo::OperatorCommand::kNone;
+  }
+}
+
 }  // namespace
 
 void ServoNodeOptions::validate(const RobotParameters& robot) const {
@@ -62,7 +73,9 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                    }),
       manual_(bus, bus::channels::kManual, [this](const vine_lcm::manual_command_t& m) {
         manual(m.enable, Eigen::Vector2d(m.heading_rate_xy[0], m.heading_rate_xy[1]), m.utime);
-      }) {
+      }),
+      operator_(bus, bus::channels::kOperator,
+                [this](const vine_lcm::operator_command_t& m) { command(operatorCommandOf(m.command)); }) {
   options_.validate(robot);
   if (options_.subscribe_features) {
     features_.emplace(bus, bus::channels::kFeature, [this](const vine_lcm::image_feature_t& f) { feedFeature(f); });
@@ -71,6 +84,7 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
 
 void ServoNode::feedFeature(const vine_lcm::image_feature_t& f) {
   servo::FeatureInput& in = inputs_.feature;
+  feature_pending_ = true;
   in.received = true;
   in.sequence = f.sequence;
   in.frame_utime_us = f.frame_utime;
@@ -98,11 +112,13 @@ void ServoNode::addWaypoint(const vine_lcm::designation_t& d) {
 }
 
 std::int64_t ServoNode::inputsDropped() const {
-  return (features_ ? features_->counters().dropped() : 0) + manual_.counters().dropped() + imu_.counters().dropped() + pressure_.counters().dropped() +
-         growth_.counters().dropped() + waypoints_.counters().dropped() + designation_.counters().dropped();
+  return (features_ ? features_->counters().dropped() : 0) + manual_.counters().dropped() + imu_.counters().dropped() +
+         pressure_.counters().dropped() + growth_.counters().dropped() + waypoints_.counters().dropped() +
+         designation_.counters().dropped() + operator_.counters().dropped();
 }
 
 void ServoNode::step(std::int64_t now_us) {
+  feature_pending_ = false;
   inputs_.command = pending_command_;
   pending_command_ = servo::OperatorCommand::kNone;
   controller_.step(now_us, inputs_);

@@ -7,7 +7,8 @@
 // at a time on VINE_DESIGNATION (a designation repeating the last one's sequence is the
 // publisher's latched repeat, not a new waypoint). Manual steering (manual_command_t) arrives on VINE_MANUAL or
 // from manual() (a keyboard). Features come from VINE_FEATURE, or (subscribe_features false:
-// the servo runs its own tracker) only through feedFeature().
+// the servo runs its own tracker) only through feedFeature(). Operator commands (pause, resume, next, recalibrate) on
+// VINE_OPERATOR.
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
@@ -38,6 +39,8 @@ class ServoNode {
   const servo::ServoController& controller() const { return controller_; }
   const servo::ServoOutput& output() const { return controller_.output(); }
   std::int64_t inputsDropped() const;
+  /// A feature arrived since the last step (the process steps at once: event-driven).
+  bool featurePending() const { return feature_pending_; }
 
  private:
   void publishOutputs(std::int64_t now_us);
@@ -52,6 +55,7 @@ class ServoNode {
   std::int64_t manual_inputs_ = 0;
   std::int64_t last_designation_sequence_ = -1;
   bool calibration_published_ = false;
+  bool feature_pending_ = false;
   std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;
@@ -59,6 +63,7 @@ class ServoNode {
   bus::Subscription<vine_lcm::waypoint_list_t> waypoints_;
   bus::Subscription<vine_lcm::designation_t> designation_;
   bus::Subscription<vine_lcm::manual_command_t> manual_;
+  bus::Subscription<vine_lcm::operator_command_t> operator_;
 };
 
 }  // namespace vine::nodes

@@ -45,6 +45,9 @@ class FrameSource {
   virtual bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) = 0;
   /// A file source after its last frame; live sources never finish.
   virtual bool finished() const { return false; }
+  /// A pushed frame (LCM) is waiting for next(): an event-driven process steps at once.
+  /// Pulled sources (files, cameras) return false and are polled at the process's rate.
+  virtual bool framePending() const { return false; }
   virtual std::string describe() const = 0;
   /// Decoded but malformed or invalid frames (LCM); 0 for other sources.
   virtual const bus::ChannelCounters& counters() const { return no_counters_; }
@@ -59,6 +62,7 @@ class LcmFrameSource final : public FrameSource {
   explicit LcmFrameSource(bus::MessageBus& bus);
   bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override;
   std::string describe() const override { return "lcm (VINE_CAMERA)"; }
+  bool framePending() const override { return has_pending_; }
   const bus::ChannelCounters& counters() const override { return frames_.counters(); }
 
  private:

@@ -40,6 +40,8 @@ class TrackerNode {
   /// Track this pixel (a click) from the next frame on, as target `target_id`.
   void designate(const Designation& designation, int target_id);
 
+  /// A frame arrived that step() will track (event-driven processes step at once).
+  bool framePending() const { return source_->framePending(); }
   const bus::ChannelCounters& cameraCounters() const { return source_->counters(); }
   const bus::ChannelCounters& designationCounters() const { return designations_.counters(); }
   std::int64_t published() const { return sequence_; }
