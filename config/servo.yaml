@@ -41,4 +41,6 @@ waypoints:
   aligned_dwell_s: 1.0          # ... for this long
   advance_when_aligned: true    # then switch to the next waypoint (else wait for the operator)
 target_lost_timeout_s: 0.5      # servoing without the target this long: target lost (hold)
+stop_growth_on_loss: false      # true: the servo node also stops growth (VINE_GROWTH_CMD rate 0)
+                                # when the target is lost; the operator resumes it
 desired_feature_px: principal_point       # s*: principal_point or [u, v] in fisheye pixels

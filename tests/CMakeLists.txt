@@ -41,9 +41,11 @@ if(VINE_BUILD_APPS)
     LIBS vine::nodes)
 
   add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
+    nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/node_rigs.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_node_tests PRIVATE vine::nodes GTest::gtest_main vine_warnings)
+  target_link_libraries(vine_node_tests PRIVATE vine::system vine_servo_test_support GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_node_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)
 
   # Processes over udpm inside a private network namespace the test makes (needs root).

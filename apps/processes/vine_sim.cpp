@@ -13,15 +13,15 @@ int main(int argc, char** argv) {
   cli.add_option("--scenario", scenario_path, "Scenario YAML")->capture_default_str();
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   cli.add_flag("--grey", options.grey_frames, "Publish grey frames (a third of the bandwidth of BGR)");
-  cli.add_flag("--hold-growth-until-calibrated", hold, "Hold growth until VINE_JACOBIAN_CALIBRATION arrives (Sec. IV-D)");
+  cli.add_flag("--hold-growth-until-calibrated", hold, "Hold the scenario (growth, target switches) until VINE_JACOBIAN_CALIBRATION arrives (Sec. IV-D)");
   return vine::app::runProcessMain("vine-sim", cli, argc, argv, lcm_url, [&] {
     const vine::sim::Scenario scenario = vine::io::loadScenarioYaml(scenario_path);
     std::cout << "scenario: " << scenario_path << " (" << scenario.duration_s << " s)" << std::endl;
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     vine::nodes::SimNode node(options, scenario, bus);
-    node.holdGrowth(hold);
+    node.holdScenario(hold);
     vine::bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
-        bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdGrowth(false); });
+        bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdScenario(false); });
     vine::app::runAtRate(bus, 1000.0, [&](std::int64_t now) { node.step(now); });
   });
 }

@@ -125,6 +125,7 @@ servo::ServoOptions readOptions(YamlDocument& document) {
     m.read("advance_when_aligned", o.waypoints.advance_when_aligned);
   });
   top.read("target_lost_timeout_s", o.target_lost_timeout_s);
+  top.read("stop_growth_on_loss", o.stop_growth_on_loss);
   if (top.has("desired_feature_px")) {
     const YAML::Node node = top.node()["desired_feature_px"];
     if (node.IsScalar() && node.Scalar() == "principal_point") {
@@ -220,6 +221,7 @@ std::string servoYamlText(const servo::ServoOptions& o) {
   line(out, "advance_when_aligned", o.waypoints.advance_when_aligned);
   out += "target_lost_timeout_s: ";
   appendNumber(out, o.target_lost_timeout_s);
+  out += o.stop_growth_on_loss ? "\nstop_growth_on_loss: true" : "\nstop_growth_on_loss: false";
   out += "\ndesired_feature_px: ";
   if (o.desired_feature_px) {
     out += "[";

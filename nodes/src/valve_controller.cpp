@@ -176,6 +176,10 @@ void ValveController::step(std::int64_t now_us) {
   if (state_schedule_.due(now_us)) publishState(now_us);
 }
 
+std::int64_t ValveController::inputsDropped() const {
+  return commands_.counters().dropped() + emergency_.counters().dropped() + backend_.droppedReadings();
+}
+
 void ValveController::publishState(std::int64_t now_us) {
   state_.commands_dropped = commands_.counters().dropped();
   pressure_state_t m;

@@ -8,6 +8,7 @@
 #include <thread>
 #include <random>
 
+#include "node_rigs.hpp"
 #include "support/fake_pneumatics.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/demand.hpp"
@@ -18,75 +19,9 @@
 namespace vine::nodes {
 namespace {
 
+using testing::ValveRig;
 using vine_lcm::pressure_state_t;
-constexpr std::int64_t kPeriodUs = 2000;  // 500 Hz
-
-// Controller + SimValveBackend over an in-memory bus, with a fake plant answering on the
-// sensor channel, stepped in lockstep.
-class ValveRig {
- public:
-  ValveRig() : backend(bus), controller(options(), bus, backend) {
-    bus.subscribeRaw(bus::channels::kValveOutput, [this](const std::string&, const std::uint8_t* d, std::size_t n) {
-      bus::ChannelCounters c;
-      if (auto m = bus::decodeChecked<vine_lcm::valve_output_t>(d, n, c)) {
-        drive = ValveDrive{{m->spam_valve[0], m->spam_valve[1], m->spam_valve[2]}, m->main_tube_valve};
-      }
-    });
-    states = std::make_unique<bus::Subscription<pressure_state_t>>(
-        bus, bus::channels::kPressureState, [this](const pressure_state_t& s) { last_state = s; ++state_count; });
-    growth = std::make_unique<bus::Subscription<vine_lcm::growth_command_t>>(
-        bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& g) { growth_stops += g.rate_per_s == 0.0; });
-  }
-
-  static ValveControllerOptions options() {
-    ValveControllerOptions o;
-    o.limits = RobotParameters::paperDefault().limits;
-    return o;
-  }
-
-  void command(double p1, double p2, double p3, double main_tube = 10.0) {
-    vine_lcm::pressure_command_t c{};
-    c.utime = now;
-    c.sequence = ++sequence;
-    c.spam_pressure_kpa[0] = p1;
-    c.spam_pressure_kpa[1] = p2;
-    c.spam_pressure_kpa[2] = p3;
-    c.main_tube_pressure_kpa = main_tube;
-    bus::publish(bus, bus::channels::kPressureCommand, c);
-  }
-
-  // Runs for `seconds`, re-sending the last command every `command_period_ms` if asked.
-  void run(double seconds, const std::function<void()>& every_33ms = {}) {
-    const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6);
-    while (now < end) {
-      if (every_33ms && now % 33000 < kPeriodUs) every_33ms();
-      vine_lcm::sensor_pressures_t s{};
-      s.utime = now;
-      for (int i = 0; i < 3; ++i) s.spam_pressure_kpa[i] = plant.pressure_kpa[i];
-      s.main_tube_pressure_kpa = plant.pressure_kpa[3];
-      if (sensors_alive) bus::publish(bus, bus::channels::kSensorPressures, s);
-      bus.dispatch(0);
-      controller.step(now);
-      bus.dispatch(0);
-      plant.step(drive, kPeriodUs * 1e-6);
-      max_spam_kpa = std::max({max_spam_kpa, plant.pressure_kpa[0], plant.pressure_kpa[1], plant.pressure_kpa[2]});
-      now += kPeriodUs;
-    }
-  }
-
-  bus::InMemoryBus bus;
-  SimValveBackend backend;
-  ValveController controller;
-  testing::FakePneumatics plant;
-  ValveDrive drive;
-  std::unique_ptr<bus::Subscription<pressure_state_t>> states;
-  std::unique_ptr<bus::Subscription<vine_lcm::growth_command_t>> growth;
-  pressure_state_t last_state{};
-  int state_count = 0, growth_stops = 0;
-  std::int64_t now = 1'000'000, sequence = 0;
-  bool sensors_alive = true;
-  double max_spam_kpa = 0.0;
-};
+constexpr std::int64_t kPeriodUs = testing::kValvePeriodUs;
 
 TEST(ValveController, TracksSetPointsWithPi) {
   ValveRig rig;

@@ -50,6 +50,7 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_DOUBLE_EQ(a.waypoints.aligned_dwell_s, b.waypoints.aligned_dwell_s);
   EXPECT_EQ(a.waypoints.advance_when_aligned, b.waypoints.advance_when_aligned);
   EXPECT_DOUBLE_EQ(a.target_lost_timeout_s, b.target_lost_timeout_s);
+  EXPECT_EQ(a.stop_growth_on_loss, b.stop_growth_on_loss);
   EXPECT_EQ(a.desired_feature_px.has_value(), b.desired_feature_px.has_value());
 }
 
@@ -67,6 +68,7 @@ TEST(ServoYaml, EchoRoundTrips) {
   options.spin.estimator = servo::SpinEstimatorKind::kEq50;
   options.spin.unobservable_cone_rad = 0.2;
   options.desired_feature_px = Eigen::Vector2d(300.5, 250.25);
+  options.stop_growth_on_loss = true;
   const servo::ServoOptions back = parseServoYaml(servoYamlText(options), "echo", kRobot);
   expectSameOptions(back, options);
   EXPECT_EQ(*back.desired_feature_px, *options.desired_feature_px);

@@ -248,7 +248,10 @@ void ServoController::stepServo(std::int64_t now_us, const FeatureInput& feature
     return;
   }
   if (track_interrupted_ || state_ == ServoState::kTargetLost) restartTrack();
-  if (state_ == ServoState::kTargetLost) state_ = ServoState::kServoing;
+  if (state_ == ServoState::kTargetLost) {  // re-acquired: s_dot restarts (above), and the
+    state_ = ServoState::kServoing;         // first step integrates over one control period,
+    has_last_update_ = false;               // not over the whole loss
+  }
   last_visible_us_ = now_us;
   if (!rate_.update(feature.frame_utime_us, feature.s)) return;  // not newer: ignore
   last_frame_utime_us_ = feature.frame_utime_us;

@@ -87,6 +87,19 @@ void ServoNode::step(std::int64_t now_us) {
   pending_command_ = servo::OperatorCommand::kNone;
   controller_.step(now_us, inputs_);
   publishOutputs(now_us);
+  stopGrowthOnLoss(now_us);
+}
+
+void ServoNode::stopGrowthOnLoss(std::int64_t now_us) {
+  const bool lost = controller_.state() == servo::ServoState::kTargetLost;
+  if (lost && !target_was_lost_ && options_.servo.stop_growth_on_loss) {
+    vine_lcm::growth_command_t stop{};
+    stop.utime = now_us;
+    stop.sequence = ++growth_stop_sequence_;
+    stop.rate_per_s = 0.0;
+    bus::publish(bus_, bus::channels::kGrowthCommand, stop);
+  }
+  target_was_lost_ = lost;
 }
 
 void ServoNode::publishOutputs(std::int64_t now_us) {

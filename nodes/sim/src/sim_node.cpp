@@ -26,9 +26,9 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
 
 void SimNode::step(std::int64_t now_us) {
   if (start_us_ < 0) start_us_ = now_us;
-  operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
+  if (!hold_scenario_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
   if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);  // a stop wins
-  if (hold_growth_) simulator_.setGrowthRate(0.0);
+  if (hold_scenario_) simulator_.setGrowthRate(0.0);
   simulator_.advanceTo(now_us - start_us_);
   publishSensors(now_us);
   publishImu();
@@ -54,6 +54,11 @@ void SimNode::step(std::int64_t now_us) {
   }
   if (options_.publish_frames && frames_.due(now_us)) publishFrame(now_us);
   if (truth_.due(now_us)) publishTruth(now_us);
+}
+
+void SimNode::holdScenario(bool hold) {
+  if (hold_scenario_ && !hold) operator_.start(simulator_.nowUs());
+  hold_scenario_ = hold;
 }
 
 void SimNode::publishSensors(std::int64_t now_us) {

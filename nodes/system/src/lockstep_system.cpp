@@ -81,13 +81,13 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
   for (const sim::TargetSpec& t : scenario_.targets) summary.targets.push_back({t.name});
   const std::int64_t duration_us = static_cast<std::int64_t>(scenario_.duration_s * 1e6);
   bool calibrating = options_.max_calibration_s > 0.0;
-  n.sim.holdGrowth(calibrating);
+  n.sim.holdScenario(calibrating);
   std::int64_t end_us = options_.start_utime + (calibrating ? static_cast<std::int64_t>(options_.max_calibration_s * 1e6) : 0) + duration_us;
   for (now_us_ = options_.start_utime; now_us_ <= end_us; now_us_ += options_.tick_us) {
     const servo::ServoState state = n.servo.controller().state();
     if (calibrating && (n.servo.controller().calibration() || state == servo::ServoState::kCalibrationFailed)) {
       calibrating = false;  // the scenario's operator takes over now
-      n.sim.holdGrowth(false);
+      n.sim.holdScenario(false);
       summary.calibration_s = (now_us_ - options_.start_utime) * 1e-6;
       end_us = now_us_ + duration_us;
     }
@@ -111,13 +111,14 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
 
 void LockstepSystem::trackTargets(RunSummary& summary) {
   sim::Simulator& sim = nodes_->sim.simulator();
-  const std::vector<std::int64_t>& reached = nodes_->sim.scenarioOperator().reachedUs();
+  const sim::ScenarioOperator& scenario_operator = nodes_->sim.scenarioOperator();
+  const std::vector<std::int64_t>& reached = scenario_operator.reachedUs();
   for (std::size_t i = 0; i < summary.targets.size(); ++i) {
     TargetOutcome& t = summary.targets[i];
     t.closest_approach_m = std::min(t.closest_approach_m, sim.targetTruth(i).distance_from_tip_m);
     if (!t.reached && i < reached.size() && reached[i] >= 0) {
       t.reached = true;
-      t.time_s = reached[i] * 1e-6;
+      t.time_s = (reached[i] - scenario_operator.startUs()) * 1e-6;  // scenario time
     }
   }
 }

@@ -2,6 +2,7 @@
 // Typed publish/subscribe over a MessageBus. Every received message is decoded (LCM checks
 // the type fingerprint and the length), checked (message_checks.hpp), and counted: a message
 // that fails either is dropped, counted, and never reaches the handler.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -94,6 +95,11 @@ inline constexpr const char* kJacobianCalibration = "VINE_JACOBIAN_CALIBRATION";
 inline constexpr const char* kHealth = "VINE_HEALTH";
 inline constexpr const char* kSimTruth = "VINE_SIM_TRUTH";
 inline constexpr const char* kSimImuRaw = "VINE_SIM_IMU_RAW";
+/// Every name above (tests iterate over it so that no channel is forgotten).
+inline constexpr std::array<const char*, 18> kAll = {
+    kPressureCommand, kPressureState, kValveOutput, kSensorPressures, kGrowthCommand, kGrowthState,
+    kImu,             kFeature,       kCamera,      kDesignation,     kWaypoints,     kEmergencyVent,
+    kManual,          kServoStatus,   kJacobianCalibration, kHealth,  kSimTruth,      kSimImuRaw};
 }  // namespace channels
 
 }  // namespace vine::bus

@@ -40,6 +40,10 @@ struct ServoOptions {
   SpinOptions spin;
   WaypointOptions waypoints;
   double target_lost_timeout_s = 0.5;
+  /// On entering TargetLost the servo node also publishes a growth stop (rate 0) on
+  /// VINE_GROWTH_CMD; the operator resumes growth (a growth command with rate > 0) once the
+  /// target is back. The controller itself never commands growth.
+  bool stop_growth_on_loss = false;
   /// s* in fisheye pixels; nullopt: the principal point (the optical axis).
   std::optional<Eigen::Vector2d> desired_feature_px;
 

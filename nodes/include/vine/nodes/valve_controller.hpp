@@ -73,6 +73,8 @@ class ValveController {
 
   const ValveControllerState& state() const { return state_; }
   const ValveControllerOptions& options() const { return options_; }
+  /// Messages dropped on every input: commands, emergency vents, sensor readings (backend).
+  std::int64_t inputsDropped() const;
 
  private:
   void acceptCommand(const vine_lcm::pressure_command_t& command, std::int64_t now_us);

@@ -4,7 +4,8 @@
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
 // VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
 // calibration's result on VINE_JACOBIAN_CALIBRATION. Waypoints arrive on VINE_WAYPOINTS or one
-// at a time on VINE_DESIGNATION.
+// at a time on VINE_DESIGNATION. With servo.stop_growth_on_loss, entering TargetLost also
+// publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth).
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
@@ -31,6 +32,7 @@ class ServoNode {
 
  private:
   void publishOutputs(std::int64_t now_us);
+  void stopGrowthOnLoss(std::int64_t now_us);
   void addWaypoint(const vine_lcm::designation_t& d);
 
   ServoNodeOptions options_;
@@ -40,6 +42,8 @@ class ServoNode {
   servo::OperatorCommand pending_command_ = servo::OperatorCommand::kNone;
   std::int64_t last_published_command_ = 0;
   bool calibration_published_ = false;
+  bool target_was_lost_ = false;
+  std::int64_t growth_stop_sequence_ = 0;
   bus::Subscription<vine_lcm::image_feature_t> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;

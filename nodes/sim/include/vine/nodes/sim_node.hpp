@@ -29,8 +29,12 @@ class SimNode {
   sim::Simulator& simulator() { return simulator_; }
   const sim::ScenarioOperator& scenarioOperator() const { return operator_; }
   std::int64_t framesPublished() const { return frame_sequence_; }
-  /// Holds growth at zero whatever the scenario's operator says (start-up calibration).
-  void holdGrowth(bool hold) { hold_growth_ = hold; }
+  /// Holds the scenario (start-up calibration, Sec. IV-D): while held the operator does not
+  /// act (no growth, no target switches, the first target designated); on release the
+  /// scenario's clock starts, so its times (growth start_s, switch_at_s) count from then.
+  void holdScenario(bool hold);
+  /// Messages on VINE_VALVE_OUTPUT and VINE_GROWTH_CMD dropped (malformed or invalid).
+  std::int64_t inputsDropped() const { return valves_.counters().dropped() + growth_.counters().dropped(); }
 
  private:
   void publishSensors(std::int64_t now_us);
@@ -50,7 +54,7 @@ class SimNode {
   std::int64_t designation_sequence_ = 0;
   std::int64_t start_us_ = -1;
   std::optional<double> growth_override_per_s_;  // from VINE_GROWTH_CMD (a stop latches)
-  bool hold_growth_ = false;
+  bool hold_scenario_ = false;
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;
   vine_lcm::camera_image_t image_message_;

@@ -25,7 +25,7 @@ struct RecordedMessage {
 struct TargetOutcome {
   std::string name;
   bool reached = false;
-  double time_s = -1.0;            // first time the true tip came within reach_radius_m
+  double time_s = -1.0;            // first time the true tip came within reach_radius_m [s of scenario time]
   double closest_approach_m = 1e9;
 };
 

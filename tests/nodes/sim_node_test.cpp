@@ -1,0 +1,52 @@
+// The simulator node: a held scenario (the servo's start-up calibration) does not run the
+// operator's script; the script's times count from the release.
+#include <gtest/gtest.h>
+
+#include "node_rigs.hpp"
+#include "vine/io/scenario_yaml.hpp"
+#include "vine/nodes/sim_node.hpp"
+
+namespace vine::testing {
+namespace {
+
+TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
+  // Fig. 17: light B is designated at t = 1 s; Fig. 19's growth starts at t = 1 s.
+  sim::Scenario scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
+  scenario.growth.initial_alpha = 0.5;
+  scenario.growth.rate_per_s = 0.04;
+  scenario.growth.start_s = 1.0;
+  RecordingBus bus;
+  nodes::SimNodeOptions options;
+  options.publish_frames = false;
+  nodes::SimNode node(options, scenario, bus);
+  std::vector<std::pair<std::int64_t, int>> designations;
+  bus::Subscription<vine_lcm::designation_t> designated(bus, bus::channels::kDesignation, [&](const vine_lcm::designation_t& d) {
+    designations.emplace_back(d.utime, d.target_id);
+  });
+  const std::int64_t t0 = 1'000'000;
+  std::int64_t now = t0;
+  auto runUntil = [&](double t_s) {
+    for (; now <= t0 + static_cast<std::int64_t>(t_s * 1e6); now += 1000) {
+      node.step(now);
+      bus.dispatch(0);
+    }
+  };
+  node.holdScenario(true);
+  runUntil(3.0);  // 3 s held: no growth, no switch
+  EXPECT_EQ(node.scenarioOperator().designatedTarget(), 0);
+  EXPECT_EQ(node.simulator().growthState().alpha, 0.5);
+  ASSERT_EQ(designations.size(), 1u);
+  EXPECT_EQ(designations[0].second, 0);
+  node.holdScenario(false);
+  runUntil(3.9);  // 0.9 s of scenario time
+  EXPECT_EQ(node.scenarioOperator().designatedTarget(), 0);
+  EXPECT_EQ(node.simulator().growthState().alpha, 0.5);
+  runUntil(5.0);  // 2 s of scenario time
+  EXPECT_EQ(node.scenarioOperator().designatedTarget(), 1);
+  ASSERT_EQ(designations.size(), 2u);
+  EXPECT_NEAR((designations[1].first - t0) * 1e-6, 4.0, 0.002);  // 1 s after the release
+  EXPECT_NEAR(node.simulator().growthState().alpha, 0.5 + 0.04 * 1.0, 0.002);
+}
+
+}  // namespace
+}  // namespace vine::testing
