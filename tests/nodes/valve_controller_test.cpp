@@ -75,21 +75,73 @@ TEST(ValveController, NonFiniteCommandsAreDroppedCountedAndDoNotFeedTheWatchdog)
   EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[1], 0.0);  // never applied
 }
 
+// Every non-finite value in any field: dropped, counted, never applied, and the stream of
+// them is as silent as no stream (hold after hold_after_ms, vent after vent_after_ms).
+TEST(ValveController, EveryNonFiniteFieldIsDroppedAndFeedsNoWatchdog) {
+  const double bad_values[] = {NAN, INFINITY, -INFINITY};
+  for (int field = 0; field < 4; ++field) {
+    for (double bad : bad_values) {
+      SCOPED_TRACE("field " + std::to_string(field) + " = " + std::to_string(bad));
+      ValveRig rig;
+      rig.run(1.0, [&] { rig.command(4.0, 2.0, 0.0, 10.0); });
+      const std::int64_t accepted = rig.controller.state().commands_accepted;
+      auto bad_command = [&] {
+        double v[4] = {1.0, 1.0, 1.0, 12.0};
+        v[field] = bad;
+        rig.command(v[0], v[1], v[2], v[3]);
+      };
+      rig.run(0.3, bad_command);
+      EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kHolding);
+      EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[0], 4.0);  // the last good one, held
+      EXPECT_EQ(rig.controller.state().setpoint_main_tube_kpa, 10.0);
+      rig.run(0.8, bad_command);
+      EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+      EXPECT_EQ(rig.controller.state().commands_accepted, accepted);
+      EXPECT_EQ(rig.last_state.commands_dropped, rig.controller.inputsDropped());
+      EXPECT_GE(rig.last_state.commands_dropped, 30);
+      EXPECT_EQ(rig.last_state.commands_clamped, 0);  // dropped, never clamped
+      EXPECT_EQ(rig.growth_stops, 1);
+    }
+  }
+}
+
+TEST(ValveController, ClampsEachLimitSeparatelyAndClearsTheFlag) {
+  ValveRig rig;
+  rig.run(1.0, [&] { rig.command(13.9, 0.0, 0.0, -5.0); });  // just above the sPAM limit
+  EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[0], 13.8);
+  EXPECT_EQ(rig.controller.state().setpoint_main_tube_kpa, 0.0);
+  EXPECT_TRUE(rig.last_state.faults & pressure_state_t::FAULT_CLAMPED);
+  rig.run(1.0, [&] { rig.command(0.0, 0.0, 0.0, 20.0); });  // 20 kPa: above the sPAMs', within the main tube's
+  EXPECT_EQ(rig.controller.state().setpoint_main_tube_kpa, 20.0);
+  EXPECT_FALSE(rig.last_state.faults & pressure_state_t::FAULT_CLAMPED);
+  const std::int64_t clamped = rig.last_state.commands_clamped;
+  EXPECT_GT(clamped, 25);
+  rig.run(0.5, [&] { rig.command(2.0, 2.0, 2.0, 10.0); });
+  EXPECT_EQ(rig.last_state.commands_clamped, clamped);
+  EXPECT_LE(rig.max_setpoint_kpa, 13.8);  // no published set-point ever above the limit
+}
+
 TEST(ValveController, EmergencyVentActsAtOnceAndNeedsAReset) {
   ValveRig rig;
   rig.run(2.0, [&] { rig.command(8.0, 8.0, 0.0); });
   vine_lcm::emergency_vent_t vent{};
   vent.utime = rig.now;
   bus::publish(rig.bus, bus::channels::kEmergencyVent, vent);
-  rig.run(kPeriodUs * 1e-6);  // one step
+  const int stops_before = rig.growth_stops;
+  rig.run(3 * kPeriodUs * 1e-6);  // a few steps
   EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kEmergency);
   EXPECT_EQ(rig.drive.spam[0], -1.0);
   EXPECT_EQ(rig.drive.spam[1], -1.0);
+  EXPECT_LE(rig.controller.state().setpoint_main_tube_kpa, 5.0);  // below eversion
+  EXPECT_EQ(rig.growth_stops, stops_before + 1);                  // growth stopped, once
   rig.run(1.0, [&] { rig.command(8.0, 8.0, 0.0); });  // commands do not override it
   EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kEmergency);
   EXPECT_LT(rig.plant.pressure_kpa[0], 1.0);
   vent.reset = true;
   bus::publish(rig.bus, bus::channels::kEmergencyVent, vent);
+  rig.run(0.1);  // a reset alone does not bring the old set-points back
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+  EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[0], 0.0);
   rig.run(1.0, [&] { rig.command(2.0, 0.0, 0.0); });
   EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kOk);
 }
