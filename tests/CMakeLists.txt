@@ -66,6 +66,13 @@ if(VINE_BUILD_APPS)
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
+  # The paper's closed-loop scenarios on the lockstep system: one ctest entry per scenario
+  # (run them in parallel: ctest -j).
+  add_executable(vine_lockstep_scenario_tests system/lockstep_scenarios_test.cpp)
+  target_link_libraries(vine_lockstep_scenario_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_lockstep_scenario_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_lockstep_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
   add_executable(vine_tracker_tests nodes/tracker_node_test.cpp)
   target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)

@@ -48,7 +48,14 @@ void SimNode::step(std::int64_t now_us) {
       d.utime = now_us;
       d.sequence = ++designation_sequence_;
       d.target_id = static_cast<std::int32_t>(last_designated_);
-      d.kind = vine_lcm::designation_t::KIND_OBJECT;
+      // The operator points at the target where the camera shows it (a click), if it does.
+      const sim::TargetTruth target = simulator_.targetTruth(static_cast<std::size_t>(last_designated_));
+      const bool shown = target.in_field && !target.occluded;
+      d.kind = shown ? vine_lcm::designation_t::KIND_PIXEL : vine_lcm::designation_t::KIND_OBJECT;
+      if (shown) {
+        d.pixel_uv[0] = target.pixel_uv[0];
+        d.pixel_uv[1] = target.pixel_uv[1];
+      }
       bus::publish(bus_, bus::channels::kDesignation, d);
     }
   }

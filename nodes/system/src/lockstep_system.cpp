@@ -74,6 +74,8 @@ LockstepSystem::~LockstepSystem() = default;
 
 bus::MessageBus& LockstepSystem::bus() { return nodes_->bus; }
 
+const sim::Simulator& LockstepSystem::simulator() const { return nodes_->sim.simulator(); }
+
 RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick) {
   const auto wall_start = std::chrono::steady_clock::now();
   Nodes& n = *nodes_;

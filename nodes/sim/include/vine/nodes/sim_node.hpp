@@ -1,8 +1,10 @@
 #pragma once
 // The simulator as a process node: valve outputs (VINE_VALVE_OUTPUT) and growth commands
 // (VINE_GROWTH_CMD) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
-// growth state (100 Hz), camera frames (30 Hz) and ground truth out. It owns all the
-// physics, pneumatics included (DESIGN.md section 4).
+// growth state (100 Hz), camera frames (30 Hz) and ground truth out, and the scenario
+// operator's designations (VINE_DESIGNATION: KIND_PIXEL at the target's pixel when the camera
+// shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
+// included (DESIGN.md section 4).
 #include <memory>
 #include <optional>
 

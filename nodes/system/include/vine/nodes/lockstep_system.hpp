@@ -12,6 +12,7 @@
 
 #include "vine/bus/message_bus.hpp"
 #include "vine/sim/scenario.hpp"
+#include "vine/sim/simulator.hpp"
 #include "vine/servo/servo_controller.hpp"
 
 namespace vine::nodes {
@@ -64,6 +65,8 @@ class LockstepSystem {
   RunSummary run(const std::function<void(std::int64_t)>& on_tick = {});
   const std::vector<RecordedMessage>& recorded() const { return recorded_; }
   bus::MessageBus& bus();
+  /// The simulated world (ground truth for tests: the backbone, targets), read-only.
+  const sim::Simulator& simulator() const;
 
  private:
   struct Nodes;
