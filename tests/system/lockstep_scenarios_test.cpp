@@ -113,7 +113,8 @@ ScenarioRun runScenario(const std::string& name) {
   return run;
 }
 
-void expectReachedInOrder(const RunSummary& summary) {
+void expectReachedInOrder(const RunSummary& summary, std::size_t targets) {
+  ASSERT_EQ(summary.targets.size(), targets);
   for (std::size_t i = 0; i < summary.targets.size(); ++i) {
     EXPECT_TRUE(summary.targets[i].reached) << summary.targets[i].name;
     if (i > 0) {
@@ -123,9 +124,7 @@ void expectReachedInOrder(const RunSummary& summary) {
 }
 
 TEST(LockstepScenario, DISABLED_Fig1ReachesBothTargetsInOrder) {
-  const ScenarioRun run = runScenario("fig1_two_targets");
-  ASSERT_EQ(run.summary.targets.size(), 2u);
-  expectReachedInOrder(run.summary);
+  expectReachedInOrder(runScenario("fig1_two_targets").summary, 2);
 }
 
 TEST(LockstepScenario, DISABLED_Fig17StepSettlesBelowFivePercentWithinTwoSeconds) {
@@ -155,23 +154,19 @@ TEST(LockstepScenario, DISABLED_Fig17StepSettlesBelowFivePercentWithinTwoSeconds
 }
 
 TEST(LockstepScenario, DISABLED_Fig18ReachesTheTunnelMouthThenTheLight) {
-  const ScenarioRun run = runScenario("fig18_tunnel_to_light");
-  ASSERT_EQ(run.summary.targets.size(), 2u);
-  expectReachedInOrder(run.summary);
+  expectReachedInOrder(runScenario("fig18_tunnel_to_light").summary, 2);
 }
 
 TEST(LockstepScenario, Fig19GrowsToTheLight) {
   const ScenarioRun run = runScenario("fig19_grow_to_light");
-  ASSERT_EQ(run.summary.targets.size(), 1u);
-  expectReachedInOrder(run.summary);
+  expectReachedInOrder(run.summary, 1);
   EXPECT_LT(run.summary.targets[0].closest_approach_m, 0.05);
 }
 
 TEST(LockstepScenario, DISABLED_Fig20PassesTheObstacleByTheWaypoint) {
   const ScenarioRun run = runScenario("fig20_obstacle_waypoint");
-  ASSERT_EQ(run.summary.targets.size(), 2u);
   ASSERT_FALSE(run.scenario.scene.boxes.empty());
-  expectReachedInOrder(run.summary);
+  expectReachedInOrder(run.summary, 2);
   std::cout << "fig20: least clearance to the obstacle " << run.min_obstacle_clearance_m << " m\n";
   EXPECT_GT(run.min_obstacle_clearance_m, 0.0);
 }
