@@ -4,7 +4,8 @@
 //   Fig. 1  two targets: reaches both, in order.
 //   Fig. 17 a 15 degree step: the servo's angular error settles below 5 % of the step within
 //           2 s of the switch to the new target, and the true bearing agrees.
-//   Fig. 18 into a tunnel, then to the light beyond it: reaches both, in order.
+//   Fig. 18 into a tunnel, then to the light beyond it: reaches the mouth, then points at the
+//           light (0.8 m out, beyond the robot's reach).
 //   Fig. 19 grows to a light 18 degrees off its axis while keeping it centred: reaches it.
 //   Fig. 20 around an obstacle by a waypoint: reaches the waypoint, then the light, and no
 //           part of the backbone ever touches the obstacle.
@@ -19,6 +20,10 @@
 // tracked, settles below 5 % in 1.4 s); Figs. 1, 18, 20 never calibrate (no bright blob, or
 // only the light behind the obstacle) and Fig. 20 grows straight through the box (clearance
 // -0.024 m, the check works). Remove the DISABLED_ prefixes once the tracker does both.
+// Fig. 20 then still needs new geometry: sampling the true robot's kinematics (60000
+// configurations within the limits), every one that brings the tip within 5 cm of the light
+// has its backbone through the box (best clearance -0.024 m): a constant-curvature body cannot
+// reach behind a wall that spans its bending plane without contact, which is not simulated.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -153,8 +158,16 @@ TEST(LockstepScenario, DISABLED_Fig17StepSettlesBelowFivePercentWithinTwoSeconds
   EXPECT_LT(run.samples.back().true_off_axis_deg, 0.05 * 15.0);  // the truth agrees: it is light B
 }
 
-TEST(LockstepScenario, DISABLED_Fig18ReachesTheTunnelMouthThenTheLight) {
-  expectReachedInOrder(runScenario("fig18_tunnel_to_light").summary, 2);
+// The light is 0.80 m out, beyond the tunnel and beyond the 0.42 m robot's reach: after the
+// mouth, the robot must point at it (true bearing), not touch it.
+TEST(LockstepScenario, DISABLED_Fig18ReachesTheTunnelMouthThenPointsAtTheLight) {
+  const ScenarioRun run = runScenario("fig18_tunnel_to_light");
+  ASSERT_EQ(run.summary.targets.size(), 2u);
+  EXPECT_TRUE(run.summary.targets[0].reached);
+  ASSERT_FALSE(run.samples.empty());
+  EXPECT_EQ(run.samples.back().true_target, 1);
+  EXPECT_EQ(run.samples.back().target_id, 1);
+  EXPECT_LT(run.samples.back().true_off_axis_deg, 2.0);
 }
 
 TEST(LockstepScenario, Fig19GrowsToTheLight) {
