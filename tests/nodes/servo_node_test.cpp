@@ -41,8 +41,7 @@ void startStep(ServoRig& rig) {
   rig.designate(0, Eigen::Vector3d::UnitZ());
   ASSERT_TRUE(rig.calibrate());
   rig.frames(30);
-  rig.designate(1, servo::testing::directionOffAxis(12.0 * kDeg, 2.2));
-  rig.node.command(servo::OperatorCommand::kNextWaypoint);
+  rig.designate(1, servo::testing::directionOffAxis(12.0 * kDeg, 2.2));  // switches at once
   rig.frames(8);
   ASSERT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_SERVOING);
   ASSERT_EQ(rig.statuses.back().target_id, 1);

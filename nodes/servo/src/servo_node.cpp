@@ -65,7 +65,14 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                  [this](const vine_lcm::waypoint_list_t& list) {
                    for (const vine_lcm::designation_t& d : list.waypoints) addWaypoint(d);
                  }),
-      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }) {
+      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) {
+        // The operator designates where to go now (Figs. 1, 17, 18, 20): queued after the
+        // current target, and switched to at once (the tracker follows it at once too).
+        const servo::Waypoint* current = controller_.waypoints().current();
+        const bool switch_now = current && current->target_id != d.target_id;
+        addWaypoint(d);
+        if (switch_now) pending_command_ = servo::OperatorCommand::kNextWaypoint;
+      }) {
   options_.validate(robot);
 }
 

@@ -4,7 +4,8 @@
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
 // VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
 // calibration's result on VINE_JACOBIAN_CALIBRATION. Waypoints arrive on VINE_WAYPOINTS or one
-// at a time on VINE_DESIGNATION. With servo.stop_growth_on_loss, entering TargetLost also
+// at a time on VINE_DESIGNATION; a designation of another target than the current one also
+// switches to the next waypoint at once (the operator's "go there now"). With servo.stop_growth_on_loss, entering TargetLost also
 // publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth).
 #include <optional>
 
