@@ -10,5 +10,6 @@ watchdog:
 sensor_timeout_ms: 50             # no reading: fault, vent the sPAMs
 overpressure_margin_kpa: 1.0      # a reading above limit + margin vents that valve
 main_tube_safe_kpa: 5.0           # main tube after the vent timeout (below eversion at 6.9)
-spam_gains: {kp_per_kpa: 0.4, ki_per_kpa_s: 0.8}
-main_tube_gains: {kp_per_kpa: 0.4, ki_per_kpa_s: 0.8}
+# PI per valve; an integral opposing an error above integral_reset_kpa is dropped (windup)
+spam_gains: {kp_per_kpa: 0.4, ki_per_kpa_s: 0.8, integral_reset_kpa: 0.1}
+main_tube_gains: {kp_per_kpa: 0.4, ki_per_kpa_s: 0.8, integral_reset_kpa: 0.1}

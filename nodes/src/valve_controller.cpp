@@ -37,6 +37,8 @@ void ValveControllerOptions::validate() const {
   requirePositive(main_tube_gains.kp_per_kpa, "main_tube_gains.kp_per_kpa");
   if (!(spam_gains.ki_per_kpa_s >= 0.0)) throw InvalidInput("spam_gains.ki_per_kpa_s: must be >= 0");
   if (!(main_tube_gains.ki_per_kpa_s >= 0.0)) throw InvalidInput("main_tube_gains.ki_per_kpa_s: must be >= 0");
+  requirePositive(spam_gains.integral_reset_kpa, "spam_gains.integral_reset_kpa");
+  requirePositive(main_tube_gains.integral_reset_kpa, "main_tube_gains.integral_reset_kpa");
   if (!(main_tube_safe_kpa >= 0.0) || main_tube_safe_kpa >= limits.main_tube_min_kpa) {
     throw InvalidInput("main_tube_safe_kpa: must be in [0, limits.main_tube_min_kpa) (no growth)");
   }
@@ -135,6 +137,7 @@ double ValveController::regulate(int channel, double setpoint_kpa, double measur
     return -1.0;  // vent now
   }
   const double error_kpa = setpoint_kpa - measured_kpa;
+  if (std::abs(error_kpa) > gains.integral_reset_kpa && integral_[channel] * error_kpa < 0.0) integral_[channel] = 0.0;
   const double unsaturated = gains.kp_per_kpa * error_kpa + gains.ki_per_kpa_s * integral_[channel];
   // Conditional integration (anti-windup): integrate only while the drive is not saturated
   // in the direction the error pushes.

@@ -22,7 +22,7 @@ void RecordingBus::inject(const std::string& channel, const Bytes& bytes) {
 
 // ---- valve controller ----
 
-ValveRig::ValveRig() : backend(bus), controller(options(), bus, backend) {
+ValveRig::ValveRig(const nodes::ValveControllerOptions& options) : backend(bus), controller(options, bus, backend) {
   bus.freezeSubscriptions();
   bus.subscribeRaw(bus::channels::kValveOutput, [this](const std::string&, const std::uint8_t* d, std::size_t n) {
     bus::ChannelCounters c;

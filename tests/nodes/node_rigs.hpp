@@ -59,7 +59,7 @@ inline constexpr std::int64_t kValvePeriodUs = 2000;  // 500 Hz
 /// ValveController + SimValveBackend, with a fake plant answering on the sensor channel.
 class ValveRig {
  public:
-  ValveRig();
+  explicit ValveRig(const nodes::ValveControllerOptions& options = ValveRig::options());
   static nodes::ValveControllerOptions options();
 
   /// Publishes a command with the next sequence number.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <iostream>
 #include <cmath>
 #include <thread>
 #include <random>
@@ -119,6 +120,41 @@ TEST(ValveController, ClampsEachLimitSeparatelyAndClearsTheFlag) {
   rig.run(0.5, [&] { rig.command(2.0, 2.0, 2.0, 10.0); });
   EXPECT_EQ(rig.last_state.commands_clamped, clamped);
   EXPECT_LE(rig.max_setpoint_kpa, 13.8);  // no published set-point ever above the limit
+}
+
+// A set-point falling faster than the chamber can vent (venting slows near ambient), then
+// rising past the pressure: the integral wound up by the fall must not keep venting a chamber
+// that is now below its set-point (the lag this caused made the Fig. 17 step miss its 2 s).
+struct Reversal {
+  int venting_below = 0;     // steps venting while 0.12 kPa or more below the set-point
+  double final_error_kpa = 0.0;
+};
+
+Reversal fallThenRise(const ValveControllerOptions& options) {
+  ValveRig rig(options);
+  rig.run(2.0, [&] { rig.command(1.0, 0.0, 0.0); });
+  const std::int64_t t0 = rig.now;
+  auto setpoint = [&] {
+    const double t = (rig.now - t0) * 1e-6;
+    return t < 1.2 ? 1.0 - 0.6 * t : 0.28 + 0.4 * (t - 1.2);  // down to 0.28 in 1.2 s, up past it
+  };
+  Reversal r;
+  rig.run(2.2, [&] { rig.command(setpoint(), 0.0, 0.0); },
+          [&] { r.venting_below += setpoint() - rig.plant.pressure_kpa[0] > 0.12 && rig.drive.spam[0] < 0.0; });
+  r.final_error_kpa = std::abs(rig.plant.pressure_kpa[0] - setpoint());
+  return r;
+}
+
+TEST(ValveController, AnIntegralWoundUpByAFastFallDoesNotFightTheRise) {
+  const Reversal reset = fallThenRise(ValveRig::options());
+  ValveControllerOptions keep = ValveRig::options();
+  keep.spam_gains.integral_reset_kpa = 1e9;  // never drop the integral (the law before)
+  const Reversal kept = fallThenRise(keep);
+  std::cout << "steps venting 0.12 kPa or more below the set-point: " << reset.venting_below << " (integral kept: "
+            << kept.venting_below << "); final error " << reset.final_error_kpa << " kPa (kept: " << kept.final_error_kpa << ")\n";
+  EXPECT_EQ(reset.venting_below, 0);
+  EXPECT_LT(reset.final_error_kpa, 0.1);  // tracking the rise again
+  EXPECT_GT(kept.venting_below, 50);      // the case is real: the old law vents for 0.1 s or more
 }
 
 TEST(ValveController, EmergencyVentActsAtOnceAndNeedsAReset) {

@@ -17,9 +17,10 @@
 // target (the simulator's operator designates it at its pixel), and Figs. 1, 18 and 20 need
 // a tracker for coloured markers. Today's vpDot2 node always reports target 0 and the
 // brightest blob, so: Fig. 17 switches to light B and finds it "lost". (With a tracker that
-// takes the designation's id and the bright region nearest its pixel, Fig. 17 steps 15.0 deg
-// and settles below 5 % in 2.1 s: 90 % of the step in 1.0 s, then a ~1 deg plateau; not yet
-// explained.) Figs. 1, 18, 20 never calibrate (no bright blob, or
+// takes the designation's id and the bright region nearest its pixel, Fig. 17 steps 14.9 deg
+// and settles below 5 % in 1.5 s; it took 2.1 s, with a 1 deg plateau, until the valve PI
+// stopped fighting the rise with the integral a fast fall had wound up:
+// ValveController.AnIntegralWoundUpByAFastFallDoesNotFightTheRise.) Figs. 1, 18, 20 never calibrate (no bright blob, or
 // only the light behind the obstacle) and Fig. 20 grows straight through the box (clearance
 // -0.024 m, the check works). Remove the DISABLED_ prefixes once the tracker does both.
 // Fig. 20 then still needs new geometry: sampling the true robot's kinematics (60000

@@ -24,6 +24,7 @@ void readGains(io::StrictYamlMap& parent, const std::string& key, nodes::PiGains
   io::StrictYamlMap map = parent.map(key);
   map.read("kp_per_kpa", gains.kp_per_kpa);
   map.read("ki_per_kpa_s", gains.ki_per_kpa_s);
+  map.read("integral_reset_kpa", gains.integral_reset_kpa);
   map.rejectUnknownKeys();
 }
 
@@ -110,8 +111,10 @@ std::string effectiveYaml(const ValvesProcessConfig& config) {
       << "\noverpressure_margin_kpa: " << num(c.overpressure_margin_kpa)
       << "\nmain_tube_safe_kpa: " << num(c.main_tube_safe_kpa) << "\nspam_gains: {kp_per_kpa: "
       << num(c.spam_gains.kp_per_kpa) << ", ki_per_kpa_s: " << num(c.spam_gains.ki_per_kpa_s)
+      << ", integral_reset_kpa: " << num(c.spam_gains.integral_reset_kpa)
       << "}\nmain_tube_gains: {kp_per_kpa: " << num(c.main_tube_gains.kp_per_kpa)
-      << ", ki_per_kpa_s: " << num(c.main_tube_gains.ki_per_kpa_s) << "}\n# limits from the robot file: "
+      << ", ki_per_kpa_s: " << num(c.main_tube_gains.ki_per_kpa_s)
+      << ", integral_reset_kpa: " << num(c.main_tube_gains.integral_reset_kpa) << "}\n# limits from the robot file: "
       << "max_pressure_kpa " << num(c.limits.max_pressure_kpa) << ", main tube [" << num(c.limits.main_tube_min_kpa)
       << ", " << num(c.limits.main_tube_max_kpa) << "] kPa\n";
   return out.str();

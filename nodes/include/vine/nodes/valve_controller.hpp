@@ -27,6 +27,10 @@ namespace vine::nodes {
 struct PiGains {
   double kp_per_kpa = 0.4;     // valve drive per kPa of error
   double ki_per_kpa_s = 0.8;   // valve drive per kPa*s of integrated error
+  // An integral that opposes an error larger than this is dropped: a set-point that moved
+  // faster than the chamber could follow (venting near ambient is slow) and then reversed
+  // must not be fought by the integral it wound up (noise-sized errors keep it).
+  double integral_reset_kpa = 0.1;
 };
 
 struct ValveControllerOptions {
