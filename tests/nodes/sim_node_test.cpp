@@ -19,9 +19,11 @@ TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
   nodes::SimNodeOptions options;
   options.publish_frames = false;
   nodes::SimNode node(options, scenario, bus);
-  std::vector<std::pair<std::int64_t, int>> designations;
+  std::vector<std::pair<std::int64_t, int>> designations;  // new ones (a latched repeat keeps its sequence)
+  std::int64_t last_sequence = -1;
   bus::Subscription<vine_lcm::designation_t> designated(bus, bus::channels::kDesignation, [&](const vine_lcm::designation_t& d) {
-    designations.emplace_back(d.utime, d.target_id);
+    if (d.sequence != last_sequence) designations.emplace_back(d.utime, d.target_id);
+    last_sequence = d.sequence;
   });
   const std::int64_t t0 = 1'000'000;
   std::int64_t now = t0;
