@@ -22,7 +22,10 @@
 // stopped fighting the rise with the integral a fast fall had wound up:
 // ValveController.AnIntegralWoundUpByAFastFallDoesNotFightTheRise.) Figs. 1, 18, 20 never calibrate (no bright blob, or
 // only the light behind the obstacle) and Fig. 20 grows straight through the box (clearance
-// -0.024 m, the check works). Remove the DISABLED_ prefixes once the tracker does both.
+// -0.024 m, the check works). Remove the DISABLED_ prefixes once the tracker does both:
+// merged with the trackers branch (designations followed), Fig. 17 passes (1.53 s). With the
+// template tracker (not yet the lockstep default) Fig. 20 reaches the waypoint at 6.8 s and
+// Fig. 1 calibrates but reaches neither target; Fig. 18 with KLT refuses calibration.
 // Fig. 20 then still needs new geometry: sampling the true robot's kinematics (60000
 // configurations within the limits), every one that brings the tip within 5 cm of the light
 // has its backbone through the box (best clearance -0.024 m): a constant-curvature body cannot
