@@ -42,4 +42,6 @@ waypoints:
   advance_when_aligned: true    # then switch to the next waypoint (else wait for the operator)
 target_lost_timeout_s: 0.5      # servoing without the target this long: target lost (hold)
 manual_timeout_s: 0.5           # manual steering: a heading rate older than this counts as zero
+stop_growth_on_loss: false      # true: the servo node also stops growth (VINE_GROWTH_CMD rate 0)
+                                # when the target is lost; the operator resumes it
 desired_feature_px: principal_point       # s*: principal_point or [u, v] in fisheye pixels

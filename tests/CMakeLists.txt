@@ -63,9 +63,11 @@ if(VINE_BUILD_APPS)
     LIBS vine::nodes)
 
   add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
+    nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/node_rigs.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_node_tests PRIVATE vine::nodes GTest::gtest_main vine_warnings)
+  target_link_libraries(vine_node_tests PRIVATE vine::system vine_servo_test_support GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_node_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)
 
   # Processes over udpm inside a private network namespace the test makes (needs root).
@@ -112,6 +114,13 @@ if(VINE_BUILD_APPS)
                         GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
+
+  # The paper's closed-loop scenarios on the lockstep system: one ctest entry per scenario
+  # (run them in parallel: ctest -j).
+  add_executable(vine_lockstep_scenario_tests system/lockstep_scenarios_test.cpp)
+  target_link_libraries(vine_lockstep_scenario_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_lockstep_scenario_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_lockstep_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
   # The eye-in-hand servo with its own tracker on simulator-rendered video; the vine-servo and
   # vine-tracker processes on file sources (memq://).

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <iostream>
 #include <cmath>
 #include <thread>
 #include <random>
 
+#include "node_rigs.hpp"
 #include "support/fake_pneumatics.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/demand.hpp"
@@ -18,75 +20,9 @@
 namespace vine::nodes {
 namespace {
 
+using testing::ValveRig;
 using vine_lcm::pressure_state_t;
-constexpr std::int64_t kPeriodUs = 2000;  // 500 Hz
-
-// Controller + SimValveBackend over an in-memory bus, with a fake plant answering on the
-// sensor channel, stepped in lockstep.
-class ValveRig {
- public:
-  ValveRig() : backend(bus), controller(options(), bus, backend) {
-    bus.subscribeRaw(bus::channels::kValveOutput, [this](const std::string&, const std::uint8_t* d, std::size_t n) {
-      bus::ChannelCounters c;
-      if (auto m = bus::decodeChecked<vine_lcm::valve_output_t>(d, n, c)) {
-        drive = ValveDrive{{m->spam_valve[0], m->spam_valve[1], m->spam_valve[2]}, m->main_tube_valve};
-      }
-    });
-    states = std::make_unique<bus::Subscription<pressure_state_t>>(
-        bus, bus::channels::kPressureState, [this](const pressure_state_t& s) { last_state = s; ++state_count; });
-    growth = std::make_unique<bus::Subscription<vine_lcm::growth_command_t>>(
-        bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& g) { growth_stops += g.rate_per_s == 0.0; });
-  }
-
-  static ValveControllerOptions options() {
-    ValveControllerOptions o;
-    o.limits = RobotParameters::paperDefault().limits;
-    return o;
-  }
-
-  void command(double p1, double p2, double p3, double main_tube = 10.0) {
-    vine_lcm::pressure_command_t c{};
-    c.utime = now;
-    c.sequence = ++sequence;
-    c.spam_pressure_kpa[0] = p1;
-    c.spam_pressure_kpa[1] = p2;
-    c.spam_pressure_kpa[2] = p3;
-    c.main_tube_pressure_kpa = main_tube;
-    bus::publish(bus, bus::channels::kPressureCommand, c);
-  }
-
-  // Runs for `seconds`, re-sending the last command every `command_period_ms` if asked.
-  void run(double seconds, const std::function<void()>& every_33ms = {}) {
-    const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6);
-    while (now < end) {
-      if (every_33ms && now % 33000 < kPeriodUs) every_33ms();
-      vine_lcm::sensor_pressures_t s{};
-      s.utime = now;
-      for (int i = 0; i < 3; ++i) s.spam_pressure_kpa[i] = plant.pressure_kpa[i];
-      s.main_tube_pressure_kpa = plant.pressure_kpa[3];
-      if (sensors_alive) bus::publish(bus, bus::channels::kSensorPressures, s);
-      bus.dispatch(0);
-      controller.step(now);
-      bus.dispatch(0);
-      plant.step(drive, kPeriodUs * 1e-6);
-      max_spam_kpa = std::max({max_spam_kpa, plant.pressure_kpa[0], plant.pressure_kpa[1], plant.pressure_kpa[2]});
-      now += kPeriodUs;
-    }
-  }
-
-  bus::InMemoryBus bus;
-  SimValveBackend backend;
-  ValveController controller;
-  testing::FakePneumatics plant;
-  ValveDrive drive;
-  std::unique_ptr<bus::Subscription<pressure_state_t>> states;
-  std::unique_ptr<bus::Subscription<vine_lcm::growth_command_t>> growth;
-  pressure_state_t last_state{};
-  int state_count = 0, growth_stops = 0;
-  std::int64_t now = 1'000'000, sequence = 0;
-  bool sensors_alive = true;
-  double max_spam_kpa = 0.0;
-};
+constexpr std::int64_t kPeriodUs = testing::kValvePeriodUs;
 
 TEST(ValveController, TracksSetPointsWithPi) {
   ValveRig rig;
@@ -140,21 +76,108 @@ TEST(ValveController, NonFiniteCommandsAreDroppedCountedAndDoNotFeedTheWatchdog)
   EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[1], 0.0);  // never applied
 }
 
+// Every non-finite value in any field: dropped, counted, never applied, and the stream of
+// them is as silent as no stream (hold after hold_after_ms, vent after vent_after_ms).
+TEST(ValveController, EveryNonFiniteFieldIsDroppedAndFeedsNoWatchdog) {
+  const double bad_values[] = {NAN, INFINITY, -INFINITY};
+  for (int field = 0; field < 4; ++field) {
+    for (double bad : bad_values) {
+      SCOPED_TRACE("field " + std::to_string(field) + " = " + std::to_string(bad));
+      ValveRig rig;
+      rig.run(1.0, [&] { rig.command(4.0, 2.0, 0.0, 10.0); });
+      const std::int64_t accepted = rig.controller.state().commands_accepted;
+      auto bad_command = [&] {
+        double v[4] = {1.0, 1.0, 1.0, 12.0};
+        v[field] = bad;
+        rig.command(v[0], v[1], v[2], v[3]);
+      };
+      rig.run(0.3, bad_command);
+      EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kHolding);
+      EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[0], 4.0);  // the last good one, held
+      EXPECT_EQ(rig.controller.state().setpoint_main_tube_kpa, 10.0);
+      rig.run(0.8, bad_command);
+      EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+      EXPECT_EQ(rig.controller.state().commands_accepted, accepted);
+      EXPECT_EQ(rig.last_state.commands_dropped, rig.controller.inputsDropped());
+      EXPECT_GE(rig.last_state.commands_dropped, 30);
+      EXPECT_EQ(rig.last_state.commands_clamped, 0);  // dropped, never clamped
+      EXPECT_EQ(rig.growth_stops, 1);
+    }
+  }
+}
+
+TEST(ValveController, ClampsEachLimitSeparatelyAndClearsTheFlag) {
+  ValveRig rig;
+  rig.run(1.0, [&] { rig.command(13.9, 0.0, 0.0, -5.0); });  // just above the sPAM limit
+  EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[0], 13.8);
+  EXPECT_EQ(rig.controller.state().setpoint_main_tube_kpa, 0.0);
+  EXPECT_TRUE(rig.last_state.faults & pressure_state_t::FAULT_CLAMPED);
+  rig.run(1.0, [&] { rig.command(0.0, 0.0, 0.0, 20.0); });  // 20 kPa: above the sPAMs', within the main tube's
+  EXPECT_EQ(rig.controller.state().setpoint_main_tube_kpa, 20.0);
+  EXPECT_FALSE(rig.last_state.faults & pressure_state_t::FAULT_CLAMPED);
+  const std::int64_t clamped = rig.last_state.commands_clamped;
+  EXPECT_GT(clamped, 25);
+  rig.run(0.5, [&] { rig.command(2.0, 2.0, 2.0, 10.0); });
+  EXPECT_EQ(rig.last_state.commands_clamped, clamped);
+  EXPECT_LE(rig.max_setpoint_kpa, 13.8);  // no published set-point ever above the limit
+}
+
+// A set-point falling faster than the chamber can vent (venting slows near ambient), then
+// rising past the pressure: the integral wound up by the fall must not keep venting a chamber
+// that is now below its set-point (the lag this caused made the Fig. 17 step miss its 2 s).
+struct Reversal {
+  int venting_below = 0;     // steps venting while 0.12 kPa or more below the set-point
+  double final_error_kpa = 0.0;
+};
+
+Reversal fallThenRise(const ValveControllerOptions& options) {
+  ValveRig rig(options);
+  rig.run(2.0, [&] { rig.command(1.0, 0.0, 0.0); });
+  const std::int64_t t0 = rig.now;
+  auto setpoint = [&] {
+    const double t = (rig.now - t0) * 1e-6;
+    return t < 1.2 ? 1.0 - 0.6 * t : 0.28 + 0.4 * (t - 1.2);  // down to 0.28 in 1.2 s, up past it
+  };
+  Reversal r;
+  rig.run(2.2, [&] { rig.command(setpoint(), 0.0, 0.0); },
+          [&] { r.venting_below += setpoint() - rig.plant.pressure_kpa[0] > 0.12 && rig.drive.spam[0] < 0.0; });
+  r.final_error_kpa = std::abs(rig.plant.pressure_kpa[0] - setpoint());
+  return r;
+}
+
+TEST(ValveController, AnIntegralWoundUpByAFastFallDoesNotFightTheRise) {
+  const Reversal reset = fallThenRise(ValveRig::options());
+  ValveControllerOptions keep = ValveRig::options();
+  keep.spam_gains.integral_reset_kpa = 1e9;  // never drop the integral (the law before)
+  const Reversal kept = fallThenRise(keep);
+  std::cout << "steps venting 0.12 kPa or more below the set-point: " << reset.venting_below << " (integral kept: "
+            << kept.venting_below << "); final error " << reset.final_error_kpa << " kPa (kept: " << kept.final_error_kpa << ")\n";
+  EXPECT_EQ(reset.venting_below, 0);
+  EXPECT_LT(reset.final_error_kpa, 0.1);  // tracking the rise again
+  EXPECT_GT(kept.venting_below, 50);      // the case is real: the old law vents for 0.1 s or more
+}
+
 TEST(ValveController, EmergencyVentActsAtOnceAndNeedsAReset) {
   ValveRig rig;
   rig.run(2.0, [&] { rig.command(8.0, 8.0, 0.0); });
   vine_lcm::emergency_vent_t vent{};
   vent.utime = rig.now;
   bus::publish(rig.bus, bus::channels::kEmergencyVent, vent);
-  rig.run(kPeriodUs * 1e-6);  // one step
+  const int stops_before = rig.growth_stops;
+  rig.run(3 * kPeriodUs * 1e-6);  // a few steps
   EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kEmergency);
   EXPECT_EQ(rig.drive.spam[0], -1.0);
   EXPECT_EQ(rig.drive.spam[1], -1.0);
+  EXPECT_LE(rig.controller.state().setpoint_main_tube_kpa, 5.0);  // below eversion
+  EXPECT_EQ(rig.growth_stops, stops_before + 1);                  // growth stopped, once
   rig.run(1.0, [&] { rig.command(8.0, 8.0, 0.0); });  // commands do not override it
   EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kEmergency);
   EXPECT_LT(rig.plant.pressure_kpa[0], 1.0);
   vent.reset = true;
   bus::publish(rig.bus, bus::channels::kEmergencyVent, vent);
+  rig.run(0.1);  // a reset alone does not bring the old set-points back
+  EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kVented);
+  EXPECT_EQ(rig.controller.state().setpoint_spam_kpa[0], 0.0);
   rig.run(1.0, [&] { rig.command(2.0, 0.0, 0.0); });
   EXPECT_EQ(rig.controller.state().watchdog, WatchdogState::kOk);
 }

@@ -69,7 +69,12 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                    [this](const vine_lcm::designation_t& d) {
                      if (d.sequence == last_designation_sequence_) return;  // a latched repeat
                      last_designation_sequence_ = d.sequence;
+                     // The operator designates where to go now (Figs. 1, 17, 18, 20): queued
+                     // after the current target, and switched to at once (as the tracker does).
+                     const servo::Waypoint* current = controller_.waypoints().current();
+                     const bool switch_now = current && current->target_id != d.target_id;
                      addWaypoint(d);
+                     if (switch_now) pending_command_ = servo::OperatorCommand::kNextWaypoint;
                    }),
       manual_(bus, bus::channels::kManual, [this](const vine_lcm::manual_command_t& m) {
         manual(m.enable, Eigen::Vector2d(m.heading_rate_xy[0], m.heading_rate_xy[1]), m.utime);
@@ -123,6 +128,19 @@ void ServoNode::step(std::int64_t now_us) {
   pending_command_ = servo::OperatorCommand::kNone;
   controller_.step(now_us, inputs_);
   publishOutputs(now_us);
+  stopGrowthOnLoss(now_us);
+}
+
+void ServoNode::stopGrowthOnLoss(std::int64_t now_us) {
+  const bool lost = controller_.state() == servo::ServoState::kTargetLost;
+  if (lost && !target_was_lost_ && options_.servo.stop_growth_on_loss) {
+    vine_lcm::growth_command_t stop{};
+    stop.utime = now_us;
+    stop.sequence = ++growth_stop_sequence_;
+    stop.rate_per_s = 0.0;
+    bus::publish(bus_, bus::channels::kGrowthCommand, stop);
+  }
+  target_was_lost_ = lost;
 }
 
 void ServoNode::publishOutputs(std::int64_t now_us) {

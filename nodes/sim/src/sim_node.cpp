@@ -27,9 +27,9 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
 
 void SimNode::step(std::int64_t now_us) {
   if (start_us_ < 0) start_us_ = now_us;
-  operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
+  if (!hold_scenario_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
   if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);  // a stop wins
-  if (hold_growth_) simulator_.setGrowthRate(0.0);
+  if (hold_scenario_) simulator_.setGrowthRate(0.0);
   simulator_.advanceTo(now_us - start_us_);
   publishSensors(now_us);
   publishImu();
@@ -59,8 +59,20 @@ void SimNode::publishDesignation(std::int64_t now_us) {
   d.utime = now_us;
   d.sequence = designation_sequence_;
   d.target_id = static_cast<std::int32_t>(last_designated_);
-  d.kind = vine_lcm::designation_t::KIND_OBJECT;
+  // The operator points at the target where the camera shows it (a click), if it does.
+  const sim::TargetTruth target = simulator_.targetTruth(static_cast<std::size_t>(last_designated_));
+  const bool shown = target.in_field && !target.occluded;
+  d.kind = shown ? vine_lcm::designation_t::KIND_PIXEL : vine_lcm::designation_t::KIND_OBJECT;
+  if (shown) {
+    d.pixel_uv[0] = target.pixel_uv[0];
+    d.pixel_uv[1] = target.pixel_uv[1];
+  }
   bus::publish(bus_, bus::channels::kDesignation, d);
+}
+
+void SimNode::holdScenario(bool hold) {
+  if (hold_scenario_ && !hold) operator_.start(simulator_.nowUs());
+  hold_scenario_ = hold;
 }
 
 void SimNode::publishSensors(std::int64_t now_us) {

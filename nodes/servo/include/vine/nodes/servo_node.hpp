@@ -9,6 +9,9 @@
 // from manual() (a keyboard). Features come from VINE_FEATURE, or (subscribe_features false:
 // the servo runs its own tracker) only through feedFeature(). Operator commands (pause, resume, next, recalibrate) on
 // VINE_OPERATOR.
+// A designation of another target than the current one also switches to the next waypoint at
+// once (the operator's "go there now"). With servo.stop_growth_on_loss, entering TargetLost
+// also publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth).
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
@@ -44,6 +47,7 @@ class ServoNode {
 
  private:
   void publishOutputs(std::int64_t now_us);
+  void stopGrowthOnLoss(std::int64_t now_us);
   void addWaypoint(const vine_lcm::designation_t& d);
 
   ServoNodeOptions options_;
@@ -56,6 +60,8 @@ class ServoNode {
   std::int64_t last_designation_sequence_ = -1;
   bool calibration_published_ = false;
   bool feature_pending_ = false;
+  bool target_was_lost_ = false;
+  std::int64_t growth_stop_sequence_ = 0;
   std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;

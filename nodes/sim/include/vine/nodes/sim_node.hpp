@@ -1,8 +1,10 @@
 #pragma once
 // The simulator as a process node: valve outputs (VINE_VALVE_OUTPUT) and growth commands
 // (VINE_GROWTH_CMD) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
-// growth state (100 Hz), camera frames (30 Hz) and ground truth out. It owns all the
-// physics, pneumatics included (DESIGN.md section 4).
+// growth state (100 Hz), camera frames (30 Hz) and ground truth out, and the scenario
+// operator's designations (VINE_DESIGNATION: KIND_PIXEL at the target's pixel when the camera
+// shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
+// included (DESIGN.md section 4).
 #include <memory>
 #include <optional>
 
@@ -30,10 +32,13 @@ class SimNode {
   sim::Simulator& simulator() { return simulator_; }
   const sim::ScenarioOperator& scenarioOperator() const { return operator_; }
   std::int64_t framesPublished() const { return frame_sequence_; }
+  /// Holds the scenario (start-up calibration, Sec. IV-D): while held the operator does not
+  /// act (no growth, no target switches, the first target designated); on release the
+  /// scenario's clock starts, so its times (growth start_s, switch_at_s) count from then.
+  void holdScenario(bool hold);
+  /// Messages on VINE_VALVE_OUTPUT and VINE_GROWTH_CMD dropped (malformed or invalid).
   std::int64_t inputsDropped() const { return valves_.counters().dropped() + growth_.counters().dropped(); }
-  bool growthHeld() const { return hold_growth_; }
-  /// Holds growth at zero whatever the scenario's operator says (start-up calibration).
-  void holdGrowth(bool hold) { hold_growth_ = hold; }
+  bool scenarioHeld() const { return hold_scenario_; }
 
  private:
   void publishSensors(std::int64_t now_us);
@@ -54,7 +59,7 @@ class SimNode {
   std::int64_t designation_sequence_ = 0;
   std::int64_t start_us_ = -1;
   std::optional<double> growth_override_per_s_;  // from VINE_GROWTH_CMD (a stop latches)
-  bool hold_growth_ = false;
+  bool hold_scenario_ = false;
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;
   vine_lcm::camera_image_t image_message_;

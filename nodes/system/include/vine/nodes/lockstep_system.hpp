@@ -12,6 +12,7 @@
 
 #include "vine/bus/message_bus.hpp"
 #include "vine/sim/scenario.hpp"
+#include "vine/sim/simulator.hpp"
 #include "vine/servo/servo_controller.hpp"
 
 namespace vine::nodes {
@@ -25,7 +26,7 @@ struct RecordedMessage {
 struct TargetOutcome {
   std::string name;
   bool reached = false;
-  double time_s = -1.0;            // first time the true tip came within reach_radius_m
+  double time_s = -1.0;            // first time the true tip came within reach_radius_m [s of scenario time]
   double closest_approach_m = 1e9;
 };
 
@@ -64,6 +65,8 @@ class LockstepSystem {
   RunSummary run(const std::function<void(std::int64_t)>& on_tick = {});
   const std::vector<RecordedMessage>& recorded() const { return recorded_; }
   bus::MessageBus& bus();
+  /// The simulated world (ground truth for tests: the backbone, targets), read-only.
+  const sim::Simulator& simulator() const;
 
  private:
   struct Nodes;
