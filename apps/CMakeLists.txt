@@ -28,7 +28,10 @@ add_executable(vine_cli
   vine/imu_command.cpp
   vine/demo_command.cpp
   vine/run_plots.cpp
+  vine/replay_command.cpp
+  vine/plot_command.cpp
 )
+add_dependencies(vine_cli vine_lcm_field_visitors)
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
 target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine::system opencv_videoio CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)

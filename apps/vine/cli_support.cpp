@@ -62,4 +62,13 @@ void ProgressBar::finish() {
 
 bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
+void reportLogDefect(const std::string& command, const std::string& path, const std::optional<bus::LogDefect>& defect,
+                     std::int64_t events_before, bool accept) {
+  if (!defect) return;
+  std::cerr << command << ": " << (accept ? "warning: " : "error: ") << bus::describeDefect(path, *defect)
+            << " (" << events_before << " events before it" << (accept ? " used)" : "; --accept-truncated uses them)")
+            << std::endl;
+  if (!accept) throw BadInputReported();
+}
+
 }  // namespace vine::cli

@@ -2,8 +2,10 @@
 // Shared pieces of the `vine` command-line tool.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
+#include "vine/bus/lcm_log.hpp"
 #include "vine/kinematics.hpp"
 
 namespace vine::cli {
@@ -41,11 +43,21 @@ bool stderrIsTerminal();
 /// the command has printed why).
 struct CheckFailed {};
 
+/// Thrown by a command that has printed its bad-input message itself (exit status 2).
+struct BadInputReported {};
+
+/// After reading a log: nothing if it had no defect; else one line on stderr naming the file
+/// and the byte offset, then BadInputReported (exit 2), or with `accept` only a warning.
+void reportLogDefect(const std::string& command, const std::string& path, const std::optional<bus::LogDefect>& defect,
+                     std::int64_t events_before, bool accept);
+
 /// Adds the subcommands; each registers its own callback.
 void addKinematicsCommands(CLI::App& app);
 void addHardwareCommands(CLI::App& app);
 void addImuCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
+void addReplayCommands(CLI::App& app);
+void addPlotCommands(CLI::App& app);
 
 }  // namespace vine::cli

@@ -1,5 +1,7 @@
 // `vine demo`: the closed loop on a simulated robot (default scenario: grow to a light,
 // Fig. 19). --lockstep runs every node in one process on a simulated clock.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -20,7 +22,20 @@ struct DemoOptions {
   std::string servo_config_path = "config/servo.yaml";
   std::string out_dir = "out/demo";
   bool lockstep = false;
+  std::vector<std::string> log_channels;  // empty: every channel
+  double servo_rate_hz = 1000.0;          // every lockstep tick
 };
+
+/// The recorded messages on the channels asked for (all if none are named).
+std::vector<nodes::RecordedMessage> onChannels(const std::vector<nodes::RecordedMessage>& all,
+                                               const std::vector<std::string>& channels) {
+  if (channels.empty()) return all;
+  std::vector<nodes::RecordedMessage> kept;
+  for (const nodes::RecordedMessage& m : all) {
+    if (std::find(channels.begin(), channels.end(), m.channel) != channels.end()) kept.push_back(m);
+  }
+  return kept;
+}
 
 nlohmann::json summaryJson(const nodes::RunSummary& s) {
   nlohmann::json targets = nlohmann::json::array();
@@ -43,6 +58,8 @@ void runDemo(const DemoOptions& o) {
   const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
   nodes::LockstepOptions options;
   options.servo = io::loadServoYaml(o.servo_config_path, scenario.robot);
+  if (!(o.servo_rate_hz > 0.0)) throw InvalidInput("--servo-rate: must be > 0");
+  options.servo_period_us = static_cast<std::int64_t>(std::llround(1e6 / o.servo_rate_hz));
   if (!o.lockstep) {
     std::cerr << "vine demo: multi-process mode needs a private network namespace; running --lockstep "
                  "(the same nodes in one process). See docs/system.md for the multi-process demo."
@@ -51,8 +68,9 @@ void runDemo(const DemoOptions& o) {
   std::filesystem::create_directories(o.out_dir);
   nodes::LockstepSystem system(scenario, options);
   const nodes::RunSummary summary = system.run();
-  nodes::writeLcmLog(system.recorded(), o.out_dir + "/vine.lcmlog");
-  const std::vector<std::string> plots = writeRunPlots(system.recorded(), o.out_dir);
+  nodes::writeLcmLog(onChannels(system.recorded(), o.log_channels), o.out_dir + "/vine.lcmlog");
+  const std::vector<std::string> plots = writeRunPlots(system.recorded(), o.out_dir, static_cast<int>(scenario.camera.width),
+                                                       static_cast<int>(scenario.camera.height));
   nlohmann::json json = summaryJson(summary);
   json["scenario"] = o.scenario_path;
   json["log"] = o.out_dir + "/vine.lcmlog";
@@ -71,6 +89,10 @@ void addDemoCommands(CLI::App& app) {
   demo->add_option("--scenario", o->scenario_path, "Scenario YAML (config/scenarios/)")->capture_default_str();
   demo->add_option("--servo-config", o->servo_config_path, "Servo YAML")->capture_default_str();
   demo->add_option("--out", o->out_dir, "Output folder")->capture_default_str();
+  demo->add_option("--servo-rate", o->servo_rate_hz, "Servo steps per second (a divisor of the 1 kHz tick)")
+      ->capture_default_str();
+  demo->add_option("--log-channels", o->log_channels, "Record only these channels in vine.lcmlog (comma-separated)")
+      ->delimiter(',');
   demo->add_flag("--lockstep", o->lockstep, "All nodes in one process over memq on a simulated clock (deterministic, fast)");
   demo->callback([o] { runDemo(*o); });
 }

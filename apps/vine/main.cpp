@@ -1,4 +1,4 @@
-// `vine`: the command-line tool (kinematics today; calibrate, demo, replay, report later).
+// `vine`: the command-line tool (kinematics, calibrate, demo, replay, plot, ...).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   vine::cli::addImuCommands(app);
   vine::cli::addDemoCommands(app);
   vine::cli::addCalibrateCommands(app);
+  vine::cli::addReplayCommands(app);
+  vine::cli::addPlotCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,6 +24,8 @@ int main(int argc, char** argv) {
     return vine::cli::kExitBadInput;
   } catch (const vine::cli::CheckFailed&) {
     return vine::cli::kExitFailure;
+  } catch (const vine::cli::BadInputReported&) {
+    return vine::cli::kExitBadInput;
   } catch (const vine::InvalidInput& e) {
     std::cerr << "vine: error: " << e.what() << std::endl;
     return vine::cli::kExitBadInput;

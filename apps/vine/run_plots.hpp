@@ -1,15 +1,61 @@
 #pragma once
-// Plots of a run from its messages (a lockstep run's record or an LCM log): angular and
-// pixel error against time, commanded and measured pressures, and the true tip path.
+// Plots of a run from its messages (a lockstep run's record or an LCM log): one code path for
+// `vine demo` and `vine plot`. Messages are added one at a time (add), then write() draws:
+//   angular_error.png, pixel_error.png  servo_status_t errors against time
+//   pressures.png     sPAM set-points and measured pressures (pressure_state_t)
+//   beta.png          the servo's beta per estimator, and the true beta (sim_truth_t)
+//   tip_path.png      the true tip path, two projections (sim_truth_t)
+//   camera_view.png   a camera frame from the log (else a blank canvas of the camera's size)
+//                     with the feature track (image_feature_t pixels)
+// A plot whose data is absent is not written.
+#include <cstdint>
 #include <string>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
+#include "vine/bus/typed_channel.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 
 namespace vine::cli {
 
-/// Writes angular_error.png, pressures.png and (with ground truth) tip_path.png into `dir`;
-/// returns the files written.
-std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir);
+struct Series {
+  std::vector<double> t, v;
+  void add(double time, double value) {
+    t.push_back(time);
+    v.push_back(value);
+  }
+};
+
+class RunPlots {
+ public:
+  RunPlots(int camera_width_px, int camera_height_px);
+  /// One message; a message that fails decoding or checking is counted and skipped.
+  void add(std::int64_t utime, const std::string& channel, const std::uint8_t* data, std::size_t size);
+  /// Whether add() needs this channel's data (camera frames: only until one is kept).
+  bool wants(const std::string& channel) const;
+  /// Writes the plots into `dir` (which must exist); returns the files written.
+  std::vector<std::string> write(const std::string& dir) const;
+  std::int64_t dropped() const { return counters_.dropped(); }
+
+ private:
+  void addStatus(double t, const vine_lcm::servo_status_t& s);
+  void addTruth(double t, const vine_lcm::sim_truth_t& s);
+  void addFrame(const vine_lcm::camera_image_t& image);
+  std::string writeCameraView(const std::string& dir) const;
+
+  bool have_t0_ = false;
+  double t0_s_ = 0.0;
+  bus::ChannelCounters counters_;
+  Series angular_, pixel_, setpoint_[3], measured_[3], beta_truth_, beta_[3];
+  Series tip_x_, tip_y_;  // against base z
+  std::vector<cv::Point2d> track_px_;
+  cv::Mat frame_;
+  int camera_width_px_, camera_height_px_;
+};
+
+/// Every message of a lockstep record through RunPlots.
+std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
+                                       int camera_width_px, int camera_height_px);
 
 }  // namespace vine::cli

@@ -81,13 +81,20 @@ bool isWellFormed(const vine_lcm::servo_status_t& m) {
   for (const auto& row : m.image_jacobian) {
     if (!allFinite(row)) return false;
   }
-  return allFinite(m.feature_velocity_xy) && allFinite(m.commanded_spam_pressure_kpa);
+  return allFinite(m.feature_velocity_xy) && allFinite(m.commanded_spam_pressure_kpa) &&
+         allFinite({m.angular_error_deg, m.pixel_error_px, m.beta_rad, m.kp_per_s, m.kd}) &&
+         m.state >= vine_lcm::servo_status_t::STATE_IDLE &&
+         m.state <= vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED &&
+         m.operator_command >= vine_lcm::servo_status_t::OPERATOR_NONE &&
+         m.operator_command <= vine_lcm::servo_status_t::OPERATOR_RECALIBRATE &&
+         m.designations_received >= 0 && m.waypoint_lists_received >= 0;
 }
 bool isWellFormed(const vine_lcm::jacobian_calibration_t& m) {
   for (const auto& row : m.image_jacobian) {
     if (!allFinite(row)) return false;
   }
-  return allFinite(m.spam_pressure_kpa) && std::isfinite(m.alpha);
+  return allFinite(m.spam_pressure_kpa) && allFinite(m.s0) &&
+         allFinite({m.alpha, m.feature_noise, m.delta_kpa}) && m.strokes_per_spam >= 0;
 }
 bool isWellFormed(const vine_lcm::process_health_t&) { return true; }
 bool isWellFormed(const vine_lcm::sim_truth_t& m) {

@@ -63,9 +63,13 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
               }),
       waypoints_(bus, bus::channels::kWaypoints,
                  [this](const vine_lcm::waypoint_list_t& list) {
+                   ++waypoint_lists_received_;
                    for (const vine_lcm::designation_t& d : list.waypoints) addWaypoint(d);
                  }),
-      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { addWaypoint(d); }) {
+      designation_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) {
+        ++designations_received_;
+        addWaypoint(d);
+      }) {
   options_.validate(robot);
 }
 
@@ -113,12 +117,19 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   m.beta_rad = s.beta.beta_rad;
   m.beta_estimator = static_cast<std::int8_t>(s.beta.estimator);
   m.beta_observable = s.beta.observable;
+  m.beta_held = s.beta.held;
+  m.kp_per_s = s.gains.kp_per_s;
+  m.kd = s.gains.kd;
   for (int i = 0; i < 3; ++i) m.commanded_spam_pressure_kpa[i] = s.setpoint_kpa[i];
   m.solver_iterations = s.solver_iterations;
   m.feature_sequence = s.inputs.feature_sequence;
   m.feature_frame_utime = s.inputs.feature_frame_utime_us;
   m.imu_sequence = s.inputs.imu_sequence;
   m.pressure_state_utime = s.inputs.pressure_state_utime_us;
+  m.growth_state_utime = s.inputs.growth_utime_us;
+  m.designations_received = designations_received_;
+  m.waypoint_lists_received = waypoint_lists_received_;
+  m.operator_command = static_cast<std::int8_t>(s.inputs.command);
   m.command_sequence = s.command_sequence;
   m.target_id = s.target_id;
   bus::publish(bus_, bus::channels::kServoStatus, m);
@@ -133,6 +144,10 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
     r.alpha = cal.alpha;
     for (int i = 0; i < 3; ++i) r.spam_pressure_kpa[i] = cal.pressures_kpa[i];
     r.feature_noise = cal.feature_noise;
+    r.s0[0] = cal.s0[0];
+    r.s0[1] = cal.s0[1];
+    r.delta_kpa = cal.delta_kpa;
+    r.strokes_per_spam = cal.strokes_per_spam;
     bus::publish(bus_, bus::channels::kJacobianCalibration, r);
   } else if (!calibration_published_ && s.state == servo::ServoState::kCalibrationFailed) {
     calibration_published_ = true;

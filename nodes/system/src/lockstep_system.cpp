@@ -64,6 +64,9 @@ struct LockstepSystem::Nodes {
 
 LockstepSystem::LockstepSystem(const sim::Scenario& scenario, const LockstepOptions& options)
     : scenario_(scenario), options_(options), nodes_(std::make_unique<Nodes>(scenario_, options_)) {
+  if (options_.tick_us <= 0 || options_.servo_period_us <= 0 || options_.servo_period_us % options_.tick_us != 0) {
+    throw InvalidInput("servo period: must be a positive multiple of the " + std::to_string(options_.tick_us) + " us tick");
+  }
   nodes_->bus.subscribeAll([this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
     if (options_.record && (options_.record_images || channel != bus::channels::kCamera)) recorded_.push_back({now_us_, channel, std::vector<std::uint8_t>(data, data + size)});
     ++message_counts_[channel];
@@ -98,8 +101,10 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
     n.imu.step(now_us_);
     n.tracker.step(now_us_);
     n.bus.dispatch(0);
-    n.servo.step(now_us_);
-    n.bus.dispatch(0);
+    if ((now_us_ - options_.start_utime) % options_.servo_period_us == 0) {
+      n.servo.step(now_us_);
+      n.bus.dispatch(0);
+    }
     if ((now_us_ - options_.start_utime) % 33000 == 0) trackTargets(summary);
     if (on_tick) on_tick(now_us_);
   }

@@ -40,6 +40,8 @@ class ServoNode {
   servo::OperatorCommand pending_command_ = servo::OperatorCommand::kNone;
   std::int64_t last_published_command_ = 0;
   bool calibration_published_ = false;
+  std::int32_t designations_received_ = 0;    // counts for the status (replay feeds as many)
+  std::int32_t waypoint_lists_received_ = 0;
   bus::Subscription<vine_lcm::image_feature_t> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;

@@ -48,6 +48,7 @@ struct LockstepOptions {
   servo::ServoOptions servo;
   double main_tube_kpa = 10.0;
   std::int64_t tick_us = 1000;
+  std::int64_t servo_period_us = 1000;  // the servo steps every this often (a multiple of tick_us)
   bool record = true;                 // keep every message for the log
   bool record_images = false;         // camera frames too (about 0.9 MB each)
   std::int64_t start_utime = 1'000'000;
