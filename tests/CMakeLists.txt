@@ -68,6 +68,11 @@ if(VINE_BUILD_APPS)
   target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(vine_lockstep_tests system/lost_target_lockstep_test.cpp)
+  target_link_libraries(vine_lockstep_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_lockstep_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)

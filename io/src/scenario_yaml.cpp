@@ -177,7 +177,7 @@ void readScene(YamlDocument& document, StrictYamlMap r, sim::SceneSpec& s) {
   r.rejectUnknownKeys();
 }
 
-void readTarget(StrictYamlMap& r, sim::TargetSpec& t) {
+void readTarget(YamlDocument& document, StrictYamlMap& r, sim::TargetSpec& t) {
   r.read("name", t.name);
   const std::string kind = r.string("kind");
   if (kind == "light") {
@@ -198,6 +198,9 @@ void readTarget(StrictYamlMap& r, sim::TargetSpec& t) {
   } else if (r.has("switch_when_reached") && r.boolean("switch_when_reached")) {
     t.switch_rule = sim::SwitchRule::kWhenReached;
   }
+  readList(document, r, "hidden_intervals", [&](StrictYamlMap& item) {
+    t.hidden_intervals.push_back({item.number("from_s"), item.number("to_s")});
+  });
   if (t.kind == sim::TargetKind::kLight) {  // appearance keys: only those of its kind
     t.light.position_m = t.position_m;
     r.read("radius_m", t.light.radius_m);
@@ -302,7 +305,7 @@ sim::Scenario readScenario(YamlDocument& document, const std::string& base_dir) 
   pose.rejectUnknownKeys();
   if (top.has("growth")) readGrowth(top.map("growth"), s.growth);
   if (top.has("spin")) readSpin(document, top.map("spin"), s.spin);
-  readList(document, top, "targets", [&](StrictYamlMap& item) { readTarget(item, s.targets.emplace_back()); });
+  readList(document, top, "targets", [&](StrictYamlMap& item) { readTarget(document, item, s.targets.emplace_back()); });
   if (top.has("scene")) readScene(document, top.map("scene"), s.scene);
   if (top.has("noise")) readNoise(top.map("noise"), s.noise);
   if (top.has("effects")) readEffects(top.map("effects"), s.effects);

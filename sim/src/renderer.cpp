@@ -75,6 +75,7 @@ struct LightCam {
 /// (its bounding sphere's cone; `always` when the camera is inside it) and, for a plane,
 /// only on rays with direction . normal > 0 (toward it; `bounded` false: infinite plane).
 struct Bound {
+  bool never = false;  // a hidden primitive: meets no cone
   bool bounded = true;
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
   double cos_angle = 1.0, sin_angle = 0.0;
@@ -223,6 +224,7 @@ struct Cone {  // a tile's rays lie within half_angle of axis (half_angle < 90 d
 /// cos(angle) >= cos(a + b) = cos a cos b - sin a sin b (both angles below 90 deg). An
 /// infinite plane is met iff some ray of the cone points to its camera side.
 bool coneMeetsBound(const Cone& cone, const Bound& b) {
+  if (b.never) return false;
   if (b.half_space && !(cone.axis.dot(b.normal) > -cone.sin_half)) return false;
   if (b.always || !b.bounded) return true;
   return cone.axis.dot(b.direction) >= cone.cos_half * b.cos_angle - cone.sin_half * b.sin_angle;
@@ -415,10 +417,14 @@ void buildFrameGeometry(const RenderScene& scene, const Eigen::Matrix3d& R_BaseC
   g.sun_strength = static_cast<float>(scene.sun);
   for (std::size_t i = 0; i < scene.planes.size(); ++i) planeInCamera(scene.planes[i], to, scene, sun_C, g.planes[i], g.plane_bounds[i]);
   for (std::size_t i = 0; i < scene.boxes.size(); ++i) boxInCamera(scene.boxes[i], to, scene, sun_C, g.boxes[i], g.box_bounds[i]);
-  for (std::size_t i = 0; i < scene.spheres.size(); ++i) sphereInCamera(scene.spheres[i], to, g.spheres[i], g.sphere_bounds[i]);
+  for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
+    sphereInCamera(scene.spheres[i], to, g.spheres[i], g.sphere_bounds[i]);
+    g.sphere_bounds[i].never = scene.spheres[i].hidden;
+  }
   for (std::size_t i = 0; i < scene.tunnels.size(); ++i) tunnelInCamera(scene.tunnels[i], to, g.tunnels[i], g.tunnel_bounds[i]);
   for (std::size_t i = 0; i < scene.lights.size(); ++i) {
     lightInCamera(scene.lights[i], to, scene.blob_sigma_px / px, g.lights[i], g.light_bounds[i]);
+    g.light_bounds[i].never = scene.lights[i].hidden;
   }
 }
 
@@ -634,8 +640,10 @@ RenderScene makeRenderScene(const SceneSpec& spec, const std::vector<TargetSpec>
   for (const MarkerSpec& s : spec.markers) scene.spheres.push_back({pointToBase(s.position_m), s.radius_m, s.rgb});
   for (const TargetSpec& t : targets) {  // targets are given in the base frame
     if (t.kind == TargetKind::kLight) {
+      scene.targets.push_back({true, scene.lights.size()});
       scene.lights.push_back({t.position_m, t.light.radius_m, t.light.intensity, t.light.rgb});
     } else {
+      scene.targets.push_back({false, scene.spheres.size()});
       scene.spheres.push_back({t.position_m, t.marker.radius_m, t.marker.rgb});
     }
   }
@@ -697,7 +705,9 @@ double Renderer::castRay(const Eigen::Vector3d& origin_Base, const Eigen::Vector
   float nearest = kInf;
   for (const PlaneCam& p : m.query.planes) nearest = std::min(nearest, hitPlane(p, dx, dy, dz));
   for (const BoxCam& q : m.query.boxes) nearest = std::min(nearest, hitBox(q, dx, dy, dz));
-  for (const SphereCam& s : m.query.spheres) nearest = std::min(nearest, hitSphere(s, dx, dy, dz));
+  for (std::size_t i = 0; i < m.query.spheres.size(); ++i) {
+    if (!scene_.spheres[i].hidden) nearest = std::min(nearest, hitSphere(m.query.spheres[i], dx, dy, dz));
+  }
   for (const TunnelCam& c : m.query.tunnels) nearest = std::min(nearest, hitTunnel(c, dx, dy, dz));
   return nearest;
 }
@@ -705,6 +715,16 @@ double Renderer::castRay(const Eigen::Vector3d& origin_Base, const Eigen::Vector
 std::size_t Renderer::validPixelCount() const {
   const std::vector<float>& valid = impl_->rays->valid;
   return static_cast<std::size_t>(std::count(valid.begin(), valid.end(), 1.0f));
+}
+
+void Renderer::setTargetHidden(std::size_t index, bool hidden) {
+  VINE_DEMAND(index < scene_.targets.size());
+  const RenderScene::TargetPrimitive& t = scene_.targets[index];
+  if (t.light) {
+    scene_.lights[t.index].hidden = hidden;
+  } else {
+    scene_.spheres[t.index].hidden = hidden;
+  }
 }
 
 }  // namespace vine::sim

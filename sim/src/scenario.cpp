@@ -77,6 +77,14 @@ void validateTarget(const TargetSpec& t, const std::string& key) {
   requireFinite(t.position_m, key + ".position_m");
   requirePositive(t.reach_radius_m, key + ".reach_radius_m");
   if (t.switch_rule == SwitchRule::kAtTime) requireNonNegative(t.switch_at_s, key + ".switch_at_s");
+  for (std::size_t k = 0; k < t.hidden_intervals.size(); ++k) {
+    const TimeInterval& h = t.hidden_intervals[k];
+    const std::string item = key + ".hidden_intervals[" + std::to_string(k) + "]";
+    requireNonNegative(h.from_s, item + ".from_s");
+    requireFinite(h.to_s, item + ".to_s");
+    if (!(h.to_s > h.from_s)) fail(item + ".to_s", "must be > from_s");
+    if (k > 0 && h.from_s < t.hidden_intervals[k - 1].to_s) fail(item + ".from_s", "intervals must increase and not overlap");
+  }
   if (t.kind == TargetKind::kLight) validateLight(t.light, key, "position_m");
   if (t.kind == TargetKind::kMarker) validateMarker(t.marker, key, "position_m");
 }
@@ -252,6 +260,13 @@ void Scenario::validate() const {
   requirePositive(imu_rate_hz, "imu_rate_hz");
   if (!R_CameraImu.allFinite() || !R_CameraImu.isUnitary(1e-9)) fail("imu_mount_rpy_deg", "must be a finite rotation");
   if (imu_rate_hz > 1e6 / static_cast<double>(physics_step_us)) fail("imu_rate_hz", "must not exceed the physics rate");
+}
+
+bool TargetSpec::hiddenAt(double t_s) const {
+  for (const TimeInterval& h : hidden_intervals) {
+    if (h.contains(t_s)) return true;
+  }
+  return false;
 }
 
 Eigen::Matrix3d rotationFromRpyDeg(const Eigen::Vector3d& rpy_deg) {

@@ -227,7 +227,13 @@ void Simulator::updateTruth() {
   truth_.shape = backbone_.report();
 }
 
+void Simulator::updateHiddenTargets() {
+  const double t_s = now_us_ * 1e-6;
+  for (std::size_t i = 0; i < scenario_.targets.size(); ++i) renderer_.setTargetHidden(i, scenario_.targets[i].hiddenAt(t_s));
+}
+
 void Simulator::renderFrame(CameraFrame& frame) {
+  updateHiddenTargets();
   renderer_.render(truth_.R_BaseCamera, truth_.p_BaseCamera_Base, camera_noise_, frame.bgr);
   frame.utime = now_us_;
   frame.sequence = ++frame_count_;
@@ -251,6 +257,8 @@ TargetTruth Simulator::targetTruth(std::size_t index) {
   t.in_field = camera().project(t.p_CameraTarget_Camera, t.pixel_uv);
   // Occluded if a surface is hit before the target (a marker's own sphere does not count).
   const double own_radius = target.kind == TargetKind::kMarker ? target.marker.radius_m : 0.0;
+  updateHiddenTargets();
+  t.hidden = target.hiddenAt(now_us_ * 1e-6);
   const double hit = renderer_.castRay(truth_.p_BaseCamera_Base, offset_Base / distance);
   t.occluded = hit < distance - own_radius - 1e-3;
   return t;

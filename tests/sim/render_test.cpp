@@ -119,6 +119,26 @@ TEST(Render, LightOnTheAxisLandsAtThePrincipalPointForAnyBeta) {
   }
 }
 
+// A target in one of its hidden intervals is not rendered (and reported hidden); before and
+// after, it is (issue 7: a lost-then-reacquired target).
+TEST(Render, TargetsVanishDuringTheirHiddenIntervals) {
+  Scenario s = darkScenario();
+  Simulator probe(s);
+  const GroundTruth& truth = probe.groundTruth();
+  TargetSpec light = dimLight(truth.p_BaseCamera_Base + 1.5 * truth.R_BaseCamera.col(2));
+  light.hidden_intervals = {{0.010, 0.020}};
+  s.targets = {light};
+  Simulator sim(s);
+  const Eigen::Vector2d principal(s.camera.u0, s.camera.v0);
+  CameraFrame frame;
+  for (const auto& [t_us, hidden] : std::vector<std::pair<std::int64_t, bool>>{{5000, false}, {10000, true}, {19000, true}, {20000, false}}) {
+    sim.advanceTo(t_us);
+    sim.renderFrame(frame);
+    EXPECT_EQ(sim.targetTruth(0).hidden, hidden) << t_us;
+    EXPECT_EQ(pixel(frame, 320, 240)[1] < 60, hidden) << t_us << ": centre " << int(pixel(frame, 320, 240)[1]);
+  }
+}
+
 // Spin turns the image by -beta: a point fixed in the tip frame at image angle a appears at
 // a - beta (R_TipCamera = Rz(beta), Eq. 36).
 TEST(Render, SpinTurnsTheImageAboutThePrincipalPoint) {

@@ -106,6 +106,25 @@ TEST_F(BadScenario, OtherValuesAreCheckedWithTheirKeys) {
   expectError(std::regex_replace(base(), std::regex("seed: 17"), "seed: 1.5"), "seed", "integer");
 }
 
+TEST_F(BadScenario, HiddenIntervalsAreChecked) {
+  const auto with = [](const std::string& intervals) {
+    return std::regex_replace(base(), std::regex("switch_at_s: 1.0"), "switch_at_s: 1.0, hidden_intervals: " + intervals);
+  };
+  expectError(with("[{from_s: 2.0, to_s: 1.0}]"), "targets[0].hidden_intervals[0].to_s", "must be > from_s");
+  expectError(with("[{from_s: -1.0, to_s: 1.0}]"), "targets[0].hidden_intervals[0].from_s", ">= 0");
+  expectError(with("[{from_s: 1.0, to_s: 3.0}, {from_s: 2.0, to_s: 4.0}]"), "targets[0].hidden_intervals[1].from_s",
+              "not overlap");
+  expectError(with("[{from_s: 1.0, until_s: 3.0}]"), "targets[0].hidden_intervals[0]", "to_s");
+  const std::string file = write(with("[{from_s: 1.0, to_s: 3.0}, {from_s: 5.0, to_s: 6.5}]"));
+  const Scenario s = io::loadScenarioYaml(file);
+  ASSERT_EQ(s.targets[0].hidden_intervals.size(), 2u);
+  EXPECT_FALSE(s.targets[0].hiddenAt(0.999));
+  EXPECT_TRUE(s.targets[0].hiddenAt(1.0));
+  EXPECT_FALSE(s.targets[0].hiddenAt(3.0));
+  EXPECT_TRUE(s.targets[0].hiddenAt(6.0));
+  EXPECT_TRUE(s.targets[1].hidden_intervals.empty());
+}
+
 // The physics file is strict too, with its own file name in the message.
 TEST(PhysicsFile, ErrorsNameFileAndKey) {
   const std::string good = io::readTextFile(configPath("robots/paper_physics.yaml"));

@@ -43,6 +43,7 @@ struct RenderScene {
     Eigen::Vector3d center;
     double radius;
     Rgb rgb;
+    bool hidden = false;  // not rendered, hides nothing (a hidden target)
   };
   struct Tunnel {
     Eigen::Vector3d start, axis;  // unit axis
@@ -53,12 +54,19 @@ struct RenderScene {
     Eigen::Vector3d position;
     double radius, intensity;
     Rgb rgb;
+    bool hidden = false;
+  };
+  /// Which primitive shows scenario target i: lights[index] or spheres[index].
+  struct TargetPrimitive {
+    bool light;
+    std::size_t index;
   };
   std::vector<Plane> planes;
   std::vector<Box> boxes;
   std::vector<Sphere> spheres;
   std::vector<Tunnel> tunnels;
   std::vector<Light> lights;
+  std::vector<TargetPrimitive> targets;
   double ambient = 0.45, sun = 0.55;
   Eigen::Vector3d sun_direction_Base = -Eigen::Vector3d::UnitZ();  // where sunlight travels
   Rgb background;
@@ -91,6 +99,8 @@ class Renderer {
 
   const FisheyeCamera& camera() const { return camera_; }
   const RenderScene& scene() const { return scene_; }
+  /// Hides (or shows again) scenario target `index` from the next render() and castRay().
+  void setTargetHidden(std::size_t index, bool hidden);
   /// Pixels whose ray lies within the field of view.
   std::size_t validPixelCount() const;
 

@@ -183,9 +183,17 @@ struct SceneSpec {
 enum class TargetKind { kLight, kMarker };
 enum class SwitchRule { kNone, kAtTime, kWhenReached };
 
+/// A time interval [from_s, to_s) of scenario time.
+struct TimeInterval {
+  double from_s = 0.0;
+  double to_s = 0.0;
+  bool contains(double t_s) const { return t_s >= from_s && t_s < to_s; }
+};
+
 /// A designated target. The operator designates targets in order; after target i the rule
 /// decides when target i + 1 is designated (at a time, or when the tip is within
-/// reach_radius_m of target i).
+/// reach_radius_m of target i). During its hidden intervals the target is not rendered (as
+/// if covered: a light switched off, a ball behind a screen), so the tracker loses it.
 struct TargetSpec {
   std::string name;
   TargetKind kind = TargetKind::kLight;
@@ -193,6 +201,8 @@ struct TargetSpec {
   double reach_radius_m = 0.05;
   SwitchRule switch_rule = SwitchRule::kNone;
   double switch_at_s = 0.0;
+  std::vector<TimeInterval> hidden_intervals;  // increasing, not overlapping
+  bool hiddenAt(double t_s) const;
   LightSpec light;    // appearance when kind == kLight (position copied from position_m)
   MarkerSpec marker;  // appearance when kind == kMarker
 };

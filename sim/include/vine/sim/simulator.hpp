@@ -106,6 +106,7 @@ struct TargetTruth {
   double off_axis_deg = 0.0;            // angle between the optical axis and the bearing
   bool in_field = false;                // in front and within the field of view
   bool occluded = false;                // a surface lies between the camera and the target
+  bool hidden = false;                  // in one of the target's hidden intervals
   Eigen::Vector2d normalised_xy = Eigen::Vector2d::Zero();  // X/Z, Y/Z (when in front)
   Eigen::Vector2d pixel_uv = Eigen::Vector2d::Zero();       // vpMeterPixelConversion (in field)
   double distance_from_tip_m = 0.0;
@@ -154,6 +155,7 @@ class Simulator {
   static constexpr std::size_t kImuRing = 64;
 
   void tick();
+  void updateHiddenTargets();  // the renderer hides targets in their hidden intervals
   bool growthAllowed() const;
   void updateSpin(double dt_s, bool growing);
   void updateStiffnessPressures();
