@@ -1,0 +1,224 @@
+// `vine replay` and `vine plot` as a user runs them on the recorded runs in data/logs/: replay
+// reproduces the recorded commands; a changed gain is caught at its first divergence (exit 1);
+// truncated and corrupt logs are reported with the byte offset (exit 2, nothing written,
+// --accept-truncated replays what came before); malformed messages are dropped and counted;
+// plots and CSV are written with the documented names and header.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "support/run_command.hpp"
+#include "vine/bus/lcm_log.hpp"
+
+namespace vine {
+namespace {
+
+using testing::CommandResult;
+using testing::runCommand;
+
+const std::string kVine = VINE_CLI;
+const std::string kSource = VINE_SOURCE_DIR;
+const std::string kFig19 = kSource + "/data/logs/fig19_grow_to_light.lcmlog";
+
+CommandResult vine(const std::string& args) { return runCommand("cd " + kSource + " && " + kVine + " " + args); }
+
+std::vector<std::string> dataLogs() {
+  std::vector<std::string> logs;
+  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/data/logs")) {
+    if (entry.path().extension() == ".lcmlog") logs.push_back(entry.path().string());
+  }
+  std::sort(logs.begin(), logs.end());
+  return logs;
+}
+
+/// Byte offsets where the log's events start (the strict reader's own walk).
+std::vector<std::uint64_t> eventOffsets(const std::string& path) {
+  bus::LcmLogReader reader(path);
+  bus::LogEvent e;
+  std::vector<std::uint64_t> offsets;
+  while (reader.next(e, [](const std::string&) { return false; })) offsets.push_back(e.offset);
+  EXPECT_FALSE(reader.defect());
+  return offsets;
+}
+
+void expectOneLineError(const CommandResult& r, const std::string& part) {
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+TEST(ReplayCli, EveryDataLogReproducesItsRecordedCommands) {
+  const std::vector<std::string> logs = dataLogs();
+  ASSERT_GE(logs.size(), 3u);
+  for (const std::string& log : logs) {
+    SCOPED_TRACE(log);
+    EXPECT_LT(std::filesystem::file_size(log), 2'500'000u);
+    const CommandResult r = vine("replay " + log + " --compare");
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.at("divergence").is_null()) << j;
+    EXPECT_GT(j.at("steps").get<int>(), 500);
+    EXPECT_EQ(j.at("commands"), j.at("recorded_commands"));
+    EXPECT_EQ(j.at("missing_inputs").get<int>(), 0);
+    EXPECT_EQ(j.at("dropped").get<int>(), 0);
+  }
+}
+
+TEST(ReplayCli, WritesTheReplayedCommandsAsCsvOrLcmLog) {
+  const std::string dir = testing::makeTemporaryDirectory("replay_out");
+  CommandResult r = vine("replay " + kFig19 + " --output " + dir + "/commands.csv");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string csv = testing::readFile(dir + "/commands.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "utime,sequence,answered_frame_utime,p1_kpa,p2_kpa,p3_kpa,main_tube_kpa");
+  const auto commands = nlohmann::json::parse(r.out).at("commands").get<long>();
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), commands + 1);
+  r = vine("replay " + kFig19 + " --output " + dir + "/replayed.lcmlog");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  // The replayed log holds the servo's outputs: one command event per replayed command.
+  bus::LcmLogReader reader(dir + "/replayed.lcmlog");
+  bus::LogEvent e;
+  long replayed_commands = 0, statuses = 0;
+  while (reader.next(e)) {
+    replayed_commands += e.channel == "VINE_PRESSURE_CMD";
+    statuses += e.channel == "VINE_SERVO_STATUS";
+  }
+  EXPECT_FALSE(reader.defect());
+  EXPECT_EQ(replayed_commands, commands);
+  EXPECT_EQ(statuses, commands);  // the servo commands every step
+}
+
+TEST(ReplayCli, ChangedGainFailsAtTheFirstDivergence) {
+  const std::string dir = testing::makeTemporaryDirectory("replay_gain");
+  std::string servo = testing::readFile(kSource + "/config/servo.yaml");
+  servo = std::regex_replace(servo, std::regex("kp_tuned_per_s: [0-9.]+"), "kp_tuned_per_s: 4.0");
+  testing::writeFile(dir + "/servo.yaml", servo);
+  const CommandResult r = vine("replay " + kFig19 + " --compare --servo-config " + dir + "/servo.yaml");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("first divergence at utime [0-9]+ us on VINE_PRESSURE_CMD: "
+                                                  "spam_pressure_kpa\\[[0-2]\\] recorded [-0-9.e]+, replayed [-0-9.e]+")))
+      << r.err;
+  const nlohmann::json d = nlohmann::json::parse(r.out).at("divergence");
+  EXPECT_NE(d.at("recorded").get<double>(), d.at("replayed").get<double>());
+  // Servoing starts after the start-up calibration (strokes do not use the gains).
+  EXPECT_GT(d.at("utime").get<std::int64_t>(), 10'000'000);
+  // A tolerance wider than any pressure (100 kPa) hides the pressure differences; the states
+  // (servoing, aligned, ...) happen to switch at the same steps with half the gain.
+  const CommandResult loose = vine("replay " + kFig19 + " --compare --tolerance 100 --servo-config " + dir + "/servo.yaml");
+  EXPECT_EQ(loose.exit_status, 0) << loose.out;
+}
+
+TEST(ReplayCli, TruncatedLogIsReportedWithTheByteOffset) {
+  const std::vector<std::uint64_t> offsets = eventOffsets(kFig19);
+  ASSERT_GT(offsets.size(), 1000u);
+  const std::uint64_t cut_event = offsets[offsets.size() / 2];
+  const std::string dir = testing::makeTemporaryDirectory("replay_truncated");
+  const std::string log = dir + "/truncated.lcmlog";
+  std::filesystem::copy_file(kFig19, log);
+  std::filesystem::resize_file(log, cut_event + 30);  // in the middle of that event
+  CommandResult r = vine("replay " + log + " --compare --output " + dir + "/out.csv");
+  expectOneLineError(r, log + ": byte " + std::to_string(cut_event) + ": truncated event");
+  EXPECT_FALSE(testing::fileExists(dir + "/out.csv"));
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("defect").at("offset").get<std::uint64_t>(), cut_event);
+  EXPECT_EQ(j.at("events").get<std::size_t>(), offsets.size() / 2);
+  // With --accept-truncated: the events before the defect are replayed, and reproduce.
+  r = vine("replay " + log + " --compare --accept-truncated --output " + dir + "/out.csv");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + log + ": byte " + std::to_string(cut_event)), std::string::npos) << r.err;
+  EXPECT_TRUE(testing::fileExists(dir + "/out.csv"));
+  EXPECT_GT(nlohmann::json::parse(r.out).at("steps").get<int>(), 100);
+}
+
+TEST(ReplayCli, CorruptLogIsReportedWithTheByteOffset) {
+  const std::vector<std::uint64_t> offsets = eventOffsets(kFig19);
+  const std::uint64_t bad = offsets[offsets.size() / 3];
+  std::string bytes = testing::readFile(kFig19);
+  bytes[bad + 1] = static_cast<char>(bytes[bad + 1] ^ 0x55);  // the sync word
+  const std::string dir = testing::makeTemporaryDirectory("replay_corrupt");
+  testing::writeFile(dir + "/corrupt.lcmlog", bytes);
+  expectOneLineError(vine("replay " + dir + "/corrupt.lcmlog"), "byte " + std::to_string(bad) + ": bad sync word");
+  expectOneLineError(vine("plot " + dir + "/corrupt.lcmlog --out " + dir + "/plots"), "byte " + std::to_string(bad));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plots"));
+  // Not a log at all: byte 0.
+  expectOneLineError(vine("replay " + kSource + "/README.md"), "README.md: byte 0: bad sync word");
+}
+
+TEST(ReplayCli, MalformedMessagesInsideTheLogAreDroppedAndCounted) {
+  // A copy of the log with garbage on the servo's input channels, and a NaN feature, spliced in.
+  const std::string dir = testing::makeTemporaryDirectory("replay_malformed");
+  const std::string bytes = testing::readFile(kFig19);
+  const std::vector<std::uint64_t> offsets = eventOffsets(kFig19);
+  const auto event = [](const std::string& channel, const std::string& data) {
+    std::string e;
+    const auto be = [&e](std::uint64_t v, int n) {
+      for (int i = n - 1; i >= 0; --i) e += static_cast<char>((v >> (8 * i)) & 0xff);
+    };
+    be(bus::LcmLogReader::kSyncWord, 4);
+    be(0, 8);
+    be(1'000'000, 8);
+    be(channel.size(), 4);
+    be(data.size(), 4);
+    return e + channel + data;
+  };
+  const std::size_t at = offsets[10];
+  const std::string spliced = bytes.substr(0, at) + event("VINE_FEATURE", "garbage") +
+                              event("VINE_WAYPOINTS", std::string(40, '\xff')) + event("VINE_SERVO_STATUS", "") +
+                              bytes.substr(at);
+  testing::writeFile(dir + "/malformed.lcmlog", spliced);
+  const CommandResult r = vine("replay " + dir + "/malformed.lcmlog --compare");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("dropped").get<int>(), 3);
+}
+
+TEST(ReplayCli, BadArgumentsAreNamed) {
+  expectOneLineError(vine("replay /no/such.lcmlog"), "/no/such.lcmlog: cannot read the LCM log");
+  expectOneLineError(vine("replay " + kFig19 + " --tolerance 0.1"), "--tolerance");
+  expectOneLineError(vine("replay " + kFig19 + " --compare --tolerance -1"), "--tolerance: must be >= 0");
+  expectOneLineError(vine("replay " + kFig19 + " --servo-config /no/servo.yaml"), "/no/servo.yaml");
+  expectOneLineError(vine("replay"), "log");
+  expectOneLineError(vine("plot " + kFig19), "give --out DIR");
+  expectOneLineError(vine("plot " + kFig19 + " --csv VINE_NOPE --output /tmp/x.csv"), "no messages on channel 'VINE_NOPE'");
+  expectOneLineError(vine("plot " + kFig19 + " --csv VINE_IMU"), "--csv: needs --output");
+}
+
+TEST(PlotCli, WritesThePlotsOfALog) {
+  const std::string dir = testing::makeTemporaryDirectory("plot") + "/plots";
+  const CommandResult r = vine("plot " + kSource + "/data/logs/target_lost_reacquired.lcmlog --out " + dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("plots").size(), 6u) << j;
+  for (const char* name : {"angular_error", "pixel_error", "pressures", "beta", "tip_path", "camera_view"}) {
+    const std::string path = dir + "/" + name + ".png";
+    ASSERT_TRUE(testing::fileExists(path)) << path;
+    EXPECT_GT(std::filesystem::file_size(path), 5000u) << path;
+  }
+}
+
+TEST(PlotCli, ExportsAnyChannelAsCsvWithEveryField) {
+  const std::string dir = testing::makeTemporaryDirectory("plot_csv");
+  CommandResult r = vine("plot " + kFig19 + " --csv VINE_PRESSURE_CMD --output " + dir + "/cmd.csv");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::string csv = testing::readFile(dir + "/cmd.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "utime,sequence,answered_frame_utime,spam_pressure_kpa[0],spam_pressure_kpa[1],spam_pressure_kpa[2],"
+            "main_tube_pressure_kpa");
+  const auto rows = nlohmann::json::parse(r.out).at("rows").get<long>();
+  EXPECT_GT(rows, 500);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), rows + 1);
+  r = vine("plot " + kFig19 + " --csv VINE_SERVO_STATUS --output " + dir + "/status.csv");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  csv = testing::readFile(dir + "/status.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* column : {"utime,state,", "image_jacobian[1][2]", "beta_held", "kp_per_s", "growth_state_utime",
+                             "designations_received", "operator_command"}) {
+    EXPECT_NE(header.find(column), std::string::npos) << column << " in " << header;
+  }
+  // Every row has as many fields as the header.
+  const std::string second = csv.substr(header.size() + 1, csv.find('\n', header.size() + 1) - header.size() - 1);
+  EXPECT_EQ(std::count(second.begin(), second.end(), ','), std::count(header.begin(), header.end(), ','));
+}
+
+}  // namespace
+}  // namespace vine
