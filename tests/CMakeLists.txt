@@ -69,6 +69,11 @@ if(VINE_BUILD_APPS)
   target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
 
+  add_executable(vine_bus_tests bus/lcm_log_test.cpp support/run_command.cpp)
+  target_include_directories(vine_bus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_bus_tests PRIVATE vine::bus GTest::gtest_main vine_warnings)
+  gtest_discover_tests(vine_bus_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(vine_lockstep_tests system/lost_target_lockstep_test.cpp)
   target_link_libraries(vine_lockstep_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -66,6 +66,27 @@ TEST(ReplayCli, EveryDataLogReproducesItsRecordedCommands) {
   }
 }
 
+// A multi-process logger records messages in its own receive order, not the servo's: the
+// statuses name their inputs by sequence and utime, so any order of the log replays the same.
+TEST(ReplayCli, LoggerOrderDoesNotMatter) {
+  const std::string bytes = testing::readFile(kFig19);
+  std::vector<std::uint64_t> offsets = eventOffsets(kFig19);
+  offsets.push_back(bytes.size());
+  std::string shuffled;
+  constexpr std::size_t kBlock = 16;  // each block of 16 events in reverse order
+  for (std::size_t first = 0; first + 1 < offsets.size(); first += kBlock) {
+    const std::size_t last = std::min(first + kBlock, offsets.size() - 1);
+    for (std::size_t k = last; k-- > first;) shuffled += bytes.substr(offsets[k], offsets[k + 1] - offsets[k]);
+  }
+  ASSERT_EQ(shuffled.size(), bytes.size());
+  ASSERT_NE(shuffled, bytes);
+  const std::string dir = testing::makeTemporaryDirectory("replay_order");
+  testing::writeFile(dir + "/shuffled.lcmlog", shuffled);
+  const CommandResult r = vine("replay " + dir + "/shuffled.lcmlog --compare");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("missing_inputs").get<int>(), 0);
+}
+
 TEST(ReplayCli, WritesTheReplayedCommandsAsCsvOrLcmLog) {
   const std::string dir = testing::makeTemporaryDirectory("replay_out");
   CommandResult r = vine("replay " + kFig19 + " --output " + dir + "/commands.csv");
