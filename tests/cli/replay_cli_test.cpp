@@ -5,12 +5,15 @@
 // plots and CSV are written with the documented names and header.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
 
 #include "support/run_command.hpp"
 #include "vine/bus/lcm_log.hpp"
+#include "vine_lcm/camera_image_t.hpp"
+#include "vine_lcm/image_feature_t.hpp"
 
 namespace vine {
 namespace {
@@ -41,6 +44,20 @@ std::vector<std::uint64_t> eventOffsets(const std::string& path) {
   while (reader.next(e, [](const std::string&) { return false; })) offsets.push_back(e.offset);
   EXPECT_FALSE(reader.defect());
   return offsets;
+}
+
+/// One LCM log event (sync word, event number, timestamp, lengths, channel, data).
+std::string eventBytes(const std::string& channel, const std::vector<std::uint8_t>& data) {
+  std::string e;
+  const auto be = [&e](std::uint64_t v, int n) {
+    for (int i = n - 1; i >= 0; --i) e += static_cast<char>((v >> (8 * i)) & 0xff);
+  };
+  be(bus::LcmLogReader::kSyncWord, 4);
+  be(0, 8);
+  be(1'000'000, 8);
+  be(channel.size(), 4);
+  be(data.size(), 4);
+  return e + channel + std::string(data.begin(), data.end());
 }
 
 void expectOneLineError(const CommandResult& r, const std::string& part) {
@@ -171,26 +188,20 @@ TEST(ReplayCli, MalformedMessagesInsideTheLogAreDroppedAndCounted) {
   const std::string dir = testing::makeTemporaryDirectory("replay_malformed");
   const std::string bytes = testing::readFile(kFig19);
   const std::vector<std::uint64_t> offsets = eventOffsets(kFig19);
-  const auto event = [](const std::string& channel, const std::string& data) {
-    std::string e;
-    const auto be = [&e](std::uint64_t v, int n) {
-      for (int i = n - 1; i >= 0; --i) e += static_cast<char>((v >> (8 * i)) & 0xff);
-    };
-    be(bus::LcmLogReader::kSyncWord, 4);
-    be(0, 8);
-    be(1'000'000, 8);
-    be(channel.size(), 4);
-    be(data.size(), 4);
-    return e + channel + data;
-  };
+  vine_lcm::image_feature_t nan_feature{};
+  nan_feature.sequence = 1;  // would replace a real one if it were not dropped
+  nan_feature.valid = true;
+  nan_feature.normalised_xy[0] = std::nan("");
+  std::vector<std::uint8_t> encoded(static_cast<std::size_t>(nan_feature.getEncodedSize()));
+  nan_feature.encode(encoded.data(), 0, static_cast<int>(encoded.size()));
   const std::size_t at = offsets[10];
-  const std::string spliced = bytes.substr(0, at) + event("VINE_FEATURE", "garbage") +
-                              event("VINE_WAYPOINTS", std::string(40, '\xff')) + event("VINE_SERVO_STATUS", "") +
-                              bytes.substr(at);
+  const std::string spliced = bytes.substr(0, at) + eventBytes("VINE_FEATURE", {'g', 'a', 'r', 'b', 'a', 'g', 'e'}) +
+                              eventBytes("VINE_WAYPOINTS", std::vector<std::uint8_t>(40, 0xff)) +
+                              eventBytes("VINE_SERVO_STATUS", {}) + eventBytes("VINE_FEATURE", encoded) + bytes.substr(at);
   testing::writeFile(dir + "/malformed.lcmlog", spliced);
   const CommandResult r = vine("replay " + dir + "/malformed.lcmlog --compare");
   EXPECT_EQ(r.exit_status, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out).at("dropped").get<int>(), 3);
+  EXPECT_EQ(nlohmann::json::parse(r.out).at("dropped").get<int>(), 4);
 }
 
 TEST(ReplayCli, BadArgumentsAreNamed) {
@@ -215,6 +226,59 @@ TEST(PlotCli, WritesThePlotsOfALog) {
     ASSERT_TRUE(testing::fileExists(path)) << path;
     EXPECT_GT(std::filesystem::file_size(path), 5000u) << path;
   }
+}
+
+/// The log with the events on `drop` left out and `extra` (whole events) put first.
+std::string filteredLog(const std::string& path, const std::string& drop, const std::string& extra) {
+  bus::LcmLogReader reader(path);
+  bus::LogEvent e;
+  const std::string bytes = testing::readFile(path);
+  std::string out = extra;
+  std::uint64_t start = 0;
+  bool keep = true;
+  while (reader.next(e, [](const std::string&) { return false; })) {
+    if (keep && e.offset > start) out += bytes.substr(start, e.offset - start);
+    start = e.offset;
+    keep = e.channel != drop;
+  }
+  if (keep) out += bytes.substr(start);
+  return out;
+}
+
+/// Width and height from a PNG's IHDR chunk.
+std::pair<int, int> pngSize(const std::string& path) {
+  const std::string b = testing::readFile(path);
+  const auto be32 = [&b](std::size_t at) {
+    return (std::uint8_t(b[at]) << 24) | (std::uint8_t(b[at + 1]) << 16) | (std::uint8_t(b[at + 2]) << 8) | std::uint8_t(b[at + 3]);
+  };
+  return {be32(16), be32(20)};
+}
+
+// A real robot's log has no ground truth: replay still reproduces it and the plots that need
+// truth are left out; a camera frame in the log becomes the camera view's background.
+TEST(PlotCli, LogsWithoutTruthAndWithACameraFrame) {
+  vine_lcm::camera_image_t frame{};
+  frame.utime = 1'000'000;
+  frame.width = 64;
+  frame.height = 48;
+  frame.channels = 1;
+  frame.data.assign(64 * 48, 200);
+  frame.data_size = 64 * 48;
+  std::vector<std::uint8_t> encoded(static_cast<std::size_t>(frame.getEncodedSize()));
+  frame.encode(encoded.data(), 0, static_cast<int>(encoded.size()));
+  const std::string dir = testing::makeTemporaryDirectory("plot_robot");
+  testing::writeFile(dir + "/robot.lcmlog", filteredLog(kFig19, "VINE_SIM_TRUTH", eventBytes("VINE_CAMERA", encoded)));
+  CommandResult r = vine("replay " + dir + "/robot.lcmlog --compare");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  r = vine("plot " + dir + "/robot.lcmlog --out " + dir + "/plots");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_FALSE(testing::fileExists(dir + "/plots/tip_path.png"));
+  EXPECT_TRUE(testing::fileExists(dir + "/plots/beta.png"));  // the servo's estimate alone
+  EXPECT_EQ(pngSize(dir + "/plots/camera_view.png"), std::make_pair(64, 48));
+  // Without a frame: a canvas of the camera file's size.
+  r = vine("plot " + kFig19 + " --out " + dir + "/plots_sim");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(pngSize(dir + "/plots_sim/camera_view.png"), std::make_pair(640, 480));
 }
 
 TEST(PlotCli, ExportsAnyChannelAsCsvWithEveryField) {
