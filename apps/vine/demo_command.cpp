@@ -58,8 +58,12 @@ void runDemo(const DemoOptions& o) {
   const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
   nodes::LockstepOptions options;
   options.servo = io::loadServoYaml(o.servo_config_path, scenario.robot);
-  if (!(o.servo_rate_hz > 0.0)) throw InvalidInput("--servo-rate: must be > 0");
-  options.servo_period_us = static_cast<std::int64_t>(std::llround(1e6 / o.servo_rate_hz));
+  const double period_us = o.servo_rate_hz > 0.0 ? 1e6 / o.servo_rate_hz : 0.0;
+  options.servo_period_us = static_cast<std::int64_t>(std::llround(period_us));
+  if (options.servo_period_us < options.tick_us || options.servo_period_us % options.tick_us != 0 ||
+      std::abs(period_us - options.servo_period_us) > 1e-6) {
+    throw InvalidInput("--servo-rate: must divide the 1000 Hz lockstep tick (1000, 500, 250, 200, 100, 50, ...)");
+  }
   if (!o.lockstep) {
     std::cerr << "vine demo: multi-process mode needs a private network namespace; running --lockstep "
                  "(the same nodes in one process). See docs/system.md for the multi-process demo."

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 
@@ -213,6 +214,25 @@ TEST(ReplayCli, BadArgumentsAreNamed) {
   expectOneLineError(vine("plot " + kFig19), "give --out DIR");
   expectOneLineError(vine("plot " + kFig19 + " --csv VINE_NOPE --output /tmp/x.csv"), "no messages on channel 'VINE_NOPE'");
   expectOneLineError(vine("plot " + kFig19 + " --csv VINE_IMU"), "--csv: needs --output");
+}
+
+// How data/logs/ was recorded: `vine demo --log-channels` keeps only the named channels and
+// --servo-rate steps the servo less often (Fig. 17: a short run; exit 1, its lights are far).
+TEST(ReplayCli, DemoRecordsOnlyTheNamedChannels) {
+  const std::string dir = testing::makeTemporaryDirectory("demo_channels");
+  const CommandResult r = vine("demo --lockstep --servo-rate 50 --scenario config/scenarios/fig17_step_15deg.yaml "
+                               "--log-channels VINE_SERVO_STATUS,VINE_PRESSURE_CMD --out " + dir);
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  bus::LcmLogReader reader(dir + "/vine.lcmlog");
+  bus::LogEvent e;
+  std::map<std::string, long> counts;
+  while (reader.next(e)) ++counts[e.channel];
+  EXPECT_FALSE(reader.defect());
+  ASSERT_EQ(counts.size(), 2u);
+  EXPECT_EQ(counts["VINE_SERVO_STATUS"], counts["VINE_PRESSURE_CMD"]);
+  EXPECT_NEAR(counts["VINE_SERVO_STATUS"], 50 * nlohmann::json::parse(r.out).at("simulated_s").get<double>(), 2.0);
+  expectOneLineError(vine("demo --lockstep --servo-rate 300 --out " + dir + "/x"), "--servo-rate: must divide");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x"));
 }
 
 TEST(PlotCli, WritesThePlotsOfALog) {
