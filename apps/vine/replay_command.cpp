@@ -92,6 +92,8 @@ void runReplay(const ReplayOptions& o) {
                          {"commands", replay.commands.size()},
                          {"recorded_commands", log.commands.size()},
                          {"missing_inputs", replay.missing_inputs},
+                         {"starts_mid_run", replay.starts_mid_run},
+                         {"missing_steps", replay.missing_steps},
                          {"dropped", log.dropped},
                          {"wall_s", replay.wall_s},
                          {"steps_per_s", replay.wall_s > 0.0 ? replay.steps / replay.wall_s : 0.0}};

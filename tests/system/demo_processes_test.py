@@ -3,8 +3,10 @@
 simulator, valves, IMU, tracker and servo from config/launch/demo.yaml; the servo
 calibrates and servos (the light is reached in the lockstep test: real time on a loaded
 2-core machine is not repeatable enough to require it here). From the LCM log: end-to-end
-latency from a frame's utime to the command that answers it (median, 99th percentile).
+latency from a frame's utime to the command that answers it (median, 99th percentile); and
+`vine replay --compare` on that log reproduces the servo's commands.
 Usage: demo_processes_test.py BUILD_DIR SOURCE_DIR"""
+import json
 import os
 import subprocess
 import sys
@@ -45,6 +47,18 @@ def inner(build_dir, source_dir):
               f"p99 {p99:.1f} ms over {len(latencies_ms)} commands")
         assert servo_status_t.STATE_ALIGNED in states or servo_status_t.STATE_SERVOING in states, states
         assert len(latencies_ms) > 100, len(latencies_ms)
+        # The multi-process log through `vine replay`: the logger's order is not the servo's, the
+        # logger starts after the servo and is stopped mid-event (--accept-truncated). Exact unless
+        # the logger dropped an input the servo used (UDP under load): then only reported.
+        replay = subprocess.run([os.path.join(build_dir, "bin", "vine"), "replay", os.path.join(tmp, "demo", "vine.lcmlog"),
+                                 "--compare", "--accept-truncated"], cwd=source_dir, capture_output=True, text=True,
+                                timeout=120)
+        assert replay.returncode in (0, 1), (replay.returncode, replay.stderr)
+        result = json.loads(replay.stdout)
+        print("replay:", {k: result[k] for k in ("steps", "missing_inputs", "missing_steps", "starts_mid_run", "divergence")})
+        assert result["steps"] > 1000, result
+        if result["missing_inputs"] <= 1 and result["missing_steps"] == 0:  # the first input can predate the logger
+            assert replay.returncode == 0 and result["divergence"] is None, result
 
 
 if __name__ == "__main__":

@@ -140,6 +140,18 @@ std::optional<Divergence> compareStatuses(const ServoLog& log, const ReplayResul
   return first;
 }
 
+/// A logger started after the servo misses its first steps: the fresh servo numbers its
+/// commands from 1, the log from later. Continue the log's numbering (the steps before an
+/// idle servo's first recorded one were idle too, so nothing else carries over).
+void continueNumbering(const ServoLog& log, ReplayResult& result) {
+  if (log.statuses.empty() || result.statuses.empty()) return;
+  const std::int64_t offset = log.statuses.front().command_sequence - result.statuses.front().command_sequence;
+  if (offset <= 0) return;
+  result.starts_mid_run = true;
+  for (vine_lcm::pressure_command_t& c : result.commands) c.sequence += offset;
+  for (vine_lcm::servo_status_t& s : result.statuses) s.command_sequence += offset;
+}
+
 }  // namespace
 
 ServoLog readServoLog(const std::string& path) {
@@ -190,7 +202,9 @@ ReplayResult replayServo(const ServoLog& log, const ServoNodeOptions& options, c
       bus, ch::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t& c) { result.calibrations.push_back(c); });
   InputFeeder feeder(log, bus, result.missing_inputs);
   result.statuses.reserve(log.statuses.size());
-  for (const vine_lcm::servo_status_t& s : log.statuses) {
+  for (std::size_t k = 0; k < log.statuses.size(); ++k) {
+    const vine_lcm::servo_status_t& s = log.statuses[k];
+    if (k > 0) result.missing_steps += std::max<std::int64_t>(0, s.command_sequence - log.statuses[k - 1].command_sequence - 1);
     feeder.feed(s);
     bus.dispatch(0);
     node.command(operatorCommand(s.operator_command));
@@ -199,6 +213,7 @@ ReplayResult replayServo(const ServoLog& log, const ServoNodeOptions& options, c
     ++result.steps;
   }
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  continueNumbering(log, result);
   return result;
 }
 

@@ -44,6 +44,13 @@ struct ReplayResult {
   std::vector<vine_lcm::jacobian_calibration_t> calibrations;
   std::int64_t steps = 0;
   std::int64_t missing_inputs = 0;   // a status named a message the log does not have
+  /// The log starts after the servo did (its first status names command k > 1): the replayed
+  /// numbering continues the log's (the servo's earlier steps are not in the log; exact if
+  /// it was idle then, as before any designation).
+  bool starts_mid_run = false;
+  /// Steps whose status the log lacks (gaps in the statuses' command sequence: the servo
+  /// commands every step); the replay skips them and is then not exact.
+  std::int64_t missing_steps = 0;
   double wall_s = 0.0;
 };
 
