@@ -38,7 +38,10 @@ add_executable(vine_cli
   vine/demo_monitor.cpp
   vine/op_command.cpp
   vine/run_plots.cpp
+  vine/replay_command.cpp
+  vine/plot_command.cpp
 )
+add_dependencies(vine_cli vine_lcm_field_visitors)
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
 target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine_launcher vine::system vine::camera_calibration visp_sensor visp_gui opencv_videoio
                       opencv_imgcodecs opencv_imgproc CLI11::CLI11

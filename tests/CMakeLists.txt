@@ -39,6 +39,7 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_cli_tests SOURCES cli/cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_demo_cli_tests SOURCES cli/demo_cli_test.cpp)
+  vine_cli_test(vine_replay_cli_tests SOURCES cli/replay_cli_test.cpp LIBS vine::bus nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
   # The chessboard views the camera calibration tests share, rendered once per ctest run
   # (the tests render them themselves when run outside ctest).
@@ -146,6 +147,16 @@ if(VINE_BUILD_APPS)
     add_test(NAME display_under_xvfb COMMAND ${XVFB_RUN} -a $<TARGET_FILE:vine_display_tests>)
     set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
   endif()
+
+  add_executable(vine_bus_tests bus/lcm_log_test.cpp support/run_command.cpp)
+  target_include_directories(vine_bus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_bus_tests PRIVATE vine::bus GTest::gtest_main vine_warnings)
+  gtest_discover_tests(vine_bus_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(vine_lockstep_tests system/lost_target_lockstep_test.cpp)
+  target_link_libraries(vine_lockstep_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_lockstep_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)

@@ -3,6 +3,8 @@
 // processes over LCM multicast (the launcher with config/launch/demo.yaml, recorded by
 // lcm-logger) inside a private network namespace that `vine demo` makes for itself.
 // --lockstep runs every node in one process on a simulated clock.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -30,7 +32,29 @@ struct DemoOptions {
   std::string out_dir = "out/demo";
   bool lockstep = false;
   double max_calibration_s = 90.0;
+  std::vector<std::string> log_channels;  // lockstep: empty records every channel
+  double servo_rate_hz = 1000.0;          // lockstep: every tick
 };
+
+/// The recorded messages on the channels asked for (all if none are named).
+std::vector<nodes::RecordedMessage> onChannels(const std::vector<nodes::RecordedMessage>& all,
+                                               const std::vector<std::string>& channels) {
+  if (channels.empty()) return all;
+  std::vector<nodes::RecordedMessage> kept;
+  for (const nodes::RecordedMessage& m : all) {
+    if (std::find(channels.begin(), channels.end(), m.channel) != channels.end()) kept.push_back(m);
+  }
+  return kept;
+}
+
+std::int64_t lockstepServoPeriodUs(double servo_rate_hz, std::int64_t tick_us) {
+  const double period_us = servo_rate_hz > 0.0 ? 1e6 / servo_rate_hz : 0.0;
+  const std::int64_t rounded_us = static_cast<std::int64_t>(std::llround(period_us));
+  if (rounded_us < tick_us || rounded_us % tick_us != 0 || std::abs(period_us - rounded_us) > 1e-6) {
+    throw InvalidInput("--servo-rate: must divide the 1000 Hz lockstep tick (1000, 500, 250, 200, 100, 50, ...)");
+  }
+  return rounded_us;
+}
 
 nlohmann::json summaryJson(const nodes::RunSummary& s) {
   nlohmann::json targets = nlohmann::json::array();
@@ -49,6 +73,11 @@ nlohmann::json summaryJson(const nodes::RunSummary& s) {
           {"wall_s", s.wall_s}};
 }
 
+std::vector<std::string> writeScenarioPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
+                                            const sim::Scenario& scenario) {
+  return writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height));
+}
+
 void writeSummary(const DemoOptions& o, const nodes::RunSummary& summary, nlohmann::json json,
                   const std::vector<std::string>& plots) {
   json.update(summaryJson(summary));
@@ -65,11 +94,12 @@ void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   nodes::LockstepOptions options;
   options.servo = io::loadServoYaml(o.servo_config_path, scenario.robot);
   options.max_calibration_s = o.max_calibration_s;
+  options.servo_period_us = lockstepServoPeriodUs(o.servo_rate_hz, options.tick_us);
   std::filesystem::create_directories(o.out_dir);
   nodes::LockstepSystem system(scenario, options);
   const nodes::RunSummary summary = system.run();
-  nodes::writeLcmLog(system.recorded(), o.out_dir + "/vine.lcmlog");
-  writeSummary(o, summary, nlohmann::json::object(), writeRunPlots(system.recorded(), o.out_dir));
+  nodes::writeLcmLog(onChannels(system.recorded(), o.log_channels), o.out_dir + "/vine.lcmlog");
+  writeSummary(o, summary, nlohmann::json::object(), writeScenarioPlots(system.recorded(), o.out_dir, scenario));
 }
 
 nlohmann::json processesJson(const launcher::LaunchResult& result) {
@@ -114,7 +144,7 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   }
   summary.wall_s = monitor.elapsedS();
   nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs}};
-  writeSummary(o, summary, json, writeRunPlots(messages, o.out_dir));
+  writeSummary(o, summary, json, writeScenarioPlots(messages, o.out_dir, scenario));
 }
 
 void runDemo(const DemoOptions& o) {
@@ -141,6 +171,10 @@ void addDemoCommands(CLI::App& app) {
   demo->add_option("--out", o->out_dir, "Output folder")->capture_default_str();
   demo->add_option("--max-calibration-s", o->max_calibration_s, "Longest start-up calibration before the scenario starts")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  demo->add_option("--servo-rate", o->servo_rate_hz, "--lockstep: servo steps per second (a divisor of the 1 kHz tick)")
+      ->capture_default_str();
+  demo->add_option("--log-channels", o->log_channels, "--lockstep: record only these channels in vine.lcmlog (comma-separated)")
+      ->delimiter(',');
   demo->add_flag("--lockstep", o->lockstep, "All nodes in one process over memq on a simulated clock (deterministic, fast)");
   demo->callback([o] { runDemo(*o); });
 }

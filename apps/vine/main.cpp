@@ -1,4 +1,4 @@
-// `vine`: the command-line tool (kinematics today; calibrate, demo, replay, report later).
+// `vine`: the command-line tool (kinematics, calibrate, demo, replay, plot, ...).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   vine::cli::addCalibrateCommands(app);
   vine::cli::addCameraCommands(app);
   vine::cli::addOperatorCommands(app);
+  vine::cli::addReplayCommands(app);
+  vine::cli::addPlotCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +26,8 @@ int main(int argc, char** argv) {
     return vine::cli::kExitBadInput;
   } catch (const vine::cli::CheckFailed&) {
     return vine::cli::kExitFailure;
+  } catch (const vine::cli::BadInputReported&) {
+    return vine::cli::kExitBadInput;
   } catch (const vine::InvalidInput& e) {
     std::cerr << "vine: error: " << e.what() << std::endl;
     return vine::cli::kExitBadInput;

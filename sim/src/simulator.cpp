@@ -227,7 +227,16 @@ void Simulator::updateTruth() {
   truth_.shape = backbone_.report();
 }
 
+bool Simulator::hiddenNow(const TargetSpec& target) const {
+  return scenario_start_us_ && target.hiddenAt((now_us_ - *scenario_start_us_) * 1e-6);  // scenario time
+}
+
+void Simulator::updateHiddenTargets() {
+  for (std::size_t i = 0; i < scenario_.targets.size(); ++i) renderer_.setTargetHidden(i, hiddenNow(scenario_.targets[i]));
+}
+
 void Simulator::renderFrame(CameraFrame& frame) {
+  updateHiddenTargets();
   renderer_.render(truth_.R_BaseCamera, truth_.p_BaseCamera_Base, camera_noise_, frame.bgr);
   frame.utime = now_us_;
   frame.sequence = ++frame_count_;
@@ -251,6 +260,8 @@ TargetTruth Simulator::targetTruth(std::size_t index) {
   t.in_field = camera().project(t.p_CameraTarget_Camera, t.pixel_uv);
   // Occluded if a surface is hit before the target (a marker's own sphere does not count).
   const double own_radius = target.kind == TargetKind::kMarker ? target.marker.radius_m : 0.0;
+  updateHiddenTargets();
+  t.hidden = hiddenNow(target);
   const double hit = renderer_.castRay(truth_.p_BaseCamera_Base, offset_Base / distance);
   t.occluded = hit < distance - own_radius - 1e-3;
   return t;

@@ -6,7 +6,8 @@ the run still reaches the light. Checks summary.json (targets, calibration, pres
 messages, drops, restarts), the LCM log (readable by LCM's own reader; VINE_HEALTH from all
 five processes at ~1 Hz, the restarted tracker under a new pid, the valve loop at 500 Hz),
 and prints the frame-to-command latency (median, p99) and the valve loop's lateness. Without
-root, vine demo refuses (exit 1, suggesting --lockstep) and writes nothing.
+root, vine demo refuses (exit 1, suggesting --lockstep) and writes nothing. Finally
+`vine replay --compare` on the run's log reproduces the servo's commands (docs/replay.md).
 Usage: demo_processes_test.py BUILD_DIR SOURCE_DIR"""
 import json
 import os
@@ -107,6 +108,21 @@ def main():
               f"p99 {made['p99']:.1f} ms over {made['count']} frames; valve loop lateness mean {valves['mean_us']:.0f} us, "
               f"p99 {valves['p99_us']:.0f} us, max {valves['max_us']:.0f} us; tracker restarted, wall {s['wall_s']:.0f} s")
         assert made["count"] > 100, made
+        check_replay(vine, source, os.path.join(out, "vine.lcmlog"))
+
+
+def check_replay(vine, source, log):
+    """The multi-process log through `vine replay`: the logger's order is not the servo's, the
+    logger starts after the servo and is stopped mid-event (--accept-truncated). Exact unless
+    the logger dropped an input the servo used (UDP under load): then only reported."""
+    replay = subprocess.run([vine, "replay", log, "--compare", "--accept-truncated"], cwd=source,
+                            capture_output=True, text=True, timeout=120)
+    assert replay.returncode in (0, 1), (replay.returncode, replay.stderr)
+    result = json.loads(replay.stdout)
+    print("replay:", {k: result[k] for k in ("steps", "missing_inputs", "missing_steps", "starts_mid_run", "divergence")})
+    assert result["steps"] > 1000, result
+    if result["missing_inputs"] <= 1 and result["missing_steps"] == 0:  # the first input can predate the logger
+        assert replay.returncode == 0 and result["divergence"] is None, result
 
 
 if __name__ == "__main__":

@@ -71,7 +71,8 @@ void SimNode::publishDesignation(std::int64_t now_us) {
 }
 
 void SimNode::holdScenario(bool hold) {
-  if (hold_scenario_ && !hold) operator_.start(simulator_.nowUs());
+  if (hold && !hold_scenario_) simulator_.setScenarioStartUs(std::nullopt);  // its clock waits
+  if (hold_scenario_ && !hold) operator_.start(simulator_);
   hold_scenario_ = hold;
 }
 

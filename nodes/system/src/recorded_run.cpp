@@ -1,9 +1,9 @@
 #include "vine/nodes/recorded_run.hpp"
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <algorithm>
+#include <iostream>
 
+#include "vine/bus/lcm_log.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/demand.hpp"
 
@@ -80,14 +80,14 @@ struct Accumulator {
 }  // namespace
 
 std::vector<RecordedMessage> readLcmLog(const std::string& path, const std::set<std::string>& skip) {
-  lcm::LogFile log(path, "r");
-  if (!log.good()) throw InvalidInput(path + ": cannot open the LCM log");
+  bus::LcmLogReader log(path);  // strict: stops at the first defect (lcm-logger stopped mid-event)
   std::vector<RecordedMessage> messages;
-  while (const lcm::LogEvent* e = log.readNextEvent()) {
-    if (skip.count(e->channel) != 0) continue;
-    const auto* bytes = static_cast<const std::uint8_t*>(e->data);
-    messages.push_back({e->timestamp, e->channel, std::vector<std::uint8_t>(bytes, bytes + e->datalen)});
+  bus::LogEvent e;
+  while (log.next(e, [&](const std::string& channel) { return skip.count(channel) == 0; })) {
+    if (skip.count(e.channel) != 0) continue;
+    messages.push_back({e.utime, e.channel, std::move(e.data)});
   }
+  if (log.defect()) std::cerr << bus::describeDefect(path, *log.defect()) << " (the events before it are used)" << std::endl;
   return messages;
 }
 

@@ -74,6 +74,7 @@ std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& 
     return std::nullopt;
   }
   last_uv_px_ = uv;
+  if (designated_uv_px_) designated_uv_px_ = uv;  // the designation follows its blob: re-acquire where it was lost
   return uv;
 }
 

@@ -36,10 +36,13 @@ class ScenarioOperator {
   /// Acts at sim.nowUs(): growth command, target switches, open-loop set-points. Call it
   /// once per control step, before stepping the simulator.
   void act(Simulator& sim);
-  /// The scenario's clock starts at simulator time `sim_now_us` (default 0): growth start_s,
-  /// stop_s, switch_at_s and the open-loop sweep are times since then. A start-up phase
+  /// The scenario's clock starts now (default: at simulator time 0): growth start_s,
+  /// stop_s, switch_at_s, the open-loop sweep and targets' hidden_intervals are times since then. A start-up phase
   /// (the servo's calibration, Sec. IV-D) runs before it.
-  void start(std::int64_t sim_now_us) { start_us_ = sim_now_us; }
+  void start(Simulator& sim) {
+    start_us_ = sim.nowUs();
+    sim.setScenarioStartUs(start_us_);
+  }
   std::int64_t startUs() const { return start_us_; }
 
   /// The designated target (index into scenario.targets), -1 if there are none.

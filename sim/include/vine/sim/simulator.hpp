@@ -20,6 +20,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "vine/sim/discrete_backbone.hpp"
@@ -106,6 +107,7 @@ struct TargetTruth {
   double off_axis_deg = 0.0;            // angle between the optical axis and the bearing
   bool in_field = false;                // in front and within the field of view
   bool occluded = false;                // a surface lies between the camera and the target
+  bool hidden = false;                  // in one of the target's hidden intervals
   Eigen::Vector2d normalised_xy = Eigen::Vector2d::Zero();  // X/Z, Y/Z (when in front)
   Eigen::Vector2d pixel_uv = Eigen::Vector2d::Zero();       // vpMeterPixelConversion (in field)
   double distance_from_tip_m = 0.0;
@@ -131,6 +133,10 @@ class Simulator {
   void setPressureSetpoints(const PressureSetpoints& setpoints);
   /// Commanded growth rate d alpha / dt >= 0 (throws otherwise).
   void setGrowthRate(double rate_per_s);
+  /// The scenario's clock starts at simulator time `sim_us` (default 0; later after a start-up
+  /// phase, see ScenarioOperator::start): targets' hidden_intervals are scenario times.
+  /// nullopt: not started yet (a start-up phase is running; no target is hidden).
+  void setScenarioStartUs(std::optional<std::int64_t> sim_us) { scenario_start_us_ = sim_us; }
 
   // ---- outputs ----
   const SensorPressures& sensorPressures() const { return sensor_; }
@@ -154,6 +160,9 @@ class Simulator {
   static constexpr std::size_t kImuRing = 64;
 
   void tick();
+  std::optional<std::int64_t> scenario_start_us_ = 0;
+  bool hiddenNow(const TargetSpec& target) const;
+  void updateHiddenTargets();  // the renderer hides targets in their hidden intervals
   bool growthAllowed() const;
   void updateSpin(double dt_s, bool growing);
   void updateStiffnessPressures();

@@ -59,6 +59,8 @@ class ServoNode {
   std::int64_t manual_inputs_ = 0;
   std::int64_t last_designation_sequence_ = -1;
   bool calibration_published_ = false;
+  std::int32_t designations_received_ = 0;    // counts for the status (replay feeds as many)
+  std::int32_t waypoint_lists_received_ = 0;
   bool feature_pending_ = false;
   bool target_was_lost_ = false;
   std::int64_t growth_stop_sequence_ = 0;

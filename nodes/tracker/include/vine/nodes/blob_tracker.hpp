@@ -3,7 +3,8 @@
 // (moments of a connected region of similar grey level). Acquisition, and re-acquisition
 // after a loss, take the largest connected region above `min_grey_level` (OpenCV connected
 // components), which is where vpDot2 is initialised; with a designation, the region whose
-// centre is nearest the designated pixel (within `designation_radius_px`).
+// centre is nearest the designated pixel (within `designation_radius_px`), which then follows
+// the track, so that a lost blob is re-acquired near where it was last seen.
 #include <visp3/blob/vpDot2.h>
 #include <visp3/core/vpImage.h>
 
