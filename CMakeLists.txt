@@ -38,6 +38,7 @@ if(VINE_BUILD_APPS)
   add_subdirectory(visp_adapters)
   add_subdirectory(bus)
   add_subdirectory(nodes)
+  add_subdirectory(experiments)
   add_subdirectory(apps)
 endif()
 

@@ -28,9 +28,11 @@ add_executable(vine_cli
   vine/imu_command.cpp
   vine/demo_command.cpp
   vine/run_plots.cpp
+  vine/report_command.cpp
+  vine/report_figures.cpp
 )
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
-target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine::system opencv_videoio CLI11::CLI11
+target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine::system vine::experiments opencv_videoio CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
 
 add_executable(vine_launch launcher/main.cpp launcher/launcher.cpp)

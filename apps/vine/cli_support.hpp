@@ -47,5 +47,6 @@ void addHardwareCommands(CLI::App& app);
 void addImuCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
+void addReportCommands(CLI::App& app);
 
 }  // namespace vine::cli

@@ -1,4 +1,4 @@
-// `vine`: the command-line tool (kinematics today; calibrate, demo, replay, report later).
+// `vine`: the command-line tool (kinematics, calibrate, hardware, imu, demo, report).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   vine::cli::addImuCommands(app);
   vine::cli::addDemoCommands(app);
   vine::cli::addCalibrateCommands(app);
+  vine::cli::addReportCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

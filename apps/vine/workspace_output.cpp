@@ -127,21 +127,22 @@ std::vector<Eigen::Vector3d> samplePositions(const KinematicsModel& model,
   return positions;
 }
 
-void writeFigure8(const KinematicsModel& model, const WorkspaceCommandOptions& o) {
+}  // namespace
+
+void writeWorkspaceFigure(const KinematicsModel& model, const WorkspaceSweepOptions& sweep, const std::string& png_path) {
   const double alpha_max = model.robot().limits.alpha_max;
   const double length_m = alpha_max * model.robot().backbone.equilibrium_length_m;
-  WorkspaceSweepOptions surface = o.sweep, volume = o.sweep;
-  surface.samples = volume.samples = std::min<std::uint64_t>(o.sweep.samples, 400000);
+  WorkspaceSweepOptions surface = sweep, volume = sweep;
+  surface.samples = volume.samples = std::min<std::uint64_t>(sweep.samples, 400000);
   surface.fixed_alpha = true;
-  surface.alpha = o.sweep.fixed_alpha ? o.sweep.alpha : alpha_max;
+  surface.alpha = sweep.fixed_alpha ? sweep.alpha : alpha_max;
+  volume.fixed_alpha = false;
   plot::Figure figure(2, 2);
   drawCloud(figure, 0, "steering surface, alpha " + io::formatNumber(surface.alpha),
             samplePositions(model, surface), length_m);
   drawCloud(figure, 1, "workspace with growth", samplePositions(model, volume), length_m);
-  figure.save(o.plot_path);
+  figure.save(png_path);
 }
-
-}  // namespace
 
 void runWorkspaceCommand(const WorkspaceCommandOptions& o) {
   const KinematicsModel model(io::loadRobotYaml(o.robot_path));
@@ -158,7 +159,7 @@ void runWorkspaceCommand(const WorkspaceCommandOptions& o) {
     progress.update(done);
   });
   progress.finish();
-  if (!o.plot_path.empty()) writeFigure8(model, o);
+  if (!o.plot_path.empty()) writeWorkspaceFigure(model, o.sweep, o.plot_path);
   writer.commit();
 }
 

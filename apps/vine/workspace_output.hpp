@@ -16,4 +16,8 @@ struct WorkspaceCommandOptions {
 
 void runWorkspaceCommand(const WorkspaceCommandOptions& options);
 
+/// The four panels of Fig. 8 (steering surface at sweep.alpha, or alpha_max when the sweep
+/// is not at a fixed alpha, and the workspace with growth) from at most 400000 samples each.
+void writeWorkspaceFigure(const KinematicsModel& model, const WorkspaceSweepOptions& sweep, const std::string& png_path);
+
 }  // namespace vine::cli

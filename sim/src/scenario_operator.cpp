@@ -41,16 +41,16 @@ ScenarioOperator::ScenarioOperator(const Scenario& scenario)
       reached_us_(scenario.targets.size(), -1) {}
 
 void ScenarioOperator::act(Simulator& sim) {
-  const double t_s = sim.nowUs() * 1e-6;
+  const double t_s = (sim.nowUs() - start_us_) * 1e-6;  // scenario time
   const GrowthSchedule& growth = scenario_.growth;
   sim.setGrowthRate(t_s >= growth.start_s && t_s < growth.stop_s ? growth.rate_per_s : 0.0);
-  updateTargets(sim);
+  updateTargets(sim, t_s);
   if (scenario_.open_loop.enabled) {
     sim.setPressureSetpoints(openLoopSetpoints(scenario_.open_loop, sweep_, growth.main_tube_kpa, t_s));
   }
 }
 
-void ScenarioOperator::updateTargets(const Simulator& sim) {
+void ScenarioOperator::updateTargets(const Simulator& sim, double t_s) {
   const Eigen::Vector3d& tip = sim.groundTruth().tip.p_BaseTip_Base;
   for (std::size_t i = 0; i < scenario_.targets.size(); ++i) {
     const TargetSpec& target = scenario_.targets[i];
@@ -61,7 +61,7 @@ void ScenarioOperator::updateTargets(const Simulator& sim) {
   if (designated_ < 0 || designated_ + 1 >= static_cast<int>(scenario_.targets.size())) return;
   const TargetSpec& current = scenario_.targets[designated_];
   const bool switch_now =
-      (current.switch_rule == SwitchRule::kAtTime && sim.nowUs() * 1e-6 >= current.switch_at_s) ||
+      (current.switch_rule == SwitchRule::kAtTime && t_s >= current.switch_at_s) ||
       (current.switch_rule == SwitchRule::kWhenReached && reached_us_[designated_] >= 0);
   if (switch_now) {
     ++designated_;

@@ -24,9 +24,14 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
         growth_override_per_s_ = std::max(0.0, m.rate_per_s);
       }) {}
 
+void SimNode::holdGrowth(bool hold) {
+  if (hold_growth_ && !hold) operator_.start(simulator_.nowUs());
+  hold_growth_ = hold;
+}
+
 void SimNode::step(std::int64_t now_us) {
   if (start_us_ < 0) start_us_ = now_us;
-  operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
+  if (!hold_growth_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
   if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);  // a stop wins
   if (hold_growth_) simulator_.setGrowthRate(0.0);
   simulator_.advanceTo(now_us - start_us_);

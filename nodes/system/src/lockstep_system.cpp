@@ -74,6 +74,10 @@ LockstepSystem::~LockstepSystem() = default;
 
 bus::MessageBus& LockstepSystem::bus() { return nodes_->bus; }
 
+sim::Simulator& LockstepSystem::simulator() { return nodes_->sim.simulator(); }
+
+const sim::ScenarioOperator& LockstepSystem::scenarioOperator() const { return nodes_->sim.scenarioOperator(); }
+
 RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick) {
   const auto wall_start = std::chrono::steady_clock::now();
   Nodes& n = *nodes_;

@@ -36,20 +36,27 @@ class ScenarioOperator {
   /// Acts at sim.nowUs(): growth command, target switches, open-loop set-points. Call it
   /// once per control step, before stepping the simulator.
   void act(Simulator& sim);
+  /// The scenario's clock starts at simulator time `sim_now_us` (default 0): growth start_s,
+  /// stop_s, switch_at_s and the open-loop sweep are times since then. A start-up phase
+  /// (the servo's calibration, Sec. IV-D) runs before it.
+  void start(std::int64_t sim_now_us) { start_us_ = sim_now_us; }
+  std::int64_t startUs() const { return start_us_; }
 
   /// The designated target (index into scenario.targets), -1 if there are none.
   int designatedTarget() const { return designated_; }
   std::int64_t designatedSinceUs() const { return designated_since_us_; }
-  /// When each target was first reached (tip within reach_radius_m), -1 if not yet.
+  /// When each target was first reached (tip within reach_radius_m; simulator time), -1 if
+  /// not yet.
   const std::vector<std::int64_t>& reachedUs() const { return reached_us_; }
 
  private:
-  void updateTargets(const Simulator& sim);
+  void updateTargets(const Simulator& sim, double t_s);
 
   Scenario scenario_;
   std::vector<SweepSegment> sweep_;
   int designated_;
   std::int64_t designated_since_us_ = 0;
+  std::int64_t start_us_ = 0;
   std::vector<std::int64_t> reached_us_;
 };
 

@@ -29,8 +29,10 @@ class SimNode {
   sim::Simulator& simulator() { return simulator_; }
   const sim::ScenarioOperator& scenarioOperator() const { return operator_; }
   std::int64_t framesPublished() const { return frame_sequence_; }
-  /// Holds growth at zero whatever the scenario's operator says (start-up calibration).
-  void holdGrowth(bool hold) { hold_growth_ = hold; }
+  /// Holds growth at zero and the scenario's operator waiting (the start-up calibration);
+  /// on release the scenario's clock starts (ScenarioOperator::start), so its growth start,
+  /// target switches and sweeps count from the end of the calibration.
+  void holdGrowth(bool hold);
 
  private:
   void publishSensors(std::int64_t now_us);

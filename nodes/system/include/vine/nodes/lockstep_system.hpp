@@ -12,6 +12,8 @@
 
 #include "vine/bus/message_bus.hpp"
 #include "vine/sim/scenario.hpp"
+#include "vine/sim/scenario_operator.hpp"
+#include "vine/sim/simulator.hpp"
 #include "vine/servo/servo_controller.hpp"
 
 namespace vine::nodes {
@@ -64,6 +66,9 @@ class LockstepSystem {
   RunSummary run(const std::function<void(std::int64_t)>& on_tick = {});
   const std::vector<RecordedMessage>& recorded() const { return recorded_; }
   bus::MessageBus& bus();
+  /// The simulator (ground truth, e.g. from on_tick) and the scenario's operator.
+  sim::Simulator& simulator();
+  const sim::ScenarioOperator& scenarioOperator() const;
 
  private:
   struct Nodes;

@@ -1,0 +1,60 @@
+#pragma once
+// Closed-loop runs of a scenario with every node in lockstep (Figs. 17, 19, 20), with the
+// simulator's ground truth sampled at the camera rate, and the step-response measures used by
+// the report's law comparison.
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vine/nodes/lockstep_system.hpp"
+
+namespace vine::experiments {
+
+/// The truth every frame (33 ms) of the scenario phase (after the start-up calibration),
+/// times from the start of that phase.
+struct ClosedLoopTrace {
+  std::vector<double> t_s;
+  std::vector<int> designated;           // the servo's target (its status; -1: none)
+  std::vector<double> error_deg;         // true angle between the optical axis and it
+  std::vector<Eigen::Vector2d> error_s;  // its true normalised image position (s* = 0)
+  std::vector<Pressures> pressure_kpa;   // in the chambers
+  std::vector<double> alpha;
+  std::vector<Eigen::Vector3d> p_BaseTip_Base;  // the true tip
+};
+
+/// Step-response measures of the servo's first target after the start-up calibration, until
+/// the servo moves on to another: the true error when it engages is the step (Fig. 17: "a new
+/// visual feature is designated").
+struct StepMetrics {
+  double step_at_s = 0.0;                // when the servo engages the target
+  double initial_error_deg = 0.0;
+  double settle_s = std::numeric_limits<double>::infinity();  // after the step: error stays
+                                                              // below 5% of the initial until
+                                                              // the servo moves on
+  double overshoot_percent = 0.0;        // the image error past s*, along the step's direction
+  double final_error_deg = 0.0;          // when the servo moves on (or at the end)
+};
+
+struct ClosedLoopRun {
+  nodes::RunSummary summary;
+  ClosedLoopTrace trace;
+  StepMetrics step;
+  double mean_total_pressure_kpa = 0.0;  // sum of the three sPAMs, averaged over the phase
+  std::vector<nodes::RecordedMessage> recorded;  // when record is on
+};
+
+/// The threshold of Fig. 17: "pixel error below 5%" (of the step).
+inline constexpr double kSettleFraction = 0.05;
+
+/// Runs `scenario` with `options` (the start-up calibration included).
+ClosedLoopRun runClosedLoop(const sim::Scenario& scenario, const nodes::LockstepOptions& options);
+
+/// The step metrics of `trace` (above).
+StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction = kSettleFraction);
+
+/// The time after `from` from which `values` stay below `threshold` (infinity if the last
+/// one is above; `from` if all are below).
+double settlingTime(const std::vector<double>& t, const std::vector<double>& values, double threshold, double from);
+
+}  // namespace vine::experiments
