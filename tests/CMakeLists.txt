@@ -35,6 +35,7 @@ if(VINE_BUILD_APPS)
 
   vine_cli_test(vine_cli_tests SOURCES cli/cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_calibrate_cli_tests SOURCES cli/calibrate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_report_cli_tests SOURCES cli/report_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
   vine_cli_test(vine_hardware_check_tests SERIAL
     SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp

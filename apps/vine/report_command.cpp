@@ -159,7 +159,9 @@ void workspaceSection(Report& r) {
   const KinematicsModel model(io::loadRobotYaml(r.config("robots/robot_2m.yaml")));
   WorkspaceSweepOptions sweep;
   sweep.samples = r.quick() ? 20000 : 200000;
-  writeWorkspaceFigure(model, sweep, r.png("workspace.png"));
+  WorkspaceSweepOptions drawn = sweep;  // fewer points drawn: the same picture, a smaller PNG
+  drawn.samples = std::min<std::uint64_t>(sweep.samples, 20000);
+  writeWorkspaceFigure(model, drawn, r.png("workspace.png"));
   r.advance();
   plot::Range z, radial, reach;
   sweep.fixed_alpha = true;
@@ -302,7 +304,7 @@ nlohmann::json runJson(const experiments::ClosedLoopRun& run) {
   return {{"calibration_ok", run.summary.calibration_ok}, {"calibration_s", run.summary.calibration_s},
           {"step_at_s", run.step.step_at_s}, {"initial_error_deg", run.step.initial_error_deg},
           {"settle_s", finiteOrNull(run.step.settle_s)}, {"overshoot_percent", run.step.overshoot_percent},
-          {"final_error_deg", run.step.final_error_deg}, {"max_pressure_kpa", run.summary.max_pressure_kpa},
+          {"final_error_deg", run.step.final_error_deg}, {"segment_end_s", run.step.end_s}, {"max_pressure_kpa", run.summary.max_pressure_kpa},
           {"mean_total_pressure_kpa", run.mean_total_pressure_kpa}, {"all_reached", run.summary.allReached()},
           {"targets", targets}, {"wall_s", run.summary.wall_s}};
 }
@@ -310,6 +312,26 @@ nlohmann::json runJson(const experiments::ClosedLoopRun& run) {
 // The scenario's goal: the step settles within 2 s (Fig. 17); the targets are reached (19, 20).
 bool goalMet(const ClosedLoopScenario& c, const experiments::ClosedLoopRun& run) {
   return c.section == "step" ? run.step.settle_s <= 2.0 : run.summary.allReached();
+}
+
+// Fig. 19's point: the servo lowers the pressure as the robot lengthens. The leading sPAM's
+// pressure at its peak and its lowest after it, within the step's segment.
+std::string pressureStory(const experiments::ClosedLoopRun& run) {
+  const experiments::ClosedLoopTrace& t = run.trace;
+  if (t.t_s.empty()) return "";
+  std::size_t peak = 0, end = 0;
+  int spam = 0;
+  for (std::size_t k = 0; k < t.t_s.size() && t.t_s[k] <= run.step.end_s; ++k) {
+    end = k;
+    if (t.pressure_kpa[k].maxCoeff() > t.pressure_kpa[peak].maxCoeff()) peak = k;
+  }
+  t.pressure_kpa[peak].maxCoeff(&spam);
+  std::size_t low = peak;
+  for (std::size_t k = peak; k <= end; ++k) low = t.pressure_kpa[k][spam] < t.pressure_kpa[low][spam] ? k : low;
+  const auto at = [&](std::size_t k) {
+    return fixed(t.pressure_kpa[k][spam], 2) + " kPa (t = " + fixed(t.t_s[k], 1) + " s, alpha " + fixed(t.alpha[k], 2) + ")";
+  };
+  return "the leading sPAM " + std::to_string(spam + 1) + " peaks at " + at(peak) + " and falls to " + at(low);
 }
 
 void closedLoopSection(Report& r, const ClosedLoopScenario& c) {
@@ -334,8 +356,7 @@ void closedLoopSection(Report& r, const ClosedLoopScenario& c) {
     for (const auto& t : run.summary.targets) {
       here += t.name + (t.reached ? " reached" : " not reached") + " (closest " + fixed(100 * t.closest_approach_m, 1) + " cm); ";
     }
-    const auto& p = run.trace.pressure_kpa;
-    if (!p.empty()) here += "total sPAM pressure " + fixed(p.front().sum(), 2) + " kPa at the start, " + fixed(p.back().sum(), 2) + " kPa at the end";
+    here += pressureStory(run);
   }
   const std::string md = "Scenario `config/scenarios/" + c.file + "`, all nodes in lockstep, servo as in the paper "
                          "(start-up calibration of the image Jacobian, Eq. 44, fixed conservative gains). Start-up "
@@ -400,8 +421,8 @@ void spinSection(Report& r) {
 void lawsSection(Report& r) {
   nlohmann::json j = nlohmann::json::object();
   std::string md = "The same scenarios with three laws (each with its own start-up calibration). Settle: the true "
-                   "angular error stays below 5% of the step (the last designation) from then on; overshoot: the image "
-                   "error past the target along the step; pressure: the largest sPAM set-point and the mean total of "
+                   "angular error stays below 5% of the step (the servo's first target after calibration) until the servo "
+                   "moves on or the tip passes the target; overshoot: the image error past the target along the step; pressure: the largest sPAM set-point and the mean total of "
                    "the three chambers; goal: Fig. 17 settled within 2 s, Figs. 19/20 every target reached.\n\n"
                    "| scenario | law | settle [s] | overshoot [%] | max set-point [kPa] | mean total pressure [kPa] | goal |\n"
                    "|---|---|---|---|---|---|---|\n";

@@ -9,7 +9,16 @@ namespace vine::cli {
 namespace {
 
 const cv::Scalar kColours[] = {{200, 80, 30}, {40, 160, 40}, {30, 60, 200}, {150, 40, 150}, {20, 20, 20}};
+const char* const kColourNames[] = {"blue", "green", "red", "purple", "black"};
 const cv::Scalar kGrey{150, 150, 150};
+constexpr std::size_t kMaxScatterPoints = 8000;
+
+// "a (blue), b (green), ..." for curves drawn in kColours order.
+std::string legendOf(const std::vector<std::string>& labels) {
+  std::string legend;
+  for (std::size_t i = 0; i < labels.size(); ++i) legend += (i ? ", " : "") + labels[i] + " (" + kColourNames[i % 5] + ")";
+  return legend;
+}
 
 plot::Range rangeOf(std::initializer_list<const std::vector<double>*> series, bool with_zero = false) {
   plot::Range r;
@@ -24,6 +33,9 @@ plot::Range rangeOf(std::initializer_list<const std::vector<double>*> series, bo
     r.include(base);
     r.include(base + 1.0);
   }
+  const double margin = 0.04 * (r.max - r.min);  // points on the edge stay visible
+  r.include(r.min - margin);
+  r.include(r.max + margin);
   return r;
 }
 
@@ -37,13 +49,16 @@ void colouredSideView(plot::Figure& figure, int row, int col, const std::string&
     z.include(s.p_BaseTip_Base.z());
   }
   plot::Panel panel = figure.panel(row, col, title, "base x [m]", "base z [m]", x, z, true);
-  for (const auto& s : c.samples) {
-    panel.scatter(s.p_BaseTip_Base.x(), s.p_BaseTip_Base.z(), plot::colormap(std::min(1.0, value(s, kind) / scale)), 2);
+  const std::size_t stride = 1 + c.samples.size() / kMaxScatterPoints;  // a readable, small PNG
+  for (std::size_t k = 0; k < c.samples.size(); k += stride) {
+    const experiments::ConsistencySample& s = c.samples[k];
+    panel.scatter(s.p_BaseTip_Base.x(), s.p_BaseTip_Base.z(), plot::colormap(std::min(1.0, value(s, kind) / scale)), 1);
   }
 }
 
 double directionError(const experiments::ConsistencySample& s, int kind) { return s.kinds[kind].eq49_deg; }
-double magnitudeError(const experiments::ConsistencySample& s, int kind) { return std::fabs(s.kinds[kind].eq48); }
+// mean_i |J^(i)| / mean_i |J0^(i)| = 1 / (1 - Eq. 48).
+double magnitudeRatio(const experiments::ConsistencySample& s, int kind) { return 1.0 / (1.0 - s.kinds[kind].eq48); }
 
 std::vector<double> linspace(double a, double b, int n) {
   std::vector<double> v;
@@ -54,13 +69,13 @@ std::vector<double> linspace(double a, double b, int n) {
 }  // namespace
 
 void writeJacobianFigure(const experiments::JacobianConsistency& c, const std::string& path) {
-  plot::Figure figure(3, 2, 560, 460);
-  const char* names[] = {"image J_s", "physical, angular rows", "physical, linear rows"};
+  plot::Figure figure(3, 2, 540, 440);
+  const char* names[] = {"image J_s", "physical angular", "physical linear"};
   for (int k = 0; k < experiments::kJacobianKinds; ++k) {
-    colouredSideView(figure, k, 0, std::string(names[k]) + ": Eq. 49 direction, colour 0..120 deg", c, 120.0,
+    colouredSideView(figure, k, 0, std::string(names[k]) + ": direction (Eq. 49), colour 0-60 deg", c, 60.0,
                      directionError, k);
-    colouredSideView(figure, k, 1, std::string(names[k]) + ": |Eq. 48| magnitude, colour 0..1", c, 1.0,
-                     magnitudeError, k);
+    colouredSideView(figure, k, 1, std::string(names[k]) + ": mean|J| / mean|J0|, colour 0-1", c, 1.0,
+                     magnitudeRatio, k);
   }
   figure.save(path);
 }
@@ -82,10 +97,10 @@ void writeCurvatureFigure(const std::vector<experiments::GrowthTrial>& trials, c
   for (const auto& k : kappa) {
     for (double v : k) y.include(v);
   }
-  std::string legend;
-  for (std::size_t i = 0; i < curves.size(); ++i) legend += (i ? ", " : "") + curves[i].label + " " + std::to_string(i + 1);
+  std::vector<std::string> labels;
+  for (const CurvatureCurve& c : curves) labels.push_back(c.label);
   plot::Figure figure(1, 1, 900, 520);
-  plot::Panel panel = figure.panel(0, 0, "Fig. 14: curvature vs pressure; lines " + legend + "; dots: growth trials",
+  plot::Panel panel = figure.panel(0, 0, "Fig. 14: curvature vs pressure: " + legendOf(labels) + "; dots: growth trials",
                                    "sPAM pressure [kPa]", "curvature [1/m]", rangeOf({&p}), y);
   for (std::size_t i = 0; i < kappa.size(); ++i) panel.line(p, kappa[i], kColours[i % 5], 2);
   for (std::size_t i = 0; i < measured_p.size(); ++i) panel.scatter(measured_p[i], measured_kappa[i], kColours[4], 6);
@@ -112,7 +127,8 @@ void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, cons
       d.push_back(constantCurvatureTip(trials[i].fit.curvature_per_m, q.length_m).y());
     }
     panel.line(s, d, kColours[i % 5] * 0.7, 2);
-    if (!s.empty()) panel.text(s.back(), d.back(), std::to_string(trials[i].pressure_kpa).substr(0, 4) + " kPa", kColours[i % 5]);
+    const std::size_t at = s.size() * 3 / 4;  // label inside the frame
+    if (!s.empty()) panel.text(s[at], d[at] + 0.06 * (y.max - y.min), std::to_string(trials[i].pressure_kpa).substr(0, 4) + " kPa", kColours[i % 5]);
   }
   figure.save(path);
 }
@@ -136,10 +152,10 @@ void writeBodeFigure(const std::vector<BodeCurve>& curves, const std::string& pa
   mr.include(0.0);
   lr.include(0.0);
   lr.include(90.0);
-  std::string legend;
-  for (std::size_t i = 0; i < curves.size(); ++i) legend += (i ? ", " : "") + curves[i].label;
+  std::vector<std::string> labels;
+  for (const BodeCurve& c : curves) labels.push_back(c.label);
   plot::Figure figure(2, 1, 900, 400);
-  plot::Panel mag = figure.panel(0, 0, "Fig. 16: curvature magnitude ratio (" + legend + "; circles: cutoff)",
+  plot::Panel mag = figure.panel(0, 0, "Fig. 16: magnitude ratio, " + legendOf(labels) + "; circles: cutoff",
                                  "log10 frequency [Hz]", "magnitude ratio", fr, mr);
   plot::Panel phase = figure.panel(1, 0, "phase lag", "log10 frequency [Hz]", "lag [deg]", fr, lr);
   for (std::size_t i = 0; i < curves.size(); ++i) {

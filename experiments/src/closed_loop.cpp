@@ -8,6 +8,7 @@ namespace vine::experiments {
 namespace {
 
 constexpr std::int64_t kFrameUs = 33000;
+constexpr double kPassedDeg = 45.0;  // a target this far off the axis after the closest approach was passed
 
 void sample(sim::Simulator& sim, int target, double t_s, ClosedLoopTrace& trace) {
   const sim::GroundTruth& g = sim.groundTruth();
@@ -19,11 +20,13 @@ void sample(sim::Simulator& sim, int target, double t_s, ClosedLoopTrace& trace)
   if (target < 0) {
     trace.error_deg.push_back(0.0);
     trace.error_s.push_back(Eigen::Vector2d::Zero());
+    trace.distance_m.push_back(0.0);
     return;
   }
   const sim::TargetTruth truth = sim.targetTruth(static_cast<std::size_t>(target));
   trace.error_deg.push_back(truth.off_axis_deg);
   trace.error_s.push_back(truth.normalised_xy);
+  trace.distance_m.push_back(truth.distance_from_tip_m);
 }
 
 }  // namespace
@@ -41,14 +44,22 @@ StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction) {
   std::size_t first = 0;  // the servo's first target after the start-up calibration
   while (first < trace.t_s.size() && trace.designated[first] < 0) ++first;
   if (first == trace.t_s.size()) return m;
-  std::size_t end = first;
-  while (end < trace.t_s.size() && trace.designated[end] == trace.designated[first]) ++end;
+  std::size_t end = first, closest = first;
+  while (end < trace.t_s.size() && trace.designated[end] == trace.designated[first]) {
+    if (trace.distance_m[end] < trace.distance_m[closest]) closest = end;
+    ++end;
+  }
+  // The tip passed the target: after the closest approach it ends up far off the axis.
+  const bool passed = std::any_of(trace.error_deg.begin() + closest, trace.error_deg.begin() + end,
+                                  [](double e) { return e > kPassedDeg; });
+  if (passed) end = closest + 1;
   m.step_at_s = trace.t_s[first];
   m.initial_error_deg = trace.error_deg[first];
   m.final_error_deg = trace.error_deg[end - 1];
+  m.end_s = trace.t_s[end - 1];
   const std::vector<double> t(trace.t_s.begin() + first, trace.t_s.begin() + end);
   const std::vector<double> e(trace.error_deg.begin() + first, trace.error_deg.begin() + end);
-  // Settled only if it stays settled until the servo moves on (or the run ends).
+  // Settled only if it stays settled to the end of the segment.
   m.settle_s = settlingTime(t, e, settle_fraction * m.initial_error_deg, m.step_at_s) - m.step_at_s;
   const Eigen::Vector2d s0 = trace.error_s[first];
   if (s0.norm() > 0.0) {
@@ -70,6 +81,7 @@ ClosedLoopTrace tail(const ClosedLoopTrace& all, double from_s) {
     out.designated.push_back(all.designated[k]);
     out.error_deg.push_back(all.error_deg[k]);
     out.error_s.push_back(all.error_s[k]);
+    out.distance_m.push_back(all.distance_m[k]);
     out.pressure_kpa.push_back(all.pressure_kpa[k]);
     out.alpha.push_back(all.alpha[k]);
     out.p_BaseTip_Base.push_back(all.p_BaseTip_Base[k]);

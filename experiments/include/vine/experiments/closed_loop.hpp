@@ -18,22 +18,25 @@ struct ClosedLoopTrace {
   std::vector<int> designated;           // the servo's target (its status; -1: none)
   std::vector<double> error_deg;         // true angle between the optical axis and it
   std::vector<Eigen::Vector2d> error_s;  // its true normalised image position (s* = 0)
+  std::vector<double> distance_m;        // from the tip to it
   std::vector<Pressures> pressure_kpa;   // in the chambers
   std::vector<double> alpha;
   std::vector<Eigen::Vector3d> p_BaseTip_Base;  // the true tip
 };
 
 /// Step-response measures of the servo's first target after the start-up calibration, until
-/// the servo moves on to another: the true error when it engages is the step (Fig. 17: "a new
-/// visual feature is designated").
+/// the servo moves on to another or the tip passes it (the closest approach, when the target
+/// ends up more than 45 deg off the axis after it; growing runs):
+/// the true error when it engages is the step (Fig. 17: "a new visual feature is designated").
 struct StepMetrics {
   double step_at_s = 0.0;                // when the servo engages the target
   double initial_error_deg = 0.0;
   double settle_s = std::numeric_limits<double>::infinity();  // after the step: error stays
                                                               // below 5% of the initial until
-                                                              // the servo moves on
+                                                              // the end of the segment
   double overshoot_percent = 0.0;        // the image error past s*, along the step's direction
-  double final_error_deg = 0.0;          // when the servo moves on (or at the end)
+  double final_error_deg = 0.0;          // at the end of the segment
+  double end_s = 0.0;                    // the end of the segment
 };
 
 struct ClosedLoopRun {
