@@ -59,7 +59,7 @@ struct ClosedLoopScenario {
   std::string section, file, title;
 };
 const std::vector<ClosedLoopScenario> kClosedLoop = {
-    {"step", "fig17_step_15deg.yaml", "Fig. 17 step of 15 deg"},
+    {"step", "fig17_step_15deg.yaml", "Fig. 17 step response"},
     {"light", "fig19_grow_to_light.yaml", "Fig. 19 growing to a light"},
     {"obstacle", "fig20_obstacle_waypoint.yaml", "Fig. 20 obstacle passed by a waypoint"}};
 
@@ -334,6 +334,24 @@ std::string pressureStory(const experiments::ClosedLoopRun& run) {
   return "the leading sPAM " + std::to_string(spam + 1) + " peaks at " + at(peak) + " and falls to " + at(low);
 }
 
+// What became of the targets the servo moved on to after the step's (the true error when it
+// took each up and at its end): a target it never turned to shows here.
+std::string laterTargets(const experiments::ClosedLoopRun& run, const sim::Scenario& s, nlohmann::json& json) {
+  const experiments::ClosedLoopTrace& t = run.trace;
+  std::string text;
+  json["later_targets"] = nlohmann::json::array();
+  for (std::size_t k = 1; k < t.t_s.size(); ++k) {
+    if (t.designated[k] == t.designated[k - 1] || t.designated[k] < 0 || t.t_s[k] < run.step.step_at_s) continue;
+    std::size_t end = k;
+    while (end + 1 < t.t_s.size() && t.designated[end + 1] == t.designated[k]) ++end;
+    const std::string& name = s.targets[t.designated[k]].name;
+    json["later_targets"].push_back({{"name", name}, {"from_s", t.t_s[k]}, {"error_then_deg", t.error_deg[k]}, {"error_at_end_deg", t.error_deg[end]}});
+    text += " At t = " + fixed(t.t_s[k], 2) + " s the servo moved on to " + name + ": true error " + fixed(t.error_deg[k], 1) +
+            " deg then, " + fixed(t.error_deg[end], 1) + " deg at t = " + fixed(t.t_s[end], 1) + " s.";
+  }
+  return text;
+}
+
 void closedLoopSection(Report& r, const ClosedLoopScenario& c) {
   const experiments::ClosedLoopRun& run = r.closedLoop(c, kLaws.front());
   const sim::Scenario s = r.scenario(c.file);
@@ -344,6 +362,7 @@ void closedLoopSection(Report& r, const ClosedLoopScenario& c) {
   nlohmann::json j = runJson(run);
   j["scenario"] = "config/scenarios/" + c.file;
   j["goal_met"] = goalMet(c, run);
+  const std::string later = laterTargets(run, s, j);
   std::string paper, here;
   if (c.section == "step") {
     paper = "pixel error below 5% within 2 s (rise and settling under 2 s)";
@@ -361,8 +380,8 @@ void closedLoopSection(Report& r, const ClosedLoopScenario& c) {
   const std::string md = "Scenario `config/scenarios/" + c.file + "`, all nodes in lockstep, servo as in the paper "
                          "(start-up calibration of the image Jacobian, Eq. 44, fixed conservative gains). Start-up "
                          "calibration took " + fixed(run.summary.calibration_s, 1) + " s (simulated); times below are "
-                         "from its end.\n\n| | paper | here |\n|---|---|---|\n| result | " + paper + " | " + here + " |\n| max sPAM "
-                         "set-point | | " + fixed(run.summary.max_pressure_kpa, 2) + " kPa |\n\n" + image(figure, c.title);
+                         "from its end." + later + "\n\n| | paper | here |\n|---|---|---|\n| result | " + paper + " | " + here +
+                         " |\n| max sPAM set-point | | " + fixed(run.summary.max_pressure_kpa, 2) + " kPa |\n\n" + image(figure, c.title);
   r.section(c.section, c.title, j, md);
 }
 
