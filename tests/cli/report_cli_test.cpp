@@ -119,6 +119,13 @@ TEST(ReportCli, MissingConfigIsBadInputNamingTheFile) {
   EXPECT_FALSE(fileExists(dir + "/out"));
 }
 
+TEST(ReportCli, ProgressBarWhenAsked) {
+  const std::string dir = testing::makeTemporaryDirectory("vine_report_progress");
+  const CommandResult r = report("--quick --progress --only jacobian --out " + dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.err.find("[#########################] 100%"), std::string::npos) << r.err;
+}
+
 TEST(ReportCli, HelpListsTheOptions) {
   const CommandResult r = runCommand(kVine + " report --help");
   EXPECT_EQ(r.exit_status, 0);
