@@ -7,6 +7,7 @@ add_library(vine
   src/number_text.cpp
   src/robot_parameters.cpp
   src/rotation_alignment.cpp
+  src/settling_time.cpp
   src/workspace.cpp
   src/servo/bounded_least_squares.cpp
   src/servo/damped_error.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "vine/bus/typed_channel.hpp"
+#include "vine/settling_time.hpp"
 
 namespace vine::experiments {
 namespace {
@@ -31,14 +32,6 @@ void sample(sim::Simulator& sim, int target, double t_s, ClosedLoopTrace& trace)
 
 }  // namespace
 
-double settlingTime(const std::vector<double>& t, const std::vector<double>& values, double threshold, double from) {
-  double settled = from;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] >= from && values[k] >= threshold) settled = k + 1 < t.size() ? t[k + 1] : std::numeric_limits<double>::infinity();
-  }
-  return settled;
-}
-
 StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction) {
   StepMetrics m;
   std::size_t first = 0;  // the servo's first target after the start-up calibration
@@ -60,7 +53,7 @@ StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction) {
   const std::vector<double> t(trace.t_s.begin() + first, trace.t_s.begin() + end);
   const std::vector<double> e(trace.error_deg.begin() + first, trace.error_deg.begin() + end);
   // Settled only if it stays settled to the end of the segment.
-  m.settle_s = settlingTime(t, e, settle_fraction * m.initial_error_deg, m.step_at_s) - m.step_at_s;
+  m.settle_s = settlingTime(t, e, settle_fraction * m.initial_error_deg) - m.step_at_s;
   const Eigen::Vector2d s0 = trace.error_s[first];
   if (s0.norm() > 0.0) {
     double past = 0.0;  // s moves from s0 toward 0: negative along s0 is past the target

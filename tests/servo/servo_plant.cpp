@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "vine/settling_time.hpp"
+
 namespace vine::servo::testing {
 
 SimulatedVine::SimulatedVine(const PlantOptions& options)
@@ -137,13 +139,7 @@ double ClosedLoop::runUntilCalibrated(double max_s) {
 }
 
 double settlingTime(const LoopTrace& trace, double threshold) {
-  if (trace.t_s.empty() || !(trace.error_rad.back() < threshold)) {
-    return std::numeric_limits<double>::infinity();
-  }
-  for (std::size_t k = trace.t_s.size(); k-- > 0;) {
-    if (!(trace.error_rad[k] < threshold)) return trace.t_s[k + 1];
-  }
-  return trace.t_s.front();
+  return vine::settlingTime(trace.t_s, trace.error_rad, threshold);
 }
 
 }  // namespace vine::servo::testing

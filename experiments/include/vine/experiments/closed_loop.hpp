@@ -56,8 +56,4 @@ ClosedLoopRun runClosedLoop(const sim::Scenario& scenario, const nodes::Lockstep
 /// The step metrics of `trace` (above).
 StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction = kSettleFraction);
 
-/// The time after `from` from which `values` stay below `threshold` (infinity if the last
-/// one is above; `from` if all are below).
-double settlingTime(const std::vector<double>& t, const std::vector<double>& values, double threshold, double from);
-
 }  // namespace vine::experiments
