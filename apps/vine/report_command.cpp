@@ -378,9 +378,10 @@ void closedLoopSection(Report& r, const ClosedLoopScenario& c) {
     here += pressureStory(run);
   }
   const std::string md = "Scenario `config/scenarios/" + c.file + "`, all nodes in lockstep, servo as in the paper "
-                         "(start-up calibration of the image Jacobian, Eq. 44, fixed conservative gains). Start-up "
-                         "calibration took " + fixed(run.summary.calibration_s, 1) + " s (simulated); times below are "
-                         "from its end." + later + "\n\n| | paper | here |\n|---|---|---|\n| result | " + paper + " | " + here +
+                         "(start-up calibration of the image Jacobian, Eq. 44, fixed conservative gains). " +
+                         (run.summary.calibration_ok ? "Start-up calibration took " : "**The start-up calibration failed** (the servo never "
+                                                                                      "steered) after ") +
+                         fixed(run.summary.calibration_s, 1) + " s (simulated); times below are from its end." + later + "\n\n| | paper | here |\n|---|---|---|\n| result | " + paper + " | " + here +
                          " |\n| max sPAM set-point | | " + fixed(run.summary.max_pressure_kpa, 2) + " kPa |\n\n" + image(figure, c.title);
   r.section(c.section, c.title, j, md);
 }
@@ -453,7 +454,7 @@ void lawsSection(Report& r) {
       j[c.section][law.key] = row;
       md += "| " + c.title + " | " + law.label + " | " + fixed(run.step.settle_s, 2) + " | " + fixed(run.step.overshoot_percent, 1) +
             " | " + fixed(run.summary.max_pressure_kpa, 2) + " | " + fixed(run.mean_total_pressure_kpa, 2) + " | " +
-            (goalMet(c, run) ? "yes" : "no") + " |\n";
+            (goalMet(c, run) ? "yes" : run.summary.calibration_ok ? "no" : "no (calibration failed)") + " |\n";
     }
   }
   r.section("laws", "The paper's law against Eq. 42 and length-aware gains", j, md);
