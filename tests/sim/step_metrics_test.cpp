@@ -1,0 +1,81 @@
+// The step measures of `vine report` (vine::experiments::stepMetrics) on synthetic traces:
+// settle time to 5% of the step, overshoot along the step's direction, and the segment that
+// ends when the servo moves on or the tip passes its target.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vine/experiments/closed_loop.hpp"
+#include "vine/settling_time.hpp"
+
+namespace vine::experiments {
+namespace {
+
+// A step from error0 along image x: exp(-t / tau), or with period_s > 0 the damped
+// oscillation exp(-t / tau) cos(2 pi t / period), which goes past the target.
+ClosedLoopTrace exponentialStep(double error0_deg, double tau_s, double period_s, double duration_s) {
+  ClosedLoopTrace t;
+  for (double time = 0.0; time <= duration_s + 1e-9; time += 0.033) {
+    const double along = std::exp(-time / tau_s) * (period_s > 0.0 ? std::cos(2 * M_PI * time / period_s) : 1.0);
+    t.t_s.push_back(time);
+    t.designated.push_back(0);
+    t.error_deg.push_back(std::fabs(along) * error0_deg);
+    t.error_s.push_back(Eigen::Vector2d(along * 0.1, 0.0));
+    t.distance_m.push_back(1.0);
+    t.pressure_kpa.push_back(Pressures::Zero());
+    t.alpha.push_back(1.0);
+    t.p_BaseTip_Base.push_back(Eigen::Vector3d::Zero());
+  }
+  return t;
+}
+
+TEST(StepMetrics, SettleTimeOfAFirstOrderStep) {
+  const StepMetrics m = stepMetrics(exponentialStep(15.0, 0.4, 0.0, 5.0));
+  EXPECT_NEAR(m.initial_error_deg, 15.0, 1e-12);
+  EXPECT_NEAR(m.settle_s, 0.4 * std::log(20.0), 0.04);  // exp(-t / tau) = 5%
+  EXPECT_NEAR(m.overshoot_percent, 0.0, 1e-12);
+}
+
+TEST(StepMetrics, OvershootAlongTheStep) {
+  const StepMetrics m = stepMetrics(exponentialStep(15.0, 0.4, 1.6, 5.0));
+  // The first swing past: d/dt = 0 at w t = pi - atan(1 / (w tau)).
+  const double w = 2 * M_PI / 1.6, t_past = (M_PI - std::atan(1.0 / (w * 0.4))) / w;
+  EXPECT_NEAR(m.overshoot_percent, -100.0 * std::exp(-t_past / 0.4) * std::cos(w * t_past), 0.3);
+  EXPECT_GT(m.settle_s, t_past);
+  EXPECT_LE(m.settle_s, 0.4 * std::log(20.0) + 0.033);  // within the envelope's time
+}
+
+TEST(StepMetrics, SegmentEndsWhenTheServoMovesOnOrTheTipPassesTheTarget) {
+  ClosedLoopTrace t = exponentialStep(15.0, 0.4, 0.0, 5.0);
+  for (std::size_t k = 0; k < t.t_s.size(); ++k) {
+    if (t.t_s[k] > 3.0) {  // the servo moves on to a target 20 deg away
+      t.designated[k] = 1;
+      t.error_deg[k] = 20.0;
+    }
+  }
+  StepMetrics m = stepMetrics(t);
+  EXPECT_NEAR(m.settle_s, 0.4 * std::log(20.0), 0.04);
+  EXPECT_LT(m.end_s, 3.0);
+  EXPECT_LT(m.final_error_deg, 0.5);
+  t = exponentialStep(15.0, 0.4, 0.0, 5.0);
+  for (std::size_t k = 0; k < t.t_s.size(); ++k) {  // the tip passes the target at 3 s
+    t.distance_m[k] = std::fabs(t.t_s[k] - 3.0) + 0.05;
+    if (t.t_s[k] > 3.1) t.error_deg[k] = 90.0;
+  }
+  m = stepMetrics(t);
+  EXPECT_NEAR(m.end_s, 3.0, 0.034);
+  EXPECT_NEAR(m.settle_s, 0.4 * std::log(20.0), 0.04);
+  for (auto& e : t.error_deg) e = std::min(e, 30.0);  // not passed: the late error counts
+  EXPECT_TRUE(std::isinf(stepMetrics(t).settle_s));
+}
+
+TEST(SettlingTime, StaysBelowToTheEnd) {
+  EXPECT_EQ(settlingTime({0, 1, 2, 3}, {5, 0.5, 2, 0.5}, 1.0), 3.0);
+  EXPECT_EQ(settlingTime({0, 1}, {0.1, 0.2}, 1.0), 0.0);
+  EXPECT_TRUE(std::isinf(settlingTime({0, 1}, {0.1, 2.0}, 1.0)));
+  EXPECT_TRUE(std::isinf(settlingTime({0, 1}, {0.1, NAN}, 1.0)));
+  EXPECT_TRUE(std::isinf(settlingTime({}, {}, 1.0)));
+}
+
+}  // namespace
+}  // namespace vine::experiments
