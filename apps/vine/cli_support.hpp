@@ -67,5 +67,6 @@ void addCameraCommands(CLI::App& app);
 void addOperatorCommands(CLI::App& app);
 void addReplayCommands(CLI::App& app);
 void addPlotCommands(CLI::App& app);
+void addReportCommands(CLI::App& app);
 
 }  // namespace vine::cli

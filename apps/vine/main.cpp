@@ -1,4 +1,4 @@
-// `vine`: the command-line tool (kinematics, calibrate, demo, replay, plot, ...).
+// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   vine::cli::addOperatorCommands(app);
   vine::cli::addReplayCommands(app);
   vine::cli::addPlotCommands(app);
+  vine::cli::addReportCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@
 
 #include "vine/bus/message_bus.hpp"
 #include "vine/sim/scenario.hpp"
+#include "vine/sim/scenario_operator.hpp"
 #include "vine/sim/simulator.hpp"
 #include "vine/servo/servo_controller.hpp"
 
@@ -66,8 +67,10 @@ class LockstepSystem {
   RunSummary run(const std::function<void(std::int64_t)>& on_tick = {});
   const std::vector<RecordedMessage>& recorded() const { return recorded_; }
   bus::MessageBus& bus();
-  /// The simulated world (ground truth for tests: the backbone, targets), read-only.
+  /// The simulated world (ground truth: the backbone, targets) and the scenario's operator.
+  sim::Simulator& simulator();
   const sim::Simulator& simulator() const;
+  const sim::ScenarioOperator& scenarioOperator() const;
 
  private:
   struct Nodes;
