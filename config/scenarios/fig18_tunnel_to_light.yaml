@@ -1,5 +1,9 @@
 # Fig. 18: growing into a tunnel, then to a light. The operator designates the tunnel's
 # entrance (a marker at its mouth) and, when the tip reaches it, the light beyond the exit.
+# The robot starts short (alpha 0.15, 6 cm) so that the mouth's marker is well beyond the
+# point where the start-up calibration's bending strokes hardly move its image (a target
+# about half the robot's length beyond the tip: the camera turns one way and the tip shifts
+# the other); at alpha 0.3 the marker sat at that point and the calibration refused.
 name: fig18_tunnel_to_light
 robot: ../robot.yaml                   # the controller's model
 truth: ../robots/truth_42cm.yaml       # the robot as it really is
@@ -8,7 +12,7 @@ camera: ../cameras/tip_fisheye_170.yaml
 duration_s: 20.0
 seed: 18
 base_pose: {position_m: [0.0, 0.0, 0.25], rpy_deg: [-90, 0, -90]}   # base z = world +x, base y = down
-growth: {initial_alpha: 0.3, rate_per_s: 0.035, start_s: 1.0, main_tube_kpa: 13.8}
+growth: {initial_alpha: 0.15, rate_per_s: 0.035, start_s: 1.0, main_tube_kpa: 13.8}
 spin: {initial_deg: 0.0}
 targets:                               # Base frame
   - {name: tunnel_mouth, kind: marker, position_m: [0.0, 0.0, 0.19], reach_radius_m: 0.05, radius_m: 0.012,

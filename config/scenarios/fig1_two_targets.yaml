@@ -1,15 +1,21 @@
 # Fig. 1: two targets in one growth. The robot grows to target 1 (a red ball on a perch);
 # when the tip reaches it the operator designates target 2 (a green ball), and the robot
 # steers and lengthens to reach it.
+# The robot starts short (alpha 0.2, 8 cm): the start-up calibration (Sec. IV-D) bends it
+# by 0.5 kPa strokes, and a near target's image barely moves when it is about half the
+# robot's length beyond the tip (the bend turns the camera one way and shifts the tip the
+# other; for a target at distance d the bearing changes by theta (1 - l / 2d)). At alpha 0.4
+# target 1 sat right at that point and the calibration rightly refused ("response below the
+# feature noise"); at 0.2 it is about 17 cm beyond the tip.
 name: fig1_two_targets
 robot: ../robot.yaml                   # the controller's model
 truth: ../robots/truth_42cm.yaml       # the robot as it really is
 physics: ../robots/paper_physics.yaml
 camera: ../cameras/tip_fisheye_170.yaml
-duration_s: 20.0
+duration_s: 25.0
 seed: 1
 base_pose: {position_m: [0.0, 0.0, 0.25], rpy_deg: [-90, 0, -90]}   # base z = world +x, base y = down
-growth: {initial_alpha: 0.4, rate_per_s: 0.035, start_s: 1.0, main_tube_kpa: 13.8}
+growth: {initial_alpha: 0.2, rate_per_s: 0.035, start_s: 1.0, main_tube_kpa: 13.8}
 spin: {initial_deg: 0.0, rate_deg_per_s: -0.5, random_walk_deg_per_sqrt_s: 0.5}
 targets:                               # Base frame
   - {name: target_1, kind: marker, position_m: [0.07, -0.03, 0.25], reach_radius_m: 0.05, radius_m: 0.025,

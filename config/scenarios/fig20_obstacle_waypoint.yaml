@@ -1,7 +1,16 @@
-# Fig. 20: growth around an obstacle. A box stands on the straight path to the light; the
-# operator first designates a waypoint marker to the left of the box, then (at t = 9 s, or
-# when the tip reaches the waypoint) the light behind the box. No contact is simulated in
-# this issue: the box is only seen.
+# Fig. 20: growth around an obstacle. A box stands across the straight path (growing
+# straight, the tube runs into it); the operator first designates a waypoint marker to the
+# left of the box and, when the tip reaches it, the light beyond the box on the left. No
+# contact is simulated: the box is only seen, and the tests check the tube never touches it.
+# The geometry was redesigned: before, the box spanned the robot's bending plane right in
+# front of it with the light straight behind, and every configuration of the true robot
+# bringing the tip within 5 cm of the light had its backbone through the box (a
+# constant-curvature body cannot reach behind a wall without contact). Now the box is offset
+# to the right (world y in [-0.095, -0.005]) so that it still blocks the straight path
+# (the 48 mm tube spans y +-0.024), the waypoint bend clears it, and the light is reachable
+# with the tube clear of it: sampling the true robot's kinematics over its joint limits
+# (test Fig20Geometry.*) finds the straight robot through the box and both targets
+# reachable with a clearance of over 1 cm.
 name: fig20_obstacle_waypoint
 robot: ../robot.yaml                   # the controller's model
 truth: ../robots/truth_42cm.yaml       # the robot as it really is
@@ -13,9 +22,9 @@ base_pose: {position_m: [0.0, 0.0, 0.25], rpy_deg: [-90, 0, -90]}   # base z = w
 growth: {initial_alpha: 0.25, rate_per_s: 0.035, start_s: 1.0, main_tube_kpa: 13.8}
 spin: {initial_deg: 0.0}
 targets:                               # Base frame
-  - {name: waypoint, kind: marker, position_m: [-0.09, 0.0, 0.20], reach_radius_m: 0.04, radius_m: 0.02,
-     rgb: [0.95, 0.80, 0.10], switch_at_s: 9.0}
-  - {name: light, kind: light, position_m: [0.0, -0.02, 0.38], intensity: 30.0}
+  - {name: waypoint, kind: marker, position_m: [-0.10, 0.0, 0.19], reach_radius_m: 0.04, radius_m: 0.02,
+     rgb: [0.95, 0.80, 0.10], switch_when_reached: true}
+  - {name: light, kind: light, position_m: [-0.16, 0.0, 0.28], intensity: 30.0}
 scene:                            # World frame (z up); the robot grows along world +x
   ambient: 0.45
   sun: 0.55
@@ -31,6 +40,6 @@ scene:                            # World frame (z up); the robot grows along wo
     - {name: right_wall, point_world_m: [1.0, -1.5, 1.2], normal_world: [0, 1, 0], axis_world: [1, 0, 0],
        half_size_m: [2.5, 1.2], rgb: [0.70, 0.60, 0.45]}
   boxes:
-    - {name: obstacle, center_world_m: [0.19, 0.0, 0.22], half_size_m: [0.015, 0.035, 0.22], rgb: [0.20, 0.35, 0.65]}
+    - {name: obstacle, center_world_m: [0.17, -0.05, 0.22], half_size_m: [0.015, 0.045, 0.22], rgb: [0.20, 0.35, 0.65]}
 noise: {pressure_kpa: 0.05, imu_mps2: 0.03, imu_bias_mps2: 0.05, camera_read_dn: 1.5, camera_shot_dn: 0.25}
 effects: {gravity: true, tip_mass: true, spam_saturation: true, hysteresis: true}

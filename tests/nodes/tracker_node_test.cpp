@@ -77,6 +77,50 @@ TEST(TrackerNode, ReportsLossAndReacquires) {
   EXPECT_EQ(rig.node.tracker().acquisitions(), 2);
 }
 
+vine_lcm::designation_t pixelDesignation(std::int64_t sequence, int target_id, double u, double v) {
+  vine_lcm::designation_t d{};
+  d.sequence = sequence;
+  d.target_id = target_id;
+  d.kind = vine_lcm::designation_t::KIND_PIXEL;
+  d.pixel_uv[0] = u;
+  d.pixel_uv[1] = v;
+  return d;
+}
+
+// Per-target tracker kinds (a light: dot; a coloured marker: template): the designation of a
+// target of another kind replaces the tracker, which follows that target at its pixel.
+TEST(TrackerNode, ADesignationOfAnotherKindOfTargetSwitchesTheTracker) {
+  bus::InMemoryBus bus;
+  TrackerNodeOptions options;
+  options.kind_per_target = {{0, TrackerKind::kDot}, {1, TrackerKind::kTemplate}};
+  TrackerNode node(options, fisheye(), bus);
+  EXPECT_EQ(node.tracker().kind(), TrackerKind::kDot);  // target 0's
+  const auto frame = [](std::int64_t utime) {
+    vine_lcm::camera_image_t m = frameWithLight(utime, 450.0, 150.0, true);
+    cv::Mat image(480, 640, CV_8UC3, m.data.data());
+    cv::rectangle(image, {110, 330}, {140, 360}, cv::Scalar(20, 20, 200), cv::FILLED);  // a red marker
+    return m;
+  };
+  const auto send = [&](std::int64_t k) {
+    bus::publish(bus, bus::channels::kCamera, frame(k));
+    bus.dispatch(0);
+    ASSERT_TRUE(node.step(k));
+  };
+  send(1);
+  EXPECT_NEAR(node.lastFeature().pixel_uv[0], 450.0, 0.5);  // the dot: the light
+  bus::publish(bus, bus::channels::kDesignation, pixelDesignation(1, 1, 125.0, 345.0));
+  bus.dispatch(0);
+  EXPECT_EQ(node.tracker().kind(), TrackerKind::kTemplate);
+  for (int k = 2; k < 5; ++k) send(k);
+  EXPECT_TRUE(node.lastFeature().valid);
+  EXPECT_EQ(node.lastFeature().target_id, 1);
+  EXPECT_NEAR(node.lastFeature().pixel_uv[0], 125.0, 2.0);  // the marker, not the light
+  EXPECT_NEAR(node.lastFeature().pixel_uv[1], 345.0, 2.0);
+  bus::publish(bus, bus::channels::kDesignation, pixelDesignation(2, 0, 450.0, 150.0));
+  bus.dispatch(0);
+  EXPECT_EQ(node.tracker().kind(), TrackerKind::kDot);
+}
+
 TEST(TrackerNode, MalformedFramesAreCountedAndIgnored) {
   TrackerRig rig;
   vine_lcm::camera_image_t bad = frameWithLight(1, 300, 250, true);

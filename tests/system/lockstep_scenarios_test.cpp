@@ -12,24 +12,15 @@
 // Every run also checks that no accepted set-point exceeded the pressure limit and that no
 // message was dropped.
 //
-// DISABLED until the tracker follows designations (the trackers work): Figs. 1, 17, 18 and 20
-// need the tracker to stamp its features with the designated target's id and to acquire that
-// target (the simulator's operator designates it at its pixel), and Figs. 1, 18 and 20 need
-// a tracker for coloured markers. Today's vpDot2 node always reports target 0 and the
-// brightest blob, so: Fig. 17 switches to light B and finds it "lost". (With a tracker that
-// takes the designation's id and the bright region nearest its pixel, Fig. 17 steps 14.9 deg
-// and settles below 5 % in 1.5 s; it took 2.1 s, with a 1 deg plateau, until the valve PI
-// stopped fighting the rise with the integral a fast fall had wound up:
-// ValveController.AnIntegralWoundUpByAFastFallDoesNotFightTheRise.) Figs. 1, 18, 20 never calibrate (no bright blob, or
-// only the light behind the obstacle) and Fig. 20 grows straight through the box (clearance
-// -0.024 m, the check works). Remove the DISABLED_ prefixes once the tracker does both:
-// merged with the trackers branch (designations followed), Fig. 17 passes (1.53 s). With the
-// template tracker (not yet the lockstep default) Fig. 20 reaches the waypoint at 6.8 s and
-// Fig. 1 calibrates but reaches neither target; Fig. 18 with KLT refuses calibration.
-// Fig. 20 then still needs new geometry: sampling the true robot's kinematics (60000
-// configurations within the limits), every one that brings the tip within 5 cm of the light
-// has its backbone through the box (best clearance -0.024 m): a constant-curvature body cannot
-// reach behind a wall that spans its bending plane without contact, which is not simulated.
+// The tracker follows designations and picks its kind by the designated target (the
+// lockstep system's kind_per_target): the dot tracker on lights, the template tracker on
+// coloured markers. Figs. 1 and 18 start short: their calibration strokes refused at the old
+// initial lengths because the first marker sat about half the robot's length beyond the tip,
+// where a bend's camera rotation and tip shift cancel in the image (see their YAML). Fig. 20's
+// old scene was unreachable without the tube going through the box (sampling the true
+// robot's kinematics: every configuration bringing the tip within 5 cm of the light had its
+// backbone through it, best clearance -0.024 m); its new scene (see its YAML) keeps the box
+// across the straight path, and the Fig20Geometry test below checks it on the kinematics.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -39,6 +30,7 @@
 #include "vine/bus/typed_channel.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
+#include "vine/kinematics.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 
 namespace vine::nodes {
@@ -67,13 +59,12 @@ double distanceToBox(const sim::BoxSpec& box, const Eigen::Vector3d& p_World) {
   return outside.norm();
 }
 
-// Clearance between the tube's surface (backbone polyline, sampled between nodes) and every
-// box of the scene; negative when they overlap.
-double obstacleClearance(const sim::Scenario& scenario, const sim::GroundTruth& truth) {
+// Clearance between the tube's surface (the backbone polyline p_Base, sampled between nodes)
+// and every box of the scene; negative when they overlap.
+double obstacleClearance(const sim::Scenario& scenario, const std::vector<Eigen::Vector3d>& nodes) {
   const double radius_m = 0.5 * scenario.truth.backbone.diameter_m;
   const sim::BasePose& base = scenario.base_pose;
   double clearance = std::numeric_limits<double>::infinity();
-  const std::vector<Eigen::Vector3d>& nodes = truth.p_BaseNode_Base;
   for (std::size_t k = 0; k + 1 < nodes.size(); ++k) {
     for (int j = 0; j < 4; ++j) {
       const Eigen::Vector3d p_Base = nodes[k] + (nodes[k + 1] - nodes[k]) * (j / 4.0);
@@ -110,7 +101,7 @@ ScenarioRun runScenario(const std::string& name) {
   run.summary = system.run([&](std::int64_t) {
     if (++ticks % 33 == 0 && !run.scenario.scene.boxes.empty()) {
       run.min_obstacle_clearance_m =
-          std::min(run.min_obstacle_clearance_m, obstacleClearance(run.scenario, system.simulator().groundTruth()));
+          std::min(run.min_obstacle_clearance_m, obstacleClearance(run.scenario, system.simulator().groundTruth().p_BaseNode_Base));
     }
   });
   std::cout << name << ": calibration " << run.summary.calibration_s << " s, wall " << run.summary.wall_s << " s\n";
@@ -118,7 +109,7 @@ ScenarioRun runScenario(const std::string& name) {
     std::cout << "  " << t.name << ": reached " << t.reached << " at " << t.time_s << " s, closest "
               << t.closest_approach_m << " m\n";
   }
-  EXPECT_TRUE(run.summary.calibration_ok);
+  EXPECT_TRUE(run.summary.calibration_ok) << run.summary.calibration_failure;
   EXPECT_LE(run.summary.max_pressure_kpa, run.scenario.robot.limits.max_pressure_kpa);
   for (const auto& [channel, drops] : run.summary.drops_per_channel) EXPECT_EQ(drops, 0) << channel;
   return run;
@@ -134,7 +125,7 @@ void expectReachedInOrder(const RunSummary& summary, std::size_t targets) {
   }
 }
 
-TEST(LockstepScenario, DISABLED_Fig1ReachesBothTargetsInOrder) {
+TEST(LockstepScenario, Fig1ReachesBothTargetsInOrder) {
   expectReachedInOrder(runScenario("fig1_two_targets").summary, 2);
 }
 
@@ -166,7 +157,7 @@ TEST(LockstepScenario, Fig17StepSettlesBelowFivePercentWithinTwoSeconds) {
 
 // The light is 0.80 m out, beyond the tunnel and beyond the 0.42 m robot's reach: after the
 // mouth, the robot must point at it (true bearing), not touch it.
-TEST(LockstepScenario, DISABLED_Fig18ReachesTheTunnelMouthThenPointsAtTheLight) {
+TEST(LockstepScenario, Fig18ReachesTheTunnelMouthThenPointsAtTheLight) {
   const ScenarioRun run = runScenario("fig18_tunnel_to_light");
   ASSERT_EQ(run.summary.targets.size(), 2u);
   EXPECT_TRUE(run.summary.targets[0].reached);
@@ -182,12 +173,74 @@ TEST(LockstepScenario, Fig19GrowsToTheLight) {
   EXPECT_LT(run.summary.targets[0].closest_approach_m, 0.05);
 }
 
-TEST(LockstepScenario, DISABLED_Fig20PassesTheObstacleByTheWaypoint) {
+TEST(LockstepScenario, Fig20PassesTheObstacleByTheWaypoint) {
   const ScenarioRun run = runScenario("fig20_obstacle_waypoint");
   ASSERT_FALSE(run.scenario.scene.boxes.empty());
   expectReachedInOrder(run.summary, 2);
   std::cout << "fig20: least clearance to the obstacle " << run.min_obstacle_clearance_m << " m\n";
   EXPECT_GT(run.min_obstacle_clearance_m, 0.0);
+}
+
+// The scene's geometry, on the true robot's constant-curvature kinematics (no gravity sag)
+// sampled over the joint limits: for each target, the best clearance to the obstacle among
+// the configurations that bring the tip within its reach radius (-inf: none reaches it).
+struct Reachability {
+  std::vector<double> best_clearance_m;
+  double straight_clearance_m = 0.0;  // the straight robot at full length
+  int tip_mismatches = 0;             // arcs whose end is not the model's tip (must be none)
+};
+
+std::vector<Eigen::Vector3d> arcNodes(const KinematicsModel& model, double alpha, const Pressures& p) {
+  const ArcParameters arc = model.arcParameters(alpha, p);
+  const Eigen::Vector3d d_Base(std::cos(arc.phi_rad), std::sin(arc.phi_rad), 0.0);
+  std::vector<Eigen::Vector3d> nodes;
+  for (int k = 0; k <= 20; ++k) {
+    const double s_m = arc.length_m * k / 20.0;
+    const double bend = arc.theta_rad * k / 20.0;
+    nodes.push_back(arc.theta_rad < 1e-9 ? Eigen::Vector3d(0.0, 0.0, s_m)
+                                         : (arc.length_m / arc.theta_rad) *
+                                               ((1.0 - std::cos(bend)) * d_Base + std::sin(bend) * Eigen::Vector3d::UnitZ()));
+  }
+  return nodes;
+}
+
+Reachability sampleReachability(const sim::Scenario& scenario) {
+  const KinematicsModel model(scenario.truth);
+  const RobotLimits& limits = scenario.truth.limits;
+  Reachability r;
+  r.best_clearance_m.assign(scenario.targets.size(), -std::numeric_limits<double>::infinity());
+  const int levels = 12;
+  for (double alpha = limits.alpha_min; alpha <= limits.alpha_max + 1e-9; alpha += 0.02) {
+    for (int i = 0; i < levels * levels * levels; ++i) {
+      const Pressures p = limits.max_pressure_kpa / (levels - 1) *
+                          Eigen::Vector3d(i % levels, (i / levels) % levels, i / (levels * levels));
+      const std::vector<Eigen::Vector3d> nodes = arcNodes(model, alpha, p);
+      if ((nodes.back() - model.tipPose(alpha, p).p_BaseTip_Base).norm() > 1e-6) ++r.tip_mismatches;
+      const double clearance = obstacleClearance(scenario, nodes);
+      for (std::size_t t = 0; t < scenario.targets.size(); ++t) {
+        if ((nodes.back() - scenario.targets[t].position_m).norm() < scenario.targets[t].reach_radius_m) {
+          r.best_clearance_m[t] = std::max(r.best_clearance_m[t], clearance);
+        }
+      }
+    }
+  }
+  r.straight_clearance_m = obstacleClearance(scenario, arcNodes(model, limits.alpha_max, Pressures::Zero()));
+  return r;
+}
+
+// Fig. 20's scene is a real detour: growing straight runs into the box, yet both the
+// waypoint and the light can be reached with the tube clear of it.
+TEST(Fig20Geometry, TheBoxBlocksTheStraightPathButTheWaypointAndTheLightAreReachableClearOfIt) {
+  const sim::Scenario scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig20_obstacle_waypoint.yaml");
+  const Reachability r = sampleReachability(scenario);
+  std::cout << "fig20 geometry: straight clearance " << r.straight_clearance_m << " m; best clearance reaching";
+  for (std::size_t t = 0; t < r.best_clearance_m.size(); ++t) std::cout << " " << scenario.targets[t].name << " " << r.best_clearance_m[t] << " m";
+  std::cout << "\n";
+  EXPECT_EQ(r.tip_mismatches, 0);
+  EXPECT_LT(r.straight_clearance_m, 0.0);
+  ASSERT_EQ(r.best_clearance_m.size(), 2u);
+  EXPECT_GT(r.best_clearance_m[0], 0.01);
+  EXPECT_GT(r.best_clearance_m[1], 0.01);
 }
 
 }  // namespace

@@ -30,6 +30,16 @@ ImuNodeOptions imuOptions(const sim::Scenario& scenario) {
   return o;
 }
 
+// Sec. IV-B: a dot tracker on a light, the marker tracker on a coloured marker.
+TrackerNodeOptions trackerOptions(const sim::Scenario& scenario, const LockstepOptions& o) {
+  TrackerNodeOptions t;
+  for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
+    t.kind_per_target[static_cast<int>(i)] =
+        scenario.targets[i].kind == sim::TargetKind::kMarker ? o.marker_tracker : TrackerKind::kDot;
+  }
+  return t;
+}
+
 }  // namespace
 
 bool RunSummary::allReached() const {
@@ -44,7 +54,7 @@ struct LockstepSystem::Nodes {
         valves(valveOptions(scenario), bus, valve_backend),
         imu_source(bus),
         imu(imuOptions(scenario), bus, imu_source),
-        tracker(TrackerNodeOptions{}, visp::toVispCamera(camera), bus),
+        tracker(trackerOptions(scenario, o), visp::toVispCamera(camera), bus),
         servo(ServoNodeOptions{o.servo, o.main_tube_kpa}, scenario.robot, camera, bus),
         accepted_commands(bus, bus::channels::kPressureState, [this](const vine_lcm::pressure_state_t& s) {
           for (double p : s.setpoint_spam_pressure_kpa) max_setpoint_kpa = std::max(max_setpoint_kpa, p);
@@ -133,6 +143,8 @@ void LockstepSystem::finishSummary(RunSummary& summary) {
   if (const auto& cal = nodes_->servo.controller().calibration()) {
     summary.calibration_ok = true;
     summary.calibrated_jacobian = cal->D_p_s;
+  } else if (status.calibration_failure != servo::CalibrationFailure::kNone) {
+    summary.calibration_failure = servo::calibrationFailureText(status.calibration_failure);
   }
   summary.messages_per_channel = message_counts_;
   summary.drops_per_channel[bus::channels::kPressureCommand] = nodes_->valves.state().commands_dropped;

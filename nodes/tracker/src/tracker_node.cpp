@@ -5,6 +5,14 @@
 #include <cmath>
 
 namespace vine::nodes {
+namespace {
+
+FeatureTrackerOptions withKind(FeatureTrackerOptions options, TrackerKind kind) {
+  options.kind = kind;
+  return options;
+}
+
+}  // namespace
 
 TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParameters& camera, bus::MessageBus& bus)
     : TrackerNode(options, camera, bus, std::make_unique<LcmFrameSource>(bus)) {}
@@ -14,15 +22,22 @@ TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParame
     : options_(options),
       camera_(camera),
       bus_(bus),
-      tracker_(makeFeatureTracker(options.tracker)),
+      tracker_(makeFeatureTracker(withKind(options.tracker, kindFor(options.target_id)))),
       source_(std::move(source)),
       target_id_(options.target_id),
       designations_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { onDesignation(d); }) {
   if (options_.designation) tracker_->designate(*options_.designation);
 }
 
+TrackerKind TrackerNode::kindFor(int target_id) const {
+  const auto it = options_.kind_per_target.find(target_id);
+  return it == options_.kind_per_target.end() ? options_.tracker.kind : it->second;
+}
+
 void TrackerNode::designate(const Designation& designation, int target_id) {
   target_id_ = target_id;
+  const TrackerKind kind = kindFor(target_id);
+  if (kind != tracker_->kind()) tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
   tracker_->designate(designation);
 }
 
@@ -32,7 +47,11 @@ void TrackerNode::onDesignation(const vine_lcm::designation_t& d) {
   if (d.kind == vine_lcm::designation_t::KIND_PIXEL) {
     designate(Designation{Eigen::Vector2d(d.pixel_uv[0], d.pixel_uv[1]), options_.tracker.default_box_px}, d.target_id);
   } else {
-    target_id_ = d.target_id;  // the object this tracker follows: relabel the track
+    // The object this tracker follows: relabel the track, or (another kind of target) start
+    // the right tracker, which acquires without a pixel (a dot: the largest bright region).
+    target_id_ = d.target_id;
+    const TrackerKind kind = kindFor(d.target_id);
+    if (kind != tracker_->kind()) tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vine/bus/message_bus.hpp"
+#include "vine/nodes/feature_tracker.hpp"
 #include "vine/sim/scenario.hpp"
 #include "vine/sim/simulator.hpp"
 #include "vine/servo/servo_controller.hpp"
@@ -36,6 +37,7 @@ struct RunSummary {
   double final_pixel_error_px = 0.0;
   double max_pressure_kpa = 0.0;   // largest sPAM set-point the valve controller accepted
   bool calibration_ok = false;
+  std::string calibration_failure;  // the calibrator's refusal (calibrationFailureText), if any
   servo::ImageJacobian calibrated_jacobian = servo::ImageJacobian::Zero();
   std::map<std::string, std::int64_t> messages_per_channel;
   std::map<std::string, std::int64_t> drops_per_channel;
@@ -55,6 +57,8 @@ struct LockstepOptions {
   /// Sec. IV-D: calibrate the image Jacobian at start-up with growth held, then run the
   /// scenario's duration. 0 disables the phase (the servo calibrates inside the scenario).
   double max_calibration_s = 90.0;
+  /// The tracker for coloured-marker targets (lights get the dot tracker).
+  TrackerKind marker_tracker = TrackerKind::kTemplate;
 };
 
 class LockstepSystem {

@@ -6,9 +6,12 @@
 // re-acquired on a later frame. Designations: a pixel designation_t on VINE_DESIGNATION
 // (or designate(), from a click or the config) moves the tracker there; an object
 // designation relabels the current track with its target id. A designation repeating the
-// last one's sequence (a latched repeat) changes nothing.
+// last one's sequence (a latched repeat) changes nothing. kind_per_target picks the tracker
+// by the designated target (dot for a light, template for a coloured marker): a
+// designation of a target whose kind differs from the running tracker's replaces it.
 #include <visp3/core/vpCameraParameters.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -22,6 +25,8 @@ struct TrackerNodeOptions {
   FeatureTrackerOptions tracker;
   int target_id = 0;
   std::optional<Designation> designation;  // from the config (--designate U,V)
+  /// The tracker for a target id (others: tracker.kind); the start uses target_id's.
+  std::map<int, TrackerKind> kind_per_target;
 };
 
 class TrackerNode {
@@ -53,6 +58,7 @@ class TrackerNode {
 
  private:
   void onDesignation(const vine_lcm::designation_t& d);
+  TrackerKind kindFor(int target_id) const;
 
   TrackerNodeOptions options_;
   vpCameraParameters camera_;
