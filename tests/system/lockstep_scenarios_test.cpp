@@ -162,6 +162,7 @@ TEST(LockstepScenario, Fig18ReachesTheTunnelMouthThenPointsAtTheLight) {
   ASSERT_EQ(run.summary.targets.size(), 2u);
   EXPECT_TRUE(run.summary.targets[0].reached);
   ASSERT_FALSE(run.samples.empty());
+  std::cout << "fig18: final true off-axis " << run.samples.back().true_off_axis_deg << " deg\n";
   EXPECT_EQ(run.samples.back().true_target, 1);
   EXPECT_EQ(run.samples.back().target_id, 1);
   EXPECT_LT(run.samples.back().true_off_axis_deg, 2.0);
