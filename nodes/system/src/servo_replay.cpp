@@ -45,7 +45,8 @@ class InputFeeder {
 
   void feed(const vine_lcm::servo_status_t& s) {
     namespace ch = bus::channels;
-    feedKeyed(ch::kFeature, log_.features, s.feature_sequence, s.feature_sequence >= 0, last_feature_);
+    // Features by their frame's utime, not their sequence: a restarted tracker numbers from 1 again.
+    feedKeyed(ch::kFeature, log_.features, s.feature_frame_utime, s.feature_sequence >= 0, last_feature_);
     feedKeyed(ch::kImu, log_.imu, s.imu_sequence, s.imu_sequence >= 0, last_imu_);
     feedKeyed(ch::kPressureState, log_.pressure_states, s.pressure_state_utime, s.pressure_state_utime != 0, last_pressure_);
     feedKeyed(ch::kGrowthState, log_.growth_states, s.growth_state_utime, s.growth_state_utime != 0, last_growth_);
@@ -163,7 +164,7 @@ ServoLog readServoLog(const std::string& path) {
   while (reader.next(e, servoChannel)) {
     ++log.events;
     if (e.channel == ch::kFeature) {
-      index<vine_lcm::image_feature_t>(e, log.features, [](const auto& m) { return m.sequence; }, counters);
+      index<vine_lcm::image_feature_t>(e, log.features, [](const auto& m) { return m.frame_utime; }, counters);
     } else if (e.channel == ch::kImu) {
       index<vine_lcm::imu_t>(e, log.imu, [](const auto& m) { return m.sequence; }, counters);
     } else if (e.channel == ch::kPressureState) {

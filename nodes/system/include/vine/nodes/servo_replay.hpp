@@ -21,7 +21,7 @@ namespace vine::nodes {
 /// The servo-relevant content of a log: raw input messages indexed the way servo_status_t
 /// names them, and the recorded outputs. Malformed messages are dropped and counted.
 struct ServoLog {
-  std::map<std::int64_t, std::vector<std::uint8_t>> features;        // by sequence
+  std::map<std::int64_t, std::vector<std::uint8_t>> features;        // by frame utime (unique across tracker restarts)
   std::map<std::int64_t, std::vector<std::uint8_t>> imu;             // by sequence
   std::map<std::int64_t, std::vector<std::uint8_t>> pressure_states; // by utime
   std::map<std::int64_t, std::vector<std::uint8_t>> growth_states;   // by utime
