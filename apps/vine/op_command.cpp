@@ -1,6 +1,6 @@
 // `vine op`: the operator's commands to a running robot over LCM (--lcm-url, else
 // $LCM_DEFAULT_URL, else LCM's default): designate a target, grow and stop growing, the
-// emergency vent, pause and resume the servo. Each publishes once on its channel
+// emergency vent, pause and resume the servo, steer it by hand. Each publishes once on its channel
 // (docs/channels.md, docs/system.md) and prints what it sent as JSON.
 #include <chrono>
 #include <cmath>
@@ -22,6 +22,8 @@ struct OpOptions {
   double rate_per_s = 0.0;
   double duration_s = 0.0;
   bool reset = false;
+  std::string heading_rate;  // manual: "X,Y"
+  bool manual_off = false;
 };
 
 // Publishes on a fresh LCM instance and reports it; operator tools number by utime.
@@ -77,6 +79,29 @@ void vent(const OpOptions& o) {
   send(o, bus::channels::kEmergencyVent, v, {{"vent", {{"reset", o.reset}}}});
 }
 
+// Manual steering (VINE_MANUAL). The servo counts a heading rate older than its
+// manual_timeout_s (0.5 s) as zero, so a held rate is repeated at 20 Hz for --duration.
+void manual(const OpOptions& o) {
+  if (o.manual_off == !o.heading_rate.empty()) throw InvalidInput("manual: give exactly one of --heading-rate X,Y and --off");
+  if (!std::isfinite(o.duration_s) || o.duration_s < 0.0) throw InvalidInput("manual: --duration must be >= 0 s");
+  vine_lcm::manual_command_t m{};
+  m.enable = !o.manual_off;
+  if (m.enable) {
+    const std::vector<double> xy = parseNumberList(o.heading_rate, "--heading-rate", {"x", "y"}, "a heading rate X,Y [1/s]");
+    m.heading_rate_xy[0] = xy[0];
+    m.heading_rate_xy[1] = xy[1];
+  }
+  const nlohmann::json report = {{"manual", {{"enable", m.enable}, {"heading_rate_xy", m.heading_rate_xy}}}};
+  send(o, bus::channels::kManual, m, report);
+  if (!m.enable || o.duration_s <= 0.0) return;
+  app::installStopSignals();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s);
+  while (!app::stopRequested() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    send(o, bus::channels::kManual, m, report);
+  }
+}
+
 void servoCommand(const OpOptions& o, std::int8_t command, const char* name) {
   vine_lcm::operator_command_t c{};
   c.command = command;
@@ -94,7 +119,7 @@ CLI::App* addOp(CLI::App* op, const std::shared_ptr<OpOptions>& o, const std::st
 void addOperatorCommands(CLI::App& app) {
   auto o = std::make_shared<OpOptions>();
   CLI::App* op = app.add_subcommand("op", "Operator commands to a running robot over LCM (designate, grow, stop, vent, "
-                                          "pause, resume, next, recalibrate)");
+                                          "pause, resume, next, recalibrate, manual)");
   op->require_subcommand(1);
   CLI::App* d = addOp(op, o, "designate", "Designate the target: a pixel in the tip camera or a tracked object id (VINE_DESIGNATION)");
   CLI::Option* pixel = d->add_option("--pixel", o->pixel, "Fisheye pixel U,V");
@@ -109,6 +134,12 @@ void addOperatorCommands(CLI::App& app) {
                                      "vented until --reset");
   v->add_flag("--reset", o->reset, "Leave the emergency state (the watchdog then waits for commands)");
   v->callback([o] { vent(*o); });
+  CLI::App* m = addOp(op, o, "manual", "Servo: steer by hand (VINE_MANUAL): a heading rate in the image, or --off to "
+                                      "hand back to the servo");
+  m->add_option("--heading-rate", o->heading_rate, "Desired feature velocity X,Y [normalised units/s]");
+  m->add_flag("--off", o->manual_off, "Leave manual mode");
+  m->add_option("--duration", o->duration_s, "Hold the rate this long, repeated at 20 Hz (0: one message)")->capture_default_str();
+  m->callback([o] { manual(*o); });
   using C = vine_lcm::operator_command_t;
   addOp(op, o, "pause", "Servo: hold the current set-point (VINE_OPERATOR)")->callback([o] { servoCommand(*o, C::COMMAND_HOLD, "pause"); });
   addOp(op, o, "resume", "Servo: resume servoing (VINE_OPERATOR)")->callback([o] { servoCommand(*o, C::COMMAND_RESUME, "resume"); });

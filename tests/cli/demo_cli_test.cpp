@@ -2,6 +2,8 @@
 // one message naming the file and key (or option), nothing started, nothing written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "support/run_command.hpp"
 
 namespace vine {
@@ -47,6 +49,9 @@ TEST(CliOp, BadInputNamesTheOption) {
   expectBadInput(vine("op designate --lcm-url memq://"), "exactly one of --pixel");
   expectBadInput(vine("op designate --pixel 1 --lcm-url memq://"), "--pixel: expected a pixel U,V");
   expectBadInput(vine("op designate --pixel 1,2 --target-id 3 --lcm-url memq://"), "excludes");
+  expectBadInput(vine("op manual --lcm-url memq://"), "exactly one of --heading-rate");
+  expectBadInput(vine("op manual --heading-rate 0.1 --lcm-url memq://"), "--heading-rate: expected a heading rate X,Y");
+  expectBadInput(vine("op manual --heading-rate 0.1,0 --duration -2 --lcm-url memq://"), "--duration must be >= 0");
 }
 
 TEST(CliOp, PublishesAndReportsWhatItSent) {
@@ -54,6 +59,11 @@ TEST(CliOp, PublishesAndReportsWhatItSent) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.out.find("\"channel\":\"VINE_EMERGENCY_VENT\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"reset\":false"), std::string::npos) << r.out;
+  const CommandResult m = vine("op manual --heading-rate 0.05,-0.02 --duration 0.2 --lcm-url memq://");
+  ASSERT_EQ(m.exit_status, 0) << m.err;
+  EXPECT_NE(m.out.find("\"channel\":\"VINE_MANUAL\""), std::string::npos) << m.out;
+  EXPECT_NE(m.out.find("\"heading_rate_xy\":[0.05,-0.02]"), std::string::npos) << m.out;
+  EXPECT_GE(std::count(m.out.begin(), m.out.end(), '\n'), 3) << "repeated while held: " << m.out;
 }
 
 }  // namespace
