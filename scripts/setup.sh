@@ -23,7 +23,8 @@ if ((${#missing[@]})); then
 fi
 
 LCM_VERSION=1.5.3
-if ! .venv/bin/python -c "import lcm, sys; sys.exit(0 if lcm.__version__ == '$LCM_VERSION' else 1)" 2>/dev/null; then
+# The installed distribution's version (the lcm module itself has no __version__).
+if ! .venv/bin/python -c "import lcm, sys, importlib.metadata as m; sys.exit(0 if m.version('lcm') == '$LCM_VERSION' else 1)" 2>/dev/null; then
   echo "setup: installing LCM $LCM_VERSION into .venv"
   python3 -m venv .venv
   .venv/bin/pip install -q "lcm==$LCM_VERSION"
