@@ -19,6 +19,7 @@
 #include <random>
 
 #include "node_rigs.hpp"
+#include "support/camera_frames.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
@@ -473,15 +474,7 @@ class TrackerUnderTest final : public NodeUnderTest {
   void tick(int k, const std::function<void()>& inject) override {
     cv::Mat image(240, 320, CV_8UC3, cv::Scalar(40, 50, 60));
     cv::circle(image, light(k), 4, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
-    vine_lcm::camera_image_t m{};
-    m.utime = 33333 * k;
-    m.sequence = k;
-    m.width = 320;
-    m.height = 240;
-    m.channels = 3;
-    m.data_size = 320 * 240 * 3;
-    m.data.assign(image.data, image.data + m.data_size);
-    bus::publish(bus_, bus::channels::kCamera, m);
+    bus::publish(bus_, bus::channels::kCamera, testing::bgrCameraImage(image, 33333 * k, k));
     inject();
     bus_.dispatch(0);
     node_.step(33333 * k + 5000);

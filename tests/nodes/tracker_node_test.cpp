@@ -6,6 +6,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "support/camera_frames.hpp"
 #include "vine/nodes/tracker_node.hpp"
 
 namespace vine::nodes {
@@ -21,14 +22,7 @@ vine_lcm::camera_image_t frameWithLight(std::int64_t utime, double u, double v, 
   cv::Mat image(480, 640, CV_8UC3, cv::Scalar(40, 50, 60));
   cv::rectangle(image, {50, 300}, {200, 420}, cv::Scalar(120, 120, 120), cv::FILLED);  // a dim wall
   if (light_on) cv::circle(image, cv::Point2d(u, v), 6, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
-  vine_lcm::camera_image_t m{};
-  m.utime = utime;
-  m.width = 640;
-  m.height = 480;
-  m.channels = 3;
-  m.data_size = 640 * 480 * 3;
-  m.data.assign(image.data, image.data + m.data_size);
-  return m;
+  return testing::bgrCameraImage(image, utime);
 }
 
 struct TrackerRig {
