@@ -7,6 +7,7 @@
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/lockstep_system.hpp"
+#include "vine/nodes/recorded_run.hpp"
 
 namespace vine {
 namespace {
@@ -58,6 +59,15 @@ TEST(LockstepLostTarget, ServoHoldsWhileTheTargetIsHiddenAndReachesItAfterwards)
   ASSERT_EQ(summary.targets.size(), 1u);
   EXPECT_TRUE(summary.targets[0].reached) << "closest approach " << summary.targets[0].closest_approach_m << " m";
   EXPECT_GT(summary.targets[0].time_s, hidden.to_s);
+
+  // The summary `vine demo` makes from a multi-process run's log agrees with the lockstep one
+  // (scenario times from the calibration result; truth sampled at 30 Hz).
+  const nodes::RunSummary from_log = nodes::summarizeRecording(system.recorded(), scenario);
+  ASSERT_EQ(from_log.targets.size(), 1u);
+  EXPECT_TRUE(from_log.targets[0].reached);
+  EXPECT_NEAR(from_log.targets[0].time_s, summary.targets[0].time_s, 0.05);
+  EXPECT_NEAR(from_log.calibration_s, summary.calibration_s, 0.05);
+  EXPECT_TRUE(from_log.calibration_ok);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ namespace ch = bus::channels;
 struct Accumulator {
   explicit Accumulator(const sim::Scenario& s) : scenario(s) {
     for (const sim::TargetSpec& t : s.targets) summary.targets.push_back({t.name});
+    reached_us.assign(s.targets.size(), -1);
   }
 
   void truth(const vine_lcm::sim_truth_t& m) {
@@ -27,7 +28,7 @@ struct Accumulator {
       t.closest_approach_m = std::min(t.closest_approach_m, distance_m);
       if (!t.reached && distance_m <= scenario.targets[i].reach_radius_m) {
         t.reached = true;
-        t.time_s = (m.utime - first_truth_us) * 1e-6;
+        reached_us[i] = m.utime;  // time_s in finish(): scenario time, as LockstepSystem's
       }
     }
   }
@@ -66,6 +67,11 @@ struct Accumulator {
 
   RunSummary finish() {
     if (calibration_us > 0 && first_truth_us >= 0) summary.calibration_s = (calibration_us - first_truth_us) * 1e-6;
+    // The scenario's clock starts when the simulator is released by the calibration result.
+    const std::int64_t scenario_start_us = calibration_us > 0 ? calibration_us : first_truth_us;
+    for (std::size_t i = 0; i < summary.targets.size(); ++i) {
+      if (reached_us[i] >= 0) summary.targets[i].time_s = (reached_us[i] - scenario_start_us) * 1e-6;
+    }
     if (first_truth_us >= 0) summary.simulated_s = (last_truth_us - first_truth_us) * 1e-6;
     summary.drops_per_channel["log"] = counters.dropped();
     return summary;
@@ -74,6 +80,7 @@ struct Accumulator {
   const sim::Scenario& scenario;
   RunSummary summary;
   bus::ChannelCounters counters;
+  std::vector<std::int64_t> reached_us;  // per target, -1: not reached
   std::int64_t first_truth_us = -1, last_truth_us = -1, calibration_us = -1;
 };
 

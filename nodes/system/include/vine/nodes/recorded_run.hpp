@@ -15,7 +15,8 @@ namespace vine::nodes {
 std::vector<RecordedMessage> readLcmLog(const std::string& path, const std::set<std::string>& skip = {});
 
 /// Targets from VINE_SIM_TRUTH (the tip within the target's reach_radius_m, Base frame; times
-/// from the first truth message, the simulator's start), final errors from the last
+/// in scenario time, from the calibration result that releases the simulator, as
+/// LockstepSystem's; without one, from the first truth message), final errors from the last
 /// VINE_SERVO_STATUS, the largest accepted sPAM set-point from VINE_PRESSURE_STATE, the
 /// calibration from VINE_JACOBIAN_CALIBRATION, messages per channel, and drops per process
 /// from each process's last VINE_HEALTH. Undecodable messages are counted as drops of "log".
