@@ -54,6 +54,12 @@ int main(int argc, char** argv) {
                                 "video:FILE, images:PATTERN");
   cli.add_option("--rate", rate_hz, "Periodic step rate [Hz] (a feature steps the servo at once; periodic steps keep the command stream alive)")->capture_default_str();
   cli.add_option("--record-commands", record_path, "Write the commands sent to this CSV at exit");
+  std::string calibration_path;
+  bool recalibrate = false;
+  cli.add_option("--calibration-file", calibration_path,
+                 "Persist the start-up calibration here (YAML, written when one finishes) and, at start, resume "
+                 "with the one already there (a restarted servo does not recalibrate)");
+  cli.add_flag("--recalibrate", recalibrate, "--calibration-file: ignore the file there and calibrate (then overwrite it)");
   int realtime_priority = 0;
   cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
       ->capture_default_str()->check(CLI::Range(0, 99));
@@ -62,6 +68,8 @@ int main(int argc, char** argv) {
     const vine::RobotParameters robot = vine::io::loadRobotYaml(robot_path);
     vine::nodes::ServoNodeOptions options;
     options.servo = vine::io::loadServoYaml(servo_path, robot);
+    options.calibration_path = calibration_path;
+    options.recalibrate = recalibrate;
     std::cout << vine::io::servoYamlText(options.servo);
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
@@ -74,6 +82,7 @@ int main(int argc, char** argv) {
     if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
     options.subscribe_features = !own_tracker;
     vine::nodes::ServoNode node(options, robot, k, bus);
+    if (node.resumedCalibration()) std::cout << "calibration: resumed from " << calibration_path << std::endl;
     if (own_tracker) {  // the command line chose the target: it is the first waypoint
       vine::servo::Waypoint w;
       w.target_id = tracking.target_id;

@@ -24,8 +24,23 @@ int main(int argc, char** argv) {
         bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdScenario(false); });
     vine::app::LoopOptions loop;
     loop.rate_hz = 1000.0;
-    loop.health = {"vine-sim", [&] { return node.inputsDropped(); },
-                   [&] { return std::string(node.scenarioHeld() ? "scenario held" : "running"); }};
-    vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
+    loop.health = {"vine-sim", [&] { return node.inputsDropped(); }, [&] {
+                     if (node.scenarioHeld()) return std::string("scenario held");
+                     if (node.boardWatchdogTripped()) return std::string("board watchdog: vented");
+                     return std::string(node.growthStopped() ? "growth stopped" : "running");
+                   }};
+    bool was_stopped = false, was_tripped = false;
+    vine::app::runLoop(bus, loop, [&](std::int64_t now) {
+      node.step(now);
+      if (node.growthStopped() != was_stopped) {  // the operator is told, and resumes once aligned
+        was_stopped = node.growthStopped();
+        std::cout << "vine-sim: " << (was_stopped ? "growth stopped (VINE_GROWTH_CMD rate 0); the scenario resumes it once the servo is aligned again"
+                                                  : "growth resumed (servo aligned again)") << std::endl;
+      }
+      if (node.boardWatchdogTripped() != was_tripped) {
+        was_tripped = node.boardWatchdogTripped();
+        std::cout << "vine-sim: valve board watchdog " << (was_tripped ? "tripped (no valve outputs): fills closed, sPAM vents open" : "cleared") << std::endl;
+      }
+    });
   });
 }

@@ -21,14 +21,16 @@ struct OpOptions {
   int target_id = -1;
   double rate_per_s = 0.0;
   double duration_s = 0.0;
+  double when_aligned_s = 0.0;  // grow: wait up to this long for the servo to be aligned (0: do not wait)
   bool reset = false;
   std::string heading_rate;  // manual: "X,Y"
   bool manual_off = false;
 };
 
-// Publishes on a fresh LCM instance and reports it; operator tools number by utime.
+// Publishes on a fresh LCM instance and reports it; operator tools number by utime. Returns
+// the sequence sent.
 template <typename T>
-void send(const OpOptions& o, const char* channel, T message, nlohmann::json report) {
+std::int64_t send(const OpOptions& o, const char* channel, T message, nlohmann::json report) {
   message.utime = app::wallClockUtime();
   message.sequence = message.utime;
   bus::LcmBus bus(bus::resolveLcmUrl(o.lcm_url));
@@ -36,6 +38,7 @@ void send(const OpOptions& o, const char* channel, T message, nlohmann::json rep
   report["channel"] = channel;
   report["utime"] = message.utime;
   printJson(report);
+  return message.sequence;
 }
 
 void designate(const OpOptions& o) {
@@ -54,23 +57,60 @@ void designate(const OpOptions& o) {
   }
 }
 
-void growAt(const OpOptions& o, double rate_per_s) {
+std::int64_t growAt(const OpOptions& o, double rate_per_s) {
   vine_lcm::growth_command_t g{};
   g.rate_per_s = rate_per_s;
-  send(o, bus::channels::kGrowthCommand, g, {{"grow", {{"rate_per_s", rate_per_s}}}});
+  return send(o, bus::channels::kGrowthCommand, g, {{"grow", {{"rate_per_s", rate_per_s}}}});
+}
+
+// Resuming growth after a stop (a watchdog vent, the servo's loss of its target): only once
+// the servo is aligned again. Waits up to `wait_s` for a VINE_SERVO_STATUS in STATE_ALIGNED,
+// printing the states seen; false if none came.
+bool waitUntilAligned(const OpOptions& o, double wait_s) {
+  bus::LcmBus bus(bus::resolveLcmUrl(o.lcm_url));
+  std::int8_t last_state = -1;
+  bool aligned = false;
+  bus::Subscription<vine_lcm::servo_status_t> status(bus, bus::channels::kServoStatus, [&](const vine_lcm::servo_status_t& m) {
+    if (m.state != last_state) std::cerr << "vine op grow: servo state " << static_cast<int>(m.state) << std::endl;
+    last_state = m.state;
+    aligned |= m.state == vine_lcm::servo_status_t::STATE_ALIGNED;
+  });
+  app::installStopSignals();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  while (!aligned && !app::stopRequested() && std::chrono::steady_clock::now() < end) bus.dispatchMicros(20'000);
+  return aligned;
+}
+
+// While growing for --duration: a stop from anyone else (the valves' watchdog, the servo) is
+// reported, and ends the wait (growth has stopped; resume with --when-aligned).
+bool growFor(const OpOptions& o, std::int64_t own_sequence) {
+  bus::LcmBus bus(bus::resolveLcmUrl(o.lcm_url));
+  bool stopped = false;
+  bus::Subscription<vine_lcm::growth_command_t> stops(bus, bus::channels::kGrowthCommand, [&](const vine_lcm::growth_command_t& m) {
+    if (m.rate_per_s != 0.0 || m.sequence == own_sequence) return;
+    std::cerr << "vine op grow: growth stopped by another sender (VINE_GROWTH_CMD rate 0, utime " << m.utime
+              << "); resume with `vine op grow --when-aligned S`" << std::endl;
+    stopped = true;
+  });
+  app::installStopSignals();  // Ctrl-C ends the growth early, and still stops it
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s);
+  while (!stopped && !app::stopRequested() && std::chrono::steady_clock::now() < end) bus.dispatchMicros(5'000);
+  return !stopped;
 }
 
 void grow(const OpOptions& o) {
   if (!std::isfinite(o.rate_per_s) || o.rate_per_s < 0.0) throw InvalidInput("grow: --rate must be >= 0 (alpha per second)");
   if (!std::isfinite(o.duration_s) || o.duration_s < 0.0) throw InvalidInput("grow: --duration must be >= 0 s");
-  growAt(o, o.rate_per_s);
-  if (o.duration_s <= 0.0) return;
-  app::installStopSignals();  // Ctrl-C ends the growth early, and still stops it
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s);
-  while (!app::stopRequested() && std::chrono::steady_clock::now() < end) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (!std::isfinite(o.when_aligned_s) || o.when_aligned_s < 0.0) throw InvalidInput("grow: --when-aligned must be >= 0 s");
+  if (o.when_aligned_s > 0.0 && !waitUntilAligned(o, o.when_aligned_s)) {
+    std::cerr << "vine op grow: the servo was not aligned within " << o.when_aligned_s << " s: growth not resumed" << std::endl;
+    throw CheckFailed();
   }
+  const std::int64_t sequence = growAt(o, o.rate_per_s);
+  if (o.duration_s <= 0.0) return;
+  const bool completed = growFor(o, sequence);
   growAt(o, 0.0);
+  if (!completed) throw CheckFailed();
 }
 
 void vent(const OpOptions& o) {
@@ -127,7 +167,11 @@ void addOperatorCommands(CLI::App& app) {
   d->callback([o] { designate(*o); });
   CLI::App* g = addOp(op, o, "grow", "Grow at a rate (VINE_GROWTH_CMD); with --duration, stop after that long");
   g->add_option("--rate", o->rate_per_s, "d alpha / dt [1/s] (>= 0)")->required();
-  g->add_option("--duration", o->duration_s, "Stop growing after this many seconds (0: keep growing)")->capture_default_str();
+  g->add_option("--duration", o->duration_s, "Stop growing after this many seconds (0: keep growing); a stop by "
+                                             "anyone else meanwhile is reported (exit 1)")->capture_default_str();
+  g->add_option("--when-aligned", o->when_aligned_s, "Resuming after a stop: first wait up to this many seconds for the "
+                                                    "servo to be aligned (VINE_SERVO_STATUS), else exit 1 and send nothing")
+      ->capture_default_str();
   g->callback([o] { grow(*o); });
   addOp(op, o, "stop", "Stop growing (a zero growth rate on VINE_GROWTH_CMD)")->callback([o] { growAt(*o, 0.0); });
   CLI::App* v = addOp(op, o, "vent", "Emergency vent (VINE_EMERGENCY_VENT): the valve controller vents at once and stays "

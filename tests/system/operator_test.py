@@ -3,7 +3,9 @@
 running vine-valves: `vent` vents at once (the next valve outputs open every sPAM vent valve,
 the state says EMERGENCY) and `vent --reset` leaves it; `grow --rate R --duration S` sends R
 then a stop S later, `stop` a zero rate; `designate` a target id or a pixel; `pause` and
-`resume` reach VINE_OPERATOR. Bad input exits 2 and sends nothing.
+`resume` reach VINE_OPERATOR; `grow --when-aligned S` resumes growth only once the servo says
+it is aligned (exit 1, nothing sent, when it does not within S). Bad input exits 2 and sends
+nothing.
 Usage: operator_test.py BUILD_DIR SOURCE_DIR"""
 import json
 import os
@@ -71,6 +73,32 @@ def inner(build_dir, source_dir):
         op("stop")
         pump(0.2)
         assert got["growth"][-1][1].rate_per_s == 0.0
+
+        # Resuming after a stop: not before the servo is aligned again.
+        got["growth"].clear()
+        err = op("grow", "--rate", "0.02", "--when-aligned", "0.5", expect=1)
+        assert "not aligned within 0.5 s" in err, err
+        pump(0.2)
+        assert not got["growth"], "sent without an aligned servo"
+        servo_status_t = __import__("vine_lcm", fromlist=["servo_status_t"]).servo_status_t
+
+        def fake_servo(state, seconds):
+            end = time.time() + seconds
+            while time.time() < end:
+                s = servo_status_t()
+                s.utime, s.state = int(time.time() * 1e6), state
+                lc.publish("VINE_SERVO_STATUS", s.encode())
+                time.sleep(0.02)
+        import threading
+        servo = threading.Thread(target=lambda: (fake_servo(servo_status_t.STATE_SERVOING, 0.5),
+                                                 fake_servo(servo_status_t.STATE_ALIGNED, 1.5)))
+        servo.start()
+        started = time.time()
+        sent = op("grow", "--rate", "0.03", "--when-aligned", "5")
+        servo.join()
+        assert sent["grow"]["rate_per_s"] == 0.03 and sent["utime"] * 1e-6 > started + 0.45, (sent, started)
+        pump(0.2)
+        assert [m.rate_per_s for _, m in got["growth"]] == [0.03], got["growth"]
 
         op("designate", "--target-id", "1")
         op("designate", "--pixel", "320.5,240")

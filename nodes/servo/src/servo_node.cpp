@@ -1,8 +1,11 @@
 #include "vine/nodes/servo_node.hpp"
 
 #include <cmath>
+#include <filesystem>
+#include <iostream>
 
 #include "vine/demand.hpp"
+#include "vine/io/jacobian_calibration_file.hpp"
 
 namespace vine::nodes {
 namespace {
@@ -87,6 +90,27 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
   if (options_.subscribe_features) {
     features_.emplace(bus, bus::channels::kFeature, [this](const vine_lcm::image_feature_t& f) { feedFeature(f); });
   }
+  loadPersistedCalibration();
+}
+
+void ServoNode::loadPersistedCalibration() {
+  if (options_.calibration_path.empty() || options_.recalibrate) return;
+  if (!std::filesystem::exists(options_.calibration_path)) return;  // the first start: calibrate
+  const servo::CalibratedJacobian calibration = io::loadCalibratedJacobian(options_.calibration_path);
+  controller_.useCalibration(calibration);
+  persisted_utime_ = calibration.utime_us;
+  resumed_calibration_ = true;
+}
+
+void ServoNode::persistCalibration() {
+  const std::optional<servo::CalibratedJacobian>& calibration = controller_.calibration();
+  if (options_.calibration_path.empty() || !calibration || persisted_utime_ == calibration->utime_us) return;
+  persisted_utime_ = calibration->utime_us;
+  try {
+    io::writeJacobianCalibration(servo::toRecord(*calibration), options_.calibration_path);
+  } catch (const std::exception& e) {  // the run goes on; a restart would recalibrate
+    std::cerr << "vine-servo: warning: calibration not persisted: " << e.what() << std::endl;
+  }
 }
 
 void ServoNode::feedFeature(const vine_lcm::image_feature_t& f) {
@@ -129,6 +153,7 @@ void ServoNode::step(std::int64_t now_us) {
   inputs_.command = pending_command_;
   pending_command_ = servo::OperatorCommand::kNone;
   controller_.step(now_us, inputs_);
+  persistCalibration();
   publishOutputs(now_us);
   stopGrowthOnLoss(now_us);
 }

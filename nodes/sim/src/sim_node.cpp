@@ -20,16 +20,49 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
                 for (int i = 0; i < 3; ++i) out.spam[i] = m.spam_valve[i];
                 out.main_tube = m.main_tube_valve;
                 simulator_.setValveOutputs(out);
+                valve_output_received_ = true;
               }),
-      growth_(bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& m) {
-        growth_override_per_s_ = std::max(0.0, m.rate_per_s);
-      }) {}
+      growth_(bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& m) { onGrowthCommand(m); }),
+      servo_status_(bus, bus::channels::kServoStatus, [this](const vine_lcm::servo_status_t& m) { onServoStatus(m); }) {}
+
+void SimNode::onGrowthCommand(const vine_lcm::growth_command_t& m) {
+  if (m.rate_per_s > 0.0) {
+    growth_override_per_s_ = m.rate_per_s;
+    growth_stopped_ = false;
+    return;
+  }
+  if (!growth_stopped_) ++growth_stops_;
+  growth_stopped_ = true;  // lifted when the servo next enters Aligned (not by being aligned already)
+}
+
+void SimNode::onServoStatus(const vine_lcm::servo_status_t& m) {
+  const bool aligned = m.state == vine_lcm::servo_status_t::STATE_ALIGNED;
+  if (growth_stopped_ && aligned && !servo_was_aligned_) {
+    growth_stopped_ = false;  // the operator resumes: the servo is aligned again
+    ++growth_resumes_;
+  }
+  servo_was_aligned_ = aligned;
+}
+
+void SimNode::boardWatchdog(std::int64_t now_us) {
+  if (valve_output_received_) {
+    valve_output_received_ = false;
+    last_valve_output_us_ = now_us;
+    board_watchdog_tripped_ = false;
+  }
+  if (options_.board_watchdog_ms <= 0.0 || last_valve_output_us_ < 0 || board_watchdog_tripped_) return;
+  if ((now_us - last_valve_output_us_) * 1e-3 > options_.board_watchdog_ms) {
+    board_watchdog_tripped_ = true;  // fills closed, sPAM vents open, main tube closed
+    simulator_.setValveOutputs(sim::ValveOutputs{{-1.0, -1.0, -1.0}, 0.0});
+  }
+}
 
 void SimNode::step(std::int64_t now_us) {
   if (start_us_ < 0) start_us_ = now_us;
+  boardWatchdog(now_us);
   if (!hold_scenario_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
-  if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);  // a stop wins
-  if (hold_scenario_) simulator_.setGrowthRate(0.0);
+  if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);
+  if (hold_scenario_ || growth_stopped_) simulator_.setGrowthRate(0.0);  // a stop wins
   simulator_.advanceTo(now_us - start_us_);
   publishSensors(now_us);
   publishImu();

@@ -12,7 +12,13 @@
 // A designation of another target than the current one also switches to the next waypoint at
 // once (the operator's "go there now"). With servo.stop_growth_on_loss, entering TargetLost
 // also publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth).
+// Recovery (a restarted servo): with calibration_path set, every new start-up calibration is
+// written there (atomically), and at construction a file already there is loaded, checked
+// (io::loadCalibratedJacobian: names file, line and key; vine::InvalidInput) and used, so the
+// servo resumes servoing without the strokes; recalibrate ignores the file (and overwrites it
+// once the new calibration is done).
 #include <optional>
+#include <string>
 
 #include "vine/bus/typed_channel.hpp"
 #include "vine/servo/servo_controller.hpp"
@@ -23,6 +29,8 @@ struct ServoNodeOptions {
   servo::ServoOptions servo;
   double main_tube_kpa = 10.0;  // within the robot's main-tube band
   bool subscribe_features = true;
+  std::string calibration_path = "";  // empty: not persisted
+  bool recalibrate = false;      // ignore a persisted calibration
   void validate(const RobotParameters& robot) const;
 };
 
@@ -44,9 +52,13 @@ class ServoNode {
   std::int64_t inputsDropped() const;
   /// A feature arrived since the last step (the process steps at once: event-driven).
   bool featurePending() const { return feature_pending_; }
+  /// The calibration came from calibration_path (not from strokes in this process).
+  bool resumedCalibration() const { return resumed_calibration_; }
 
  private:
   void publishOutputs(std::int64_t now_us);
+  void loadPersistedCalibration();
+  void persistCalibration();
   void stopGrowthOnLoss(std::int64_t now_us);
   void addWaypoint(const vine_lcm::designation_t& d);
 
@@ -64,6 +76,8 @@ class ServoNode {
   bool feature_pending_ = false;
   bool target_was_lost_ = false;
   std::int64_t growth_stop_sequence_ = 0;
+  bool resumed_calibration_ = false;
+  std::optional<std::int64_t> persisted_utime_;  // of the calibration on disk
   std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;

@@ -5,6 +5,16 @@
 // operator's designations (VINE_DESIGNATION: KIND_PIXEL at the target's pixel when the camera
 // shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
 // included (DESIGN.md section 4).
+//
+// The valve board's own watchdog (docs/valve_board_protocol.md): once valve outputs have
+// arrived, none for board_watchdog_ms closes every fill valve and opens every sPAM vent (the
+// main tube's valves close), as the board does when its host stops.
+//
+// Growth stops (a rate 0 on VINE_GROWTH_CMD: the valves' watchdog vent, the servo on target
+// loss, `vine op stop`) are not latched for ever: the scenario's operator is told (the stop
+// itself) and resumes its growth schedule once the servo is aligned again (VINE_SERVO_STATUS
+// enters STATE_ALIGNED after the stop). A growth command with a rate > 0 (`vine op grow`)
+// sets that rate instead of the scenario's and also lifts a stop.
 #include <memory>
 #include <optional>
 
@@ -22,6 +32,7 @@ struct SimNodeOptions {
   double designation_rate_hz = 1.0;  // the current designation again (same sequence): late starters get it
   bool publish_frames = true;
   bool grey_frames = false;  // one byte per pixel: a third of the bandwidth (multicast)
+  double board_watchdog_ms = 100.0;  // the valve board's own watchdog (0: none)
 };
 
 class SimNode {
@@ -36,9 +47,17 @@ class SimNode {
   /// act (no growth, no target switches, the first target designated); on release the
   /// scenario's clock starts, so its times (growth start_s, switch_at_s) count from then.
   void holdScenario(bool hold);
-  /// Messages on VINE_VALVE_OUTPUT and VINE_GROWTH_CMD dropped (malformed or invalid).
-  std::int64_t inputsDropped() const { return valves_.counters().dropped() + growth_.counters().dropped(); }
+  /// Messages on VINE_VALVE_OUTPUT, VINE_GROWTH_CMD and VINE_SERVO_STATUS dropped (malformed or invalid).
+  std::int64_t inputsDropped() const {
+    return valves_.counters().dropped() + growth_.counters().dropped() + servo_status_.counters().dropped();
+  }
   bool scenarioHeld() const { return hold_scenario_; }
+  /// A growth stop is in force (until the servo is aligned again or a rate > 0 arrives).
+  bool growthStopped() const { return growth_stopped_; }
+  /// The valve board's watchdog has opened the vents (no valve outputs for board_watchdog_ms).
+  bool boardWatchdogTripped() const { return board_watchdog_tripped_; }
+  std::int64_t growthStops() const { return growth_stops_; }
+  std::int64_t growthResumes() const { return growth_resumes_; }
 
  private:
   void publishSensors(std::int64_t now_us);
@@ -46,6 +65,9 @@ class SimNode {
   void publishFrame(std::int64_t now_us);
   void publishTruth(std::int64_t now_us);
   void publishDesignation(std::int64_t now_us);
+  void onGrowthCommand(const vine_lcm::growth_command_t& m);
+  void onServoStatus(const vine_lcm::servo_status_t& m);
+  void boardWatchdog(std::int64_t now_us);
 
   SimNodeOptions options_;
   sim::Scenario scenario_;
@@ -58,13 +80,20 @@ class SimNode {
   std::int64_t last_designated_ = -2;
   std::int64_t designation_sequence_ = 0;
   std::int64_t start_us_ = -1;
-  std::optional<double> growth_override_per_s_;  // from VINE_GROWTH_CMD (a stop latches)
+  std::optional<double> growth_override_per_s_;  // a rate > 0 from VINE_GROWTH_CMD
+  bool growth_stopped_ = false;                  // a rate 0 from VINE_GROWTH_CMD, until aligned
+  bool servo_was_aligned_ = false;
+  std::int64_t growth_stops_ = 0, growth_resumes_ = 0;
+  bool valve_output_received_ = false;           // since the last step
+  std::int64_t last_valve_output_us_ = -1;
+  bool board_watchdog_tripped_ = false;
   bool hold_scenario_ = false;
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;
   vine_lcm::camera_image_t image_message_;
   bus::Subscription<vine_lcm::valve_output_t> valves_;
   bus::Subscription<vine_lcm::growth_command_t> growth_;
+  bus::Subscription<vine_lcm::servo_status_t> servo_status_;
 };
 
 }  // namespace vine::nodes
