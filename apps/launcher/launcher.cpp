@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "vine/app/process_loop.hpp"
+#include "vine/bus/lcm_log.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/strict_yaml.hpp"
 
@@ -104,6 +105,26 @@ void stopProcess(ProcessRecord& p, int signal_number, double timeout_s) {
   waitpid(p.pid, &status, 0);
   p.running = false;
   p.last_exit_status = exitStatusOf(status);
+}
+
+// The log ends on a whole event: lcm-logger closes it cleanly on SIGINT, but one stopped by
+// SIGKILL (or by a full disk) leaves its last event cut; that tail is cut off here, so every
+// reader (LCM's, vine replay, vine plot) gets whole events only. Corruption inside the log is
+// left as it is (the readers refuse it).
+void endLogOnWholeEvent(const std::string& path, std::ostream& report) {
+  std::uint64_t cut_at = 0;
+  std::string what;
+  {
+    bus::LcmLogReader reader(path);
+    bus::LogEvent event;
+    while (reader.next(event, [](const std::string&) { return false; })) {
+    }
+    if (!reader.defect() || !reader.defect()->truncated_tail) return;
+    cut_at = reader.defect()->offset;
+    what = reader.defect()->what;
+  }
+  std::filesystem::resize_file(path, cut_at);
+  report << "vine-launch: " << path << ": removed a cut last event at byte " << cut_at << " (" << what << ")" << std::endl;
 }
 
 }  // namespace
@@ -226,6 +247,12 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
   if (logger.running) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));  // last messages in flight
     stopProcess(logger, SIGINT, config.stop_timeout_s);
+    if (logger.last_exit_status != 0) {
+      *config.report << "vine-launch: lcm-logger exited with " << logger.last_exit_status << std::endl;
+    }
+  }
+  if (!result.log_path.empty() && std::filesystem::exists(result.log_path)) {
+    endLogOnWholeEvent(result.log_path, *config.report);
   }
   return result;
 }

@@ -2,7 +2,8 @@
 // The launcher: starts a set of processes from config/launch/*.yaml, restarts a crashed one
 // by policy, records every channel with LCM's own lcm-logger into the run's folder, forwards
 // SIGINT/SIGTERM and stops everything cleanly (SIGTERM, then SIGKILL after stop_timeout_s;
-// the logger last, with SIGINT, so the log is closed and complete).
+// the logger last, with SIGINT, so the log is closed and complete; should the logger have
+// left its last event cut, that tail is removed, so the log always ends on a whole event).
 #include <sys/types.h>
 
 #include <cstdint>

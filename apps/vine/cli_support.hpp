@@ -52,8 +52,10 @@ struct CheckFailed {};
 /// Thrown by a command that has printed its bad-input message itself (exit status 2).
 struct BadInputReported {};
 
-/// After reading a log: nothing if it had no defect; else one line on stderr naming the file
-/// and the byte offset, then BadInputReported (exit 2), or with `accept` only a warning.
+/// After reading a log: nothing if it had no defect; a truncated last event (the writer stopped
+/// mid-event) is a warning; any other defect (corruption inside the file) is one line on stderr
+/// naming the file and the byte offset, then BadInputReported (exit 2), or with `accept` only a
+/// warning.
 void reportLogDefect(const std::string& command, const std::string& path, const std::optional<bus::LogDefect>& defect,
                      std::int64_t events_before, bool accept);
 

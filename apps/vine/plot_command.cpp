@@ -150,7 +150,8 @@ void addPlotCommands(CLI::App& app) {
   plot->add_option("--csv", o->csv_channel, "Export this channel as CSV (every field a column) instead of plotting");
   plot->add_option("--output", o->output_path, "CSV file (with --csv)");
   plot->add_flag("--accept-truncated", o->accept_truncated,
-                 "A truncated or corrupt log: use the events before the defect (warning, not exit 2)");
+                 "A log corrupt inside: use the events before the defect (warning, not exit 2). A truncated last event "
+                 "(the logger stopped mid-event) is always only a warning");
   plot->callback([o] { runPlot(*o); });
 }
 

@@ -106,7 +106,7 @@ void runReplay(const ReplayOptions& o) {
                                     : nlohmann::json(nullptr);
   }
   if (log.defect) json["defect"] = {{"offset", log.defect->offset}, {"what", log.defect->what}};
-  const bool refuse = log.defect && !o.accept_truncated;
+  const bool refuse = log.defect && !log.defect->truncated_tail && !o.accept_truncated;
   if (!refuse) writeOutput(replay, o.output_path);
   printJson(json);
   reportLogDefect("vine replay", o.log_path, log.defect, log.events, o.accept_truncated);
@@ -133,7 +133,8 @@ void addReplayCommands(CLI::App& app) {
       ->capture_default_str()
       ->needs("--compare");
   replay->add_flag("--accept-truncated", o->accept_truncated,
-                   "A truncated or corrupt log: use the events before the defect (warning, not exit 2)");
+                   "A log corrupt inside: use the events before the defect (warning, not exit 2). A truncated last event "
+                   "(the logger stopped mid-event) is always only a warning");
   replay->callback([o] { runReplay(*o); });
 }
 

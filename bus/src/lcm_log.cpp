@@ -28,8 +28,8 @@ LcmLogReader::LcmLogReader(const std::string& path) : path_(path), file_(std::fo
 
 LcmLogReader::~LcmLogReader() { std::fclose(file_); }
 
-bool LcmLogReader::fail(std::uint64_t at, const std::string& what) {
-  defect_ = LogDefect{at, what};
+bool LcmLogReader::fail(std::uint64_t at, const std::string& what, bool truncated_tail) {
+  defect_ = LogDefect{at, what, truncated_tail};
   return false;
 }
 
@@ -44,7 +44,16 @@ bool LcmLogReader::next(LogEvent& event, const std::function<bool(const std::str
   if (defect_ || offset_ == size_) return false;
   const std::uint64_t start = offset_;
   std::uint8_t header[kHeaderBytes];
-  if (!readExactly(header, kHeaderBytes)) return fail(start, "truncated event header");
+  const std::uint64_t left = size_ - offset_;
+  if (left < kHeaderBytes) {  // the end of the file inside a header: a cut tail, if it starts like one
+    std::uint8_t sync[4];
+    if (left >= 4 && (!readExactly(sync, 4) || bigEndian(sync, 4) != kSyncWord)) {
+      return fail(start, "bad sync word (not an LCM log, or corrupt)");
+    }
+    return fail(start, "truncated last event (header: " + std::to_string(left) + " of " + std::to_string(kHeaderBytes) +
+                           " bytes)", /*truncated_tail=*/true);
+  }
+  if (!readExactly(header, kHeaderBytes)) return fail(start, "read error in an event header");
   if (bigEndian(header, 4) != kSyncWord) return fail(start, "bad sync word (not an LCM log, or corrupt)");
   const auto channel_length = static_cast<std::int32_t>(bigEndian(header + 20, 4));
   const auto data_length = static_cast<std::int32_t>(bigEndian(header + 24, 4));
@@ -55,8 +64,8 @@ bool LcmLogReader::next(LogEvent& event, const std::function<bool(const std::str
     return fail(start, "implausible data length " + std::to_string(data_length));
   }
   if (offset_ + static_cast<std::uint64_t>(channel_length) + static_cast<std::uint64_t>(data_length) > size_) {
-    return fail(start, "truncated event (" + std::to_string(channel_length + data_length) + " bytes announced, " +
-                           std::to_string(size_ - offset_) + " left)");
+    return fail(start, "truncated last event (" + std::to_string(channel_length + data_length) + " bytes announced, " +
+                           std::to_string(size_ - offset_) + " left)", /*truncated_tail=*/true);
   }
   event.offset = start;
   event.event_number = static_cast<std::int64_t>(bigEndian(header + 4, 8));

@@ -71,8 +71,17 @@ TEST(LcmLogReader, StopsAtTheFirstDefectWithItsOffset) {
   bad = good;
   bad[second + 24] = '\x80';  // negative data length
   EXPECT_NE(defectOf(bad).what.find("data length"), std::string::npos);
-  EXPECT_NE(defectOf(good.substr(0, second + 10)).what.find("truncated event header"), std::string::npos);
-  EXPECT_NE(defectOf(good.substr(0, second + 40)).what.find("truncated event"), std::string::npos);
+  EXPECT_FALSE(defectOf(bad).truncated_tail);  // corruption inside the file
+  // The end of the file inside the last event: a cut tail (the writer stopped mid-event).
+  for (const std::uint64_t cut : {second + 2, second + 10, second + 40}) {
+    const LogDefect tail = defectOf(good.substr(0, cut));
+    EXPECT_TRUE(tail.truncated_tail) << cut;
+    EXPECT_EQ(tail.offset, second) << cut;
+    EXPECT_NE(tail.what.find("truncated last event"), std::string::npos) << tail.what;
+  }
+  bad = good.substr(0, second + 10);
+  bad[second] = 'X';  // a cut header that does not start with the sync word: corrupt, not cut
+  EXPECT_FALSE(defectOf(bad).truncated_tail);
   EXPECT_EQ(describeDefect("x.lcmlog", LogDefect{17, "bad sync word"}), "x.lcmlog: byte 17: bad sync word");
   EXPECT_THROW(LcmLogReader reader("/no/such/log"), InvalidInput);
   EXPECT_THROW(LcmLogReader reader(dir), InvalidInput);  // a folder

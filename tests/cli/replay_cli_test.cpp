@@ -1,7 +1,7 @@
 // `vine replay` and `vine plot` as a user runs them on the recorded runs in data/logs/: replay
 // reproduces the recorded commands; a changed gain is caught at its first divergence (exit 1);
-// truncated and corrupt logs are reported with the byte offset (exit 2, nothing written,
-// --accept-truncated replays what came before); malformed messages are dropped and counted;
+// a log cut in its last event is read with a warning naming the byte offset (exit 0), a log
+// corrupt inside is refused with it (exit 2, nothing written); malformed messages are dropped and counted;
 // plots and CSV are written with the documented names and header.
 #include <gtest/gtest.h>
 
@@ -148,26 +148,27 @@ TEST(ReplayCli, ChangedGainFailsAtTheFirstDivergence) {
   EXPECT_EQ(loose.exit_status, 0) << loose.out;
 }
 
-TEST(ReplayCli, TruncatedLogIsReportedWithTheByteOffset) {
+TEST(ReplayCli, ALogCutInItsLastEventIsReadWithAWarning) {
   const std::vector<std::uint64_t> offsets = eventOffsets(kFig19);
   ASSERT_GT(offsets.size(), 1000u);
   const std::uint64_t cut_event = offsets[offsets.size() / 2];
   const std::string dir = testing::makeTemporaryDirectory("replay_truncated");
   const std::string log = dir + "/truncated.lcmlog";
   std::filesystem::copy_file(kFig19, log);
-  std::filesystem::resize_file(log, cut_event + 30);  // in the middle of that event
+  std::filesystem::resize_file(log, cut_event + 30);  // in the middle of that event: the logger stopped there
+  // The events before the cut are replayed, and reproduce; the cut is a warning (exit 0).
   CommandResult r = vine("replay " + log + " --compare --output " + dir + "/out.csv");
-  expectOneLineError(r, log + ": byte " + std::to_string(cut_event) + ": truncated event");
-  EXPECT_FALSE(testing::fileExists(dir + "/out.csv"));
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + log + ": byte " + std::to_string(cut_event) + ": truncated last event"),
+            std::string::npos) << r.err;
+  EXPECT_TRUE(testing::fileExists(dir + "/out.csv"));
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("defect").at("offset").get<std::uint64_t>(), cut_event);
   EXPECT_EQ(j.at("events").get<std::size_t>(), offsets.size() / 2);
-  // With --accept-truncated: the events before the defect are replayed, and reproduce.
-  r = vine("replay " + log + " --compare --accept-truncated --output " + dir + "/out.csv");
+  EXPECT_GT(j.at("steps").get<int>(), 100);
+  r = vine("plot " + log + " --out " + dir + "/plots");
   EXPECT_EQ(r.exit_status, 0) << r.err;
   EXPECT_NE(r.err.find("warning: " + log + ": byte " + std::to_string(cut_event)), std::string::npos) << r.err;
-  EXPECT_TRUE(testing::fileExists(dir + "/out.csv"));
-  EXPECT_GT(nlohmann::json::parse(r.out).at("steps").get<int>(), 100);
 }
 
 TEST(ReplayCli, CorruptLogIsReportedWithTheByteOffset) {

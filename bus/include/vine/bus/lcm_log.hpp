@@ -8,6 +8,13 @@
 // first defect (bad sync word, implausible lengths, a truncated event) and reports its byte
 // offset; every event before it has been delivered. Events whose channel the caller does
 // not want are skipped without reading their data (camera frames).
+//
+// Two kinds of defect: a truncated LAST event (a whole header or a plausible one whose bytes
+// run past the end of the file: the writer stopped mid-event, as a killed lcm-logger leaves
+// it) is LogDefect::truncated_tail, which callers accept with a warning; anything else (a bad
+// sync word, implausible lengths) is corruption inside the file, which they refuse. A
+// corrupted length that still looks plausible and points past the end cannot be told from a
+// truncation: it is reported as one.
 #include <cstdint>
 #include <cstdio>
 #include <functional>
@@ -27,7 +34,8 @@ struct LogEvent {
 
 struct LogDefect {
   std::uint64_t offset = 0;         // where the bad event starts
-  std::string what;                 // "bad sync word", "truncated event", ...
+  std::string what;                 // "bad sync word", "truncated last event", ...
+  bool truncated_tail = false;      // only the last event is cut short (the writer stopped mid-event)
 };
 
 class LcmLogReader {
@@ -50,7 +58,7 @@ class LcmLogReader {
   const std::string& path() const { return path_; }
 
  private:
-  bool fail(std::uint64_t at, const std::string& what);
+  bool fail(std::uint64_t at, const std::string& what, bool truncated_tail = false);
   bool readExactly(void* out, std::size_t size);
 
   std::string path_;
