@@ -1,5 +1,5 @@
 # vine::bus: LCM behind a small interface (LcmBus, InMemoryBus), typed channels, message checks.
-add_library(vine_bus src/message_bus.cpp src/message_checks.cpp src/lcm_log.cpp)
+add_library(vine_bus src/message_bus.cpp src/message_checks.cpp src/lcm_log.cpp src/lossy_bus.cpp)
 add_library(vine::bus ALIAS vine_bus)
 target_include_directories(vine_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vine_bus PUBLIC vine::lcmtypes lcm vine::vine PRIVATE vine_warnings)

@@ -77,12 +77,13 @@ double obstacleClearance(const sim::Scenario& scenario, const std::vector<Eigen:
   return clearance;
 }
 
-ScenarioRun runScenario(const std::string& name) {
+ScenarioRun runScenario(const std::string& name, const bus::LossOptions& loss = {}) {
   ScenarioRun run;
   run.scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/" + name + ".yaml");
   LockstepOptions options;
   options.servo = io::loadServoYaml(VINE_SOURCE_DIR "/config/servo.yaml", run.scenario.robot);
   options.record = false;
+  options.loss = loss;
   LockstepSystem system(run.scenario, options);
   std::optional<std::int64_t> scenario_start_us;
   bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
@@ -172,6 +173,26 @@ TEST(LockstepScenario, Fig19GrowsToTheLight) {
   const ScenarioRun run = runScenario("fig19_grow_to_light");
   expectReachedInOrder(run.summary, 1);
   EXPECT_LT(run.summary.targets[0].closest_approach_m, 0.05);
+}
+
+// A bus as bad as UDP under load: 20 % of the messages on every channel lost (a seeded stream
+// per channel) and 10 % of the rest delayed by up to 20 ms (out of order). The light is still
+// reached (the rate over seeds: docs/system.md).
+TEST(LockstepScenario, Fig19ReachesTheLightWithTwentyPercentLossOnEveryChannel) {
+  bus::LossOptions loss;
+  loss.drop_fraction = 0.2;
+  loss.delay_fraction = 0.1;
+  loss.max_delay_ms = 20.0;
+  loss.seed = 1;
+  const ScenarioRun run = runScenario("fig19_grow_to_light", loss);
+  expectReachedInOrder(run.summary, 1);
+  EXPECT_LT(run.summary.targets[0].closest_approach_m, 0.05);
+  for (const char* channel : {bus::channels::kCamera, bus::channels::kPressureCommand, bus::channels::kSensorPressures,
+                              bus::channels::kValveOutput, bus::channels::kFeature}) {
+    const bus::ChannelLoss& c = run.summary.bus_loss_per_channel.at(channel);
+    EXPECT_NEAR(static_cast<double>(c.dropped) / static_cast<double>(c.published), 0.2, 0.03) << channel;
+    EXPECT_GT(c.delayed, 0) << channel;
+  }
 }
 
 TEST(LockstepScenario, Fig20PassesTheObstacleByTheWaypoint) {

@@ -48,7 +48,8 @@ bool RunSummary::allReached() const {
 
 struct LockstepSystem::Nodes {
   Nodes(const sim::Scenario& scenario, const LockstepOptions& o)
-      : camera(io::servoIntrinsics(scenario.camera)),
+      : bus(delivered, o.loss),
+        camera(io::servoIntrinsics(scenario.camera)),
         sim(SimNodeOptions{}, scenario, bus),
         valve_backend(bus),
         valves(valveOptions(scenario), bus, valve_backend),
@@ -59,7 +60,8 @@ struct LockstepSystem::Nodes {
         accepted_commands(bus, bus::channels::kPressureState, [this](const vine_lcm::pressure_state_t& s) {
           for (double p : s.setpoint_spam_pressure_kpa) max_setpoint_kpa = std::max(max_setpoint_kpa, p);
         }) {}
-  bus::InMemoryBus bus;
+  bus::InMemoryBus delivered;
+  bus::LossyBus bus;  // every node publishes through it (a pass-through without loss)
   servo::KannalaBrandtIntrinsics camera;
   SimNode sim;
   SimValveBackend valve_backend;
@@ -77,7 +79,7 @@ LockstepSystem::LockstepSystem(const sim::Scenario& scenario, const LockstepOpti
   if (options_.tick_us <= 0 || options_.servo_period_us <= 0 || options_.servo_period_us % options_.tick_us != 0) {
     throw InvalidInput("servo period: must be a positive multiple of the " + std::to_string(options_.tick_us) + " us tick");
   }
-  nodes_->bus.subscribeAll([this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
+  nodes_->delivered.subscribeAll([this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
     if (options_.record && (options_.record_images || channel != bus::channels::kCamera)) recorded_.push_back({now_us_, channel, std::vector<std::uint8_t>(data, data + size)});
     ++message_counts_[channel];
   });
@@ -111,6 +113,7 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
       end_us = now_us_ + duration_us;
     }
     // The order of a tick: the world, the valves' loop, the IMU, the camera pipeline, the servo.
+    n.bus.advanceTo(now_us_);
     n.sim.step(now_us_);
     n.bus.dispatch(0);
     n.valves.step(now_us_);
@@ -156,6 +159,7 @@ void LockstepSystem::finishSummary(RunSummary& summary) {
     summary.calibration_failure = servo::calibrationFailureText(status.calibration_failure);
   }
   summary.messages_per_channel = message_counts_;
+  summary.bus_loss_per_channel = nodes_->bus.perChannel();
   summary.drops_per_channel[bus::channels::kPressureCommand] = nodes_->valves.state().commands_dropped;
   summary.drops_per_channel[bus::channels::kCamera] = nodes_->tracker.cameraCounters().dropped();
   summary.drops_per_channel[bus::channels::kSensorPressures] = nodes_->valve_backend.droppedReadings();

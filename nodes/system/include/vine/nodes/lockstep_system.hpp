@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vine/bus/lossy_bus.hpp"
 #include "vine/bus/message_bus.hpp"
 #include "vine/nodes/feature_tracker.hpp"
 #include "vine/sim/scenario.hpp"
@@ -42,6 +43,7 @@ struct RunSummary {
   servo::ImageJacobian calibrated_jacobian = servo::ImageJacobian::Zero();
   std::map<std::string, std::int64_t> messages_per_channel;
   std::map<std::string, std::int64_t> drops_per_channel;
+  std::map<std::string, bus::ChannelLoss> bus_loss_per_channel;  // what LockstepOptions::loss dropped and delayed
   double calibration_s = 0.0;      // the start-up phase before the scenario's duration
   double simulated_s = 0.0;
   double wall_s = 0.0;
@@ -61,6 +63,8 @@ struct LockstepOptions {
   double max_calibration_s = 90.0;
   /// The tracker for coloured-marker targets (lights get the dot tracker).
   TrackerKind marker_tracker = TrackerKind::kTemplate;
+  /// A lossy bus between every node (bus/lossy_bus.hpp); the log records what was delivered.
+  bus::LossOptions loss;
 };
 
 class LockstepSystem {
