@@ -50,7 +50,7 @@ target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app 
                       nlohmann_json::nlohmann_json vine_warnings)
 
 # The launcher as a library (vine-launch, and `vine demo` which runs the processes itself).
-add_library(vine_launcher launcher/launcher.cpp)
+add_library(vine_launcher launcher/launcher.cpp launcher/real_time_watch.cpp)
 target_include_directories(vine_launcher PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/launcher)
 target_link_libraries(vine_launcher PUBLIC vine::app PRIVATE vine_warnings)
 

@@ -4,6 +4,8 @@ backend: sim                      # sim (VINE_VALVE_OUTPUT / VINE_SENSOR_PRESSUR
 serial: {device: /dev/ttyACM0, baud: 115200}   # the valve board (docs/valve_board_protocol.md)
 loop_rate_hz: 500
 realtime_priority: 20             # SCHED_FIFO for the loop (0: normal scheduling; needs root or CAP_SYS_NICE)
+lock_memory: true                 # mlockall: no page fault stalls the loop (needs root or CAP_IPC_LOCK)
+cpu: 1                            # pin the loop's thread to this CPU (-1: any)
 state_rate_hz: 100                # VINE_PRESSURE_STATE
 watchdog:
   hold_after_ms: 250              # no valid command: hold the last set-points

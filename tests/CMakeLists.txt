@@ -65,7 +65,7 @@ if(VINE_BUILD_APPS)
     LIBS vine::nodes)
 
   add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
-    nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/node_rigs.cpp
+    nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/recovery_test.cpp nodes/node_rigs.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(vine_node_tests PRIVATE vine::system vine_servo_test_support GTest::gtest_main vine_warnings)
@@ -85,6 +85,10 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(demo_processes_udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  add_test(NAME demo_processes_servo_killed
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} --kill vine-servo)
+  set_tests_properties(demo_processes_servo_killed PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   add_test(NAME tracker_servo_processes_udpm
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/tracker_servo_process_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
@@ -149,7 +153,7 @@ if(VINE_BUILD_APPS)
     set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
   endif()
 
-  add_executable(vine_bus_tests bus/lcm_log_test.cpp support/run_command.cpp)
+  add_executable(vine_bus_tests bus/lcm_log_test.cpp bus/lossy_bus_test.cpp support/run_command.cpp)
   target_include_directories(vine_bus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(vine_bus_tests PRIVATE vine::bus GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_bus_tests DISCOVERY_TIMEOUT 60)

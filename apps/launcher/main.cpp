@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "launcher.hpp"
+#include "real_time_watch.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
 
@@ -28,10 +29,21 @@ int main(int argc, char** argv) {
     if (duration_s >= 0) config.duration_s = duration_s;
     vine::app::installStopSignals();
     const vine::launcher::ToolDirectories tools = vine::launcher::toolDirectoriesOfThisExecutable();
-    const auto result = vine::launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir);
+    vine::bus::LcmBus bus(config.lcm_url);  // VINE_HEALTH: warn when a process falls behind real time
+    vine::launcher::RealTimeWatch real_time(bus, "vine-launch", std::cerr);
+    const auto result = vine::launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir, [&] {
+      bus.dispatchMicros(20'000);
+      return true;
+    });
     std::cout << "vine-launch: run folder " << result.run_directory << std::endl;
     for (const auto& p : result.processes) {
       std::cout << "  " << p.spec.name << ": restarts " << p.restarts << ", last exit " << p.last_exit_status << std::endl;
+    }
+    for (const auto& [name, r] : real_time.perProcess()) {
+      if (r.windows_behind > 0) {
+        std::cout << "  " << name << ": behind real time in " << r.windows_behind << " of " << r.windows
+                  << " health windows (lowest real-time factor " << r.min_real_time_factor << ")" << std::endl;
+      }
     }
     return 0;
   } catch (const CLI::ParseError& e) {

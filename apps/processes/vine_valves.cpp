@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
     vine::app::LoopOptions loop;  // fixed rate: the pressure loop (no input steps it)
     loop.rate_hz = config.controller.loop_rate_hz;
     loop.realtime_priority = config.realtime_priority;
+    loop.lock_memory = config.lock_memory;
+    loop.cpu = config.cpu;
     loop.health = {"vine-valves", [&] { return controller.state().commands_dropped + backend->droppedReadings(); },
                    [&] { return watchdogStatus(controller.state()); }};
     const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) { controller.step(now); });

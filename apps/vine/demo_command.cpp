@@ -34,6 +34,7 @@ struct DemoOptions {
   double max_calibration_s = 90.0;
   std::vector<std::string> log_channels;  // lockstep: empty records every channel
   double servo_rate_hz = 1000.0;          // lockstep: every tick
+  bus::LossOptions loss;                  // lockstep: a lossy bus between the nodes
 };
 
 /// The recorded messages on the channels asked for (all if none are named).
@@ -56,6 +57,14 @@ std::int64_t lockstepServoPeriodUs(double servo_rate_hz, std::int64_t tick_us) {
   return rounded_us;
 }
 
+nlohmann::json busLossJson(const nodes::RunSummary& s) {
+  nlohmann::json loss = nlohmann::json::object();
+  for (const auto& [channel, c] : s.bus_loss_per_channel) {
+    loss[channel] = {{"published", c.published}, {"dropped", c.dropped}, {"delayed", c.delayed}};
+  }
+  return loss;
+}
+
 nlohmann::json summaryJson(const nodes::RunSummary& s) {
   nlohmann::json targets = nlohmann::json::array();
   for (const nodes::TargetOutcome& t : s.targets) {
@@ -68,6 +77,7 @@ nlohmann::json summaryJson(const nodes::RunSummary& s) {
           {"calibration", {{"ok", s.calibration_ok}, {"jacobian", matrixRowsJson(s.calibrated_jacobian)}}},
           {"messages", s.messages_per_channel},
           {"drops", s.drops_per_channel},
+          {"bus_loss", busLossJson(s)},
           {"calibration_s", s.calibration_s},
           {"simulated_s", s.simulated_s},
           {"wall_s", s.wall_s}};
@@ -95,11 +105,21 @@ void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   options.servo = io::loadServoYaml(o.servo_config_path, scenario.robot);
   options.max_calibration_s = o.max_calibration_s;
   options.servo_period_us = lockstepServoPeriodUs(o.servo_rate_hz, options.tick_us);
+  options.loss = o.loss;
   std::filesystem::create_directories(o.out_dir);
   nodes::LockstepSystem system(scenario, options);
   const nodes::RunSummary summary = system.run();
   nodes::writeLcmLog(onChannels(system.recorded(), o.log_channels), o.out_dir + "/vine.lcmlog");
   writeSummary(o, summary, nlohmann::json::object(), writeScenarioPlots(system.recorded(), o.out_dir, scenario));
+}
+
+nlohmann::json realTimeJson(const launcher::RealTimeWatch& watch) {
+  nlohmann::json processes = nlohmann::json::object();
+  for (const auto& [name, r] : watch.perProcess()) {
+    processes[name] = {{"health_windows", r.windows}, {"windows_behind", r.windows_behind},
+                       {"min_real_time_factor", r.min_real_time_factor}, {"overruns", r.overruns_total}};
+  }
+  return {{"behind", watch.anyBehind()}, {"threshold", app::kBehindRealTimeFactor}, {"processes", processes}};
 }
 
 nlohmann::json processesJson(const launcher::LaunchResult& result) {
@@ -115,6 +135,9 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   launcher::LaunchConfig config = launcher::loadLaunchConfig(o.launch_path);
   launcher::setProcessOption(config, "sim", "--scenario", o.scenario_path);
   launcher::setProcessOption(config, "servo", "--config", o.servo_config_path);
+  // A restarted servo resumes with this run's calibration (a new run calibrates afresh).
+  const std::string calibration_path = o.out_dir + "/servo_calibration.yaml";
+  launcher::setProcessOption(config, "servo", "--calibration-file", calibration_path);
   try {
     app::enterPrivateNetworkNamespace();  // before any LCM instance or process: no host multicast
   } catch (const app::NetnsUnavailable& e) {
@@ -126,6 +149,7 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   }
   const std::string process_logs = o.out_dir + "/processes";
   std::filesystem::create_directories(process_logs);
+  std::filesystem::remove(calibration_path);
   config.log_directory = o.out_dir;
   config.run_name = ".";
   config.output_directory = process_logs;
@@ -143,11 +167,15 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
     if (summary.messages_per_channel.count(channel) == 0) summary.messages_per_channel[channel] = count;
   }
   summary.wall_s = monitor.elapsedS();
-  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs}};
+  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs},
+                         {"real_time", realTimeJson(monitor.realTime())}};
   writeSummary(o, summary, json, writeScenarioPlots(messages, o.out_dir, scenario));
 }
 
 void runDemo(const DemoOptions& o) {
+  if (!o.lockstep && !o.loss.lossless()) {
+    throw InvalidInput("--loss, --delay-fraction: only with --lockstep (the processes' bus is LCM's own)");
+  }
   const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
   if (o.lockstep) {
     runLockstepDemo(o, scenario);
@@ -175,6 +203,14 @@ void addDemoCommands(CLI::App& app) {
       ->capture_default_str();
   demo->add_option("--log-channels", o->log_channels, "--lockstep: record only these channels in vine.lcmlog (comma-separated)")
       ->delimiter(',');
+  demo->add_option("--loss", o->loss.drop_fraction, "--lockstep: drop this fraction of the messages on every channel "
+                                                    "(a seeded stream per channel; bus/lossy_bus.hpp)")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.999));
+  demo->add_option("--delay-fraction", o->loss.delay_fraction, "--lockstep: delay this fraction of the messages kept")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  demo->add_option("--max-delay-ms", o->loss.max_delay_ms, "--lockstep: a delayed message waits up to this long")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  demo->add_option("--loss-seed", o->loss.seed, "--lockstep: seed of the lossy bus")->capture_default_str();
   demo->add_flag("--lockstep", o->lockstep, "All nodes in one process over memq on a simulated clock (deterministic, fast)");
   demo->callback([o] { runDemo(*o); });
 }

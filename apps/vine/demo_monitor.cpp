@@ -16,7 +16,10 @@ constexpr double kStartTimeout_s = 30.0;
 }  // namespace
 
 DemoMonitor::DemoMonitor(bus::MessageBus& bus, double duration_s, double max_calibration_s)
-    : bus_(bus), duration_(seconds(duration_s)), max_calibration_(seconds(max_calibration_s)) {
+    : bus_(bus),
+      duration_(seconds(duration_s)),
+      max_calibration_(seconds(max_calibration_s)),
+      real_time_(bus, "vine demo", std::cerr) {
   bus_.subscribeRaw(".*", [this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
     onMessage(channel, data, size);
   });

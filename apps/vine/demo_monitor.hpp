@@ -1,12 +1,14 @@
 #pragma once
 // The multi-process demo's supervisor on the bus: counts every channel, reports the start-up
 // calibration, and ends the run the way the lockstep demo does (the scenario's duration after
-// the calibration; max_calibration_s without one; 30 s without any simulator output).
+// the calibration; max_calibration_s without one; 30 s without any simulator output). Warns
+// when a process (the simulator above all) falls behind real time (RealTimeWatch).
 #include <chrono>
 #include <map>
 #include <optional>
 #include <string>
 
+#include "real_time_watch.hpp"
 #include "vine/bus/message_bus.hpp"
 
 namespace vine::cli {
@@ -18,6 +20,7 @@ class DemoMonitor {
   bool poll();
   const std::map<std::string, std::int64_t>& counts() const { return counts_; }
   double elapsedS() const;
+  const RealTimeWatch& realTime() const { return real_time_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -29,6 +32,7 @@ class DemoMonitor {
   Clock::time_point started_ = Clock::now();
   std::optional<Clock::time_point> first_truth_, calibrated_;
   std::map<std::string, std::int64_t> counts_;
+  RealTimeWatch real_time_;
 };
 
 }  // namespace vine::cli

@@ -3,6 +3,8 @@
 // lateness histogram's statistics. In-memory bus.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "vine/app/process_loop.hpp"
@@ -73,6 +75,36 @@ TEST(ProcessLoop, StepsAtOnceOnInputAndPublishesHealth) {
   EXPECT_GT(h.step_rate_hz, 150.0);
   EXPECT_GT(h.input_steps, 0);
   EXPECT_GE(h.lateness_max_us, h.lateness_p99_us);
+  EXPECT_GT(h.real_time_factor, 0.75);  // keeping up (a loaded test machine may lose a few steps)
+  EXPECT_LE(h.real_time_factor, 1.1);
+  EXPECT_GE(h.overruns_total, h.overruns);
+}
+
+// A step that takes three periods: the loop falls behind the wall clock (resynchronising
+// skips steps), and health says so: a real-time factor well below 1 and every step an overrun.
+TEST(ProcessLoop, HealthReportsARealTimeFactorBelowOneAndOverrunsWhenStepsTakeTooLong) {
+  clearStopRequest();
+  bus::InMemoryBus bus;
+  std::vector<vine_lcm::process_health_t> health;
+  bus::Subscription<vine_lcm::process_health_t> health_sub(bus, bus::channels::kHealth,
+                                                           [&](const vine_lcm::process_health_t& m) { health.push_back(m); });
+  LoopOptions options;
+  options.rate_hz = 200.0;  // 5 ms
+  options.health = {"vine-slow", {}, {}, 0.2};
+  int steps = 0;
+  const LoopStatistics stats = runLoop(bus, options, [&](std::int64_t) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(15));
+    bus.dispatch(0);
+    if (++steps == 60) requestStop();
+  });
+  clearStopRequest();
+  ASSERT_GE(health.size(), 2u);
+  const vine_lcm::process_health_t& h = health.back();
+  EXPECT_LT(h.real_time_factor, kBehindRealTimeFactor);
+  EXPECT_LT(h.real_time_factor, 0.45);  // one step per 15 ms against one per 5 ms due
+  EXPECT_GT(h.overruns, 0);
+  EXPECT_GT(stats.overruns, 30);
+  EXPECT_EQ(h.overruns_total, health.back().overruns_total);
 }
 
 }  // namespace

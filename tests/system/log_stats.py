@@ -68,4 +68,6 @@ def lateness(health_messages, skip=2):
             "mean_us": sum(m.lateness_mean_us for m in h) / max(1, len(h)),
             "p99_us": max((m.lateness_p99_us for m in h), default=0.0),
             "max_us": max((m.lateness_max_us for m in h), default=0.0),
-            "step_rate_hz": sum(m.step_rate_hz for m in h) / max(1, len(h))}
+            "step_rate_hz": sum(m.step_rate_hz for m in h) / max(1, len(h)),
+            "min_real_time_factor": min((m.real_time_factor for m in h), default=1.0),
+            "overruns": max((m.overruns_total for m in h), default=0)}

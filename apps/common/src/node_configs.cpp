@@ -1,5 +1,7 @@
 #include "vine/app/node_configs.hpp"
 
+#include <sched.h>
+
 #include <filesystem>
 #include <sstream>
 
@@ -63,6 +65,9 @@ ValvesProcessConfig loadValvesConfig(const std::string& path) {
   if (config.realtime_priority < 0 || config.realtime_priority > 99) {
     root.fail(root.node()["realtime_priority"], "realtime_priority: must be in 0..99 (0: normal scheduling)");
   }
+  root.read("lock_memory", config.lock_memory);
+  root.read("cpu", config.cpu);
+  if (config.cpu < -1 || config.cpu >= CPU_SETSIZE) root.fail(root.node()["cpu"], "cpu: must be -1 (any) or a CPU number");
   root.read("state_rate_hz", c.state_rate_hz);
   if (root.has("watchdog")) {
     io::StrictYamlMap watchdog = root.map("watchdog");
@@ -110,7 +115,8 @@ std::string effectiveYaml(const ValvesProcessConfig& config) {
   std::ostringstream out;
   out << "robot: " << config.robot_path << "\nbackend: " << config.backend << "\nserial: {device: "
       << config.serial.device << ", baud: " << config.serial.baud << "}\nloop_rate_hz: " << num(c.loop_rate_hz)
-      << "\nrealtime_priority: " << config.realtime_priority << "\nstate_rate_hz: " << num(c.state_rate_hz) << "\nwatchdog: {hold_after_ms: " << num(c.hold_after_ms)
+      << "\nrealtime_priority: " << config.realtime_priority << "\nlock_memory: " << (config.lock_memory ? "true" : "false")
+      << "\ncpu: " << config.cpu << "\nstate_rate_hz: " << num(c.state_rate_hz) << "\nwatchdog: {hold_after_ms: " << num(c.hold_after_ms)
       << ", vent_after_ms: " << num(c.vent_after_ms) << "}\nsensor_timeout_ms: " << num(c.sensor_timeout_ms)
       << "\noverpressure_margin_kpa: " << num(c.overpressure_margin_kpa)
       << "\nmain_tube_safe_kpa: " << num(c.main_tube_safe_kpa) << "\nspam_gains: {kp_per_kpa: "

@@ -1,6 +1,7 @@
 #include "vine/app/process_loop.hpp"
 
 #include <sched.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -33,6 +34,8 @@ struct HealthWindow {
   Clock::time_point started = Clock::now();
   std::int64_t steps = 0;
   std::int64_t input_steps = 0;
+  std::int64_t periodic_steps = 0;
+  std::int64_t overruns = 0;
   LatenessHistogram lateness;
 };
 
@@ -54,6 +57,9 @@ void publishHealth(bus::MessageBus& bus, const LoopOptions& options, const LoopS
   m.lateness_mean_us = window.lateness.meanUs();
   m.lateness_p99_us = window.lateness.quantileUs(0.99);
   m.lateness_max_us = window.lateness.maxUs();
+  m.real_time_factor = static_cast<double>(window.periodic_steps) / (window_s * options.rate_hz);
+  m.overruns = window.overruns;
+  m.overruns_total = stats.overruns;
   bus::publish(bus, bus::channels::kHealth, m);
 }
 
@@ -64,6 +70,21 @@ void useRealtimePriority(int priority) {
   if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
     std::cerr << "warning: realtime priority " << priority << " refused (" << std::strerror(errno)
               << "): normal scheduling" << std::endl;
+  }
+}
+
+void lockMemory() {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::cerr << "warning: mlockall refused (" << std::strerror(errno) << "): memory may page" << std::endl;
+  }
+}
+
+void pinToCpu(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (sched_setaffinity(0, sizeof set, &set) != 0) {
+    std::cerr << "warning: pinning to CPU " << cpu << " refused (" << std::strerror(errno) << ")" << std::endl;
   }
 }
 
@@ -110,6 +131,8 @@ double LatenessHistogram::quantileUs(double q) const {
 LoopStatistics runLoop(bus::MessageBus& bus, const LoopOptions& options,
                        const std::function<void(std::int64_t)>& step) {
   prctl(PR_SET_TIMERSLACK, 1UL);  // wake-ups within a microsecond, not the default 50 us
+  if (options.lock_memory) lockMemory();
+  if (options.cpu >= 0) pinToCpu(options.cpu);
   useRealtimePriority(options.realtime_priority);
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz));
   const auto health_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.health.period_s));
@@ -140,6 +163,10 @@ LoopStatistics runLoop(bus::MessageBus& bus, const LoopOptions& options,
     stats.lateness.add(lateness_us);
     window.lateness.add(lateness_us);
     stats.max_lateness_us = std::max(stats.max_lateness_us, lateness_us);
+    const bool overrun = lateness_us > 1e6 / options.rate_hz;
+    stats.overruns += overrun;
+    window.overruns += overrun;
+    ++window.periodic_steps;
     if (stats.ticks > 0) stats.sum_abs_period_error_us += std::abs(microsBetween(previous, started) - 1e6 / options.rate_hz);
     previous = started;
     ++stats.ticks;

@@ -18,6 +18,8 @@ struct ValvesProcessConfig {
   std::string backend = "sim";     // sim | serial
   SerialConfig serial;
   int realtime_priority = 0;       // SCHED_FIFO priority of the loop (0: normal scheduling)
+  bool lock_memory = false;        // mlockall before the loop (no page faults in it)
+  int cpu = -1;                    // pin the loop's thread to this CPU (-1: any)
   nodes::ValveControllerOptions controller;
 };
 

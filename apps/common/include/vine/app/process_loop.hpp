@@ -3,8 +3,9 @@
 // answer an input (the tracker on a camera frame, the servo on a feature), a step as soon as
 // that input arrives (the bus is waited on with select() between steps, so an arrival wakes
 // the loop at once). Once a second the process's health (process_health_t on VINE_HEALTH):
-// step rate, lateness of the periodic steps (mean, p99, max), messages received and dropped,
-// the node's state. SIGINT/SIGTERM end it cleanly.
+// step rate, lateness of the periodic steps (mean, p99, max), the real-time factor (periodic
+// steps made over steps due) and overruns (periodic steps more than one period late),
+// messages received and dropped, the node's state. SIGINT/SIGTERM end it cleanly.
 // Time: utime = microseconds since the Unix epoch (LCM's convention), scheduling on the
 // steady clock so a wall-clock jump does not stall the loop.
 #include <array>
@@ -49,6 +50,7 @@ struct LoopStatistics {
   std::int64_t ticks = 0;          // periodic steps
   std::int64_t input_steps = 0;    // steps on input arrival
   std::int64_t messages = 0;       // delivered by the bus
+  std::int64_t overruns = 0;       // periodic steps that started more than one period late
   double max_lateness_us = 0.0;    // periodic steps, whole run
   double sum_abs_period_error_us = 0.0;
   LatenessHistogram lateness;      // periodic steps, whole run
@@ -71,7 +73,15 @@ struct LoopOptions {
   /// machine does not delay its steps (the valve loop's jitter; needs root or CAP_SYS_NICE,
   /// else a warning and normal scheduling). 0: normal scheduling.
   int realtime_priority = 0;
+  /// Before the loop: lock the process's memory (mlockall, so no page fault stalls a step;
+  /// needs root or CAP_IPC_LOCK, else a warning).
+  bool lock_memory = false;
+  /// >= 0: pin the loop's thread to this CPU (sched_setaffinity; a warning if refused).
+  int cpu = -1;
 };
+
+/// A process behind real time: a health window's real-time factor below this.
+inline constexpr double kBehindRealTimeFactor = 0.95;
 
 /// Runs `step(now_utime)` periodically and on input (see LoopOptions) until a stop is
 /// requested; the bus's handlers run on this thread. Returns the loop's timing statistics.
