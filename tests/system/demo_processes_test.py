@@ -167,6 +167,7 @@ def check_replay(vine, source, log):
     replay = subprocess.run([vine, "replay", log, "--compare"], cwd=source,
                             capture_output=True, text=True, timeout=120)
     assert replay.returncode in (0, 1), (replay.returncode, replay.stderr)
+    assert "truncated" not in replay.stderr, replay.stderr  # the launcher leaves whole events
     result = json.loads(replay.stdout)
     print("replay:", {k: result[k] for k in ("steps", "missing_inputs", "missing_steps", "starts_mid_run", "divergence")})
     assert result["steps"] > 1000, result

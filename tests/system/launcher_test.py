@@ -14,6 +14,20 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from netns import children_named, run_test_in_netns  # noqa: E402
 
 
+def ends_on_whole_event(log_path):
+    """Walks the LCM log format (sync word, event number, timestamp, channel and data
+    lengths, big-endian): True if the last event ends exactly at the end of the file."""
+    import struct
+    with open(log_path, "rb") as f:
+        data = f.read()
+    offset = 0
+    while offset + 28 <= len(data):
+        sync, _, _, channel_length, data_length = struct.unpack(">IqqII", data[offset:offset + 28])
+        assert sync == 0xEDA1DA01, offset
+        offset += 28 + channel_length + data_length
+    return offset == len(data)
+
+
 def inner(build_dir, source_dir):
     import lcm
     with tempfile.TemporaryDirectory() as tmp:
@@ -55,6 +69,7 @@ processes:
         for event in lcm.EventLog(log_path, "r"):
             channels[event.channel] = channels.get(event.channel, 0) + 1
         assert channels.get("VINE_PRESSURE_STATE", 0) > 300, channels
+        assert ends_on_whole_event(log_path), "the log ends inside an event"
         print("ok:", out.strip().splitlines()[-3:], channels)
 
 
