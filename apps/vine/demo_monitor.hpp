@@ -20,7 +20,7 @@ class DemoMonitor {
   bool poll();
   const std::map<std::string, std::int64_t>& counts() const { return counts_; }
   double elapsedS() const;
-  const RealTimeWatch& realTime() const { return real_time_; }
+  const launcher::RealTimeWatch& realTime() const { return real_time_; }
 
  private:
   using Clock = std::chrono::steady_clock;
@@ -32,7 +32,7 @@ class DemoMonitor {
   Clock::time_point started_ = Clock::now();
   std::optional<Clock::time_point> first_truth_, calibrated_;
   std::map<std::string, std::int64_t> counts_;
-  RealTimeWatch real_time_;
+  launcher::RealTimeWatch real_time_;
 };
 
 }  // namespace vine::cli

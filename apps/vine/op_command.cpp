@@ -4,6 +4,7 @@
 // (docs/channels.md, docs/system.md) and prints what it sent as JSON.
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <memory>
 #include <thread>
 
