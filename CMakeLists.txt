@@ -31,6 +31,8 @@ if(VINE_BUILD_APPS)
   find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
   find_package(lcm REQUIRED)
   include(${LCM_USE_FILE})
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(sodium REQUIRED IMPORTED_TARGET libsodium)  # the bus's message authentication
   add_subdirectory(lcmtypes)
   add_subdirectory(io)
   find_package(VISP REQUIRED)

@@ -2,14 +2,14 @@
 # Installs every dependency of Vine on a fresh Debian 12 machine. Idempotent: packages
 # already present are not reinstalled, an existing virtual environment is reused.
 #   Debian packages: compilers, CMake, Ninja, ViSP, Ceres, OpenCV, Eigen, GoogleTest,
-#                    Google Benchmark, yaml-cpp, CLI11, nlohmann-json, Xvfb, iproute2.
+#                    Google Benchmark, yaml-cpp, CLI11, nlohmann-json, libsodium, Xvfb, iproute2.
 #   LCM 1.5.3 from PyPI into .venv/ (Debian's LCM is 1.3.1 from 2016: not used).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build pkg-config python3 python3-venv
   libvisp-dev libceres-dev libopencv-dev libeigen3-dev libgtest-dev libgmock-dev
-  libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev xvfb iproute2)
+  libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsodium-dev xvfb iproute2)
 
 missing=()
 for p in "${packages[@]}"; do

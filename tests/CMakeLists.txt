@@ -94,6 +94,10 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/operator_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(operator_commands_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  add_test(NAME bus_security_udpm
+    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/security_test.py
+            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(bus_security_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   add_test(NAME launcher_restart_and_log
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
@@ -149,7 +153,7 @@ if(VINE_BUILD_APPS)
     set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
   endif()
 
-  add_executable(vine_bus_tests bus/lcm_log_test.cpp support/run_command.cpp)
+  add_executable(vine_bus_tests bus/lcm_log_test.cpp bus/authentication_test.cpp support/run_command.cpp)
   target_include_directories(vine_bus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(vine_bus_tests PRIVATE vine::bus GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_bus_tests DISCOVERY_TIMEOUT 60)

@@ -18,6 +18,19 @@ std::string resolveLcmUrl(const std::string& command_line_url) {
   return kDefaultLcmUrl;
 }
 
+ChannelCounters& MessageBus::addSubscriptionCounters(const std::string& channel) {
+  subscription_counters_.emplace_back(channel, ChannelCounters{});
+  return subscription_counters_.back().second;
+}
+
+std::int64_t MessageBus::droppedMessages() const {
+  std::int64_t dropped = rejectedTotal();
+  for (const auto& entry : subscription_counters_) {
+    dropped += entry.second.dropped_malformed + entry.second.dropped_invalid;
+  }
+  return dropped;
+}
+
 LcmBus::LcmBus(const std::string& url) : lcm_(std::make_unique<lcm::LCM>(url)) {
   if (!lcm_->good()) throw InvalidInput("--lcm-url: LCM could not start on '" + url + "'");
 }

@@ -1,7 +1,9 @@
 #pragma once
 // Typed publish/subscribe over a MessageBus. Every received message is decoded (LCM checks
 // the type fingerprint and the length), checked (message_checks.hpp), and counted: a message
-// that fails either is dropped, counted, and never reaches the handler.
+// that fails either is dropped, counted, and never reaches the handler. A message may carry
+// an authentication trailer after its LCM bytes (authentication_trailer.hpp): decoding reads
+// the LCM bytes only, so a reader without the key (a log, a plot, lcm-spy) still reads it.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -9,17 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "vine/bus/authentication_trailer.hpp"
 #include "vine/bus/message_bus.hpp"
 #include "vine/bus/message_checks.hpp"
 
 namespace vine::bus {
-
-struct ChannelCounters {
-  std::int64_t received = 0;         // decoded and well-formed
-  std::int64_t dropped_malformed = 0;  // wrong type, truncated, random bytes
-  std::int64_t dropped_invalid = 0;    // decoded but a non-finite or unknown value
-  std::int64_t dropped() const { return dropped_malformed + dropped_invalid; }
-};
 
 template <typename T>
 void publish(MessageBus& bus, const std::string& channel, const T& message) {
@@ -35,7 +31,9 @@ std::optional<T> decodeChecked(const std::uint8_t* data, std::size_t size, Chann
   bool decoded = false;
   if (declaredLengthsPlausible<T>(data, size)) {
     try {
-      decoded = message.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
+      const int used = message.decode(data, 0, static_cast<int>(size));
+      decoded = used == static_cast<int>(size) ||
+                (hasAuthenticationTrailer(data, size) && used == static_cast<int>(size - kAuthenticationTrailerBytes));
     } catch (const std::exception&) {  // bad_alloc / length_error from a hostile length
       decoded = false;
     }
@@ -58,7 +56,8 @@ class Subscription {
  public:
   using Handler = std::function<void(const T&)>;
   Subscription(MessageBus& bus, std::string channel, Handler handler)
-      : channel_(std::move(channel)), handler_(std::move(handler)) {
+      : bus_(bus), channel_(std::move(channel)), handler_(std::move(handler)),
+        counters_(bus.addSubscriptionCounters(channel_)) {
     bus.subscribeRaw(channel_, [this](const std::string&, const std::uint8_t* data, std::size_t size) {
       if (std::optional<T> message = decodeChecked<T>(data, size, counters_)) handler_(*message);
     });
@@ -66,13 +65,19 @@ class Subscription {
   Subscription(const Subscription&) = delete;
   Subscription& operator=(const Subscription&) = delete;
 
-  const ChannelCounters& counters() const { return counters_; }
+  /// Decoding and validation counts, with the messages the bus rejected on this channel.
+  ChannelCounters counters() const {
+    ChannelCounters c = counters_;
+    c.dropped_rejected = bus_.rejected(channel_);
+    return c;
+  }
   const std::string& channel() const { return channel_; }
 
  private:
+  MessageBus& bus_;
   std::string channel_;
   Handler handler_;
-  ChannelCounters counters_;
+  ChannelCounters& counters_;  // owned by the bus (MessageBus::addSubscriptionCounters)
 };
 
 /// Channel names (docs/channels.md has the table of types, rates and publishers).

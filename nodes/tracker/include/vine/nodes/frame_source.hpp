@@ -50,7 +50,7 @@ class FrameSource {
   virtual bool framePending() const { return false; }
   virtual std::string describe() const = 0;
   /// Decoded but malformed or invalid frames (LCM); 0 for other sources.
-  virtual const bus::ChannelCounters& counters() const { return no_counters_; }
+  virtual bus::ChannelCounters counters() const { return no_counters_; }
 
  private:
   bus::ChannelCounters no_counters_;
@@ -63,7 +63,7 @@ class LcmFrameSource final : public FrameSource {
   bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override;
   std::string describe() const override { return "lcm (VINE_CAMERA)"; }
   bool framePending() const override { return has_pending_; }
-  const bus::ChannelCounters& counters() const override { return frames_.counters(); }
+  bus::ChannelCounters counters() const override { return frames_.counters(); }
 
  private:
   vine_lcm::camera_image_t pending_;  // reused: assignment keeps the data's capacity

@@ -47,8 +47,8 @@ class TrackerNode {
 
   /// A frame arrived that step() will track (event-driven processes step at once).
   bool framePending() const { return source_->framePending(); }
-  const bus::ChannelCounters& cameraCounters() const { return source_->counters(); }
-  const bus::ChannelCounters& designationCounters() const { return designations_.counters(); }
+  bus::ChannelCounters cameraCounters() const { return source_->counters(); }
+  bus::ChannelCounters designationCounters() const { return designations_.counters(); }
   std::int64_t published() const { return sequence_; }
   const FeatureTracker& tracker() const { return *tracker_; }
   const FrameSource& source() const { return *source_; }
