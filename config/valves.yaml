@@ -4,6 +4,9 @@ backend: sim                      # sim (VINE_VALVE_OUTPUT / VINE_SENSOR_PRESSUR
 serial: {device: /dev/ttyACM0, baud: 115200}   # the valve board (docs/valve_board_protocol.md)
 loop_rate_hz: 500
 realtime_priority: 20             # SCHED_FIFO for the loop (0: normal scheduling; needs root or CAP_SYS_NICE)
+# Message authentication (docs/security.md): key_file "" takes --key-file, else $VINE_KEY_FILE
+# (vine-launch sets it from the launch file); a path is relative to this file; none: no key.
+bus: {key_file: "", freshness_window_ms: 500}
 state_rate_hz: 100                # VINE_PRESSURE_STATE
 watchdog:
   hold_after_ms: 250              # no valid command: hold the last set-points

@@ -64,7 +64,7 @@ if(VINE_BUILD_APPS)
     SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
     LIBS vine::nodes)
 
-  add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/imu_node_test.cpp
+  add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/authenticated_valves_test.cpp nodes/imu_node_test.cpp
     nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/node_rigs.cpp
     support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
   target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -14,6 +14,7 @@
 #include <iostream>
 #include <thread>
 
+#include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/strict_yaml.hpp"
@@ -48,12 +49,13 @@ std::string resolveExecutable(const std::string& name, const std::string& execut
 }
 
 // `output_path` non-empty: the child's stdout and stderr are appended to that file.
-pid_t spawn(const std::vector<std::string>& argv, const std::string& lcm_url, const std::string& output_path = "") {
+pid_t spawn(const std::vector<std::string>& argv, const LaunchConfig& config, const std::string& output_path = "") {
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the launcher only
-    setenv("LCM_DEFAULT_URL", lcm_url.c_str(), 1);
+    setenv("LCM_DEFAULT_URL", config.lcm_url.c_str(), 1);
+    if (!config.key_file.empty()) setenv(app::kKeyFileEnvironment, config.key_file.c_str(), 1);
     if (!output_path.empty()) {
       const int fd = open(output_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
       if (fd >= 0) {
@@ -106,6 +108,21 @@ void stopProcess(ProcessRecord& p, int signal_number, double timeout_s) {
   p.last_exit_status = exitStatusOf(status);
 }
 
+// The bus key: made (0600) if missing, else checked (owner only, 64 hex digits) before any
+// process starts, so a bad key stops the launch with one clear error.
+void prepareKey(const std::string& key_file) {
+  if (key_file.empty()) return;
+  if (!std::filesystem::exists(key_file)) {
+    if (std::filesystem::path(key_file).has_parent_path()) {
+      std::filesystem::create_directories(std::filesystem::path(key_file).parent_path());
+    }
+    bus::BusKey::generate(key_file);
+    std::cout << "vine-launch: made a new bus key " << key_file << " (give it to `vine op --key-file`)" << std::endl;
+  } else {
+    bus::BusKey::load(key_file);
+  }
+}
+
 }  // namespace
 
 LaunchConfig loadLaunchConfig(const std::string& path) {
@@ -115,6 +132,7 @@ LaunchConfig loadLaunchConfig(const std::string& path) {
   root.read("lcm_url", config.lcm_url);
   root.read("stop_timeout_s", config.stop_timeout_s);
   root.read("duration_s", config.duration_s);
+  root.read("key_file", config.key_file);
   if (root.has("log")) {
     io::StrictYamlMap log = root.map("log");
     log.read("enabled", config.log_enabled);
@@ -176,20 +194,21 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
   result.run_directory = (std::filesystem::path(config.log_directory) /
                           (config.run_name.empty() ? utcStamp() : config.run_name)).string();
   std::filesystem::create_directories(result.run_directory);
+  prepareKey(config.key_file);
   ProcessRecord logger;
   if (config.log_enabled) {
     result.log_path = result.run_directory + "/vine.lcmlog";
     logger.spec = {"lcm-logger", {resolveExecutable("lcm-logger", executable_dir, venv_bin_dir), "--quiet",
                                   "--lcm-url=" + config.lcm_url, "--channel=" + config.log_channels, "--force",
                                   result.log_path}};
-    logger.pid = spawn(logger.spec.command, config.lcm_url);
+    logger.pid = spawn(logger.spec.command, config);
     logger.running = true;
   }
   for (const ProcessSpec& spec : config.processes) {
     ProcessRecord p;
     p.spec = spec;
     p.spec.command[0] = resolveExecutable(spec.command[0], executable_dir, venv_bin_dir);
-    p.pid = spawn(p.spec.command, config.lcm_url, outputPath(config, spec.name));
+    p.pid = spawn(p.spec.command, config, outputPath(config, spec.name));
     p.running = true;
     *config.report << "vine-launch: started " << spec.name << " (pid " << p.pid << ")" << std::endl;
     result.processes.push_back(p);
@@ -207,7 +226,7 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
         if (shouldRestart(p)) p.restart_at_s = elapsed() + p.spec.restart_delay_s;
       }
       if (!p.running && p.restart_at_s >= 0 && elapsed() >= p.restart_at_s) {
-        p.pid = spawn(p.spec.command, config.lcm_url, outputPath(config, p.spec.name));
+        p.pid = spawn(p.spec.command, config, outputPath(config, p.spec.name));
         p.running = true;
         p.restart_at_s = -1.0;
         ++p.restarts;

@@ -2,7 +2,8 @@
 // The launcher: starts a set of processes from config/launch/*.yaml, restarts a crashed one
 // by policy, records every channel with LCM's own lcm-logger into the run's folder, forwards
 // SIGINT/SIGTERM and stops everything cleanly (SIGTERM, then SIGKILL after stop_timeout_s;
-// the logger last, with SIGINT, so the log is closed and complete).
+// the logger last, with SIGINT, so the log is closed and complete). Every process gets the
+// launch file's bus key as $VINE_KEY_FILE.
 #include <sys/types.h>
 
 #include <cstdint>
@@ -32,6 +33,9 @@ struct LaunchConfig {
   double stop_timeout_s = 3.0;
   double duration_s = 0.0;             // 0: until a signal
   std::string output_directory;        // set: each process's stdout and stderr go to <dir>/<name>.log
+  /// The bus key every process gets as $VINE_KEY_FILE (docs/security.md); made with mode 0600
+  /// at the first launch if missing. "": none (the processes run unauthenticated).
+  std::string key_file;
   std::ostream* report = &std::cout;   // starts, exits, restarts
   std::vector<ProcessSpec> processes;
 };

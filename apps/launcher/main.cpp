@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   cli.add_option("--lcm-url", lcm_url, "Override lcm_url");
   std::string log_channels;
   cli.add_option("--log-channels", log_channels, "Override log.channels (lcm-logger's channel regex, e.g. '.*')");
+  std::string key_file;
+  cli.add_option("--key-file", key_file, "Override key_file (the bus key every process gets; 'none': no key)");
   cli.add_option("--duration", duration_s, "Stop after this many seconds (default: the file's, 0 = until a signal)");
   try {
     cli.parse(argc, argv);
@@ -26,6 +28,7 @@ int main(int argc, char** argv) {
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
     if (!log_channels.empty()) config.log_channels = log_channels;
     if (duration_s >= 0) config.duration_s = duration_s;
+    if (!key_file.empty()) config.key_file = key_file == "none" ? "" : key_file;
     vine::app::installStopSignals();
     const vine::launcher::ToolDirectories tools = vine::launcher::toolDirectoriesOfThisExecutable();
     const auto result = vine::launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir);

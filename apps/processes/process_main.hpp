@@ -6,6 +6,7 @@
 #include <iostream>
 #include <string>
 
+#include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/bus/message_bus.hpp"
 #include "vine/demand.hpp"

@@ -58,6 +58,8 @@ int main(int argc, char** argv) {
   cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
       ->capture_default_str()->check(CLI::Range(0, 99));
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  std::string key_file;
+  cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
   return vine::app::runProcessMain("vine-servo", cli, argc, argv, lcm_url, [&] {
     const vine::RobotParameters robot = vine::io::loadRobotYaml(robot_path);
     vine::nodes::ServoNodeOptions options;
@@ -65,7 +67,9 @@ int main(int argc, char** argv) {
     std::cout << vine::io::servoYamlText(options.servo);
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
-    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, ""));
+    std::cout << "bus: " << process_bus.describe() << std::endl;
+    vine::bus::MessageBus& bus = process_bus.bus();
     const bool own_tracker = tracking.source != "features";
     if (tracking.display && !own_tracker) {
       throw vine::InvalidInput("--display: needs the servo's own camera (--source lcm, v4l2:, video: or images:)");
@@ -88,7 +92,7 @@ int main(int argc, char** argv) {
     loop.rate_hz = rate_hz;
     loop.realtime_priority = realtime_priority;
     loop.input_ready = [&] { return own_tracker ? tracker->framePending() : node.featurePending(); };
-    loop.health = {"vine-servo", [&] { return node.inputsDropped(); },
+    loop.health = {"vine-servo", nullptr,
                    [&] { return std::string(vine::servo::servoStateName(node.controller().state())); }};
     vine::app::runLoop(bus, loop, [&](std::int64_t now) {
       const bool new_frame = own_tracker ? vine::nodes::stepWithOwnTracker(*tracker, node, now) : (node.step(now), false);

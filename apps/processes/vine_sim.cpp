@@ -12,19 +12,23 @@ int main(int argc, char** argv) {
   vine::nodes::SimNodeOptions options;
   cli.add_option("--scenario", scenario_path, "Scenario YAML")->capture_default_str();
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  std::string key_file;
+  cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
   cli.add_flag("--grey", options.grey_frames, "Publish grey frames (a third of the bandwidth of BGR)");
   cli.add_flag("--hold-growth-until-calibrated", hold, "Hold the scenario (growth, target switches) until VINE_JACOBIAN_CALIBRATION arrives (Sec. IV-D)");
   return vine::app::runProcessMain("vine-sim", cli, argc, argv, lcm_url, [&] {
     const vine::sim::Scenario scenario = vine::io::loadScenarioYaml(scenario_path);
     std::cout << "scenario: " << scenario_path << " (" << scenario.duration_s << " s)" << std::endl;
-    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, ""));
+    std::cout << "bus: " << process_bus.describe() << std::endl;
+    vine::bus::MessageBus& bus = process_bus.bus();
     vine::nodes::SimNode node(options, scenario, bus);
     node.holdScenario(hold);
     vine::bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
         bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdScenario(false); });
     vine::app::LoopOptions loop;
     loop.rate_hz = 1000.0;
-    loop.health = {"vine-sim", [&] { return node.inputsDropped(); },
+    loop.health = {"vine-sim", nullptr,
                    [&] { return std::string(node.scenarioHeld() ? "scenario held" : "running"); }};
     vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
   });

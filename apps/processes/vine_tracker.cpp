@@ -37,10 +37,14 @@ int main(int argc, char** argv) {
   cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
       ->capture_default_str()->check(CLI::Range(0, 99));
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  std::string key_file;
+  cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
   return vine::app::runProcessMain("vine-tracker", cli, argc, argv, lcm_url, [&] {
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
-    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, ""));
+    std::cout << "bus: " << process_bus.describe() << std::endl;
+    vine::bus::MessageBus& bus = process_bus.bus();
     std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
     std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << "\nsource: "
               << node->source().describe() << "\ntracker: " << tracking.tracker << std::endl;
@@ -50,7 +54,7 @@ int main(int argc, char** argv) {
     loop.rate_hz = rate_hz;
     loop.realtime_priority = realtime_priority;
     loop.input_ready = [&] { return node->framePending(); };
-    loop.health = {"vine-tracker", [&] { return node->cameraCounters().dropped(); },
+    loop.health = {"vine-tracker", nullptr,
                    [&] { return std::string(node->published() == 0 ? "waiting" : node->tracker().tracking() ? "tracking" : "lost"); }};
     vine::app::runLoop(bus, loop, [&](std::int64_t now) {
       if (node->step(now) && display) {

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "vine/app/node_configs.hpp"
+#include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
 #include "vine/nodes/serial_valve_backend.hpp"
@@ -26,12 +27,17 @@ int main(int argc, char** argv) {
   std::string config_path = "config/valves.yaml", lcm_url;
   cli.add_option("--config", config_path, "Valve controller YAML")->capture_default_str();
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  std::string key_file;
+  cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
   try {
     cli.parse(argc, argv);
     const vine::app::ValvesProcessConfig config = vine::app::loadValvesConfig(config_path);
     std::cout << "# vine-valves effective config (" << config_path << ")\n" << vine::app::effectiveYaml(config)
               << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
-    vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
+    vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, config.bus.key_file),
+                                      config.bus.authentication);
+    std::cout << "bus: " << process_bus.describe() << std::endl;
+    vine::bus::MessageBus& bus = process_bus.bus();
     std::unique_ptr<vine::nodes::ValveBackend> backend;
     if (config.backend == "serial") {
       backend = std::make_unique<vine::nodes::SerialValveBackend>(config.serial.device, config.serial.baud);
@@ -43,7 +49,8 @@ int main(int argc, char** argv) {
     vine::app::LoopOptions loop;  // fixed rate: the pressure loop (no input steps it)
     loop.rate_hz = config.controller.loop_rate_hz;
     loop.realtime_priority = config.realtime_priority;
-    loop.health = {"vine-valves", [&] { return controller.state().commands_dropped + backend->droppedReadings(); },
+    // The serial board's bad frames are not bus messages: added to the bus's drops.
+    loop.health = {"vine-valves", [&] { return config.backend == "serial" ? backend->droppedReadings() : 0; },
                    [&] { return watchdogStatus(controller.state()); }};
     const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) { controller.step(now); });
     // Leaving: vent the sPAMs once more so a stopped controller leaves nothing pressurised.

@@ -59,6 +59,7 @@ void reportLogDefect(const std::string& command, const std::string& path, const 
 
 /// Adds the subcommands; each registers its own callback.
 void addKinematicsCommands(CLI::App& app);
+void addKeyCommands(CLI::App& app);
 void addHardwareCommands(CLI::App& app);
 void addImuCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);

@@ -15,6 +15,7 @@
 #include "run_plots.hpp"
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"
+#include "vine/bus/authentication.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/scenario_yaml.hpp"
@@ -131,8 +132,14 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   config.output_directory = process_logs;
   config.duration_s = 0.0;  // the monitor ends the run
   config.report = &std::cerr;
+  // A fresh bus key per run, in the output folder (docs/security.md): every process signs
+  // and checks with it, and the monitor below too.
+  config.key_file = o.out_dir + "/bus.key";
+  std::filesystem::remove(config.key_file);
+  const bus::BusKey key = bus::BusKey::generate(config.key_file);
   app::installStopSignals();
-  bus::LcmBus bus(config.lcm_url);
+  bus::LcmBus lcm(config.lcm_url);
+  bus::AuthenticatedBus bus(lcm, key);
   DemoMonitor monitor(bus, scenario.duration_s, o.max_calibration_s);
   const launcher::ToolDirectories tools = launcher::toolDirectoriesOfThisExecutable();
   const launcher::LaunchResult result = launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir,
@@ -143,7 +150,7 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
     if (summary.messages_per_channel.count(channel) == 0) summary.messages_per_channel[channel] = count;
   }
   summary.wall_s = monitor.elapsedS();
-  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs}};
+  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs}, {"bus_key", config.key_file}};
   writeSummary(o, summary, json, writeScenarioPlots(messages, o.out_dir, scenario));
 }
 

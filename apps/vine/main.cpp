@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   vine::cli::addCalibrateCommands(app);
   vine::cli::addCameraCommands(app);
   vine::cli::addOperatorCommands(app);
+  vine::cli::addKeyCommands(app);
   vine::cli::addReplayCommands(app);
   vine::cli::addPlotCommands(app);
   vine::cli::addReportCommands(app);

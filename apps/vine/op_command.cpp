@@ -1,13 +1,20 @@
 // `vine op`: the operator's commands to a running robot over LCM (--lcm-url, else
 // $LCM_DEFAULT_URL, else LCM's default): designate a target, grow and stop growing, the
-// emergency vent, pause and resume the servo, steer it by hand. Each publishes once on its channel
-// (docs/channels.md, docs/system.md) and prints what it sent as JSON.
+// emergency vent, pause and resume the servo, steer it by hand. Each is signed with the bus
+// key (--key-file, else $VINE_KEY_FILE; docs/security.md), publishes on its channel
+// (docs/channels.md, docs/system.md) and prints what it sent as JSON. The vent repeats until
+// VINE_PRESSURE_STATE shows it (exit 1 if not within --confirm-timeout). `vine key new FILE`
+// makes a bus key.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include "cli_support.hpp"
+#include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/demand.hpp"
@@ -17,25 +24,43 @@ namespace {
 
 struct OpOptions {
   std::string lcm_url;
+  std::string key_file;
   std::string pixel;
   int target_id = -1;
   double rate_per_s = 0.0;
   double duration_s = 0.0;
   bool reset = false;
+  double confirm_timeout_ms = 500.0;
   std::string heading_rate;  // manual: "X,Y"
   bool manual_off = false;
 };
 
-// Publishes on a fresh LCM instance and reports it; operator tools number by utime.
+// The operator's bus for one command: LCM, signing with the bus key if one is configured.
+std::unique_ptr<app::ProcessBus> operatorBus(const OpOptions& o) {
+  return std::make_unique<app::ProcessBus>(o.lcm_url, app::resolveKeyFile(o.key_file, ""));
+}
+
+// Publishes one message; operator tools number by utime.
 template <typename T>
-void send(const OpOptions& o, const char* channel, T message, nlohmann::json report) {
+std::int64_t publishNow(bus::MessageBus& bus, const char* channel, T message) {
   message.utime = app::wallClockUtime();
   message.sequence = message.utime;
-  bus::LcmBus bus(bus::resolveLcmUrl(o.lcm_url));
   bus::publish(bus, channel, message);
+  return message.utime;
+}
+
+// Publishes and reports it.
+template <typename T>
+void send(bus::MessageBus& bus, const char* channel, const T& message, nlohmann::json report) {
   report["channel"] = channel;
-  report["utime"] = message.utime;
+  report["utime"] = publishNow(bus, channel, message);
   printJson(report);
+}
+
+template <typename T>
+void sendOnce(const OpOptions& o, const char* channel, const T& message, const nlohmann::json& report) {
+  const auto bus = operatorBus(o);
+  send(bus->bus(), channel, message, report);
 }
 
 void designate(const OpOptions& o) {
@@ -46,37 +71,81 @@ void designate(const OpOptions& o) {
     d.kind = vine_lcm::designation_t::KIND_PIXEL;
     d.pixel_uv[0] = uv[0];
     d.pixel_uv[1] = uv[1];
-    send(o, bus::channels::kDesignation, d, {{"designate", {{"pixel_uv", uv}}}});
+    sendOnce(o, bus::channels::kDesignation, d, {{"designate", {{"pixel_uv", uv}}}});
   } else {
     d.kind = vine_lcm::designation_t::KIND_OBJECT;
     d.target_id = o.target_id;
-    send(o, bus::channels::kDesignation, d, {{"designate", {{"target_id", o.target_id}}}});
+    sendOnce(o, bus::channels::kDesignation, d, {{"designate", {{"target_id", o.target_id}}}});
   }
 }
 
-void growAt(const OpOptions& o, double rate_per_s) {
+void growAt(bus::MessageBus& bus, double rate_per_s) {
   vine_lcm::growth_command_t g{};
   g.rate_per_s = rate_per_s;
-  send(o, bus::channels::kGrowthCommand, g, {{"grow", {{"rate_per_s", rate_per_s}}}});
+  send(bus, bus::channels::kGrowthCommand, g, {{"grow", {{"rate_per_s", rate_per_s}}}});
 }
+
+void stop(const OpOptions& o) { growAt(operatorBus(o)->bus(), 0.0); }
 
 void grow(const OpOptions& o) {
   if (!std::isfinite(o.rate_per_s) || o.rate_per_s < 0.0) throw InvalidInput("grow: --rate must be >= 0 (alpha per second)");
   if (!std::isfinite(o.duration_s) || o.duration_s < 0.0) throw InvalidInput("grow: --duration must be >= 0 s");
-  growAt(o, o.rate_per_s);
+  const auto bus = operatorBus(o);
+  growAt(bus->bus(), o.rate_per_s);
   if (o.duration_s <= 0.0) return;
   app::installStopSignals();  // Ctrl-C ends the growth early, and still stops it
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s);
   while (!app::stopRequested() && std::chrono::steady_clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  growAt(o, 0.0);
+  growAt(bus->bus(), 0.0);
 }
 
+// The emergency vent, confirmed: sent every kVentResendMs until a VINE_PRESSURE_STATE made
+// after the first send shows it (the watchdog in EMERGENCY; after --reset, out of it), or
+// --confirm-timeout passes (exit 1: the operator must act otherwise, e.g. cut the supply).
+constexpr int kVentResendMs = 50;
+
 void vent(const OpOptions& o) {
+  if (!std::isfinite(o.confirm_timeout_ms) || o.confirm_timeout_ms <= 0.0) {
+    throw InvalidInput("vent: --confirm-timeout must be > 0 ms");
+  }
+  const auto process_bus = operatorBus(o);
+  bus::MessageBus& bus = process_bus->bus();
+  std::int64_t first_sent_utime = 0;
+  std::optional<std::int64_t> confirmed_utime;
+  bus::Subscription<vine_lcm::pressure_state_t> states(bus, bus::channels::kPressureState, [&](const vine_lcm::pressure_state_t& s) {
+    const bool emergency = s.watchdog == vine_lcm::pressure_state_t::WATCHDOG_EMERGENCY;
+    if (!confirmed_utime && first_sent_utime > 0 && s.utime >= first_sent_utime && emergency != o.reset) {
+      confirmed_utime = app::wallClockUtime();
+    }
+  });
   vine_lcm::emergency_vent_t v{};
   v.reset = o.reset;
-  send(o, bus::channels::kEmergencyVent, v, {{"vent", {{"reset", o.reset}}}});
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto deadline = start + std::chrono::microseconds(static_cast<std::int64_t>(o.confirm_timeout_ms * 1e3));
+  int sent = 0;
+  auto next_send = start;
+  while (!confirmed_utime && Clock::now() < deadline) {
+    if (Clock::now() >= next_send) {
+      const std::int64_t utime = publishNow(bus, bus::channels::kEmergencyVent, v);
+      if (sent++ == 0) first_sent_utime = utime;
+      next_send += std::chrono::milliseconds(kVentResendMs);
+    }
+    const auto wait = std::min(next_send, deadline) - Clock::now();
+    bus.dispatchMicros(std::max<std::int64_t>(0, std::chrono::duration_cast<std::chrono::microseconds>(wait).count()));
+  }
+  nlohmann::json report = {{"vent", {{"reset", o.reset}}}, {"channel", bus::channels::kEmergencyVent},
+                           {"utime", first_sent_utime}, {"sent", sent}, {"confirmed", confirmed_utime.has_value()}};
+  if (confirmed_utime) report["confirmed_after_ms"] = (*confirmed_utime - first_sent_utime) * 1e-3;
+  printJson(report);
+  if (!confirmed_utime) {
+    std::cerr << "vine op vent: NOT confirmed: no VINE_PRESSURE_STATE showed the " << (o.reset ? "reset" : "vent")
+              << " within " << o.confirm_timeout_ms << " ms (" << sent << " sent). Is vine-valves running, on this "
+              << "--lcm-url, with this bus key?" << std::endl;
+    throw CheckFailed();
+  }
 }
 
 // Manual steering (VINE_MANUAL). The servo counts a heading rate older than its
@@ -92,25 +161,28 @@ void manual(const OpOptions& o) {
     m.heading_rate_xy[1] = xy[1];
   }
   const nlohmann::json report = {{"manual", {{"enable", m.enable}, {"heading_rate_xy", m.heading_rate_xy}}}};
-  send(o, bus::channels::kManual, m, report);
+  const auto bus = operatorBus(o);
+  send(bus->bus(), bus::channels::kManual, m, report);
   if (!m.enable || o.duration_s <= 0.0) return;
   app::installStopSignals();
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s);
   while (!app::stopRequested() && std::chrono::steady_clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    send(o, bus::channels::kManual, m, report);
+    send(bus->bus(), bus::channels::kManual, m, report);
   }
 }
 
 void servoCommand(const OpOptions& o, std::int8_t command, const char* name) {
   vine_lcm::operator_command_t c{};
   c.command = command;
-  send(o, bus::channels::kOperator, c, {{"servo", name}});
+  sendOnce(o, bus::channels::kOperator, c, {{"servo", name}});
 }
 
 CLI::App* addOp(CLI::App* op, const std::shared_ptr<OpOptions>& o, const std::string& name, const std::string& help) {
   CLI::App* sub = op->add_subcommand(name, help);
   sub->add_option("--lcm-url", o->lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  sub->add_option("--key-file", o->key_file, "Bus key file to sign with (default: $VINE_KEY_FILE; 'none': unsigned; "
+                                             "docs/security.md)");
   return sub;
 }
 
@@ -129,10 +201,13 @@ void addOperatorCommands(CLI::App& app) {
   g->add_option("--rate", o->rate_per_s, "d alpha / dt [1/s] (>= 0)")->required();
   g->add_option("--duration", o->duration_s, "Stop growing after this many seconds (0: keep growing)")->capture_default_str();
   g->callback([o] { grow(*o); });
-  addOp(op, o, "stop", "Stop growing (a zero growth rate on VINE_GROWTH_CMD)")->callback([o] { growAt(*o, 0.0); });
+  addOp(op, o, "stop", "Stop growing (a zero growth rate on VINE_GROWTH_CMD)")->callback([o] { stop(*o); });
   CLI::App* v = addOp(op, o, "vent", "Emergency vent (VINE_EMERGENCY_VENT): the valve controller vents at once and stays "
-                                     "vented until --reset");
+                                     "vented until --reset. Repeated until VINE_PRESSURE_STATE shows it; exit 1 if not "
+                                     "confirmed within --confirm-timeout");
   v->add_flag("--reset", o->reset, "Leave the emergency state (the watchdog then waits for commands)");
+  v->add_option("--confirm-timeout", o->confirm_timeout_ms, "Give up (exit 1) if no state shows the vent within this [ms]")
+      ->capture_default_str();
   v->callback([o] { vent(*o); });
   CLI::App* m = addOp(op, o, "manual", "Servo: steer by hand (VINE_MANUAL): a heading rate in the image, or --off to "
                                       "hand back to the servo");
@@ -146,6 +221,18 @@ void addOperatorCommands(CLI::App& app) {
   addOp(op, o, "next", "Servo: the next waypoint (VINE_OPERATOR)")->callback([o] { servoCommand(*o, C::COMMAND_NEXT_WAYPOINT, "next"); });
   addOp(op, o, "recalibrate", "Servo: redo the start-up Jacobian calibration (VINE_OPERATOR)")
       ->callback([o] { servoCommand(*o, C::COMMAND_RECALIBRATE, "recalibrate"); });
+}
+
+void addKeyCommands(CLI::App& app) {
+  CLI::App* key = app.add_subcommand("key", "The bus key (docs/security.md)");
+  key->require_subcommand(1);
+  auto path = std::make_shared<std::string>();
+  CLI::App* make = key->add_subcommand("new", "Write a fresh random bus key to FILE (mode 0600; never overwrites)");
+  make->add_option("file", *path, "Key file to create")->required();
+  make->callback([path] {
+    bus::BusKey::generate(*path);
+    printJson({{"key_file", *path}});
+  });
 }
 
 }  // namespace vine::cli

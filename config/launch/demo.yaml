@@ -6,6 +6,7 @@ lcm_url: udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608   # camera frames
 # Every channel but the camera frames (9 MB/s); channels: ".*" (or --log-channels '.*') keeps them.
 log: {enabled: true, directory: runs, channels: "VINE_([^C]|C[^A]).*"}
 stop_timeout_s: 3
+key_file: runs/bus.key            # every process's bus key ($VINE_KEY_FILE; made 0600 if missing; docs/security.md)
 processes:
   - name: sim
     command: [vine-sim, --scenario, config/scenarios/fig19_grow_to_light.yaml, --hold-growth-until-calibrated, --grey]

@@ -75,5 +75,32 @@ TEST(ProcessLoop, StepsAtOnceOnInputAndPublishesHealth) {
   EXPECT_GE(h.lateness_max_us, h.lateness_p99_us);
 }
 
+// messages_dropped on VINE_HEALTH is every subscription's drops on the process's bus (here a
+// malformed emergency vent and calibration, which no node's own count included before), plus
+// the drops that are not bus messages (HealthOptions::dropped).
+TEST(ProcessLoop, HealthCountsEverySubscriptionsDrops) {
+  clearStopRequest();
+  bus::InMemoryBus bus;
+  bus::Subscription<vine_lcm::emergency_vent_t> vents(bus, bus::channels::kEmergencyVent, [](const vine_lcm::emergency_vent_t&) {});
+  bus::Subscription<vine_lcm::jacobian_calibration_t> calibrations(bus, bus::channels::kJacobianCalibration,
+                                                                   [](const vine_lcm::jacobian_calibration_t&) {});
+  std::vector<vine_lcm::process_health_t> health;
+  bus::Subscription<vine_lcm::process_health_t> health_sub(bus, bus::channels::kHealth,
+                                                           [&](const vine_lcm::process_health_t& m) { health.push_back(m); });
+  const std::vector<std::uint8_t> garbage = {9, 8, 7, 6, 5, 4, 3, 2, 1, 0, 1, 2};
+  for (int k = 0; k < 3; ++k) bus.publishRaw(bus::channels::kEmergencyVent, garbage.data(), garbage.size());
+  for (int k = 0; k < 2; ++k) bus.publishRaw(bus::channels::kJacobianCalibration, garbage.data(), garbage.size());
+  LoopOptions options;
+  options.rate_hz = 200.0;
+  options.health = {"vine-test", [] { return std::int64_t{1}; }, nullptr, 0.02};
+  int steps = 0;
+  runLoop(bus, options, [&](std::int64_t) {
+    if (++steps == 20) requestStop();
+  });
+  clearStopRequest();
+  ASSERT_FALSE(health.empty());
+  EXPECT_EQ(health.back().messages_dropped, 3 + 2 + 1);
+}
+
 }  // namespace
 }  // namespace vine::app

@@ -65,6 +65,7 @@ def check_summary(s, out):
     for channel in ("VINE_CAMERA", "VINE_FEATURE", "VINE_PRESSURE_CMD", "VINE_SIM_TRUTH", "VINE_HEALTH"):
         assert s["messages"].get(channel, 0) > 0, (channel, s["messages"])
     assert set(PROCESSES) <= set(s["drops"]), s["drops"]
+    assert s["bus_key"] == os.path.join(out, "bus.key") and os.stat(s["bus_key"]).st_mode & 0o777 == 0o600, s["bus_key"]
     for plot in ("angular_error.png", "pressures.png", "tip_path.png"):
         assert os.path.getsize(os.path.join(out, plot)) > 1000, plot
 

@@ -19,6 +19,26 @@ void readSerial(io::StrictYamlMap& parent, SerialConfig& serial) {
   map.rejectUnknownKeys();
 }
 
+// `bus: {key_file: PATH, freshness_window_ms: MS}`; the path relative to the config file.
+void readBusSecurity(io::StrictYamlMap& parent, const std::string& config_path, BusSecurityConfig& bus) {
+  if (!parent.has("bus")) return;
+  io::StrictYamlMap map = parent.map("bus");
+  map.read("key_file", bus.key_file);
+  if (!bus.key_file.empty() && bus.key_file != "none") bus.key_file = resolveRelativeTo(config_path, bus.key_file);
+  map.read("freshness_window_ms", bus.authentication.freshness_window_ms);
+  try {
+    bus.authentication.validate();
+  } catch (const InvalidInput&) {
+    map.fail(map.node()["freshness_window_ms"], map.qualified("freshness_window_ms") + ": must be finite and > 0");
+  }
+  map.rejectUnknownKeys();
+}
+
+std::string busYaml(const BusSecurityConfig& bus) {
+  return "bus: {key_file: \"" + bus.key_file + "\", freshness_window_ms: " +
+         io::formatNumber(bus.authentication.freshness_window_ms) + "}\n";
+}
+
 void readGains(io::StrictYamlMap& parent, const std::string& key, nodes::PiGains& gains) {
   if (!parent.has(key)) return;
   io::StrictYamlMap map = parent.map(key);
@@ -57,6 +77,7 @@ ValvesProcessConfig loadValvesConfig(const std::string& path) {
   root.read("backend", config.backend);
   requireOneOf(root, "backend", config.backend, {"sim", "serial"});
   readSerial(root, config.serial);
+  readBusSecurity(root, path, config.bus);
   nodes::ValveControllerOptions& c = config.controller;
   root.read("loop_rate_hz", c.loop_rate_hz);
   root.read("realtime_priority", config.realtime_priority);
@@ -91,6 +112,7 @@ ImuProcessConfig loadImuConfig(const std::string& path) {
   root.read("backend", config.backend);
   requireOneOf(root, "backend", config.backend, {"sim", "bno055"});
   readSerial(root, config.serial);
+  readBusSecurity(root, path, config.bus);
   root.read("publish_rate_hz", config.imu.publish_rate_hz);
   if (root.has("R_CameraImu_rpy_deg")) {
     const std::vector<double> rpy = root.numbers("R_CameraImu_rpy_deg", 3);
@@ -110,7 +132,7 @@ std::string effectiveYaml(const ValvesProcessConfig& config) {
   std::ostringstream out;
   out << "robot: " << config.robot_path << "\nbackend: " << config.backend << "\nserial: {device: "
       << config.serial.device << ", baud: " << config.serial.baud << "}\nloop_rate_hz: " << num(c.loop_rate_hz)
-      << "\nrealtime_priority: " << config.realtime_priority << "\nstate_rate_hz: " << num(c.state_rate_hz) << "\nwatchdog: {hold_after_ms: " << num(c.hold_after_ms)
+      << "\nrealtime_priority: " << config.realtime_priority << "\n" << busYaml(config.bus) << "state_rate_hz: " << num(c.state_rate_hz) << "\nwatchdog: {hold_after_ms: " << num(c.hold_after_ms)
       << ", vent_after_ms: " << num(c.vent_after_ms) << "}\nsensor_timeout_ms: " << num(c.sensor_timeout_ms)
       << "\noverpressure_margin_kpa: " << num(c.overpressure_margin_kpa)
       << "\nmain_tube_safe_kpa: " << num(c.main_tube_safe_kpa) << "\nspam_gains: {kp_per_kpa: "
@@ -128,7 +150,7 @@ std::string effectiveYaml(const ImuProcessConfig& config) {
   std::ostringstream out;
   const Eigen::Vector3d& r = config.imu.R_CameraImu_rpy_deg;
   out << "backend: " << config.backend << "\nserial: {device: " << config.serial.device
-      << ", baud: " << config.serial.baud << "}\npublish_rate_hz: " << num(config.imu.publish_rate_hz)
+      << ", baud: " << config.serial.baud << "}\n" << busYaml(config.bus) << "publish_rate_hz: " << num(config.imu.publish_rate_hz)
       << "\nR_CameraImu_rpy_deg: [" << num(r[0]) << ", " << num(r[1]) << ", " << num(r[2]) << "]\n";
   return out.str();
 }

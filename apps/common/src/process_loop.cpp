@@ -44,7 +44,7 @@ void publishHealth(bus::MessageBus& bus, const LoopOptions& options, const LoopS
   m.process = h.process;
   m.pid = static_cast<std::int32_t>(getpid());
   m.messages_received = stats.messages;
-  m.messages_dropped = h.dropped ? h.dropped() : 0;
+  m.messages_dropped = bus.droppedMessages() + (h.dropped ? h.dropped() : 0);
   m.status = h.status ? h.status() : "ok";
   m.uptime_s = microsBetween(run_started, now) * 1e-6;
   m.nominal_rate_hz = options.rate_hz;

@@ -3,6 +3,7 @@
 // structs (in-class defaults for absent keys), validated, and echoed at start-up.
 #include <string>
 
+#include "vine/app/process_bus.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/valve_controller.hpp"
 
@@ -18,12 +19,14 @@ struct ValvesProcessConfig {
   std::string backend = "sim";     // sim | serial
   SerialConfig serial;
   int realtime_priority = 0;       // SCHED_FIFO priority of the loop (0: normal scheduling)
+  BusSecurityConfig bus;           // `bus:` key_file (resolved) and freshness window
   nodes::ValveControllerOptions controller;
 };
 
 struct ImuProcessConfig {
   std::string backend = "sim";     // sim | bno055
   SerialConfig serial{"/dev/ttyUSB0", 115200};
+  BusSecurityConfig bus;
   nodes::ImuNodeOptions imu;
 };
 

@@ -4,7 +4,8 @@
 // that input arrives (the bus is waited on with select() between steps, so an arrival wakes
 // the loop at once). Once a second the process's health (process_health_t on VINE_HEALTH):
 // step rate, lateness of the periodic steps (mean, p99, max), messages received and dropped,
-// the node's state. SIGINT/SIGTERM end it cleanly.
+// the node's state; messages dropped counts every subscription on the bus, with messages the
+// bus refused (authentication). SIGINT/SIGTERM end it cleanly.
 // Time: utime = microseconds since the Unix epoch (LCM's convention), scheduling on the
 // steady clock so a wall-clock jump does not stall the loop.
 #include <array>
@@ -57,7 +58,9 @@ struct LoopStatistics {
 /// What the process reports on VINE_HEALTH once a second.
 struct HealthOptions {
   std::string process;                     // e.g. "vine-valves"; empty: no health messages
-  std::function<std::int64_t()> dropped;   // the node's dropped-message count (cumulative)
+  /// Drops that are not bus messages (a serial link's bad frames), cumulative: added to every
+  /// subscription's drops and the bus's rejections (MessageBus::droppedMessages).
+  std::function<std::int64_t()> dropped;
   std::function<std::string()> status;     // the node's state ("ok", "holding", ...)
   double period_s = 1.0;
 };
