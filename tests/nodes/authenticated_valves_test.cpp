@@ -44,7 +44,7 @@ struct KeyedValves {
   bus::AuthenticatedBus servo_bus{wire, keyOf(7), [this] { return now; }};
   SimValveBackend backend{valves_bus};
   ValveController controller{testing::ValveRig::options(), valves_bus, backend};
-  FakePneumatics plant;
+  testing::FakePneumatics plant;
   ValveDrive drive;
   std::vector<Bytes> captured_commands;  // the servo's, as an attacker on the wire sees them
   std::int64_t sequence = 0;
@@ -136,9 +136,12 @@ TEST(AuthenticatedValves, RefuseAndCountReplayedCommands) {
   KeyedValves v;
   v.commanded();
   const std::vector<Bytes> captured = v.captured_commands;
-  ASSERT_GT(captured.size(), 30u);
-  v.expectRefusedAndVented([&](int k) { v.inject(captured[static_cast<std::size_t>(k) % captured.size()]); });
-  EXPECT_GT(v.valves_bus.rejections(bus::channels::kPressureCommand).replayed, 30);
+  ASSERT_EQ(captured.size(), 30u);  // a second at 30 Hz
+  // The last ten, resent in turn: replayed while inside the freshness window, then stale too.
+  v.expectRefusedAndVented([&](int k) { v.inject(captured[captured.size() - 1 - static_cast<std::size_t>(k % 10)]); });
+  const bus::RejectionCounters r = v.valves_bus.rejections(bus::channels::kPressureCommand);
+  EXPECT_GT(r.replayed, 8);
+  EXPECT_EQ(r.replayed + r.stale, r.total());
 }
 
 TEST(AuthenticatedValves, RefuseAndCountWronglyKeyedCommands) {
