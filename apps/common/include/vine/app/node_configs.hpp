@@ -3,6 +3,7 @@
 // structs (in-class defaults for absent keys), validated, and echoed at start-up.
 #include <string>
 
+#include "vine/app/process_bus.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/valve_controller.hpp"
 
@@ -20,12 +21,14 @@ struct ValvesProcessConfig {
   int realtime_priority = 0;       // SCHED_FIFO priority of the loop (0: normal scheduling)
   bool lock_memory = false;        // mlockall before the loop (no page faults in it)
   int cpu = -1;                    // pin the loop's thread to this CPU (-1: any)
+  BusSecurityConfig bus;           // `bus:` key_file (resolved) and freshness window
   nodes::ValveControllerOptions controller;
 };
 
 struct ImuProcessConfig {
   std::string backend = "sim";     // sim | bno055
   SerialConfig serial{"/dev/ttyUSB0", 115200};
+  BusSecurityConfig bus;
   nodes::ImuNodeOptions imu;
 };
 
