@@ -53,7 +53,7 @@ def inner(build_dir, source_dir):
         vented_at = sent["utime"] * 1e-6
         after = [m for t, m in got["state"] if m.utime * 1e-6 > vented_at]
         first = next(m for m in after if m.watchdog == pressure_state_t.WATCHDOG_EMERGENCY)
-        assert (first.utime * 1e-6 - vented_at) < 0.05, "vented within a state period or so"
+        assert (first.utime * 1e-6 - vented_at) < 0.05, ("vented within a state period or so", first.utime * 1e-6 - vented_at, sent)
         assert all(m.watchdog == pressure_state_t.WATCHDOG_EMERGENCY for m in after if m.utime >= first.utime)
         outputs = [m for t, m in got["output"] if m.utime * 1e-6 > vented_at + 0.01]
         assert outputs and all(v == -1.0 for m in outputs for v in m.spam_valve), "sPAM vent valves open"
