@@ -98,6 +98,7 @@ if(VINE_BUILD_APPS)
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
             ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  add_subdirectory(python)  # vine_tools (Python), lcm-spy, MCAP export, Foxglove bridge
 
   add_executable(vine_process_loop_tests nodes/process_loop_test.cpp)
   target_link_libraries(vine_process_loop_tests PRIVATE vine::app GTest::gtest_main vine_warnings)
