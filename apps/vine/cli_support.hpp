@@ -68,5 +68,6 @@ void addOperatorCommands(CLI::App& app);
 void addReplayCommands(CLI::App& app);
 void addPlotCommands(CLI::App& app);
 void addReportCommands(CLI::App& app);
+void addExportCommands(CLI::App& app);
 
 }  // namespace vine::cli

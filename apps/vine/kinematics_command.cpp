@@ -1,5 +1,6 @@
 // `vine kinematics fk | jacobian | workspace | curvature`.
 #include <cmath>
+#include <iostream>
 #include <memory>
 
 #include "cli_support.hpp"
@@ -44,37 +45,60 @@ nlohmann::json forwardKinematicsJson(const KinematicsModel& model, double alpha,
           {"tip_rotation", matrixRowsJson(pose.R_BaseTip)}};
 }
 
+const std::vector<std::string> kBatchInputColumns = {"alpha", "p1_kpa", "p2_kpa", "p3_kpa"};
+constexpr const char* kBatchOutputHeader = "alpha,p1_kpa,p2_kpa,p3_kpa,phi_rad,theta_rad,length_m,x_m,y_m,z_m\n";
+
+void checkBatchRow(const KinematicsModel& model, const JointOptions& o, const io::NumericTable& table,
+                   std::size_t r, const std::string& where) {
+  try {
+    model.checkJoints(table.at(r, 0), {table.at(r, 1), table.at(r, 2), table.at(r, 3)}, o.policy());
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(where + ":" + std::to_string(table.line_numbers[r]) + ": " + e.what());
+  }
+}
+
+void appendBatchRow(const KinematicsModel& model, const io::NumericTable& table, std::size_t r, std::string& out) {
+  const double alpha = table.at(r, 0);
+  const Pressures p(table.at(r, 1), table.at(r, 2), table.at(r, 3));
+  const Eigen::Vector3d x = model.arcCoordinates(alpha, p);
+  const double theta = std::hypot(x[1], x[2]);
+  const Eigen::Vector3d tip = tipPositionFromArcCoordinates<double>(x);
+  const double fields[] = {alpha,  p[0], p[1], p[2], theta > 0 ? std::atan2(x[2], x[1]) : 0.0,
+                           theta,  x[0], tip[0], tip[1], tip[2]};
+  for (std::size_t k = 0; k < std::size(fields); ++k) {
+    if (k) out.push_back(',');
+    io::appendNumber(out, fields[k]);
+  }
+  out.push_back('\n');
+}
+
 // Batch: every row is read and checked before anything is computed or written.
 void runBatchForwardKinematics(const KinematicsModel& model, const JointOptions& o,
                                const std::string& input_path, const std::string& output_path) {
-  static const std::vector<std::string> kInputColumns = {"alpha", "p1_kpa", "p2_kpa", "p3_kpa"};
-  const io::NumericTable table = io::readNumericCsv(input_path, kInputColumns);
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    try {
-      model.checkJoints(table.at(r, 0), {table.at(r, 1), table.at(r, 2), table.at(r, 3)},
-                        o.policy());
-    } catch (const InvalidInput& e) {
-      throw InvalidInput(input_path + ":" + std::to_string(table.line_numbers[r]) + ": " + e.what());
-    }
-  }
-  std::string out = "alpha,p1_kpa,p2_kpa,p3_kpa,phi_rad,theta_rad,length_m,x_m,y_m,z_m\n";
+  const io::NumericTable table = io::readNumericCsv(input_path, kBatchInputColumns);
+  for (std::size_t r = 0; r < table.rows(); ++r) checkBatchRow(model, o, table, r, input_path);
+  std::string out = kBatchOutputHeader;
   out.reserve(out.size() + table.rows() * 200);
-  TipPose pose;
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    const double alpha = table.at(r, 0);
-    const Pressures p(table.at(r, 1), table.at(r, 2), table.at(r, 3));
-    const Eigen::Vector3d x = model.arcCoordinates(alpha, p);
-    const double theta = std::hypot(x[1], x[2]);
-    const Eigen::Vector3d tip = tipPositionFromArcCoordinates<double>(x);
-    const double fields[] = {alpha,  p[0], p[1], p[2], theta > 0 ? std::atan2(x[2], x[1]) : 0.0,
-                             theta,  x[0], tip[0], tip[1], tip[2]};
-    for (std::size_t k = 0; k < std::size(fields); ++k) {
-      if (k) out.push_back(',');
-      io::appendNumber(out, fields[k]);
-    }
-    out.push_back('\n');
-  }
+  for (std::size_t r = 0; r < table.rows(); ++r) appendBatchRow(model, table, r, out);
   io::writeTextFileAtomically(output_path, out);
+}
+
+// Stream (--input - --output -): the header, then one output row per input row, flushed as
+// it is read, for a caller that asks as it goes (vine_tools' model shapes in `vine export`
+// and the Foxglove bridge). A bad row ends the stream with exit 2 naming its line.
+void runStreamForwardKinematics(const KinematicsModel& model, const JointOptions& o) {
+  std::string header, line, out;
+  if (!std::getline(std::cin, header)) throw InvalidInput("stdin: empty (expected the header alpha,p1_kpa,p2_kpa,p3_kpa)");
+  std::cout << kBatchOutputHeader << std::flush;
+  for (int line_number = 2; std::getline(std::cin, line); ++line_number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    io::NumericTable row = io::parseNumericCsv(header + "\n" + line + "\n", "stdin", kBatchInputColumns);
+    row.line_numbers[0] = line_number;
+    checkBatchRow(model, o, row, 0, "stdin");
+    out.clear();
+    appendBatchRow(model, row, 0, out);
+    std::cout << out << std::flush;
+  }
 }
 
 void addForwardKinematics(CLI::App& parent) {
@@ -84,14 +108,16 @@ void addForwardKinematics(CLI::App& parent) {
   CLI::App* fk = parent.add_subcommand(
       "fk", "Forward kinematics: one configuration as JSON, or a CSV batch (--input/--output)");
   addJointOptions(*fk, *o);
-  fk->add_option("--input", *input, "Batch input CSV with header alpha,p1_kpa,p2_kpa,p3_kpa");
+  fk->add_option("--input", *input, "Batch input CSV with header alpha,p1_kpa,p2_kpa,p3_kpa ('-': stream from stdin)");
   fk->add_option("--output", *output,
-                 "Batch output CSV (adds phi_rad,theta_rad,length_m,x_m,y_m,z_m)");
+                 "Batch output CSV (adds phi_rad,theta_rad,length_m,x_m,y_m,z_m; '-' with --input -: stdout, a row per row)");
   fk->callback([o, input, output] {
     if (input->empty() != output->empty()) {
       throw InvalidInput("--input and --output go together (batch mode)");
     }
     const KinematicsModel model(io::loadRobotYaml(o->robot_path));
+    if ((*input == "-") != (*output == "-")) throw InvalidInput("--input - and --output - go together (stream mode)");
+    if (*input == "-") return runStreamForwardKinematics(model, *o);
     if (!input->empty()) return runBatchForwardKinematics(model, *o, *input, *output);
     const Pressures p = parsePressureList(o->pressures, "--pressures");
     model.checkJoints(o->alpha, p, o->policy());
