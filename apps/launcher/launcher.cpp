@@ -134,6 +134,7 @@ LaunchConfig loadLaunchConfig(const std::string& path) {
     if (entry.has("restart")) spec.restart = parsePolicy(entry, entry.string("restart"));
     entry.read("max_restarts", spec.max_restarts);
     entry.read("restart_delay_s", spec.restart_delay_s);
+    entry.read("enabled", spec.enabled);
     entry.rejectUnknownKeys();
     config.processes.push_back(spec);
   }
@@ -186,6 +187,7 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
     logger.running = true;
   }
   for (const ProcessSpec& spec : config.processes) {
+    if (!spec.enabled) continue;
     ProcessRecord p;
     p.spec = spec;
     p.spec.command[0] = resolveExecutable(spec.command[0], executable_dir, venv_bin_dir);

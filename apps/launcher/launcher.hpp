@@ -21,6 +21,7 @@ struct ProcessSpec {
   RestartPolicy restart = RestartPolicy::kOnFailure;
   int max_restarts = 5;
   double restart_delay_s = 0.5;
+  bool enabled = true;   // false: listed but not started (vine-launch --enable NAME starts it)
 };
 
 struct LaunchConfig {

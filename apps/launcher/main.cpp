@@ -1,5 +1,6 @@
 // vine-launch: start a set of Vine processes from a launch file, record every channel.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -17,6 +18,9 @@ int main(int argc, char** argv) {
   cli.add_option("--lcm-url", lcm_url, "Override lcm_url");
   std::string log_channels;
   cli.add_option("--log-channels", log_channels, "Override log.channels (lcm-logger's channel regex, e.g. '.*')");
+  std::vector<std::string> enable;
+  cli.add_option("--enable", enable, "Start these processes of the file although it says enabled: false (e.g. foxglove)")
+      ->delimiter(',');
   cli.add_option("--duration", duration_s, "Stop after this many seconds (default: the file's, 0 = until a signal)");
   try {
     cli.parse(argc, argv);
@@ -26,6 +30,11 @@ int main(int argc, char** argv) {
     if (!lcm_url.empty()) config.lcm_url = lcm_url;
     if (!log_channels.empty()) config.log_channels = log_channels;
     if (duration_s >= 0) config.duration_s = duration_s;
+    for (const std::string& name : enable) {
+      auto it = std::find_if(config.processes.begin(), config.processes.end(), [&](const auto& p) { return p.name == name; });
+      if (it == config.processes.end()) throw vine::InvalidInput("--enable: " + config_path + " has no process '" + name + "'");
+      it->enabled = true;
+    }
     vine::app::installStopSignals();
     const vine::launcher::ToolDirectories tools = vine::launcher::toolDirectoriesOfThisExecutable();
     const auto result = vine::launcher::runLaunch(config, tools.executable_dir, tools.venv_bin_dir);

@@ -19,3 +19,8 @@ processes:
   - name: servo
     command: [vine-servo, --robot, config/robot.yaml, --config, config/servo.yaml, --camera, config/cameras/tip_fisheye_170.yaml,
               --realtime-priority, "10"]
+  # The live Foxglove view (docs/python.md): ws://127.0.0.1:8765. Off by default;
+  # vine-launch config/launch/demo.yaml --enable foxglove starts it.
+  - name: foxglove
+    command: [vine-foxglove-bridge, --robot, config/robot.yaml]
+    enabled: false
