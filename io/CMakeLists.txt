@@ -1,6 +1,8 @@
 # vine::io: files in and out (robot YAML, numeric CSV, exact number text). Above libvine.
 add_library(vine_io
+  src/closest_name.cpp
   src/csv.cpp
+  src/data_path.cpp
   src/numbers.cpp
   src/robot_yaml.cpp
   src/jacobian_calibration_file.cpp
@@ -12,5 +14,7 @@ add_library(vine_io
 add_library(vine::io ALIAS vine_io)
 target_include_directories(vine_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vine_io PUBLIC vine::vine yaml-cpp PRIVATE vine_warnings)
+# Data files of a tool in build/bin are found in this source tree (data_path.hpp).
+target_compile_definitions(vine_io PRIVATE VINE_IO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Camera and simulator-scenario files (camera_yaml, scenario_yaml) fill vine::sim's structs.
 target_link_libraries(vine_io PUBLIC vine_sim)

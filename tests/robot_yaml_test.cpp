@@ -58,6 +58,9 @@ TEST(RobotYaml, BadValuesNameFileLineAndKey) {
   const BadCase cases[] = {
       {"  axial_stiffness_n_per_m: 500.0", "", "robot.yaml:8: missing key 'backbone.axial_stiffness_n_per_m'"},
       {"  diameter_m: 0.048", "  diameter_m: 0.048\n  colour: red", "robot.yaml:9: unknown key 'backbone.colour'"},
+      {"  axial_stiffness_n_per_m: 500.0", "  axial_stifness_n_per_m: 500.0",
+       "robot.yaml:10: missing key 'backbone.axial_stiffness_n_per_m': unknown key 'backbone.axial_stifness_n_per_m' "
+       "instead (did you mean 'axial_stiffness_n_per_m'?)"},
       {"axial_stiffness_n_per_m: 500.0", "axial_stiffness_n_per_m: -500.0", "robot.yaml:10: backbone.axial_stiffness_n_per_m: must be finite and > 0"},
       {"bending_stiffness_nm_per_rad: 0.045", "bending_stiffness_nm_per_rad: 0", "robot.yaml:11: backbone.bending_stiffness_nm_per_rad: must be finite and > 0"},
       {"diameter_m: 0.048", "diameter_m: .nan", "robot.yaml:8: backbone.diameter_m: must be finite"},

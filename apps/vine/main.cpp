@@ -1,10 +1,35 @@
-// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report).
+// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report, export).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "cli_support.hpp"
 #include "vine/demand.hpp"
+#include "vine/io/closest_name.hpp"
+
+namespace {
+
+// CLI11 takes an unknown subcommand for a stray positional and says "A subcommand is
+// required": name the unknown word instead, with the closest known subcommand.
+void checkSubcommandNames(CLI::App& app, int argc, char** argv) {
+  CLI::App* level = &app;
+  std::string path = "vine";
+  for (int k = 1; k < argc && level->get_require_subcommand_min() > 0; ++k) {
+    const std::string word = argv[k];
+    if (word.empty() || word[0] == '-') return;  // an option: CLI11's own checks from here
+    std::vector<std::string> names;
+    CLI::App* next = nullptr;
+    for (CLI::App* sub : level->get_subcommands([](CLI::App*) { return true; })) {
+      names.push_back(sub->get_name());
+      if (sub->get_name() == word) next = sub;
+    }
+    if (!next) throw vine::InvalidInput(path + ": unknown command '" + word + "'" + vine::io::didYouMean(word, names));
+    level = next;
+    path += " " + word;
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"vine: kinematics, calibration and tools for soft growing vine robots"};
@@ -19,7 +44,9 @@ int main(int argc, char** argv) {
   vine::cli::addReplayCommands(app);
   vine::cli::addPlotCommands(app);
   vine::cli::addReportCommands(app);
+  vine::cli::addExportCommands(app);
   try {
+    checkSubcommandNames(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help

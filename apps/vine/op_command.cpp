@@ -61,8 +61,10 @@ void growAt(const OpOptions& o, double rate_per_s) {
 }
 
 void grow(const OpOptions& o) {
-  if (!std::isfinite(o.rate_per_s) || o.rate_per_s < 0.0) throw InvalidInput("grow: --rate must be >= 0 (alpha per second)");
-  if (!std::isfinite(o.duration_s) || o.duration_s < 0.0) throw InvalidInput("grow: --duration must be >= 0 s");
+  if (!std::isfinite(o.rate_per_s)) throw InvalidInput("grow: --rate must be a finite number (alpha per second)");
+  if (o.rate_per_s < 0.0) throw InvalidInput("grow: --rate must be >= 0 (alpha per second)");
+  if (!std::isfinite(o.duration_s)) throw InvalidInput("grow: --duration must be a finite number (s)");
+  if (o.duration_s < 0.0) throw InvalidInput("grow: --duration must be >= 0 s");
   growAt(o, o.rate_per_s);
   if (o.duration_s <= 0.0) return;
   app::installStopSignals();  // Ctrl-C ends the growth early, and still stops it

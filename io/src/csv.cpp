@@ -1,5 +1,9 @@
 #include "vine/io/csv.hpp"
 
+#include <filesystem>
+
+#include "vine/io/data_path.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -55,8 +59,15 @@ std::vector<int> mapHeader(std::string_view header, const std::string& source,
 }  // namespace
 
 std::string readTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(path + ": cannot open for reading: " + std::strerror(errno));
+  std::ifstream in(resolveDataPath(path), std::ios::binary);
+  if (!in) {
+    std::string where;
+    if (!std::filesystem::path(path).is_absolute()) {
+      for (const std::string& dir : dataDirectories()) where += (where.empty() ? " (nor in " : ", ") + dir;
+      where += where.empty() ? "" : ")";
+    }
+    throw InvalidInput(path + ": cannot open for reading: " + std::strerror(errno) + where);
+  }
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "vine/demand.hpp"
+#include "vine/io/closest_name.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 
@@ -44,9 +45,26 @@ StrictYamlMap::StrictYamlMap(YamlDocument& document, const YAML::Node& node, std
   if (!node_.IsMap()) fail(node_, path_.empty() ? "the file must be a YAML mapping" : path_ + ": must be a mapping");
 }
 
+std::vector<std::string> StrictYamlMap::unusedKeys() const {
+  std::vector<std::string> keys;
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (!used_.count(key)) keys.push_back(key);
+  }
+  return keys;
+}
+
 YAML::Node StrictYamlMap::child(const std::string& key) {
+  asked_.insert(key);
   const YAML::Node value = node_[key];
-  if (!value) fail(node_, "missing key '" + qualified(key) + "'");
+  if (!value) {
+    // A misspelled key: name the unknown key beside the missing one, where it is.
+    if (const auto typo = closestName(key, unusedKeys())) {
+      fail(keyNode(*typo), "missing key '" + qualified(key) + "': unknown key '" + qualified(*typo) +
+                               "' instead (did you mean '" + key + "'?)");
+    }
+    fail(node_, "missing key '" + qualified(key) + "'");
+  }
   used_.insert(key);
   document_.key_lines[qualified(key)] = value.Mark().line + 1;
   return value;
@@ -111,8 +129,21 @@ void StrictYamlMap::read(const std::string& key, int& value) {
 void StrictYamlMap::rejectUnknownKeys() const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.as<std::string>();
-    if (!used_.count(key)) fail(entry.first, "unknown key '" + qualified(key) + "'");
+    if (!used_.count(key)) {
+      std::vector<std::string> absent_keys;  // looked for but not in the file: what a typo may have meant
+      for (const std::string& asked : asked_) {
+        if (!node_[asked]) absent_keys.push_back(asked);
+      }
+      fail(entry.first, "unknown key '" + qualified(key) + "'" + didYouMean(key, absent_keys));
+    }
   }
+}
+
+YAML::Node StrictYamlMap::keyNode(const std::string& key) const {
+  for (const auto& entry : node_) {
+    if (entry.first.as<std::string>() == key) return entry.first;
+  }
+  return node_;
 }
 
 void StrictYamlMap::fail(const YAML::Node& at, const std::string& message) const {

@@ -87,6 +87,21 @@ TEST(CliKinematics, BatchMatchesSingleCallsExactly) {
   }
 }
 
+TEST(CliKinematics, StreamAnswersEachRowAsTheBatchDoes) {
+  const std::string dir = testing::makeTemporaryDirectory("fkstream");
+  const std::string rows = "alpha,p1_kpa,p2_kpa,p3_kpa\n0.8,3,1,0.5\n1,0,0,0\n0.5,13.8,0,2\n";
+  testing::writeFile(dir + "/in.csv", rows);
+  ASSERT_EQ(vine("kinematics fk --robot " + kRobot + " --input " + dir + "/in.csv --output " + dir + "/batch.csv").exit_status, 0);
+  const CommandResult stream = runCommand(kVine + " kinematics fk --robot " + kRobot + " --input - --output - < " + dir + "/in.csv");
+  EXPECT_EQ(stream.exit_status, 0) << stream.err;
+  EXPECT_EQ(stream.out, testing::readFile(dir + "/batch.csv"));
+  const CommandResult bad = runCommand("printf 'alpha,p1_kpa,p2_kpa,p3_kpa\\n1,0,0,0\\n1,nan,0,0\\n' | " + kVine +
+                                       " kinematics fk --robot " + kRobot + " --input - --output -");
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_NE(bad.err.find("stdin:3:2: p1_kpa: 'nan' is not a finite number"), std::string::npos) << bad.err;
+  expectBadInput(vine("kinematics fk --robot " + kRobot + " --input - --output " + dir + "/x.csv"), "--input - and --output - go together");
+}
+
 TEST(CliKinematics, WorkspaceWritesCsvPlyAndPicture) {
   const std::string dir = testing::makeTemporaryDirectory("ws");
   const std::string robot_2m = std::string(VINE_SOURCE_DIR) + "/config/robots/robot_2m.yaml";
@@ -170,6 +185,26 @@ TEST(CliKinematicsBadInput, MalformedCsvRowsNameLineAndColumnAndWriteNothing) {
   expectBadInput(vine("kinematics workspace --robot " + kRobot + " --samples 0 --output " + dir + "/ws.csv"), "samples: must be > 0");
   EXPECT_FALSE(testing::fileExists(dir + "/ws.csv"));
   expectBadInput(vine("kinematics fk --robot " + kRobot + " --bogus"), "--bogus");
+}
+
+TEST(CliBadInput, UnknownCommandIsNamedWithTheClosestOne) {
+  expectBadInput(vine("kinematik fk"), "vine: unknown command 'kinematik' (did you mean 'kinematics'?)");
+  expectBadInput(vine("kinematics fkk --robot " + kRobot), "vine kinematics: unknown command 'fkk' (did you mean 'fk'?)");
+  expectBadInput(vine("zzzzzz"), "vine: unknown command 'zzzzzz'");
+  EXPECT_EQ(vine("zzzzzz").err.find("did you mean"), std::string::npos);
+}
+
+TEST(CliBadInput, MisspelledRobotKeyIsNamedBesideTheMissingOne) {
+  const std::string path = robotWith("  bending_stiffness_nm_per_rad:", "  bending_stifness_nm_per_rad:", "typo.yaml");
+  expectBadInput(vine("kinematics fk --robot " + path),
+                 "missing key 'backbone.bending_stiffness_nm_per_rad': unknown key 'backbone.bending_stifness_nm_per_rad' "
+                 "instead (did you mean 'bending_stiffness_nm_per_rad'?)");
+}
+
+TEST(CliBadInput, GrowRateMustBeAFiniteNumber) {
+  expectBadInput(vine("op grow --rate nan --lcm-url memq://"), "grow: --rate must be a finite number");
+  expectBadInput(vine("op grow --rate -1 --lcm-url memq://"), "grow: --rate must be >= 0");
+  expectBadInput(vine("op grow --rate 0.01 --duration inf --lcm-url memq://"), "grow: --duration must be a finite number");
 }
 
 }  // namespace

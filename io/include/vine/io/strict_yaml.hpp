@@ -32,7 +32,10 @@ class StrictYamlMap {
   StrictYamlMap(YamlDocument& document, const YAML::Node& node, std::string path);
   static StrictYamlMap root(YamlDocument& document) { return {document, document.root, ""}; }
 
-  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  bool has(const std::string& key) const {
+    asked_.insert(key);
+    return static_cast<bool>(node_[key]);
+  }
   YAML::Node child(const std::string& key);  // required
   StrictYamlMap map(const std::string& key) { return {document_, child(key), qualified(key)}; }
 
@@ -55,10 +58,14 @@ class StrictYamlMap {
   const YAML::Node& node() const { return node_; }
 
  private:
+  std::vector<std::string> unusedKeys() const;   // keys of this map not read (yet)
+  YAML::Node keyNode(const std::string& key) const;  // the key itself (its line), else the map
+
   YamlDocument& document_;
   YAML::Node node_;
   std::string path_;
   std::set<std::string> used_;
+  mutable std::set<std::string> asked_;  // keys looked for (has, child): the names a typo is checked against
 };
 
 }  // namespace vine::io
