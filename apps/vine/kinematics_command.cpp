@@ -92,7 +92,15 @@ void runStreamForwardKinematics(const KinematicsModel& model, const JointOptions
   std::cout << kBatchOutputHeader << std::flush;
   for (int line_number = 2; std::getline(std::cin, line); ++line_number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    io::NumericTable row = io::parseNumericCsv(header + "\n" + line + "\n", "stdin", kBatchInputColumns);
+    io::NumericTable row;
+    try {
+      row = io::parseNumericCsv(header + "\n" + line + "\n", "stdin", kBatchInputColumns);
+    } catch (const InvalidInput& e) {  // it names line 2 of its two-line text: name the stream's line
+      const std::string message = e.what();
+      const std::string parsed_at = "stdin:2";
+      if (message.rfind(parsed_at, 0) != 0) throw;
+      throw InvalidInput("stdin:" + std::to_string(line_number) + message.substr(parsed_at.size()));
+    }
     row.line_numbers[0] = line_number;
     checkBatchRow(model, o, row, 0, "stdin");
     out.clear();
