@@ -43,13 +43,9 @@ add_executable(vine_cli
   vine/report_command.cpp
   vine/report_figures.cpp
   vine/export_command.cpp
-  vine/python_tools.cpp
 )
 add_dependencies(vine_cli vine_lcm_field_visitors)
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
-# The Python side (python_tools.hpp): the .venv's interpreter and where vine_tools and vine_lcm are.
-target_compile_definitions(vine_cli PRIVATE VINE_PYTHON_INTERPRETER="${PROJECT_SOURCE_DIR}/.venv/bin/python"
-  VINE_PYTHON_SOURCE_DIR="${PROJECT_SOURCE_DIR}/python" VINE_LCM_PYTHON_DIR="${VINE_LCM_PYTHON_DIR}")
 add_dependencies(vine_cli vine_lcm_python)
 target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine_launcher vine::system vine::experiments vine::camera_calibration visp_sensor visp_gui opencv_videoio
                       opencv_imgcodecs opencv_imgproc CLI11::CLI11

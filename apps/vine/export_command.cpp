@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "cli_support.hpp"
-#include "python_tools.hpp"
+#include "vine/plot/python_tools.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/io/numbers.hpp"
@@ -34,10 +34,10 @@ void runExport(const ExportOptions& o) {
   std::vector<std::string> args = {o.log_path, "--mcap", o.mcap_path, "--desired-px", desired_px};
   if (!o.no_model) {
     io::loadRobotYaml(o.robot_path);  // bad robot file: exit 2 here, naming file and key
-    args.insert(args.end(), {"--vine", selfExecutable(), "--robot", o.robot_path});
+    args.insert(args.end(), {"--vine", plot::selfExecutable(), "--robot", o.robot_path});
   }
   if (o.accept_truncated) args.push_back("--accept-truncated");
-  const int status = runPythonModule("vine_tools.mcap_export", args);
+  const int status = plot::runPythonModule("vine_tools.mcap_export", args);
   if (status == kExitBadInput) throw BadInputReported{};
   if (status != kExitOk) throw CheckFailed{};
 }

@@ -1,44 +1,31 @@
 #include "run_plots.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "vine/demand.hpp"
+#include "vine/io/csv.hpp"
 
 #include "vine/plot/figure.hpp"
 
 namespace vine::cli {
 namespace {
 
-const cv::Scalar kColours[3] = {{200, 80, 30}, {40, 160, 40}, {30, 60, 200}};
-
-plot::Range rangeOf(const std::vector<const Series*>& all, bool use_t) {
-  plot::Range r;
-  for (const Series* s : all) {
-    for (double x : use_t ? s->t : s->v) r.include(x);
-  }
-  return r;
-}
-
-using Lines = std::vector<std::pair<const Series*, cv::Scalar>>;
-
-void drawLines(plot::Panel& panel, const Lines& lines) {
-  for (const auto& [series, colour] : lines) panel.line(series->t, series->v, colour, 2);
-}
-
-void linePlot(const std::string& path, const std::string& title, const std::string& y_label, const Lines& lines) {
-  std::vector<const Series*> all;
-  for (const auto& l : lines) all.push_back(l.first);
-  plot::Range y = rangeOf(all, false);
-  y.include(0.0);
-  plot::Figure figure(1, 1, 900, 420);
-  plot::Panel panel = figure.panel(0, 0, title, "time [s]", y_label, rangeOf(all, true), y);
-  drawLines(panel, lines);
-  figure.save(path);
-}
+constexpr int kSpamColour[3] = {0, 1, 2};  // palette: sPAM 1 blue, 2 vermillion, 3 green (same in every figure)
 
 bool anyData(const Series* series, int n) {
   for (int i = 0; i < n; ++i) {
     if (!series[i].t.empty()) return true;
   }
   return false;
+}
+
+std::string centimetres(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f cm", 100.0 * m);
+  return buf;
 }
 
 }  // namespace
@@ -78,13 +65,29 @@ void RunPlots::add(std::int64_t utime, const std::string& channel, const std::ui
 }
 
 void RunPlots::addStatus(double t, const vine_lcm::servo_status_t& s) {
-  angular_.add(t, s.angular_error_deg);
-  pixel_.add(t, s.pixel_error_px);
+  // While calibrating the servo measures no error (it reports 0): a gap, and the period shaded.
+  const bool calibrating = s.state == vine_lcm::servo_status_t::STATE_CALIBRATING;
+  if (calibrating) {
+    if (!last_calibrating_) calibrating_s_.push_back({t, t});
+    calibrating_s_.back().second = t;
+  }
+  last_calibrating_ = calibrating;
+  angular_.add(t, calibrating ? NAN : s.angular_error_deg);
+  pixel_.add(t, calibrating ? NAN : s.pixel_error_px);
   if (s.beta_estimator >= 1 && s.beta_estimator <= 2) beta_[s.beta_estimator].add(t, s.beta_rad);
 }
 
 void RunPlots::addTruth(double t, const vine_lcm::sim_truth_t& s) {
   beta_truth_.add(t, s.beta_rad);
+  if (s.target_index >= 0 && std::isfinite(s.target_distance_m)) {
+    if (approaches_.empty() || approaches_.back().target_index != s.target_index) {
+      approaches_.push_back({s.target_index, t, s.target_distance_m, false});
+    } else if (s.target_distance_m < approaches_.back().distance_m) {
+      approaches_.back() = {s.target_index, t, s.target_distance_m, false};
+    } else if (s.target_distance_m > approaches_.back().distance_m + 1e-3) {
+      approaches_.back().passed = true;  // 1 mm beyond its closest: the tip has passed the target
+    }
+  }
   tip_x_.add(s.tip_position_m[2], s.tip_position_m[0]);  // (base z, base x)
   tip_y_.add(s.tip_position_m[2], s.tip_position_m[1]);
 }
@@ -102,61 +105,83 @@ void RunPlots::addFrame(const vine_lcm::camera_image_t& image) {
 std::string RunPlots::writeCameraView(const std::string& dir) const {
   const int width = frame_.empty() ? camera_width_px_ : frame_.cols;
   const int height = frame_.empty() ? camera_height_px_ : frame_.rows;
-  plot::Figure figure(1, 1, width, height);
-  cv::Mat& canvas = figure.image();
+  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(40, 40, 40));
   if (frame_.empty()) {
-    canvas.setTo(cv::Scalar(40, 40, 40));
     cv::putText(canvas, "no camera frame in the log", {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {200, 200, 200}, 1, cv::LINE_AA);
   } else {
     frame_.copyTo(canvas);
   }
+  const cv::Scalar orange(0, 159, 230);  // Okabe-Ito orange (BGR), readable on the dark frame
   for (std::size_t k = 1; k < track_px_.size(); ++k) {
-    cv::line(canvas, track_px_[k - 1], track_px_[k], cv::Scalar(0, 220, 255), 1, cv::LINE_AA);
+    cv::line(canvas, track_px_[k - 1], track_px_[k], orange, 1, cv::LINE_AA);
   }
   if (!track_px_.empty()) {
-    cv::circle(canvas, track_px_.front(), 5, cv::Scalar(0, 255, 0), 2, cv::LINE_AA);
-    cv::circle(canvas, track_px_.back(), 5, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+    cv::circle(canvas, track_px_.front(), 6, orange, 2, cv::LINE_AA);          // start: a ring
+    cv::circle(canvas, track_px_.back(), 5, orange, cv::FILLED, cv::LINE_AA);  // end: a dot
   }
-  cv::putText(canvas, "feature track: start green, end red", {10, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              {0, 220, 255}, 1, cv::LINE_AA);
+  cv::putText(canvas, "feature track: ring = start, dot = end", {10, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              orange, 1, cv::LINE_AA);
   const std::string path = dir + "/camera_view.png";
-  figure.save(path);
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", canvas, png)) throw vine::InvalidInput(path + ": PNG encoding failed");
+  io::writeTextFileAtomically(path, std::string(png.begin(), png.end()));
   return path;
+}
+
+void RunPlots::markRun(plot::Panel& panel, const std::string& calibration_label) const {
+  for (std::size_t k = 0; k < calibrating_s_.size(); ++k) {
+    panel.span(calibrating_s_[k].first, calibrating_s_[k].second, k ? "" : calibration_label);
+  }
+  for (const Approach& a : approaches_) {
+    if (!a.passed) continue;
+    panel.vline(a.t_s, "tip passed target " + std::to_string(a.target_index) + " (closest " + centimetres(a.distance_m) + ")",
+                7);
+  }
 }
 
 std::vector<std::string> RunPlots::write(const std::string& dir) const {
   std::vector<std::string> written;
   if (!angular_.t.empty()) {
-    linePlot(dir + "/angular_error.png", "angle between the optical axis and the target", "error [deg]",
-             {{&angular_, kColours[2]}});
-    linePlot(dir + "/pixel_error.png", "pixel error", "error [px]", {{&pixel_, kColours[0]}});
+    plot::Figure angular(1, 1, 900, 400);
+    plot::Panel& a = angular.panel(0, 0, "Angle between the optical axis and the target", "time [s]", "angular error [deg]");
+    markRun(a, "calibrating (no error measured)");
+    a.line(angular_.t, angular_.v, {"servo (from the tracked feature)", 0});
+    angular.save(dir + "/angular_error.png");
+    plot::Figure pixel(1, 1, 900, 400);
+    plot::Panel& p = pixel.panel(0, 0, "Feature error in the image", "time [s]", "pixel error [px]");
+    markRun(p, "calibrating (no error measured)");
+    p.line(pixel_.t, pixel_.v, {"|s* - s| in fisheye pixels", 0});
+    pixel.save(dir + "/pixel_error.png");
     written.push_back(dir + "/angular_error.png");
     written.push_back(dir + "/pixel_error.png");
   }
   if (!setpoint_[0].t.empty()) {
-    Lines lines;
+    plot::Figure figure(1, 1, 900, 420);
+    plot::Panel& panel = figure.panel(0, 0, "sPAM pressures", "time [s]", "pressure [kPa]");
+    markRun(panel, "Jacobian calibration");
     for (int i = 0; i < 3; ++i) {
-      lines.push_back({&setpoint_[i], kColours[i] * 0.6});
-      lines.push_back({&measured_[i], kColours[i]});
+      const std::string spam = "sPAM " + std::to_string(i + 1);
+      panel.line(setpoint_[i].t, setpoint_[i].v, {spam + " set-point", kSpamColour[i], true, 1.2});
+      panel.line(measured_[i].t, measured_[i].v, {spam + " measured", kSpamColour[i], false, 1.5});
     }
-    linePlot(dir + "/pressures.png", "sPAM pressures: set-point (dark) and measured (light), sPAM 1 blue, 2 green, 3 red",
-             "pressure [kPa]", lines);
+    figure.save(dir + "/pressures.png");
     written.push_back(dir + "/pressures.png");
   }
   if (anyData(beta_, 3) || !beta_truth_.t.empty()) {
-    linePlot(dir + "/beta.png", "beta: Eq. 50 (blue), model-aided (green), true (red)", "beta [rad]",
-             {{&beta_[1], kColours[0]}, {&beta_[2], kColours[1]}, {&beta_truth_, kColours[2]}});
+    plot::Figure figure(1, 1, 900, 420);
+    plot::Panel& panel = figure.panel(0, 0, "Camera spin about the optical axis (beta)", "time [s]", "beta [rad]");
+    markRun(panel, "Jacobian calibration");
+    if (!beta_[1].t.empty()) panel.line(beta_[1].t, beta_[1].v, {"servo, Eq. 50", 0});
+    if (!beta_[2].t.empty()) panel.line(beta_[2].t, beta_[2].v, {"servo, model-aided", 1});
+    if (!beta_truth_.t.empty()) panel.line(beta_truth_.t, beta_truth_.v, {"true (simulator)", 7, true, 1.0});
+    figure.save(dir + "/beta.png");
     written.push_back(dir + "/beta.png");
   }
   if (!tip_x_.t.empty()) {
     plot::Figure figure(1, 2, 560, 460);
-    const plot::Range z = rangeOf({&tip_x_}, true);
-    plot::Range lateral = rangeOf({&tip_x_, &tip_y_}, false);
-    lateral.include(0.0);
-    plot::Panel top = figure.panel(0, 0, "true tip path, top view", "base z [m]", "base x [m]", z, lateral, true);
-    top.line(tip_x_.t, tip_x_.v, kColours[0], 2);
-    plot::Panel side = figure.panel(0, 1, "true tip path, side view", "base z [m]", "base y [m]", z, lateral, true);
-    side.line(tip_y_.t, tip_y_.v, kColours[1], 2);
+    figure.title("True tip path (simulator)");
+    figure.panel(0, 0, "top view", "base z [m]", "base x [m]", {}, {}, true).line(tip_x_.t, tip_x_.v, {"", 0});
+    figure.panel(0, 1, "side view", "base z [m]", "base y [m]", {}, {}, true).line(tip_y_.t, tip_y_.v, {"", 2});
     figure.save(dir + "/tip_path.png");
     written.push_back(dir + "/tip_path.png");
   }

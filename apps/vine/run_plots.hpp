@@ -1,12 +1,16 @@
 #pragma once
 // Plots of a run from its messages (a lockstep run's record or an LCM log): one code path for
 // `vine demo` and `vine plot`. Messages are added one at a time (add), then write() draws:
-//   angular_error.png, pixel_error.png  servo_status_t errors against time
+//   angular_error.png, pixel_error.png  servo_status_t errors against time, the calibration
+//                     period shaded (no error is measured then), the instants where the tip
+//                     passed each target marked (closest approach in sim_truth_t)
 //   pressures.png     sPAM set-points and measured pressures (pressure_state_t)
 //   beta.png          the servo's beta per estimator, and the true beta (sim_truth_t)
 //   tip_path.png      the true tip path, two projections (sim_truth_t)
 //   camera_view.png   a camera frame from the log (else a blank canvas of the camera's size)
 //                     with the feature track (image_feature_t pixels)
+// Each figure's data is written beside it (NAME.json) and drawn by vine_tools.figures into
+// NAME.png and NAME.pdf (apps/plot/figure.hpp); camera_view is a picture (OpenCV, PNG only).
 // A plot whose data is absent is not written.
 #include <cstdint>
 #include <string>
@@ -15,6 +19,7 @@
 #include <opencv2/core.hpp>
 
 #include "vine/bus/typed_channel.hpp"
+#include "vine/plot/figure.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 
 namespace vine::cli {
@@ -43,11 +48,20 @@ class RunPlots {
   void addTruth(double t, const vine_lcm::sim_truth_t& s);
   void addFrame(const vine_lcm::camera_image_t& image);
   std::string writeCameraView(const std::string& dir) const;
+  void markRun(plot::Panel& panel, const std::string& calibration_label) const;  // calibration shaded, targets passed marked
 
   bool have_t0_ = false;
   double t0_s_ = 0.0;
   bus::ChannelCounters counters_;
   Series angular_, pixel_, setpoint_[3], measured_[3], beta_truth_, beta_[3];
+  std::vector<std::pair<double, double>> calibrating_s_;
+  bool last_calibrating_ = false;  // [start, end] of each calibration period
+  struct Approach {
+    int target_index;
+    double t_s, distance_m;
+    bool passed;  // the distance grew again afterwards
+  };
+  std::vector<Approach> approaches_;  // closest approach to each target in turn (sim_truth_t)
   Series tip_x_, tip_y_;  // against base z
   std::vector<cv::Point2d> track_px_;
   cv::Mat frame_;

@@ -91,30 +91,25 @@ Eigen::Vector2d viewProjection(const Eigen::Vector3d& p) {
 
 void drawCloud(plot::Figure& figure, int row, const std::string& name,
                const std::vector<Eigen::Vector3d>& points, double length_m) {
-  plot::Range view_x, view_y, zr, xr, cz;
+  std::vector<double> view_x, view_y, view_z, section_x, section_z;
+  const double band_m = 0.01 * length_m;  // |y| < 1% of the length counts as y = 0
+  double z_min = HUGE_VAL, z_max = -HUGE_VAL;
   for (const Eigen::Vector3d& p : points) {
     const Eigen::Vector2d v = viewProjection(p);
-    view_x.include(v[0]);
-    view_y.include(v[1]);
-    zr.include(p[2]);
-  }
-  const double band_m = 0.01 * length_m;  // |y| < 1% of the length counts as y = 0
-  for (const Eigen::Vector3d& p : points) {
+    view_x.push_back(v[0]);
+    view_y.push_back(v[1]);
+    view_z.push_back(p[2]);
+    z_min = std::min(z_min, p[2]);
+    z_max = std::max(z_max, p[2]);
     if (std::abs(p[1]) < band_m) {
-      xr.include(p[0]);
-      cz.include(p[2]);
+      section_x.push_back(p[0]);
+      section_z.push_back(p[2]);
     }
   }
-  plot::Panel view = figure.panel(row, 0, name + ": 3-D view (colour: z)", "view right [m]",
-                                  "view up [m]", view_x, view_y, true);
-  plot::Panel section = figure.panel(row, 1, name + ": cross-section |y| < 1% of length",
-                                     "x [m]", "z [m]", xr, cz, true);
-  for (const Eigen::Vector3d& p : points) {
-    const cv::Scalar colour = plot::colormap((p[2] - zr.min) / (zr.max - zr.min + 1e-12));
-    const Eigen::Vector2d v = viewProjection(p);
-    view.scatter(v[0], v[1], colour);
-    if (std::abs(p[1]) < band_m) section.scatter(p[0], p[2], colour, 2);
-  }
+  figure.panel(row, 0, name + ": 3-D view", "view right [m]", "view up [m]", {}, {}, true)
+      .colouredPoints(view_x, view_y, view_z, "tip z [m]", z_min, z_max, 1.5);
+  figure.panel(row, 1, name + ": cross-section |y| < 1% of length", "x [m]", "z [m]", {}, {}, true)
+      .colouredPoints(section_x, section_z, section_z, "tip z [m]", z_min, z_max, 2.5);
 }
 
 std::vector<Eigen::Vector3d> samplePositions(const KinematicsModel& model,

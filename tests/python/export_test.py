@@ -18,6 +18,8 @@ from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 BUILD, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from log_counts import lcm_counts  # noqa: E402
 sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
 from vine_lcm import camera_image_t  # noqa: E402
 
@@ -47,13 +49,6 @@ def write_log_with_frames(path):
             frames.append(pixels)
     out.close()
     return frames
-
-
-def lcm_counts(path):
-    counts = {}
-    for e in lcm.EventLog(path, "r"):
-        counts[e.channel] = counts.get(e.channel, 0) + 1
-    return counts
 
 
 class ExportTest(unittest.TestCase):

@@ -15,18 +15,13 @@ import numpy as np
 import pandas as pd
 
 BUILD, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from log_counts import lcm_counts  # noqa: E402
 os.environ["VINE_LCM_PYTHON_PATH"] = os.path.join(BUILD, "lcmtypes", "python")
 from vine_tools import Log, message_types  # noqa: E402
 
 LOG = os.path.join(SOURCE, "data", "logs", "fig19_grow_to_light.lcmlog")
 VINE = os.path.join(BUILD, "bin", "vine")
-
-
-def lcm_counts(path):
-    counts = {}
-    for e in lcm.EventLog(path, "r"):
-        counts[e.channel] = counts.get(e.channel, 0) + 1
-    return counts
 
 
 class LogTest(unittest.TestCase):

@@ -1,33 +1,37 @@
 #include "vine/plot/figure.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
+#include "vine/plot/python_tools.hpp"
 
 namespace vine::plot {
 namespace {
 
-const cv::Scalar kBlack(0, 0, 0), kGrey(200, 200, 200);
-constexpr int kMarginLeft = 70, kMarginRight = 20, kMarginTop = 44, kMarginBottom = 50;
+// Okabe-Ito (colour-blind safe), then the reference grey (kGrey).
+const char* const kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00",
+                                "#56B4E9", "#F0E442", "#000000", "#999999"};
+constexpr int kCycled = 7;  // next-colour cycling skips black and grey
 
-std::string tickLabel(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", std::abs(v) < 1e-12 ? 0.0 : v);
+std::string hexOf(const cv::Scalar& bgr) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02X%02X%02X", static_cast<int>(bgr[2]) & 255, static_cast<int>(bgr[1]) & 255,
+                static_cast<int>(bgr[0]) & 255);
   return buf;
 }
 
-double niceStep(double span) {
-  const double raw = span / 5.0;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * magnitude >= raw) return m * magnitude;
-  }
-  return 10.0 * magnitude;
+nlohmann::json finiteOrNull(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+  return a;
+}
+
+nlohmann::json rangeJson(const Range& r) {
+  return r.valid() ? nlohmann::json::array({r.min, r.max}) : nlohmann::json(nullptr);
 }
 
 }  // namespace
@@ -38,99 +42,204 @@ void Range::include(double v) {
   max = std::max(max, v);
 }
 
-Panel::Panel(cv::Mat region, std::string title, std::string x_label, std::string y_label,
-             Range x, Range y, bool equal_aspect)
-    : region_(region), x_(x), y_(y) {
-  for (Range* r : {&x_, &y_}) {  // a single value or nothing: pad to a unit interval
-    if (!r->valid()) *r = std::isfinite(r->min) ? Range{r->min - 0.5, r->min + 0.5} : Range{0, 1};
-  }
-  plot_area_ = cv::Rect(kMarginLeft, kMarginTop, region_.cols - kMarginLeft - kMarginRight,
-                        region_.rows - kMarginTop - kMarginBottom);
-  if (equal_aspect) {
-    const double sx = plot_area_.width / (x_.max - x_.min);
-    const double sy = plot_area_.height / (y_.max - y_.min);
-    const double s = std::min(sx, sy);
-    const double cx = 0.5 * (x_.min + x_.max), cy = 0.5 * (y_.min + y_.max);
-    x_ = {cx - 0.5 * plot_area_.width / s, cx + 0.5 * plot_area_.width / s};
-    y_ = {cy - 0.5 * plot_area_.height / s, cy + 0.5 * plot_area_.height / s};
-  }
-  drawFrame(title, x_label, y_label);
+Panel::Panel(std::string title, std::string x_label, std::string y_label, Range x, Range y, bool equal_aspect)
+    : state_(std::make_shared<State>()) {
+  state_->title = std::move(title);
+  state_->x_label = std::move(x_label);
+  state_->y_label = std::move(y_label);
+  state_->x = x;
+  state_->y = y;
+  state_->equal_aspect = equal_aspect;
 }
 
-cv::Point Panel::toPixel(double x, double y) const {
-  const double fx = (x - x_.min) / (x_.max - x_.min);
-  const double fy = (y - y_.min) / (y_.max - y_.min);
-  return {plot_area_.x + static_cast<int>(std::lround(fx * plot_area_.width)),
-          plot_area_.y + plot_area_.height - static_cast<int>(std::lround(fy * plot_area_.height))};
+std::string Panel::nextColour(int colour) {
+  if (colour >= 0) return kPalette[std::min(colour, kGrey)];
+  return kPalette[state_->next_colour++ % kCycled];
 }
 
-void Panel::drawFrame(const std::string& title, const std::string& x_label,
-                      const std::string& y_label) {
-  const int font = cv::FONT_HERSHEY_SIMPLEX;
-  const double step_x = niceStep(x_.max - x_.min), step_y = niceStep(y_.max - y_.min);
-  for (double v = std::ceil(x_.min / step_x) * step_x; v <= x_.max; v += step_x) {
-    const cv::Point p = toPixel(v, y_.min);
-    cv::line(region_, p, {p.x, plot_area_.y}, kGrey, 1);
-    cv::putText(region_, tickLabel(v), {p.x - 14, p.y + 18}, font, 0.4, kBlack, 1, cv::LINE_AA);
+Panel& Panel::line(const std::vector<double>& xs, const std::vector<double>& ys, const LineStyle& style) {
+  VINE_DEMAND(xs.size() == ys.size());
+  Series s;
+  s.kind = "line";
+  s.x = xs, s.y = ys, s.label = style.label, s.colour = nextColour(style.colour);
+  s.dashed = style.dashed, s.width = style.width;
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::points(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& label,
+                     int colour, double size_pt, const std::string& marker) {
+  VINE_DEMAND(xs.size() == ys.size());
+  Series s;
+  s.kind = "points";
+  s.x = xs, s.y = ys, s.label = label, s.colour = nextColour(colour), s.size = size_pt, s.marker = marker;
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::colouredPoints(const std::vector<double>& xs, const std::vector<double>& ys,
+                             const std::vector<double>& values, const std::string& colourbar_label, double vmin,
+                             double vmax, double size_pt) {
+  VINE_DEMAND(xs.size() == ys.size() && xs.size() == values.size());
+  Series s;
+  s.kind = "coloured_points";
+  s.x = xs, s.y = ys, s.values = values, s.label = colourbar_label, s.vmin = vmin, s.vmax = vmax, s.size = size_pt;
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::bars(const std::vector<double>& x_left, const std::vector<double>& heights, double width,
+                   const std::string& label, int colour) {
+  VINE_DEMAND(x_left.size() == heights.size());
+  Series s;
+  s.kind = "bars";
+  s.x = x_left, s.y = heights, s.width = width, s.label = label, s.colour = nextColour(colour);
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::span(double x0, double x1, const std::string& label) {
+  Series s;
+  s.kind = "span";
+  s.x = {x0, x1}, s.label = label, s.colour = kPalette[kGrey];
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::vline(double x, const std::string& label, int colour) {
+  Series s;
+  s.kind = "vline";
+  s.x = {x}, s.label = label, s.colour = nextColour(colour);
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::hline(double y, const std::string& label, int colour) {
+  Series s;
+  s.kind = "hline";
+  s.y = {y}, s.label = label, s.colour = nextColour(colour);
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::note(double x, double y, const std::string& text) {
+  Series s;
+  s.kind = "text";
+  s.x = {x}, s.y = {y}, s.text = text, s.colour = kPalette[7];
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::logX() {
+  state_->log_x = true;
+  return *this;
+}
+
+Panel& Panel::logY() {
+  state_->log_y = true;
+  return *this;
+}
+
+Panel::Series& Panel::scatterGroup(double size_pt) {
+  std::vector<Series>& all = state_->series;
+  if (all.empty() || all.back().kind != "scatter" || all.back().size != size_pt) {
+    Series s;
+    s.kind = "scatter";
+    s.size = size_pt;
+    all.push_back(std::move(s));
   }
-  for (double v = std::ceil(y_.min / step_y) * step_y; v <= y_.max; v += step_y) {
-    const cv::Point p = toPixel(x_.min, v);
-    cv::line(region_, p, {plot_area_.x + plot_area_.width, p.y}, kGrey, 1);
-    cv::putText(region_, tickLabel(v), {4, p.y + 4}, font, 0.4, kBlack, 1, cv::LINE_AA);
-  }
-  cv::rectangle(region_, plot_area_, kBlack, 1);
-  cv::putText(region_, title, {kMarginLeft, 18}, font, 0.55, kBlack, 1, cv::LINE_AA);
-  cv::putText(region_, x_label, {plot_area_.x + plot_area_.width / 2 - 40, region_.rows - 12},
-              font, 0.45, kBlack, 1, cv::LINE_AA);
-  cv::putText(region_, y_label, {4, kMarginTop - 8}, font, 0.45, kBlack, 1, cv::LINE_AA);
+  return all.back();
 }
 
 void Panel::scatter(double x, double y, const cv::Scalar& bgr, int radius_px) {
-  const cv::Point p = toPixel(x, y);
-  if (!plot_area_.contains(p)) return;
-  if (radius_px <= 1) {
-    region_.at<cv::Vec3b>(p) = cv::Vec3b(bgr[0], bgr[1], bgr[2]);
-  } else {
-    cv::circle(region_, p, radius_px, bgr, cv::FILLED, cv::LINE_AA);
-  }
+  Series& s = scatterGroup(radius_px <= 1 ? 1.0 : 2.0 * radius_px);
+  s.x.push_back(x);
+  s.y.push_back(y);
+  s.colours.push_back(hexOf(bgr));
 }
 
-void Panel::line(const std::vector<double>& xs, const std::vector<double>& ys,
-                 const cv::Scalar& bgr, int thickness_px) {
-  VINE_DEMAND(xs.size() == ys.size());
-  cv::Mat plot_region = region_(plot_area_);
-  const cv::Point offset(plot_area_.x, plot_area_.y);
-  for (std::size_t k = 1; k < xs.size(); ++k) {
-    cv::line(plot_region, toPixel(xs[k - 1], ys[k - 1]) - offset, toPixel(xs[k], ys[k]) - offset,
-             bgr, thickness_px, cv::LINE_AA);
-  }
+void Panel::line(const std::vector<double>& xs, const std::vector<double>& ys, const cv::Scalar& bgr,
+                 int thickness_px) {
+  LineStyle style;
+  style.width = thickness_px;
+  line(xs, ys, style);
+  state_->series.back().colour = hexOf(bgr);
+  --state_->next_colour;
 }
 
 void Panel::bar(double x0, double x1, double height, const cv::Scalar& bgr) {
-  cv::Rect r(toPixel(x0, height), toPixel(x1, std::max(y_.min, 0.0)));
-  cv::rectangle(region_, r & plot_area_, bgr, cv::FILLED);
+  bars({x0}, {height}, x1 - x0, "", 0);
+  state_->series.back().colour = hexOf(bgr);
 }
 
 void Panel::text(double x, double y, const std::string& s, const cv::Scalar& bgr) {
-  cv::putText(region_, s, toPixel(x, y), cv::FONT_HERSHEY_SIMPLEX, 0.45, bgr, 1, cv::LINE_AA);
+  note(x, y, s);
+  state_->series.back().colour = hexOf(bgr);
+}
+
+std::string Panel::json(int row, int col) const {
+  constexpr std::size_t kMaxPoints = 20000;  // per series: a readable figure and a small data file
+  nlohmann::json series = nlohmann::json::array();
+  for (const Series& s : state_->series) {
+    const std::size_t stride = s.kind == "scatter" || s.kind == "coloured_points" ? 1 + s.x.size() / kMaxPoints : 1;
+    auto thin = [&](const std::vector<double>& v) {
+      std::vector<double> out;
+      for (std::size_t k = 0; k < v.size(); k += stride) out.push_back(v[k]);
+      return out;
+    };
+    nlohmann::json j = {{"kind", s.kind}, {"label", s.label}, {"colour", s.colour}};
+    j["x"] = finiteOrNull(thin(s.x));
+    j["y"] = finiteOrNull(thin(s.y));
+    if (!s.values.empty()) j["values"] = finiteOrNull(thin(s.values));
+    if (!s.colours.empty()) {
+      std::vector<std::string> colours;
+      for (std::size_t k = 0; k < s.colours.size(); k += stride) colours.push_back(s.colours[k]);
+      j["colours"] = colours;
+    }
+    j["dashed"] = s.dashed, j["width"] = s.width, j["size"] = s.size;
+    j["marker"] = s.marker.empty() ? "o" : s.marker;
+    j["vmin"] = s.vmin, j["vmax"] = s.vmax, j["text"] = s.text;
+    series.push_back(j);
+  }
+  const nlohmann::json panel = {{"row", row}, {"col", col}, {"title", state_->title}, {"x_label", state_->x_label},
+                                {"y_label", state_->y_label}, {"x_range", rangeJson(state_->x)},
+                                {"y_range", rangeJson(state_->y)}, {"equal_aspect", state_->equal_aspect},
+                                {"log_x", state_->log_x}, {"log_y", state_->log_y}, {"series", series}};
+  return panel.dump();
 }
 
 Figure::Figure(int rows, int cols, int panel_width_px, int panel_height_px)
-    : image_(rows * panel_height_px, cols * panel_width_px, CV_8UC3, cv::Scalar(255, 255, 255)),
-      panel_width_px_(panel_width_px),
-      panel_height_px_(panel_height_px) {}
+    : rows_(rows), cols_(cols), panel_width_px_(panel_width_px), panel_height_px_(panel_height_px) {}
 
-Panel Figure::panel(int row, int col, const std::string& title, const std::string& x_label,
-                    const std::string& y_label, Range x, Range y, bool equal_aspect) {
-  cv::Mat region = image_(cv::Rect(col * panel_width_px_, row * panel_height_px_, panel_width_px_,
-                                   panel_height_px_));
-  return Panel(region, title, x_label, y_label, x, y, equal_aspect);
+Panel& Figure::panel(int row, int col, const std::string& title, const std::string& x_label,
+                     const std::string& y_label, Range x, Range y, bool equal_aspect) {
+  VINE_DEMAND(row >= 0 && row < rows_ && col >= 0 && col < cols_);
+  panels_.push_back({row, col, Panel(title, x_label, y_label, x, y, equal_aspect)});
+  return panels_.back().panel;
 }
 
-void Figure::save(const std::string& path) const {
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image_, png)) throw InvalidInput(path + ": PNG encoding failed");
-  io::writeTextFileAtomically(path, std::string(png.begin(), png.end()));
+Figure& Figure::title(const std::string& suptitle) {
+  title_ = suptitle;
+  return *this;
+}
+
+void Figure::save(const std::string& png_path) const {
+  const std::string suffix = ".png";
+  if (png_path.size() < suffix.size() || png_path.compare(png_path.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    throw InvalidInput(png_path + ": a figure's file name must end in .png");
+  }
+  const std::string stem = png_path.substr(0, png_path.size() - suffix.size());
+  std::string text = "{\"rows\":" + std::to_string(rows_) + ",\"cols\":" + std::to_string(cols_) +
+                     ",\"panel_size_in\":[" + std::to_string(panel_width_px_ / 100.0) + "," +
+                     std::to_string(panel_height_px_ / 100.0) + "],\"title\":" + nlohmann::json(title_).dump() +
+                     ",\"panels\":[";
+  for (std::size_t k = 0; k < panels_.size(); ++k) {
+    text += (k ? "," : "") + panels_[k].panel.json(panels_[k].row, panels_[k].col);
+  }
+  text += "]}\n";
+  io::writeTextFileAtomically(stem + ".json", text);
+  const int status = runPythonModule("vine_tools.figures", {stem + ".json"});
+  if (status != 0) throw InvalidInput(png_path + ": drawing failed (vine_tools.figures exit " + std::to_string(status) + ")");
 }
 
 cv::Scalar colormap(double fraction) {

@@ -1,4 +1,4 @@
-#include "python_tools.hpp"
+#include "vine/plot/python_tools.hpp"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -12,7 +12,7 @@
 
 extern char** environ;
 
-namespace vine::cli {
+namespace vine::plot {
 namespace {
 
 namespace fs = std::filesystem;
@@ -74,4 +74,4 @@ int runPythonModule(const std::string& module, const std::vector<std::string>& a
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-}  // namespace vine::cli
+}  // namespace vine::plot

@@ -1,9 +1,16 @@
 #pragma once
-// Small PNG plotting on OpenCV's drawing (no plotting library in Debian fits a C++ CLI:
-// matplot++ and sciplot are not packaged, and gnuplot would add a runtime process).
-// A Figure is a grid of panels; each panel maps data coordinates to pixels with equal or
-// free aspect, draws ticks, labels, scatter points, lines and bars.
+// Figures as data: a Figure records its panels' series (lines, points, bars, shaded spans,
+// markers, text) and save() writes them as JSON beside the figure (FIGURE.json, so a user
+// can redraw it), then draws FIGURE.png and FIGURE.pdf with the one plotting module,
+// python/vine_tools/figures.py (matplotlib from the project's .venv: legends, log axes,
+// colour bars, a colour-blind-safe palette, layouts that do not cut titles).
+//
+// Colours: palette indices (kPalette, Okabe-Ito: 0 blue, 1 vermillion, 2 green, 3 purple,
+// 4 orange, 5 sky blue, 6 yellow, 7 black; -1 = the next one), or for older callers an
+// OpenCV BGR cv::Scalar (kept so those figures take the same path).
 #include <cmath>
+#include <deque>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -17,41 +24,90 @@ struct Range {
   bool valid() const { return max > min; }
 };
 
+/// Palette index of the grey used for references (5 % bands, nominal models).
+inline constexpr int kGrey = 8;
+
+struct LineStyle {
+  std::string label;       // in the legend ("" = not in it)
+  int colour = -1;         // palette index, -1 = next
+  bool dashed = false;
+  double width = 1.5;      // [pt]
+};
+
 class Panel {
  public:
-  Panel(cv::Mat canvas_region, std::string title, std::string x_label, std::string y_label,
-        Range x, Range y, bool equal_aspect);
+  Panel(std::string title, std::string x_label, std::string y_label, Range x, Range y, bool equal_aspect);
 
+  // ---- labelled series (the legend names them) ----
+  Panel& line(const std::vector<double>& xs, const std::vector<double>& ys, const LineStyle& style);
+  Panel& points(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& label,
+                int colour = -1, double size_pt = 4.0, const std::string& marker = "o");
+  /// Points coloured by `values` on a colour bar (viridis) over [vmin, vmax].
+  Panel& colouredPoints(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& values,
+                        const std::string& colourbar_label, double vmin, double vmax, double size_pt = 2.0);
+  Panel& bars(const std::vector<double>& x_left, const std::vector<double>& heights, double width,
+              const std::string& label, int colour = -1);
+  Panel& span(double x0, double x1, const std::string& label);      // shaded x interval (calibration ...)
+  Panel& vline(double x, const std::string& label, int colour = 7);  // a marked instant
+  Panel& hline(double y, const std::string& label, int colour = kGrey);
+  Panel& note(double x, double y, const std::string& text);          // text at data coordinates
+  Panel& logX();
+  Panel& logY();
+
+  // ---- the older drawing calls (BGR colours, pixel sizes), recorded the same way ----
   void scatter(double x, double y, const cv::Scalar& bgr, int radius_px = 1);
-  void line(const std::vector<double>& xs, const std::vector<double>& ys, const cv::Scalar& bgr,
-            int thickness_px = 2);
+  void line(const std::vector<double>& xs, const std::vector<double>& ys, const cv::Scalar& bgr, int thickness_px = 2);
   void bar(double x0, double x1, double height, const cv::Scalar& bgr);
   void text(double x, double y, const std::string& s, const cv::Scalar& bgr);
-  cv::Point toPixel(double x, double y) const;
+
+  /// The panel as JSON text (the schema: python/vine_tools/figures.py, docs/python.md).
+  std::string json(int row, int col) const;
 
  private:
-  void drawFrame(const std::string& title, const std::string& x_label, const std::string& y_label);
+  struct Series {
+    std::string kind;  // line, points, coloured_points, bars, span, vline, hline, text
+    std::vector<double> x, y, values;
+    std::vector<std::string> colours;  // per point (older scatter calls)
+    std::string label, colour, marker, text;
+    bool dashed = false;
+    double width = 1.5, size = 4.0, vmin = 0.0, vmax = 1.0;
+  };
+  struct State {
+    std::string title, x_label, y_label;
+    Range x, y;
+    bool equal_aspect = false, log_x = false, log_y = false;
+    int next_colour = 0;
+    std::vector<Series> series;
+  };
+  std::string nextColour(int colour);
+  Series& scatterGroup(double size_pt);
 
-  cv::Mat region_;
-  Range x_, y_;
-  cv::Rect plot_area_;
+  // A handle: copies of a Panel (as `plot::Panel p = figure.panel(...)`) record into the same panel.
+  std::shared_ptr<State> state_;
 };
 
 class Figure {
  public:
+  /// `rows` x `cols` panels; a panel is about panel_width_px x panel_height_px at 100 dpi.
   Figure(int rows, int cols, int panel_width_px = 640, int panel_height_px = 520);
-  Panel panel(int row, int col, const std::string& title, const std::string& x_label,
-              const std::string& y_label, Range x, Range y, bool equal_aspect = false);
-  /// Writes the PNG atomically; throws vine::InvalidInput naming the file on failure.
-  void save(const std::string& path) const;
-  cv::Mat& image() { return image_; }
+  Panel& panel(int row, int col, const std::string& title, const std::string& x_label, const std::string& y_label,
+               Range x = {}, Range y = {}, bool equal_aspect = false);
+  Figure& title(const std::string& suptitle);
+  /// Writes STEM.json, then draws STEM.png and STEM.pdf (STEM = `png_path` without .png).
+  /// Throws vine::InvalidInput naming the file on failure.
+  void save(const std::string& png_path) const;
 
  private:
-  cv::Mat image_;
-  int panel_width_px_, panel_height_px_;
+  struct Slot {
+    int row, col;
+    Panel panel;
+  };
+  int rows_, cols_, panel_width_px_, panel_height_px_;
+  std::string title_;
+  std::deque<Slot> panels_;
 };
 
-/// A colour from the viridis-like map for a value in [0, 1].
+/// A colour from the viridis map for a value in [0, 1] (BGR).
 cv::Scalar colormap(double fraction);
 
 }  // namespace vine::plot

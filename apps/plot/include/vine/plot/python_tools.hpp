@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace vine::cli {
+namespace vine::plot {
 
 /// This executable's absolute path (/proc/self/exe).
 std::string selfExecutable();
@@ -20,4 +20,4 @@ std::string selfExecutable();
 /// std::runtime_error if the interpreter cannot be started.
 int runPythonModule(const std::string& module, const std::vector<std::string>& args);
 
-}  // namespace vine::cli
+}  // namespace vine::plot
