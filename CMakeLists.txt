@@ -67,3 +67,20 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/vineConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/vineConfig.cmake ${PROJECT_BINARY_DIR}/vineConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vine)
+
+# ---- install: the tools, their configs and the Python side ----
+# PREFIX/bin: vine, vine-launch and the processes (they find each other side by side);
+# PREFIX/share/vine/config: the configs the tools look for beside their install (io/data_path.hpp);
+# PREFIX/lib/vine/python: vine_tools and the generated vine_lcm (apps/vine/python_tools.hpp).
+if(VINE_BUILD_APPS)
+  set(vine_tools vine_cli vine_launch process_valves process_imu process_sim process_tracker process_servo)
+  # LCM's shared library lives in the .venv (not on the loader's path): name its folder in the
+  # installed tools' RPATH.
+  get_target_property(vine_lcm_library lcm LOCATION)
+  get_filename_component(vine_lcm_library_dir "${vine_lcm_library}" DIRECTORY)
+  set_target_properties(${vine_tools} PROPERTIES INSTALL_RPATH "${vine_lcm_library_dir}")
+  install(TARGETS ${vine_tools} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY config DESTINATION ${CMAKE_INSTALL_DATADIR}/vine)
+  install(DIRECTORY python/vine_tools DESTINATION lib/vine/python PATTERN __pycache__ EXCLUDE)
+  install(DIRECTORY ${VINE_LCM_PYTHON_DIR}/vine_lcm DESTINATION lib/vine/python PATTERN __pycache__ EXCLUDE)
+endif()

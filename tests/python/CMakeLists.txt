@@ -16,3 +16,11 @@ set_tests_properties(vine_export_mcap PROPERTIES TIMEOUT 300)
 add_test(NAME foxglove_bridge_udpm
   COMMAND ${vine_venv_python} ${CMAKE_CURRENT_SOURCE_DIR}/bridge_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(foxglove_bridge_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+# The installed tools from another folder (cmake --install into a scratch prefix).
+add_test(NAME installed_tools_demo_lockstep
+  COMMAND ${vine_venv_python} ${CMAKE_CURRENT_SOURCE_DIR}/installed_tools_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(installed_tools_demo_lockstep PROPERTIES TIMEOUT 900)
+# Figures: the C++ side's data files drawn by vine_tools.figures (one plotting path).
+add_test(NAME vine_figures
+  COMMAND ${vine_venv_python} ${CMAKE_CURRENT_SOURCE_DIR}/figures_test.py ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(vine_figures PROPERTIES TIMEOUT 300)
