@@ -1,5 +1,6 @@
 // vine-launch: start a set of Vine processes from a launch file, record every channel.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -20,6 +21,9 @@ int main(int argc, char** argv) {
   cli.add_option("--log-channels", log_channels, "Override log.channels (lcm-logger's channel regex, e.g. '.*')");
   std::string key_file;
   cli.add_option("--key-file", key_file, "Override key_file (the bus key every process gets; 'none': no key)");
+  std::vector<std::string> enable;
+  cli.add_option("--enable", enable, "Start these processes of the file although it says enabled: false (e.g. foxglove)")
+      ->delimiter(',');
   cli.add_option("--duration", duration_s, "Stop after this many seconds (default: the file's, 0 = until a signal)");
   try {
     cli.parse(argc, argv);
@@ -30,6 +34,11 @@ int main(int argc, char** argv) {
     if (!log_channels.empty()) config.log_channels = log_channels;
     if (duration_s >= 0) config.duration_s = duration_s;
     if (!key_file.empty()) config.key_file = key_file == "none" ? "" : key_file;
+    for (const std::string& name : enable) {
+      auto it = std::find_if(config.processes.begin(), config.processes.end(), [&](const auto& p) { return p.name == name; });
+      if (it == config.processes.end()) throw vine::InvalidInput("--enable: " + config_path + " has no process '" + name + "'");
+      it->enabled = true;
+    }
     vine::app::installStopSignals();
     const vine::launcher::ToolDirectories tools = vine::launcher::toolDirectoriesOfThisExecutable();
     vine::bus::LcmBus bus(config.lcm_url);  // VINE_HEALTH: warn when a process falls behind real time

@@ -124,8 +124,10 @@ bool growFor(bus::MessageBus& bus, double duration_s, std::int64_t own_sequence)
 void stop(const OpOptions& o) { growAt(operatorBus(o)->bus(), 0.0); }
 
 void grow(const OpOptions& o) {
-  if (!std::isfinite(o.rate_per_s) || o.rate_per_s < 0.0) throw InvalidInput("grow: --rate must be >= 0 (alpha per second)");
-  if (!std::isfinite(o.duration_s) || o.duration_s < 0.0) throw InvalidInput("grow: --duration must be >= 0 s");
+  if (!std::isfinite(o.rate_per_s)) throw InvalidInput("grow: --rate must be a finite number (alpha per second)");
+  if (o.rate_per_s < 0.0) throw InvalidInput("grow: --rate must be >= 0 (alpha per second)");
+  if (!std::isfinite(o.duration_s)) throw InvalidInput("grow: --duration must be a finite number (s)");
+  if (o.duration_s < 0.0) throw InvalidInput("grow: --duration must be >= 0 s");
   if (!std::isfinite(o.when_aligned_s) || o.when_aligned_s < 0.0) throw InvalidInput("grow: --when-aligned must be >= 0 s");
   const auto process_bus = operatorBus(o);
   bus::MessageBus& bus = process_bus->bus();
