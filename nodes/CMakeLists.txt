@@ -10,7 +10,7 @@ add_library(vine_nodes
 )
 add_library(vine::nodes ALIAS vine_nodes)
 target_include_directories(vine_nodes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vine_nodes PUBLIC vine::bus vine::vine PRIVATE vine_warnings)
+target_link_libraries(vine_nodes PUBLIC vine::bus vine::vine vine::valve_board PRIVATE vine_warnings)
 add_subdirectory(tracker)
 add_subdirectory(servo)
 add_subdirectory(sim)

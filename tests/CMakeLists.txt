@@ -72,6 +72,17 @@ if(VINE_BUILD_APPS)
   target_compile_definitions(vine_node_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)
 
+  # The valve board's link: codec, budget, firmware logic, line rate, a stalled reader
+  # (real time and vine-valves processes on pseudo-terminals: RUN_SERIAL).
+  add_executable(vine_serial_link_tests nodes/serial_link_test.cpp support/fake_pneumatics.cpp
+    support/pseudo_terminal.cpp)
+  target_include_directories(vine_serial_link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_serial_link_tests PRIVATE vine::nodes vine_test_support GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_serial_link_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_valves>")
+  add_dependencies(vine_serial_link_tests process_valves)
+  gtest_discover_tests(vine_serial_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+
   # Processes over udpm inside a private network namespace the test makes (needs root).
   add_test(NAME valves_process_udpm
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/valves_process_test.py

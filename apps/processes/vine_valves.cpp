@@ -16,6 +16,7 @@ std::string watchdogStatus(const vine::nodes::ValveControllerState& s) {
   static const char* const kNames[] = {"ok", "holding", "vented", "emergency"};
   std::string status = kNames[static_cast<int>(s.watchdog)];
   if (s.faults != 0) status += " faults " + std::to_string(s.faults);
+  if (s.faults & vine::nodes::kFaultLinkStalled) status += " (valve link stalled)";
   return status;
 }
 
@@ -33,8 +34,13 @@ int main(int argc, char** argv) {
               << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
     std::unique_ptr<vine::nodes::ValveBackend> backend;
+    vine::nodes::SerialValveBackend* serial = nullptr;
     if (config.backend == "serial") {
-      backend = std::make_unique<vine::nodes::SerialValveBackend>(config.serial.device, config.serial.baud);
+      auto board = std::make_unique<vine::nodes::SerialValveBackend>(config.serial.device, config.serial.baud,
+                                                                       config.controller.loop_rate_hz);
+      std::cout << "# valve link budget: " << board->budget().describe() << std::endl;
+      serial = board.get();
+      backend = std::move(board);
     } else {
       backend = std::make_unique<vine::nodes::SimValveBackend>(bus);
     }
@@ -45,12 +51,25 @@ int main(int argc, char** argv) {
     loop.realtime_priority = config.realtime_priority;
     loop.health = {"vine-valves", [&] { return controller.state().commands_dropped + backend->droppedReadings(); },
                    [&] { return watchdogStatus(controller.state()); }};
-    const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) { controller.step(now); });
+    bool reported_stall = false;
+    const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) {
+      controller.step(now);
+      if (serial && serial->linkStalled() != reported_stall) {  // once per change, not per step
+        reported_stall = serial->linkStalled();
+        std::cerr << "vine-valves: " << (reported_stall ? "fault: valve link stalled on " : "valve link back on ")
+                  << config.serial.device << " (sPAMs vented; the board's watchdog vents on its side)" << std::endl;
+      }
+    });
     // Leaving: vent the sPAMs once more so a stopped controller leaves nothing pressurised.
     backend->write(vine::nodes::ValveDrive{{-1.0, -1.0, -1.0}, 0.0}, vine::app::wallClockUtime());
     std::cout << "vine-valves: stopped after " << stats.ticks << " ticks, lateness mean " << stats.lateness.meanUs()
               << " us, p99 " << stats.lateness.quantileUs(0.99) << " us, max " << stats.max_lateness_us << " us"
               << std::endl;
+    if (serial) {
+      const vine::nodes::SerialLinkCounters& c = serial->counters();
+      std::cout << "vine-valves: valve link: " << c.frames_sent << " frames sent, " << c.frames_missed << " missed, "
+                << c.frames_received << " received, " << c.frames_bad << " bad, " << c.stalls << " stalls" << std::endl;
+    }
     return 0;
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return cli.exit(e);

@@ -29,7 +29,7 @@ double reading(const nodes::PressureReading& r, int k) { return k < 3 ? r.spam_k
 // The valve board driven in real time at 500 Hz.
 class BoardSession {
  public:
-  explicit BoardSession(const app::SerialConfig& serial) : backend_(serial.device, serial.baud) {}
+  explicit BoardSession(const app::SerialConfig& serial) : backend_(serial.device, serial.baud, 500.0) {}
 
   /// Writes `drive` every 2 ms for up to `seconds`, until `done(reading)` says so.
   bool run(double seconds, const nodes::ValveDrive& drive,
@@ -116,7 +116,7 @@ void checkBoard(const HardwareCheckOptions& o, std::vector<CheckItem>& items) {
   items.push_back({"PASS", "pressure sensors", format("readings at %.0f Hz", rate_hz)});
   board.backend().requestZero();
   const bool zeroed = board.run(1.0, ventAll(), [&](const nodes::PressureReading&) { return board.backend().zeroAcknowledged(); });
-  items.push_back({zeroed ? "PASS" : "FAIL", "sensor zero", zeroed ? "zeroed at ambient" : "the board did not acknowledge Z"});
+  items.push_back({zeroed ? "PASS" : "FAIL", "sensor zero", zeroed ? "zeroed at ambient" : "the board did not acknowledge the zero request (a chamber not at ambient?)"});
   for (int k = 0; k < 4; ++k) checkValve(board, k, o, items);
   board.run(1.0, ventAll());
 }

@@ -159,11 +159,13 @@ void ValveController::step(std::int64_t now_us) {
   updateWatchdog(now_us);
   backend_.poll(now_us);
   state_.reading = backend_.latestReading();
-  state_.faults &= ~(pressure_state_t::FAULT_SENSOR_STALE | pressure_state_t::FAULT_OVERPRESSURE);
+  state_.faults &= ~(pressure_state_t::FAULT_SENSOR_STALE | pressure_state_t::FAULT_OVERPRESSURE |
+                     kFaultLinkStalled);
   const bool stale = !state_.reading ||
                      (now_us - state_.reading->utime) * 1e-3 > options_.sensor_timeout_ms;
-  if (stale) {
-    state_.faults |= pressure_state_t::FAULT_SENSOR_STALE;
+  if (backend_.linkStalled()) state_.faults |= kFaultLinkStalled;
+  if (stale || backend_.linkStalled()) {
+    if (stale) state_.faults |= pressure_state_t::FAULT_SENSOR_STALE;
     state_.drive = ValveDrive{{-1.0, -1.0, -1.0}, 0.0};  // blind: vent sPAMs, main tube closed
     integral_.fill(0.0);
   } else {

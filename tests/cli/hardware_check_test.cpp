@@ -43,7 +43,7 @@ TEST(HardwareCheck, PassesOnHealthyFakes) {
   EXPECT_TRUE(has(r.out, "PASS  IMU rate")) << r.out;
   EXPECT_TRUE(has(r.out, "SKIP  camera")) << r.out;
   EXPECT_TRUE(has(r.out, "hardware check: PASS")) << r.out;
-  EXPECT_EQ(rig.board.zero_requests, 1);
+  EXPECT_EQ(rig.board.zeroRequests(), 1);
   EXPECT_LT(rig.board.plant.pressure_kpa[0], 1.0);  // left vented
 }
 

@@ -241,13 +241,14 @@ TEST(ValveController, OptionsAreValidatedByName) {
 
 TEST(SerialValveBackend, RegulatesAFakeBoardOnAPseudoTerminal) {
   testing::FakeValveBoard board;
-  SerialValveBackend backend(board.devicePath(), 115200);
+  SerialValveBackend backend(board.devicePath(), 115200, 500.0);
   bus::InMemoryBus bus;
   ValveController controller(ValveRig::options(), bus, backend);
   std::int64_t now = 0, sequence = 0;
   backend.requestZero();
-  board.writeRaw("P,1,2,3*00\n");      // bad checksum
-  board.writeRaw("garbage\n");
+  const std::uint8_t bad_crc[] = {0x04, 'P', 0x01, 0x02, 0x00};  // COBS-valid, CRC wrong
+  board.pty().write(bad_crc, sizeof bad_crc);
+  board.writeRaw(std::string("garbage\0", 8));
   for (int k = 0; k < 1500; ++k) {     // 3 s at 500 Hz
     if (k % 16 == 0) {
       vine_lcm::pressure_command_t c{};
@@ -263,26 +264,16 @@ TEST(SerialValveBackend, RegulatesAFakeBoardOnAPseudoTerminal) {
     controller.step(now);
     now += kPeriodUs;
   }
-  EXPECT_EQ(board.zero_requests, 1);
+  EXPECT_EQ(board.zeroRequests(), 1);
   EXPECT_TRUE(backend.zeroAcknowledged());
-  EXPECT_GT(board.valve_lines, 1400);
-  EXPECT_EQ(board.bad_lines, 0);
+  EXPECT_GT(board.valveFrames(), 1400);
+  EXPECT_EQ(board.badFrames(), 0);
   EXPECT_GE(backend.droppedReadings(), 2);
+  EXPECT_GT(backend.readingsReceived(), 1400);
+  EXPECT_FALSE(backend.linkStalled());
+  EXPECT_FALSE(backend.boardVented());
   EXPECT_NEAR(board.plant.pressure_kpa[1], 4.0, 0.1);
   EXPECT_NEAR(board.plant.pressure_kpa[3], 8.0, 0.2);
-}
-
-TEST(SerialValveBackend, ParsesOnlyWellFormedPressureLines) {
-  PressureReading r;
-  EXPECT_TRUE(parsePressureLine("P,12,1.5,0,2,10", r));
-  EXPECT_EQ(r.spam_kpa[0], 1.5);
-  EXPECT_FALSE(parsePressureLine("P,12,1.5,0,2", r));
-  EXPECT_FALSE(parsePressureLine("P,12,1.5,x,2,10", r));
-  EXPECT_FALSE(parsePressureLine("P,12,1.5,nan,2,10", r));
-  EXPECT_FALSE(parsePressureLine("P,12,1.5,1e9,2,10", r));
-  EXPECT_FALSE(parsePressureLine("Q,12,1.5,0,2,10", r));
-  std::string body;
-  EXPECT_TRUE(verifyChecksummed(withChecksum("P,1,2,3,4,5").substr(0, withChecksum("P,1,2,3,4,5").size() - 1), body));
 }
 
 }  // namespace

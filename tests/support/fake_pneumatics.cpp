@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-
-#include "vine/nodes/serial_valve_backend.hpp"
+#include <cmath>
 
 namespace vine::testing {
 
@@ -21,6 +19,29 @@ double FakePneumatics::sensorReading(int channel) const {
   if (channel == swapped_sensors[0]) return pressure_kpa[swapped_sensors[1]];
   if (channel == swapped_sensors[1]) return pressure_kpa[swapped_sensors[0]];
   return pressure_kpa[channel];
+}
+
+FakeValveBoard::FakeValveBoard() {
+  const vb_hal hal{this, &FakeValveBoard::readSensor, &FakeValveBoard::setValves, &FakeValveBoard::writeUart};
+  vb_init(&board_, &hal);
+}
+
+// The MPX5100DP's transfer function, Vout / Vs = 0.009 P + 0.04, quantised as the board's
+// 16-sample sum of 10-bit conversions.
+std::uint16_t FakeValveBoard::readSensor(void* self, std::uint8_t channel) {
+  const double ratio = 0.009 * static_cast<FakeValveBoard*>(self)->plant.sensorReading(channel) + 0.04;
+  return static_cast<std::uint16_t>(std::clamp(std::lround(ratio * VB_ADC_FULL_SCALE), 0L, long{VB_ADC_FULL_SCALE}));
+}
+
+void FakeValveBoard::setValves(void* self, std::uint8_t channel, std::uint16_t fill, std::uint16_t vent) {
+  auto* board = static_cast<FakeValveBoard*>(self);
+  const double u = (static_cast<double>(fill) - static_cast<double>(vent)) / VB_DRIVE_FULL_SCALE;
+  (channel < 3 ? board->last_drive.spam[channel] : board->last_drive.main_tube) = u;
+}
+
+void FakeValveBoard::writeUart(void* self, const std::uint8_t* data, std::uint8_t size) {
+  auto* board = static_cast<FakeValveBoard*>(self);
+  board->tx_pending_.insert(board->tx_pending_.end(), data, data + size);
 }
 
 void FakeValveBoard::startRealTime() {
@@ -42,33 +63,31 @@ void FakeValveBoard::stopRealTime() {
 }
 
 void FakeValveBoard::step(double dt_s, double board_time_ms) {
-  std::vector<std::string> lines;
-  const std::vector<std::uint8_t> bytes = pty_.readAvailable();
-  splitter_.feed(bytes.data(), bytes.size(), lines);
-  std::string body;
-  for (const std::string& line : lines) {
-    double s[4];
-    if (!nodes::verifyChecksummed(line, body)) {
-      ++bad_lines;
-    } else if (body == "Z") {
-      ++zero_requests;
-      writeRaw(nodes::withChecksum("OK,Z"));
-    } else if (std::sscanf(body.c_str(), "V,%lf,%lf,%lf,%lf", &s[0], &s[1], &s[2], &s[3]) == 4) {
-      last_drive = nodes::ValveDrive{{s[0], s[1], s[2]}, s[3]};
-      ++valve_lines;
-    } else {
-      ++bad_lines;
-    }
+  const auto now_ms = static_cast<std::uint16_t>(static_cast<std::int64_t>(board_time_ms) & 0xFFFF);
+  const double bytes_per_s = line_baud / static_cast<double>(10);  // 8N1
+  std::size_t rx_budget = 1 << 20, tx_budget = 1 << 20;
+  if (line_baud > 0) {  // the credit of a UART that carries bytes_per_s, at most 2 steps' worth banked
+    rx_credit_bytes_ = std::min(rx_credit_bytes_ + bytes_per_s * dt_s, 2.0 * bytes_per_s * dt_s + 1.0);
+    tx_credit_bytes_ = std::min(tx_credit_bytes_ + bytes_per_s * dt_s, 2.0 * bytes_per_s * dt_s + 1.0);
+    rx_budget = static_cast<std::size_t>(rx_credit_bytes_);
+    tx_budget = static_cast<std::size_t>(tx_credit_bytes_);
   }
-  // Like the firmware: report only while the host talks (a valid line within 100 ms), so
-  // nothing piles up in the buffer before the host opens the port.
-  steps_since_host_line_ = lines.empty() ? steps_since_host_line_ + 1 : 0;
+  if (!stop_reading) {
+    const std::vector<std::uint8_t> bytes = pty_.readAvailable(rx_budget);
+    rx_credit_bytes_ -= static_cast<double>(bytes.size());
+    bytes_received_ += static_cast<std::int64_t>(bytes.size());
+    for (std::uint8_t b : bytes) vb_receive(&board_, b, now_ms);
+  }
+  vb_tick(&board_, now_ms);
+  // What the UART sends this step; the rest waits in its transmit buffer.
+  const std::size_t n = std::min(tx_budget, tx_pending_.size());
+  if (n > 0) {
+    pty_.write(tx_pending_.data(), n);
+    tx_pending_.erase(tx_pending_.begin(), tx_pending_.begin() + static_cast<std::ptrdiff_t>(n));
+    tx_credit_bytes_ -= static_cast<double>(n);
+    bytes_sent_ += static_cast<std::int64_t>(n);
+  }
   plant.step(last_drive, dt_s);
-  if (steps_since_host_line_ * dt_s > 0.1) return;
-  char body_out[128];
-  std::snprintf(body_out, sizeof body_out, "P,%.0f,%.4f,%.4f,%.4f,%.4f", board_time_ms, plant.sensorReading(0),
-                plant.sensorReading(1), plant.sensorReading(2), plant.sensorReading(3));
-  writeRaw(nodes::withChecksum(body_out));
 }
 
 }  // namespace vine::testing

@@ -5,6 +5,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace vine::testing {
@@ -30,12 +31,23 @@ PseudoTerminal::~PseudoTerminal() {
   if (master_fd_ >= 0) close(master_fd_);
 }
 
-std::vector<std::uint8_t> PseudoTerminal::readAvailable() {
+std::vector<std::uint8_t> PseudoTerminal::readAvailable(std::size_t max_bytes) {
   std::vector<std::uint8_t> out;
   std::uint8_t buf[4096];
   ssize_t n;
-  while ((n = ::read(master_fd_, buf, sizeof buf)) > 0) out.insert(out.end(), buf, buf + n);
+  while (out.size() < max_bytes &&
+         (n = ::read(master_fd_, buf, std::min(sizeof buf, max_bytes - out.size()))) > 0) {
+    out.insert(out.end(), buf, buf + n);
+  }
   return out;
+}
+
+std::size_t PseudoTerminal::fillHostToDeviceBuffer() {
+  const std::uint8_t zeros[256] = {};
+  std::size_t total = 0;
+  ssize_t n;
+  while ((n = ::write(slave_fd_, zeros, sizeof zeros)) > 0) total += static_cast<std::size_t>(n);
+  return total;
 }
 
 void PseudoTerminal::write(const void* data, std::size_t size) {

@@ -7,6 +7,7 @@
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/strict_yaml.hpp"
+#include "vine/nodes/serial_valve_backend.hpp"
 
 namespace vine::app {
 namespace {
@@ -78,6 +79,7 @@ ValvesProcessConfig loadValvesConfig(const std::string& path) {
   root.rejectUnknownKeys();
   try {
     c.validate();
+    if (config.backend == "serial") nodes::requireValveLinkFits(config.serial.baud, c.loop_rate_hz);
   } catch (const InvalidInput& e) {
     document.rethrowWithLocation(e);
   }

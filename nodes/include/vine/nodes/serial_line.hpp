@@ -1,5 +1,16 @@
 #pragma once
-// A serial port (or pseudo-terminal) in raw mode, non-blocking, read as text lines or bytes.
+// A serial port (or pseudo-terminal) in raw mode that can never hang its caller:
+//   - opened O_NONBLOCK (no wait for a carrier), its terminal settings set and read back
+//     (tcgetattr/tcsetattr checked: a path that is not a serial port, or a rate the driver
+//     does not take, is an error naming the path and the call);
+//   - writes never wait longer than their deadline: when the kernel's output buffer is full
+//     (the other end stopped reading, a USB adapter unplugged), write() returns EAGAIN and
+//     poll() waits for room only until the deadline; the caller learns how much went out;
+//   - reads take what is there, at most max_bytes per call (a babbling device cannot keep
+//     the caller in a read loop);
+//   - closing drains for at most 20 ms and then discards unsent output, so close() cannot
+//     block for the driver's closing_wait (30 s on many UARTs).
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -8,23 +19,36 @@ namespace vine::nodes {
 
 class SerialPort {
  public:
-  /// Opens `path` raw at `baud` (ignored by pseudo-terminals). Throws vine::InvalidInput
-  /// naming the path on failure.
+  /// Opens `path` raw (8N1, no flow control) at `baud` (a pseudo-terminal keeps the setting
+  /// but ignores it). Throws vine::InvalidInput naming the path on failure.
   SerialPort(const std::string& path, int baud);
   ~SerialPort();
   SerialPort(const SerialPort&) = delete;
   SerialPort& operator=(const SerialPort&) = delete;
 
-  void writeBytes(const void* data, std::size_t size);
-  void writeText(const std::string& text) { writeBytes(text.data(), text.size()); }
-  /// Appends whatever is available now to `out` (non-blocking); returns bytes read.
-  std::size_t readAvailable(std::vector<std::uint8_t>& out);
+  /// Writes as much of `data` as the port takes before `timeout`; returns the bytes written
+  /// (< size: the link did not drain in time). Throws std::runtime_error on an I/O error
+  /// other than a full buffer (the device is gone).
+  std::size_t writeWithin(const void* data, std::size_t size, std::chrono::microseconds timeout);
+  /// writeWithin with a 10 ms deadline, for low-rate request/response devices (BNO055).
+  bool writeBytes(const void* data, std::size_t size);
+  bool writeText(const std::string& text) { return writeBytes(text.data(), text.size()); }
+  /// Appends what is available now to `out` (non-blocking), at most `max_bytes`; returns
+  /// the bytes read.
+  std::size_t readAvailable(std::vector<std::uint8_t>& out, std::size_t max_bytes = 4096);
+  /// Bytes written but not yet sent by the driver (TIOCOUTQ; 0 where the driver does not
+  /// say, as on pseudo-terminals).
+  std::size_t outputQueued() const;
   int fd() const { return fd_; }
+  const std::string& path() const { return path_; }
 
  private:
   int fd_ = -1;
   std::string path_;
 };
+
+/// Bits on the wire per byte of an 8N1 UART (start bit, 8 data bits, stop bit).
+inline constexpr int kUartBitsPerByte = 10;
 
 /// Splits a byte stream into '\n'-terminated lines (without the '\n' or a trailing '\r').
 /// Lines longer than max_line_bytes are discarded and counted (a babbling line can't grow

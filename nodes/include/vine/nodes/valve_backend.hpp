@@ -29,6 +29,9 @@ class ValveBackend {
   virtual void write(const ValveDrive& drive, std::int64_t now_us) = 0;
   /// Readings dropped as malformed (bad checksum, bad numbers, wrong type on the bus).
   virtual std::int64_t droppedReadings() const = 0;
+  /// The link to the valves stopped taking output (a serial board whose reader stopped):
+  /// the controller reports kFaultLinkStalled and vents.
+  virtual bool linkStalled() const { return false; }
 };
 
 }  // namespace vine::nodes

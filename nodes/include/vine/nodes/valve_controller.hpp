@@ -10,7 +10,9 @@
 //   - watchdog: no valid command for hold_after_ms holds the last set-points; for
 //     vent_after_ms vents the sPAMs and stops growth (main tube to main_tube_safe_kpa, below
 //     the eversion threshold, and a zero growth command);
-//   - the emergency vent acts at once and stays until a reset message.
+//   - the emergency vent acts at once and stays until a reset message;
+//   - no sensor reading for sensor_timeout_ms, or a valve link that takes no output
+//     (ValveBackend::linkStalled), vents the sPAMs and closes the main tube.
 // Stepped by step(now_us); time comes in, no clock inside.
 #include <cstdint>
 #include <memory>
@@ -23,6 +25,11 @@
 #include "vine/robot_parameters.hpp"
 
 namespace vine::nodes {
+
+/// pressure_state_t.faults bit: the valve link takes no output (ValveBackend::linkStalled);
+/// the sPAMs vent. (Next to pressure_state_t's FAULT_* constants in spirit; kept here so the
+/// LCM types, which every node includes, did not change.)
+inline constexpr std::int32_t kFaultLinkStalled = 16;
 
 struct PiGains {
   double kp_per_kpa = 0.4;     // valve drive per kPa of error
