@@ -1,7 +1,8 @@
 add_subdirectory(plot)
 
 # vine::app: process loop, signals, process configs (shared by every process main).
-add_library(vine_app common/src/process_loop.cpp common/src/node_configs.cpp common/src/private_netns.cpp)
+add_library(vine_app common/src/process_loop.cpp common/src/node_configs.cpp common/src/private_netns.cpp
+  common/src/systemd_notify.cpp)
 add_library(vine::app ALIAS vine_app)
 target_include_directories(vine_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_link_libraries(vine_app PUBLIC vine::nodes vine::io PRIVATE vine_warnings)

@@ -83,6 +83,23 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_serial_link_tests process_valves)
   gtest_discover_tests(vine_serial_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
+  # The robot's launch file and configs load and validate with the processes' own loaders.
+  add_executable(vine_robot_config_tests system/robot_launch_config_test.cpp)
+  target_link_libraries(vine_robot_config_tests PRIVATE vine_launcher vine::app vine::io vine::tracker_node
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_robot_config_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_robot_config_tests DISCOVERY_TIMEOUT 60)
+
+  # The same firmware cross-built for the AVR board where Debian's gcc-avr is installed.
+  find_program(AVR_GCC avr-gcc)
+  if(AVR_GCC)
+    add_test(NAME valve_board_firmware_avr
+      COMMAND sh -c "cmake -S '${PROJECT_SOURCE_DIR}/firmware/valve_board' -B '${CMAKE_CURRENT_BINARY_DIR}/firmware-avr' \
+        -DCMAKE_TOOLCHAIN_FILE='${PROJECT_SOURCE_DIR}/firmware/valve_board/avr-toolchain.cmake' >/dev/null \
+        && cmake --build '${CMAKE_CURRENT_BINARY_DIR}/firmware-avr' --clean-first")
+    set_tests_properties(valve_board_firmware_avr PROPERTIES PASS_REGULAR_EXPRESSION "Program: +[0-9]+ bytes")
+  endif()
+
   # Processes over udpm inside a private network namespace the test makes (needs root).
   add_test(NAME valves_process_udpm
     COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/valves_process_test.py

@@ -5,6 +5,7 @@
 
 #include "vine/app/node_configs.hpp"
 #include "vine/app/process_loop.hpp"
+#include "vine/app/systemd_notify.hpp"
 #include "vine/demand.hpp"
 #include "vine/nodes/serial_valve_backend.hpp"
 #include "vine/nodes/sim_valve_backend.hpp"
@@ -52,8 +53,11 @@ int main(int argc, char** argv) {
     loop.health = {"vine-valves", [&] { return controller.state().commands_dropped + backend->droppedReadings(); },
                    [&] { return watchdogStatus(controller.state()); }};
     bool reported_stall = false;
+    vine::app::SystemdNotifier systemd;  // under a Type=notify unit with WatchdogSec= (docs/bringup.md)
+    systemd.notify("READY=1");
     const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) {
       controller.step(now);
+      systemd.watchdogPing();  // the loop runs: a hung loop is killed and restarted by systemd
       if (serial && serial->linkStalled() != reported_stall) {  // once per change, not per step
         reported_stall = serial->linkStalled();
         std::cerr << "vine-valves: " << (reported_stall ? "fault: valve link stalled on " : "valve link back on ")

@@ -6,11 +6,14 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -326,7 +329,7 @@ struct Process {
   }
 };
 
-Process spawn(const std::vector<std::string>& args, const std::string& dir) {
+Process spawn(const std::vector<std::string>& args, const std::string& dir, const std::vector<std::string>& extra_env = {}) {
   Process p;
   p.out_path = dir + "/stdout";
   p.err_path = dir + "/stderr";
@@ -337,7 +340,12 @@ Process spawn(const std::vector<std::string>& args, const std::string& dir) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) p.pid = -1;
+  std::vector<std::string> env_strings(extra_env);
+  for (char** e = environ; *e; ++e) env_strings.emplace_back(*e);
+  std::vector<char*> envp;
+  for (std::string& e : env_strings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  if (posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), envp.data()) != 0) p.pid = -1;
   posix_spawn_file_actions_destroy(&actions);
   return p;
 }
@@ -413,8 +421,15 @@ TEST(SerialValveLink, SigtermEndsVineValvesWithin100msWhileTheBoardIsSilent) {
   testing::writeFile(dir + "/valves.yaml", "robot: " + std::string(VINE_SOURCE_DIR) + "/config/robot.yaml\nbackend: serial\n"
                                                "serial: {device: " + pty.devicePath() + ", baud: 115200}\n"
                                                "realtime_priority: 0\n");
+  // As under a systemd unit with Type=notify and WatchdogSec=: a socket for its notifications.
+  const std::string notify_path = dir + "/notify";
+  const int notify_fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, notify_path.c_str(), sizeof addr.sun_path - 1);
+  ASSERT_EQ(bind(notify_fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0);
   Process valves = spawn({vineValves(), "--lcm-url", "memq://", "--config",
-                          dir + "/valves.yaml"}, dir);
+                          dir + "/valves.yaml"}, dir, {"NOTIFY_SOCKET=" + notify_path});
   ASSERT_GT(valves.pid, 0);
   ASSERT_TRUE(waitFor([&] { return testing::readFile(valves.out_path).find("effective config") != std::string::npos; }, 10.0));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // long enough to fill the pty at 500 Hz
@@ -437,6 +452,15 @@ TEST(SerialValveLink, SigtermEndsVineValvesWithin100msWhileTheBoardIsSilent) {
     }
   }
   EXPECT_TRUE(last_spam_drive_seen);
+  // systemd was told it is ready, and its watchdog was fed while the loop ran (~10 Hz).
+  std::vector<std::string> notes;
+  char note[256];
+  ssize_t n;
+  while ((n = recv(notify_fd, note, sizeof note, 0)) > 0) notes.emplace_back(note, static_cast<std::size_t>(n));
+  close(notify_fd);
+  ASSERT_FALSE(notes.empty());
+  EXPECT_EQ(notes.front(), "READY=1");
+  EXPECT_GE(std::count(notes.begin(), notes.end(), "WATCHDOG=1"), 10);
 }
 
 TEST(SerialPort, ANonSerialPathIsAClearError) {

@@ -1,0 +1,75 @@
+// config/launch/robot.yaml and config/robot/ load and validate as the processes would load
+// them (their own loaders), and describe the robot: valves on the serial board with a link
+// budget that fits, the BNO055 on its UART, the tracker on V4L2 at the camera file's size,
+// the servo, the logger.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "launcher.hpp"
+#include "vine/app/node_configs.hpp"
+#include "vine/io/camera_yaml.hpp"
+#include "vine/io/robot_yaml.hpp"
+#include "vine/io/servo_yaml.hpp"
+#include "vine/nodes/feature_tracker.hpp"
+#include "vine/nodes/frame_source.hpp"
+#include "vine/nodes/serial_valve_backend.hpp"
+
+namespace vine {
+namespace {
+
+const std::string kRoot = VINE_SOURCE_DIR;
+
+// The value after `option` in a process's command ("" if absent).
+std::string option(const launcher::ProcessSpec& p, const std::string& name) {
+  const auto it = std::find(p.command.begin(), p.command.end(), name);
+  return it != p.command.end() && it + 1 != p.command.end() ? *(it + 1) : "";
+}
+
+const launcher::ProcessSpec& process(const launcher::LaunchConfig& c, const std::string& name) {
+  for (const launcher::ProcessSpec& p : c.processes) {
+    if (p.name == name) return p;
+  }
+  throw std::runtime_error("no process " + name);
+}
+
+TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
+  std::filesystem::current_path(kRoot);  // the launch file's paths are relative to the repository
+  const launcher::LaunchConfig c = launcher::loadLaunchConfig("config/launch/robot.yaml");
+  ASSERT_EQ(c.processes.size(), 4u);
+  EXPECT_TRUE(c.log_enabled);
+
+  const launcher::ProcessSpec& valves = process(c, "valves");
+  EXPECT_EQ(valves.command[0], "vine-valves");
+  EXPECT_EQ(valves.restart, launcher::RestartPolicy::kAlways);
+  const app::ValvesProcessConfig v = app::loadValvesConfig(option(valves, "--config"));
+  EXPECT_EQ(v.backend, "serial");
+  EXPECT_EQ(v.serial.device, "/dev/vine-valves");
+  const nodes::SerialLinkBudget budget = nodes::valveLinkBudget(v.serial.baud, v.controller.loop_rate_hz);
+  EXPECT_TRUE(budget.fits()) << budget.describe();
+  EXPECT_LT(budget.worstUtilization(), 0.25) << budget.describe();
+  EXPECT_EQ(v.controller.limits.max_pressure_kpa, 13.8);
+
+  const app::ImuProcessConfig imu = app::loadImuConfig(option(process(c, "imu"), "--config"));
+  EXPECT_EQ(imu.backend, "bno055");
+  EXPECT_EQ(imu.serial.device, "/dev/vine-imu");
+
+  const launcher::ProcessSpec& tracker = process(c, "tracker");
+  const nodes::SourceSpec source = nodes::parseSourceSpec(option(tracker, "--source"));
+  EXPECT_EQ(source.kind, nodes::SourceSpec::Kind::kV4l2);
+  EXPECT_EQ(source.path, "/dev/vine-camera");
+  EXPECT_NO_THROW(nodes::parseTrackerKind(option(tracker, "--tracker")));
+  const sim::CameraIntrinsics camera = io::loadCameraYaml(option(tracker, "--camera"));
+  EXPECT_EQ(camera.width, 640u);
+  EXPECT_EQ(camera.height, 480u);
+
+  const launcher::ProcessSpec& servo = process(c, "servo");
+  EXPECT_EQ(option(servo, "--camera"), option(tracker, "--camera"));  // one camera file
+  const RobotParameters robot = io::loadRobotYaml(option(servo, "--robot"));
+  EXPECT_NO_THROW(io::loadServoYaml(option(servo, "--config"), robot));
+  EXPECT_EQ(robot.limits.max_pressure_kpa, v.controller.limits.max_pressure_kpa);  // the servo's robot is the valves'
+}
+
+}  // namespace
+}  // namespace vine
