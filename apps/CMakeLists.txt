@@ -26,6 +26,7 @@ target_link_libraries(vine_camera_calibration PUBLIC vine::sim opencv_core PRIVA
 
 add_executable(vine_cli
   vine/camera_command.cpp
+  vine/camera_check_command.cpp
   vine/main.cpp
   vine/cli_support.cpp
   vine/kinematics_command.cpp

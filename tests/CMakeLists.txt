@@ -83,6 +83,22 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_serial_link_tests process_valves)
   gtest_discover_tests(vine_serial_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
+  # The V4L2 source and `vine camera check` (vivid where the kernel has it), frame sizes.
+  vine_cli_test(vine_camera_device_tests SOURCES cli/camera_check_test.cpp
+    LIBS vine::tracker_node opencv_videoio)
+  target_include_directories(vine_camera_device_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  add_dependencies(vine_camera_device_tests process_tracker)
+
+  # The serial tracker source (tracker hardware on RS-232) on a pseudo-terminal.
+  add_executable(vine_serial_tracker_tests nodes/serial_feature_test.cpp support/pseudo_terminal.cpp)
+  target_include_directories(vine_serial_tracker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vine_serial_tracker_tests PRIVATE vine::tracker_node vine::visp vine::io vine_test_support
+                        GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_serial_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_tracker>")
+  add_dependencies(vine_serial_tracker_tests process_tracker)
+  gtest_discover_tests(vine_serial_tracker_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+
   # The robot's launch file and configs load and validate with the processes' own loaders.
   add_executable(vine_robot_config_tests system/robot_launch_config_test.cpp)
   target_link_libraries(vine_robot_config_tests PRIVATE vine_launcher vine::app vine::io vine::tracker_node

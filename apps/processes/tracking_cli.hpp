@@ -22,6 +22,7 @@ struct TrackingCli {
   double fps = 0.0;
   int min_grey = 200;
   bool display = false;
+  nodes::V4l2Options v4l2;  // v4l2: sources (size from the camera file)
 };
 
 inline void addTrackingOptions(CLI::App& cli, TrackingCli& t, const std::string& source_help) {
@@ -34,6 +35,11 @@ inline void addTrackingOptions(CLI::App& cli, TrackingCli& t, const std::string&
   cli.add_option("--fps", t.fps, "Frame rate of a file source (0: the video's own; images: 30)")->capture_default_str();
   cli.add_option("--min-grey", t.min_grey, "dot: acquisition threshold (1-255)")->capture_default_str();
   cli.add_flag("--display", t.display, "Show the camera in an X window (click: designate)");
+  cli.add_option("--v4l2-input", t.v4l2.input, "v4l2: capture input index (set and read back)")->capture_default_str();
+  cli.add_option("--v4l2-format", t.v4l2.pixel_format, "v4l2: pixel format YUYV or MJPG")->capture_default_str()
+      ->check(CLI::IsMember({"YUYV", "MJPG"}));
+  cli.add_option("--v4l2-fps", t.v4l2.fps, "v4l2: frame rate to set (refused if the driver gives another)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
 }
 
 /// "U,V" -> pixel; vine::InvalidInput naming --designate.
@@ -57,11 +63,16 @@ inline nodes::TrackerNodeOptions trackerOptions(const TrackingCli& t) {
   return o;
 }
 
-/// The tracker node on the chosen source (files and devices checked now).
+/// The tracker node on the chosen source (files and devices checked now; frames must be
+/// image_width x image_height of the camera file).
 inline std::unique_ptr<nodes::TrackerNode> makeTrackerNode(const TrackingCli& t, const vpCameraParameters& camera,
+                                                          unsigned image_width, unsigned image_height,
                                                           bus::MessageBus& bus) {
-  nodes::FileSourceOptions file;
+  nodes::FrameSourceOptions file;
   file.fps = t.fps;
+  file.expected_width = image_width;
+  file.expected_height = image_height;
+  file.v4l2 = t.v4l2;
   const nodes::TrackerNodeOptions options = trackerOptions(t);
   return std::make_unique<nodes::TrackerNode>(options, camera, bus,
                                               nodes::openFrameSource(nodes::parseSourceSpec(t.source), bus, file));

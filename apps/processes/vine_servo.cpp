@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       throw vine::InvalidInput("--display: needs the servo's own camera (--source lcm, v4l2:, video: or images:)");
     }
     std::unique_ptr<vine::nodes::TrackerNode> tracker;
-    if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
+    if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), c.width, c.height, bus);
     options.subscribe_features = !own_tracker;
     vine::nodes::ServoNode node(options, robot, k, bus);
     if (own_tracker) {  // the command line chose the target: it is the first waypoint

@@ -6,6 +6,7 @@
 #include "tracking_cli.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/nodes/camera_display.hpp"
+#include "vine/nodes/serial_feature_node.hpp"
 #include "vine/visp/camera.hpp"
 
 namespace {
@@ -31,17 +32,44 @@ int main(int argc, char** argv) {
   vine::app::TrackingCli tracking;
   double rate_hz = 200.0;
   cli.add_option("--camera", camera_path, "Camera YAML (Kannala-Brandt intrinsics)")->capture_default_str();
-  vine::app::addTrackingOptions(cli, tracking, "lcm, v4l2:DEVICE, video:FILE or images:PATTERN (printf, e.g. f_%04d.png)");
+  vine::app::addTrackingOptions(cli, tracking, "lcm, v4l2:DEVICE, video:FILE, images:PATTERN (printf, e.g. f_%04d.png) or serial:DEVICE "
+                                             "(tracker hardware reporting the target, docs/tracker_and_servo.md)");
   cli.add_option("--rate", rate_hz, "Poll rate [Hz] for file and camera sources (LCM frames are tracked on arrival)")->capture_default_str();
   int realtime_priority = 0;
   cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
       ->capture_default_str()->check(CLI::Range(0, 99));
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
+  int serial_baud = 115200;
+  double serial_latency_ms = 0.0;
+  cli.add_option("--serial-baud", serial_baud, "serial: the tracker device's baud rate")->capture_default_str();
+  cli.add_option("--serial-latency-ms", serial_latency_ms, "serial: the device's delay from exposure to report (frame_utime)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   return vine::app::runProcessMain("vine-tracker", cli, argc, argv, lcm_url, [&] {
     const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
     const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
     vine::bus::LcmBus bus(vine::bus::resolveLcmUrl(lcm_url));
-    std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), bus);
+    if (tracking.source.rfind("serial:", 0) == 0) {  // the target from tracker hardware on a serial line
+      vine::nodes::SerialFeatureOptions o;
+      o.device = tracking.source.substr(7);
+      o.baud = serial_baud;
+      o.image_width = c.width;
+      o.image_height = c.height;
+      o.target_id = tracking.target_id;
+      o.latency_ms = serial_latency_ms;
+      o.camera_rate_hz = c.rate_hz;
+      vine::nodes::SerialFeatureNode node(o, vine::visp::toVispCamera(k), bus);
+      std::cout << "source: serial tracker on " << o.device << " at " << o.baud << " baud" << std::endl;
+      vine::app::LoopOptions loop;
+      loop.rate_hz = rate_hz;
+      loop.realtime_priority = realtime_priority;
+      loop.health = {"vine-tracker", [&] { return node.badLines(); },
+                     [&] { return std::string(node.published() == 0 ? "waiting" : node.lastFeature().valid ? "tracking" : "lost"); }};
+      vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
+      std::cout << "vine-tracker: " << node.published() << " features, " << node.badLines() << " bad lines, "
+                << node.sequenceGaps() << " sequence gaps" << std::endl;
+      return;
+    }
+    std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), c.width, c.height, bus);
     std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << "\nsource: "
               << node->source().describe() << "\ntracker: " << tracking.tracker << std::endl;
     std::unique_ptr<vine::nodes::CameraDisplay> display;

@@ -402,12 +402,15 @@ void addCapture(CLI::App* camera) {
 
 }  // namespace
 
+void addCameraCheck(CLI::App* camera);
+
 void addCameraCommands(CLI::App& app) {
-  CLI::App* camera = app.add_subcommand("camera", "Tip camera: intrinsic calibration");
+  CLI::App* camera = app.add_subcommand("camera", "Tip camera: intrinsic calibration, device check");
   camera->require_subcommand(1);
   addCalibrate(camera);
   addSynthesize(camera);
   addCapture(camera);
+  addCameraCheck(camera);  // camera_check_command.cpp
 }
 
 }  // namespace vine::cli

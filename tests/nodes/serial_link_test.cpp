@@ -372,12 +372,18 @@ bool waitFor(const std::function<bool()>& done, double seconds) {
   return done();
 }
 
+// A folder with valves.yaml for `device` at 115200 baud (normal scheduling: a spinning
+// SCHED_FIFO process would take a core from the machine).
+std::string valvesConfigFor(const std::string& device, const std::string& name) {
+  const std::string dir = testing::makeTemporaryDirectory(name);
+  testing::writeFile(dir + "/valves.yaml", "robot: " + std::string(VINE_SOURCE_DIR) + "/config/robot.yaml\nbackend: serial\n"
+                                               "serial: {device: " + device + ", baud: 115200}\nrealtime_priority: 0\n");
+  return dir;
+}
+
 TEST(SerialValveLink, AStalledReaderNeitherHangsNorSpinsVineValvesAndSigtermEndsItWithin100ms) {
   testing::FakeValveBoard board;
-  const std::string dir = testing::makeTemporaryDirectory("stall");
-  testing::writeFile(dir + "/valves.yaml", "robot: " + std::string(VINE_SOURCE_DIR) + "/config/robot.yaml\nbackend: serial\n"
-                                               "serial: {device: " + board.devicePath() + ", baud: 115200}\n"
-                                               "realtime_priority: 0\n");
+  const std::string dir = valvesConfigFor(board.devicePath(), "stall");
   board.startRealTime();
   Process valves = spawn({vineValves(), "--lcm-url", "memq://", "--config",
                           dir + "/valves.yaml"}, dir);
@@ -417,10 +423,7 @@ TEST(SerialValveLink, AStalledReaderNeitherHangsNorSpinsVineValvesAndSigtermEnds
 TEST(SerialValveLink, SigtermEndsVineValvesWithin100msWhileTheBoardIsSilent) {
   // No board answering at all (a board that never booted): vented, stale, and still prompt.
   testing::PseudoTerminal pty;
-  const std::string dir = testing::makeTemporaryDirectory("silent");
-  testing::writeFile(dir + "/valves.yaml", "robot: " + std::string(VINE_SOURCE_DIR) + "/config/robot.yaml\nbackend: serial\n"
-                                               "serial: {device: " + pty.devicePath() + ", baud: 115200}\n"
-                                               "realtime_priority: 0\n");
+  const std::string dir = valvesConfigFor(pty.devicePath(), "silent");
   // As under a systemd unit with Type=notify and WatchdogSec=: a socket for its notifications.
   const std::string notify_path = dir + "/notify";
   const int notify_fd = socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);

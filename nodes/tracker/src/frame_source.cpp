@@ -2,9 +2,9 @@
 
 #include <visp3/core/vpException.h>
 #include <visp3/io/vpVideoReader.h>
-#include <visp3/sensor/vpV4l2Grabber.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "vine/demand.hpp"
@@ -24,6 +24,13 @@ class FileFrameSource final : public FrameSource {
       reader_.open(first_);
     } catch (const vpException& e) {
       throw InvalidInput("--source " + name_ + ": cannot open: " + e.getStringMessage());
+    }
+    if ((options.expected_width > 0 && first_.getWidth() != options.expected_width) ||
+        (options.expected_height > 0 && first_.getHeight() != options.expected_height)) {
+      throw InvalidInput("--source " + name_ + ": frames are " + std::to_string(first_.getWidth()) + "x" +
+                         std::to_string(first_.getHeight()) + ", not the camera file's " +
+                         std::to_string(options.expected_width) + "x" + std::to_string(options.expected_height) +
+                         " (image_width/image_height)");
     }
     double fps = options.fps;
     if (fps == 0.0) fps = spec.kind == SourceSpec::Kind::kVideo ? reader_.getFramerate() : 30.0;
@@ -69,30 +76,36 @@ class FileFrameSource final : public FrameSource {
   std::int64_t index_ = 0;
 };
 
-/// A V4L2 camera; acquire() blocks until the driver has a frame.
+/// A V4L2 camera, polled without blocking; frames carry the driver's capture time.
 class V4l2FrameSource final : public FrameSource {
  public:
-  explicit V4l2FrameSource(const std::string& device) : device_(device) {
-    if (!std::filesystem::exists(device)) throw InvalidInput("--source v4l2:" + device + ": no such device");
-    try {
-      grabber_.setDevice(device);
-      grabber_.setScale(1);
-      grabber_.open(grey_);
-    } catch (const vpException& e) {
-      throw InvalidInput("--source v4l2:" + device + ": cannot open: " + e.getStringMessage());
-    }
+  V4l2FrameSource(const std::string& device, const FrameSourceOptions& options)
+      : device_(device), camera_(open(device, options)) {}
+  bool next(std::int64_t, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override {
+    return camera_.grab(grey, frame_utime_us, 0);
   }
-  bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override {
-    grabber_.acquire(grey);
-    frame_utime_us = now_us;
-    return true;
+  std::string describe() const override {
+    const V4l2Settings& s = camera_.settings();
+    char text[256];
+    std::snprintf(text, sizeof text, "v4l2:%s (%ux%u %s at %.3g fps, input %d '%s', %s)", device_.c_str(), s.width, s.height,
+                  s.pixel_format.c_str(), s.fps, s.input, s.input_name.c_str(), s.driver.c_str());
+    return text;
   }
-  std::string describe() const override { return "v4l2:" + device_; }
 
  private:
+  static V4l2Camera open(const std::string& device, const FrameSourceOptions& options) {
+    if (!std::filesystem::exists(device)) throw InvalidInput("--source v4l2:" + device + ": no such device");
+    V4l2Options v4l2 = options.v4l2;
+    if (options.expected_width > 0) v4l2.width = options.expected_width;
+    if (options.expected_height > 0) v4l2.height = options.expected_height;
+    try {
+      return V4l2Camera(device, v4l2);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(std::string("--source v4l2:") + e.what());
+    }
+  }
   std::string device_;
-  vpV4l2Grabber grabber_;
-  vpImage<unsigned char> grey_;
+  V4l2Camera camera_;
 };
 
 }  // namespace
@@ -153,7 +166,7 @@ std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, bus::Messag
                                              const FileSourceOptions& options) {
   switch (spec.kind) {
     case SourceSpec::Kind::kLcm: return std::make_unique<LcmFrameSource>(bus);
-    case SourceSpec::Kind::kV4l2: return std::make_unique<V4l2FrameSource>(spec.path);
+    case SourceSpec::Kind::kV4l2: return std::make_unique<V4l2FrameSource>(spec.path, options);
     case SourceSpec::Kind::kVideo:
     case SourceSpec::Kind::kImages: return std::make_unique<FileFrameSource>(spec, options);
   }

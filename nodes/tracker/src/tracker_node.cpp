@@ -70,18 +70,20 @@ const vine_lcm::image_feature_t& TrackerNode::processFrame(const vpImage<unsigne
   f.frame_utime = frame_utime_us;
   f.sequence = ++sequence_;
   f.target_id = target_id_;
-  if (const std::optional<TrackedPoint> p = tracker_->track(image)) {
-    double x = 0.0, y = 0.0;
-    vpPixelMeterConversion::convertPoint(camera_, p->uv_px[0], p->uv_px[1], x, y);  // undistorted (Eq. 38's s)
-    f.valid = std::isfinite(x) && std::isfinite(y);
-    f.quality = f.valid ? p->quality : 0.0;
-    f.pixel_uv[0] = p->uv_px[0];
-    f.pixel_uv[1] = p->uv_px[1];
-    f.normalised_xy[0] = f.valid ? x : 0.0;
-    f.normalised_xy[1] = f.valid ? y : 0.0;
-  }
+  if (const std::optional<TrackedPoint> p = tracker_->track(image)) setFeaturePoint(camera_, *p, f);
   bus::publish(bus_, bus::channels::kFeature, f);
   return f;
+}
+
+void setFeaturePoint(const vpCameraParameters& camera, const TrackedPoint& p, vine_lcm::image_feature_t& f) {
+  double x = 0.0, y = 0.0;
+  vpPixelMeterConversion::convertPoint(camera, p.uv_px[0], p.uv_px[1], x, y);  // undistorted (Eq. 38's s)
+  f.valid = std::isfinite(x) && std::isfinite(y);
+  f.quality = f.valid ? p.quality : 0.0;
+  f.pixel_uv[0] = p.uv_px[0];
+  f.pixel_uv[1] = p.uv_px[1];
+  f.normalised_xy[0] = f.valid ? x : 0.0;
+  f.normalised_xy[1] = f.valid ? y : 0.0;
 }
 
 }  // namespace vine::nodes

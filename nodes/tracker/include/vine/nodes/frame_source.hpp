@@ -3,7 +3,8 @@
 //
 //   lcm                      VINE_CAMERA (camera_image_t, grey or BGR); the newest frame,
 //                            with its own utime; malformed frames counted and dropped
-//   v4l2:/dev/video0         a V4L2 camera (vpV4l2Grabber); utime = now at acquisition
+//   v4l2:/dev/video0         a V4L2 camera (V4l2Camera: input, pixel format, size and rate
+//                            set and read back; utime = the driver's capture time)
 //   video:FILE               a video file (vpVideoReader, OpenCV underneath)
 //   images:PATTERN           an image sequence, printf pattern (vpVideoReader), e.g.
 //                            images:frames/f_%04d.png
@@ -13,7 +14,8 @@
 // first next() call; they are delivered when `now` reaches their utime (real-time playback
 // in a process, lockstep in tests). fps is the video's own rate unless `fps` is given; an
 // image sequence needs `fps` (default 30). Every frame is grey, written into the caller's
-// image (its storage reused: no allocation per frame once sized).
+// image (its storage reused: no allocation per frame once sized). A source whose frames are
+// not the camera file's size (expected_width/height) is refused when it is opened.
 #include <visp3/core/vpImage.h>
 
 #include <cstdint>
@@ -21,6 +23,7 @@
 #include <string>
 
 #include "vine/bus/typed_channel.hpp"
+#include "vine/nodes/v4l2_camera.hpp"
 
 namespace vine::nodes {
 
@@ -33,10 +36,14 @@ struct SourceSpec {
 /// Parses a source string; vine::InvalidInput naming it (and the accepted forms) otherwise.
 SourceSpec parseSourceSpec(const std::string& text);
 
-struct FileSourceOptions {
-  double fps = 0.0;                // 0: the video's own rate (images: 30)
-  std::int64_t start_utime_us = 0;  // 0: the now of the first next()
+struct FrameSourceOptions {
+  double fps = 0.0;                // files: 0 = the video's own rate (images: 30)
+  std::int64_t start_utime_us = 0;  // files: 0 = the now of the first next()
+  // The camera file's image_width/image_height: frames of another size are refused (0: any).
+  unsigned expected_width = 0, expected_height = 0;
+  V4l2Options v4l2;                // v4l2: sources; width/height replaced by expected_* if set
 };
+using FileSourceOptions = FrameSourceOptions;
 
 class FrameSource {
  public:

@@ -29,6 +29,10 @@ struct TrackerNodeOptions {
   std::map<int, TrackerKind> kind_per_target;
 };
 
+/// The tracked pixel into a feature: pixel, undistorted normalised coordinates through the
+/// camera's Kannala-Brandt model, quality; not valid if the pixel does not unproject.
+void setFeaturePoint(const vpCameraParameters& camera, const TrackedPoint& point, vine_lcm::image_feature_t& feature);
+
 class TrackerNode {
  public:
   /// Frames from VINE_CAMERA on `bus`.
