@@ -15,7 +15,7 @@ processes:
     command: [vine-valves, --config, config/robot/valves.yaml]
     restart: always
     max_restarts: 1000
-    restart_delay_s: 0.0
+    restart_delay_s: 0.1          # at once, but a board that is gone does not spin the launcher
   - name: imu
     command: [vine-imu, --config, config/robot/imu.yaml]
     restart: on-failure

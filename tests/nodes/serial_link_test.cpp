@@ -466,6 +466,26 @@ TEST(SerialValveLink, SigtermEndsVineValvesWithin100msWhileTheBoardIsSilent) {
   EXPECT_GE(std::count(notes.begin(), notes.end(), "WATCHDOG=1"), 10);
 }
 
+TEST(SerialValveLink, ABoardThatDisappearsEndsVineValvesAtOnceWithAnErrorForItsSupervisor) {
+  testing::FakeValveBoard board;
+  const std::string dir = valvesConfigFor(board.devicePath(), "unplugged");
+  board.startRealTime();
+  Process valves = spawn({vineValves(), "--lcm-url", "memq://", "--config", dir + "/valves.yaml"}, dir);
+  ASSERT_GT(valves.pid, 0);
+  ASSERT_TRUE(waitFor([&] { return board.valveFrames() > 100; }, 10.0)) << testing::readFile(valves.err_path);
+  board.stopRealTime();
+  const auto unplugged = Clock::now();
+  board.pty().hangUp();
+  int status = 0;
+  ASSERT_TRUE(waitFor([&] { return waitpid(valves.pid, &status, WNOHANG) == valves.pid; }, 3.0));
+  valves.pid = -1;
+  const double exit_ms = std::chrono::duration<double, std::milli>(Clock::now() - unplugged).count();
+  std::cout << "vine-valves exit " << exit_ms << " ms after the board disappeared" << std::endl;
+  EXPECT_LT(exit_ms, 100.0);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);  // a failure: restart it (launcher, systemd)
+  EXPECT_NE(testing::readFile(valves.err_path).find(board.devicePath()), std::string::npos) << testing::readFile(valves.err_path);
+}
+
 TEST(SerialPort, ANonSerialPathIsAClearError) {
   try {
     SerialPort port("/dev/null", 115200);

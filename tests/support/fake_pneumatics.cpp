@@ -48,11 +48,16 @@ void FakeValveBoard::startRealTime() {
   running_ = true;
   thread_ = std::thread([this] {
     const auto start = std::chrono::steady_clock::now();
-    auto next = start;
+    auto next = start, previous = start;
     while (running_) {
       next += std::chrono::milliseconds(2);
       std::this_thread::sleep_until(next);
-      step(0.002, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      // The time that really passed (a loaded machine wakes the thread late): the plant and the
+      // line move with it.
+      const auto now = std::chrono::steady_clock::now();
+      const double dt_s = std::min(0.05, std::chrono::duration<double>(now - previous).count());
+      previous = now;
+      step(dt_s, std::chrono::duration<double, std::milli>(now - start).count());
     }
   });
 }
@@ -66,9 +71,10 @@ void FakeValveBoard::step(double dt_s, double board_time_ms) {
   const auto now_ms = static_cast<std::uint16_t>(static_cast<std::int64_t>(board_time_ms) & 0xFFFF);
   const double bytes_per_s = line_baud / static_cast<double>(10);  // 8N1
   std::size_t rx_budget = 1 << 20, tx_budget = 1 << 20;
-  if (line_baud > 0) {  // the credit of a UART that carries bytes_per_s, at most 2 steps' worth banked
-    rx_credit_bytes_ = std::min(rx_credit_bytes_ + bytes_per_s * dt_s, 2.0 * bytes_per_s * dt_s + 1.0);
-    tx_credit_bytes_ = std::min(tx_credit_bytes_ + bytes_per_s * dt_s, 2.0 * bytes_per_s * dt_s + 1.0);
+  if (line_baud > 0) {  // the credit of a UART that carries bytes_per_s; at most 20 ms of line time banked
+    const double bank = std::max(2.0 * bytes_per_s * dt_s, 0.02 * bytes_per_s) + 1.0;
+    rx_credit_bytes_ = std::min(rx_credit_bytes_ + bytes_per_s * dt_s, bank);
+    tx_credit_bytes_ = std::min(tx_credit_bytes_ + bytes_per_s * dt_s, bank);
     rx_budget = static_cast<std::size_t>(rx_credit_bytes_);
     tx_budget = static_cast<std::size_t>(tx_credit_bytes_);
   }

@@ -42,6 +42,12 @@ std::vector<std::uint8_t> PseudoTerminal::readAvailable(std::size_t max_bytes) {
   return out;
 }
 
+void PseudoTerminal::hangUp() {
+  if (slave_fd_ >= 0) close(slave_fd_);
+  if (master_fd_ >= 0) close(master_fd_);
+  slave_fd_ = master_fd_ = -1;
+}
+
 std::size_t PseudoTerminal::fillHostToDeviceBuffer() {
   const std::uint8_t zeros[256] = {};
   std::size_t total = 0;

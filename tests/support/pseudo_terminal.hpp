@@ -20,6 +20,8 @@ class PseudoTerminal {
   /// Fills the host-to-device buffer until the kernel takes no more (as if the device had
   /// stopped reading long ago); returns the bytes it took. Writes 0x00, a frame delimiter.
   std::size_t fillHostToDeviceBuffer();
+  /// Closes the device side (a USB adapter unplugged): the host's reads and writes fail.
+  void hangUp();
   void write(const void* data, std::size_t size);
   void write(const std::string& text) { write(text.data(), text.size()); }
   std::int64_t writesLost() const { return bytes_lost_; }

@@ -71,5 +71,12 @@ TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
   EXPECT_EQ(robot.limits.max_pressure_kpa, v.controller.limits.max_pressure_kpa);  // the servo's robot is the valves'
 }
 
+TEST(RobotLaunch, TheValvesAndImuBringUpUsesTheRobotsHardwareConfigs) {
+  std::filesystem::current_path(kRoot);
+  const launcher::LaunchConfig c = launcher::loadLaunchConfig("config/launch/valves_imu.yaml");
+  EXPECT_EQ(app::loadValvesConfig(option(process(c, "valves"), "--config")).backend, "serial");
+  EXPECT_EQ(app::loadImuConfig(option(process(c, "imu"), "--config")).backend, "bno055");
+}
+
 }  // namespace
 }  // namespace vine

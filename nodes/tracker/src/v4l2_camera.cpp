@@ -92,9 +92,12 @@ void V4l2Camera::configure(const V4l2Options& o) {
   settings_.card = reinterpret_cast<const char*>(cap.card);
 
   int input = o.input;
-  if (xioctl(fd_, VIDIOC_S_INPUT, &input) != 0) fail("input " + std::to_string(o.input) + " refused: " + std::strerror(errno));
   int read_input = -1;
-  if (xioctl(fd_, VIDIOC_G_INPUT, &read_input) != 0 || read_input != o.input) {
+  if (xioctl(fd_, VIDIOC_S_INPUT, &input) != 0) {
+    // A driver without input selection (ENOTTY) has the one input 0.
+    if (errno != ENOTTY || o.input != 0) fail("input " + std::to_string(o.input) + " refused: " + std::strerror(errno));
+    read_input = 0;
+  } else if (xioctl(fd_, VIDIOC_G_INPUT, &read_input) != 0 || read_input != o.input) {
     fail("input reads back as " + std::to_string(read_input) + ", not " + std::to_string(o.input));
   }
   v4l2_input in{};
@@ -174,14 +177,16 @@ bool V4l2Camera::decode(const std::uint8_t* data, std::size_t size, vpImage<unsi
     for (std::size_t k = 0; k < n; ++k) grey.bitmap[k] = data[2 * k];
     return true;
   }
-  jpeg_.assign(data, data + size);
-  cv::Mat decoded = cv::imdecode(jpeg_, cv::IMREAD_GRAYSCALE);
-  if (decoded.empty() || static_cast<unsigned>(decoded.cols) != settings_.width ||
-      static_cast<unsigned>(decoded.rows) != settings_.height) {
+  // Decoded straight into the image's storage (a header over it: no allocation per frame).
+  cv::Mat out(static_cast<int>(settings_.height), static_cast<int>(settings_.width), CV_8UC1, grey.bitmap);
+  const cv::Mat jpeg(1, static_cast<int>(size), CV_8UC1, const_cast<std::uint8_t*>(data));
+  try {
+    cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE, &out);
+  } catch (const cv::Exception&) {
     return false;
   }
-  for (unsigned r = 0; r < settings_.height; ++r) std::memcpy(grey[r], decoded.ptr(static_cast<int>(r)), settings_.width);
-  return true;
+  // imdecode reallocates `out` if the frame had another size: then it is not ours.
+  return out.data == grey.bitmap && !out.empty();
 }
 
 bool V4l2Camera::grab(vpImage<unsigned char>& grey, std::int64_t& capture_utime_us, int timeout_ms) {

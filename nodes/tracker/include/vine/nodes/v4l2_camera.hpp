@@ -68,7 +68,6 @@ class V4l2Camera {
   V4l2Settings settings_;
   std::uint32_t fourcc_ = 0;
   std::vector<std::pair<void*, std::size_t>> buffers_;
-  std::vector<std::uint8_t> jpeg_;
   std::int64_t corrupt_ = 0;
   bool streaming_ = false;
 };
