@@ -94,6 +94,7 @@ void SerialValveBackend::poll(std::int64_t now_us) {
       reading.utime = now_us;
       latest_ = reading;
       board_status_ = status;
+      echoed_sequence_ = rx_.payload[1];
       ++counters_.frames_received;
     } else if (rx_.size == VB_ZEROED_PAYLOAD && rx_.payload[0] == VB_TYPE_ZEROED && rx_.payload[1] == zero_sequence_) {
       zero_acknowledged_ = true;

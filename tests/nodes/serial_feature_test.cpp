@@ -105,7 +105,10 @@ TEST(SerialFeatureNode, VineTrackerRunsOnASerialTrackerAndStopsOnSigterm) {
     execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // started
+  // Started (a loaded machine takes a while to load ViSP and OpenCV): it says so.
+  for (int k = 0; k < 2000 && testing::readFile(dir + "/out").find("source: serial tracker") == std::string::npos; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   for (int k = 0; k < 30; ++k) {
     device.write(serialTrackerLine({k, 320.0, 240.0, true, 1.0}));
     std::this_thread::sleep_for(std::chrono::milliseconds(33));

@@ -11,7 +11,7 @@
 namespace vine::testing {
 
 PseudoTerminal::PseudoTerminal() {
-  master_fd_ = posix_openpt(O_RDWR | O_NOCTTY);
+  master_fd_ = posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);  // a process the test starts must not hold it
   if (master_fd_ < 0 || grantpt(master_fd_) != 0 || unlockpt(master_fd_) != 0) {
     throw std::runtime_error("cannot open a pseudo-terminal");
   }
@@ -19,7 +19,7 @@ PseudoTerminal::PseudoTerminal() {
   fcntl(master_fd_, F_SETFL, fcntl(master_fd_, F_GETFL) | O_NONBLOCK);
   // Hold the device side open in raw mode from the start: no echo of what the fake writes
   // before the code under test opens it, and no EIO on the master meanwhile.
-  slave_fd_ = open(device_path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+  slave_fd_ = open(device_path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   termios tio{};
   tcgetattr(slave_fd_, &tio);
   cfmakeraw(&tio);

@@ -80,6 +80,10 @@ class SerialValveBackend final : public ValveBackend {
   /// The board's own watchdog had vented at its last pressure frame.
   bool boardVented() const { return (board_status_ & VB_STATUS_WATCHDOG_VENTED) != 0; }
   const SerialLinkCounters& counters() const { return counters_; }
+  /// Sequence of the last valve frame written, and the one the newest pressure frame
+  /// answered (8-bit, wrapping): their difference is the link's lag in frames.
+  std::uint8_t lastSentSequence() const { return sequence_; }
+  std::uint8_t lastEchoedSequence() const { return echoed_sequence_; }
   const SerialLinkBudget& budget() const { return budget_; }
 
  private:
@@ -94,6 +98,7 @@ class SerialValveBackend final : public ValveBackend {
   SerialLinkCounters counters_;
   std::uint8_t sequence_ = 0;
   std::uint8_t board_status_ = 0;
+  std::uint8_t echoed_sequence_ = 0;
   std::uint8_t zero_sequence_ = 0;
   bool zero_acknowledged_ = false;
   bool resync_ = false;                 // the last frame was cut short
