@@ -55,10 +55,17 @@ TEST(CliOp, BadInputNamesTheOption) {
 }
 
 TEST(CliOp, PublishesAndReportsWhatItSent) {
-  const CommandResult r = vine("op vent --lcm-url memq://");  // memq: stays in the process
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  // memq: stays in the process, so no valve controller confirms the vent: it is sent, reported
+  // and repeated, and the command exits 1 because nothing confirmed it within 500 ms.
+  const CommandResult r = vine("op vent --lcm-url memq://");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
   EXPECT_NE(r.out.find("\"channel\":\"VINE_EMERGENCY_VENT\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"reset\":false"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"confirmed\":false"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("NOT confirmed"), std::string::npos) << r.err;
+  const CommandResult g = vine("op grow --rate 0.05 --lcm-url memq://");
+  ASSERT_EQ(g.exit_status, 0) << g.err;
+  EXPECT_NE(g.out.find("\"channel\":\"VINE_GROWTH_CMD\""), std::string::npos) << g.out;
   const CommandResult m = vine("op manual --heading-rate 0.05,-0.02 --duration 0.2 --lcm-url memq://");
   ASSERT_EQ(m.exit_status, 0) << m.err;
   EXPECT_NE(m.out.find("\"channel\":\"VINE_MANUAL\""), std::string::npos) << m.out;
