@@ -42,6 +42,8 @@ add_executable(vine_cli
   vine/plot_command.cpp
   vine/report_command.cpp
   vine/report_figures.cpp
+  vine/evaluate_command.cpp
+  vine/evaluate_plots.cpp
 )
 add_dependencies(vine_cli vine_lcm_field_visitors)
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)

@@ -41,6 +41,7 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_demo_cli_tests SOURCES cli/demo_cli_test.cpp)
   vine_cli_test(vine_replay_cli_tests SOURCES cli/replay_cli_test.cpp LIBS vine::bus nlohmann_json::nlohmann_json)
   vine_cli_test(vine_report_cli_tests SOURCES cli/report_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_evaluate_cli_tests SOURCES cli/evaluate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
   # The chessboard views the camera calibration tests share, rendered once per ctest run
   # (the tests render them themselves when run outside ctest).
@@ -172,3 +173,6 @@ add_test(NAME install_consumer
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 add_subdirectory(sim)
 add_subdirectory(servo)
+if(TARGET vine_experiments)
+  add_subdirectory(experiments)
+endif()

@@ -46,14 +46,16 @@ nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]};
 ProgressBar::ProgressBar(std::uint64_t total, bool enabled)
     : total_(total), enabled_(enabled && total > 0) {}
 
-void ProgressBar::update(std::uint64_t done) {
+void ProgressBar::update(std::uint64_t done, const std::string& note) {
   if (!enabled_) return;
   const int percent = static_cast<int>(100 * done / total_);
-  if (percent == last_percent_) return;
+  if (percent == last_percent_ && note == last_note_) return;
+  const std::size_t erase = last_note_.size() > note.size() ? last_note_.size() - note.size() : 0;
   last_percent_ = percent;
+  last_note_ = note;
   const int filled = percent / 4;
-  std::fprintf(stderr, "\r[%.*s%*s] %3d%%", filled, "#########################", 25 - filled, "",
-               percent);
+  std::fprintf(stderr, "\r[%.*s%*s] %3d%%%s%s%*s", filled, "#########################", 25 - filled, "", percent,
+               note.empty() ? "" : "  ", note.c_str(), static_cast<int>(erase), "");
   std::fflush(stderr);
 }
 

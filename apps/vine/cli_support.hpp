@@ -30,17 +30,19 @@ void printJson(const nlohmann::json& object);
 nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix);  // rows of columns
 nlohmann::json vectorJson(const Eigen::Vector3d& vector);
 
-/// Progress on stderr ("\r[#####     ] 52%"), only when stderr is a terminal unless forced.
+/// Progress on stderr ("\r[#####     ] 52%"), only when stderr is a terminal unless forced;
+/// `note` (e.g. the time left) follows the percentage and redraws the line when it changes.
 class ProgressBar {
  public:
   ProgressBar(std::uint64_t total, bool enabled);
-  void update(std::uint64_t done);
+  void update(std::uint64_t done, const std::string& note = "");
   void finish();
 
  private:
   std::uint64_t total_;
   bool enabled_;
   int last_percent_ = -1;
+  std::string last_note_;
 };
 
 bool stderrIsTerminal();
@@ -68,5 +70,6 @@ void addOperatorCommands(CLI::App& app);
 void addReplayCommands(CLI::App& app);
 void addPlotCommands(CLI::App& app);
 void addReportCommands(CLI::App& app);
+void addEvaluateCommands(CLI::App& app);
 
 }  // namespace vine::cli

@@ -16,6 +16,7 @@
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
+#include "vine/experiments/run_metrics.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
@@ -73,6 +74,21 @@ nlohmann::json summaryJson(const nodes::RunSummary& s) {
           {"wall_s", s.wall_s}};
 }
 
+/// Closed-loop measures from the recording (experiments/run_metrics.hpp); NaN as null.
+nlohmann::json loopJson(const std::vector<nodes::RecordedMessage>& messages, const sim::Scenario& scenario) {
+  const experiments::LoopMetrics m = experiments::loopMetrics(messages, scenario);
+  auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json overshoot = nlohmann::json::array();
+  for (double v : m.overshoot_percent) overshoot.push_back(number(v));
+  return {{"calibration_status", m.calibration_status},
+          {"beta_rms_error_deg", number(m.beta_rms_error_deg)},
+          {"beta_max_error_deg", number(m.beta_max_error_deg)},
+          {"beta_samples", m.beta_samples},
+          {"overshoot_percent", overshoot},
+          {"final_servo_state", m.final_servo_state},
+          {"target_lost_s", m.target_lost_s}};
+}
+
 std::vector<std::string> writeScenarioPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
                                             const sim::Scenario& scenario) {
   return writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height));
@@ -99,7 +115,8 @@ void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   nodes::LockstepSystem system(scenario, options);
   const nodes::RunSummary summary = system.run();
   nodes::writeLcmLog(onChannels(system.recorded(), o.log_channels), o.out_dir + "/vine.lcmlog");
-  writeSummary(o, summary, nlohmann::json::object(), writeScenarioPlots(system.recorded(), o.out_dir, scenario));
+  writeSummary(o, summary, {{"loop", loopJson(system.recorded(), scenario)}},
+               writeScenarioPlots(system.recorded(), o.out_dir, scenario));
 }
 
 nlohmann::json processesJson(const launcher::LaunchResult& result) {
@@ -143,7 +160,8 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
     if (summary.messages_per_channel.count(channel) == 0) summary.messages_per_channel[channel] = count;
   }
   summary.wall_s = monitor.elapsedS();
-  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs}};
+  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs},
+                         {"loop", loopJson(messages, scenario)}};
   writeSummary(o, summary, json, writeScenarioPlots(messages, o.out_dir, scenario));
 }
 

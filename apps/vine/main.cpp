@@ -1,4 +1,4 @@
-// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report).
+// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report, evaluate).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   vine::cli::addReplayCommands(app);
   vine::cli::addPlotCommands(app);
   vine::cli::addReportCommands(app);
+  vine::cli::addEvaluateCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "vine/demand.hpp"
+#include "vine/sim/backbone_load.hpp"
 
 namespace vine::sim {
 namespace {
@@ -38,6 +39,17 @@ void requireFinite(double value, const std::string& name) {
 
 }  // namespace
 
+BackboneLoad backboneLoadOf(const Scenario& scenario) {
+  BackboneLoad load;
+  if (scenario.effects.gravity) {
+    const Eigen::Vector3d gravity_World_mps2(0.0, 0.0, -kStandardGravityMps2);
+    load.gravity_Base_mps2 = scenario.base_pose.R_WorldBase.transpose() * gravity_World_mps2;
+    load.backbone_kg_per_m = scenario.physics.mass.backbone_kg_per_m;
+    load.tip_kg = scenario.effects.tip_mass ? scenario.physics.mass.tip_kg : 0.0;
+  }
+  return load;
+}
+
 Simulator::Simulator(const Scenario& scenario)
     : scenario_(validated(scenario)),
       step_us_(scenario.physics_step_us),
@@ -52,11 +64,7 @@ Simulator::Simulator(const Scenario& scenario)
       imu_noise_(scenario.seed, StreamId::kImuNoise),
       camera_noise_(scenario.seed, StreamId::kCamera),
       spin_noise_(scenario.seed, StreamId::kSpin) {
-  if (scenario_.effects.gravity) {
-    load_.gravity_Base_mps2 = scenario_.base_pose.R_WorldBase.transpose() * gravity_World_mps2_;
-    load_.backbone_kg_per_m = scenario_.physics.mass.backbone_kg_per_m;
-    load_.tip_kg = scenario_.effects.tip_mass ? scenario_.physics.mass.tip_kg : 0.0;
-  }
+  load_ = backboneLoadOf(scenario_);
   camera_noise_.nextU64();  // the first draw seeded the noise table
   RandomStream bias_stream(scenario_.seed, StreamId::kImuBias);
   for (int k = 0; k < 3; ++k) imu_bias_mps2_[k] = scenario_.noise.imu_bias_mps2 * bias_stream.normal();

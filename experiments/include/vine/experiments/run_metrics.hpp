@@ -1,0 +1,39 @@
+#pragma once
+// Closed-loop measures of one run from its recorded messages (a lockstep run's recording or
+// a multi-process run's LCM log), beyond nodes::RunSummary: what `vine evaluate` reports per
+// run and `vine demo` adds to summary.json as "loop".
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vine/nodes/lockstep_system.hpp"
+#include "vine/sim/scenario.hpp"
+
+namespace vine::experiments {
+
+struct LoopMetrics {
+  /// The last VINE_JACOBIAN_CALIBRATION's status: "ok" or the calibrator's refusal sentence
+  /// (empty: no calibration result was published).
+  std::string calibration_status;
+  /// Spin (Eqs. 50-51): the servo's beta against the true spin since the calibration
+  /// (beta = 0 there by definition), over the servo steps that had an estimator from the
+  /// calibration until the last target was reached (after it the tip passes the target and
+  /// bends on; the task is over). NaN without such steps.
+  double beta_rms_error_deg = std::numeric_limits<double>::quiet_NaN();
+  double beta_max_error_deg = std::numeric_limits<double>::quiet_NaN();
+  int beta_samples = 0;
+  /// Per scenario target: the tracked feature's overshoot past s* = 0 along the direction it
+  /// started from when the target was engaged, until the tip passed it (as StepMetrics, on
+  /// the tracker's features), in percent of that start; NaN if never tracked.
+  std::vector<double> overshoot_percent;
+  std::string final_servo_state;  // the last VINE_SERVO_STATUS state ("servoing", "target lost", ...)
+  double target_lost_s = 0.0;     // time the servo spent in "target lost" after the calibration
+};
+
+/// `scenario` gives the targets' positions (Base frame) and count.
+LoopMetrics loopMetrics(const std::vector<nodes::RecordedMessage>& messages, const sim::Scenario& scenario);
+
+/// The servo_status_t STATE_* value as words ("calibration failed"); "unknown" otherwise.
+std::string servoStateName(int state);
+
+}  // namespace vine::experiments
