@@ -85,6 +85,8 @@ nlohmann::json loopJson(const std::vector<nodes::RecordedMessage>& messages, con
           {"beta_max_error_deg", number(m.beta_max_error_deg)},
           {"beta_samples", m.beta_samples},
           {"overshoot_percent", overshoot},
+          {"tracked_frames", m.tracked_frames},
+          {"false_lock_frames", m.false_lock_frames},
           {"final_servo_state", m.final_servo_state},
           {"target_lost_s", m.target_lost_s}};
 }

@@ -27,6 +27,7 @@ struct EvaluateOptions {
   int jobs = 0;  // 0: every core
   bool resume = false;
   bool list_jobs = false;
+  bool collect = false;
 };
 
 std::string durationText(double s) {
@@ -44,22 +45,57 @@ std::string progressText(std::size_t done, std::size_t total, int failed, double
   return text;
 }
 
+/// results.csv, summary.md and the plots of `jobs` (of `total` in the sweep); a JSON line on stdout.
+void writeResults(const EvaluateOptions& o, const std::vector<experiments::SweepJob>& jobs, std::size_t total,
+                  double sweep_wall_s) {
+  const std::vector<experiments::RunResult> results = experiments::collectResults(jobs);
+  const std::string dir = o.sweep.out_dir;
+  io::writeTextFileAtomically(dir + "/results.csv", experiments::resultsCsv(results));
+  std::string title = o.sweep.scenarios_dir.empty()
+                          ? "vine evaluate: " + std::to_string(total) + " scenarios of seed " + std::to_string(o.sweep.seed)
+                          : "vine evaluate: the scenarios of " + o.sweep.scenarios_dir;
+  if (jobs.size() < total) title += " (" + std::to_string(jobs.size()) + " runs finished)";
+  io::writeTextFileAtomically(dir + "/summary.md", experiments::summaryMarkdown(results, title, sweep_wall_s));
+  const std::vector<std::string> plots = writeEvaluatePlots(results, dir);
+  const experiments::SweepTotals t = experiments::sweepTotals(results);
+  nlohmann::json causes = nlohmann::json::object();
+  for (const auto& [cause, ids] : t.failures_by_cause) causes[cause] = ids.size();
+  printJson({{"runs", t.runs},
+             {"successes", t.successes},
+             {"targets", t.targets},
+             {"targets_reached", t.targets_reached},
+             {"calibrations", t.calibrations},
+             {"calibrations_accepted", t.calibrations_accepted},
+             {"failures_by_cause", causes},
+             {"sweep_wall_s", sweep_wall_s >= 0.0 ? nlohmann::json(sweep_wall_s) : nlohmann::json()},
+             {"results", dir + "/results.csv"},
+             {"summary", dir + "/summary.md"},
+             {"plots", plots}});
+}
+
 void runEvaluate(EvaluateOptions o) {
   o.sweep.vine_executable = std::filesystem::canonical("/proc/self/exe").string();
   if (o.jobs < 0) throw InvalidInput("--jobs: must be >= 1 (0: one per core)");
   const int parallel = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-  if (!o.resume && !o.list_jobs && std::filesystem::exists(o.sweep.out_dir + "/results.csv")) {
+  if (!o.resume && !o.list_jobs && !o.collect && std::filesystem::exists(o.sweep.out_dir + "/results.csv")) {
     throw InvalidInput("--out: '" + o.sweep.out_dir + "' holds a finished sweep; use --resume to add to it or another --out");
   }
+  o.sweep.keep_existing_scenarios = o.resume || o.collect;
   const std::vector<experiments::SweepJob> all = experiments::prepareSweep(o.sweep);
   if (o.list_jobs) {
     for (const experiments::SweepJob& job : all) std::cout << experiments::shellCommandLine(job.process.argv) << "\n";
     std::cout << std::flush;
     return;
   }
-  std::vector<experiments::SweepJob> pending;
+  std::vector<experiments::SweepJob> pending, finished;
   for (const experiments::SweepJob& job : all) {
-    if (!o.resume || !experiments::runFinished(job)) pending.push_back(job);
+    const bool done = (o.resume || o.collect) && experiments::runFinished(job);
+    (done ? finished : pending).push_back(job);
+  }
+  if (o.collect) {  // results of the finished runs only (a sweep still running, or run elsewhere)
+    std::cerr << "vine evaluate: collecting " << finished.size() << " finished runs of " << all.size() << std::endl;
+    writeResults(o, finished, all.size(), -1.0);
+    return;
   }
   std::cerr << "vine evaluate: " << all.size() << " scenarios in " << o.sweep.out_dir << ", " << pending.size()
             << " to run on " << parallel << " processes" << std::endl;
@@ -84,29 +120,7 @@ void runEvaluate(EvaluateOptions o) {
     std::cerr << "vine evaluate: stopped; finished runs are kept (--resume continues)" << std::endl;
     throw CheckFailed();
   }
-  const double sweep_wall_s = elapsed();
-  const std::vector<experiments::RunResult> results = experiments::collectResults(all);
-  const std::string dir = o.sweep.out_dir;
-  io::writeTextFileAtomically(dir + "/results.csv", experiments::resultsCsv(results));
-  const std::string title = o.sweep.scenarios_dir.empty()
-                                ? "vine evaluate: " + std::to_string(all.size()) + " scenarios of seed " + std::to_string(o.sweep.seed)
-                                : "vine evaluate: the scenarios of " + o.sweep.scenarios_dir;
-  io::writeTextFileAtomically(dir + "/summary.md", experiments::summaryMarkdown(results, title, o.resume ? -1.0 : sweep_wall_s));
-  const std::vector<std::string> plots = writeEvaluatePlots(results, dir);
-  const experiments::SweepTotals t = experiments::sweepTotals(results);
-  nlohmann::json causes = nlohmann::json::object();
-  for (const auto& [cause, ids] : t.failures_by_cause) causes[cause] = ids.size();
-  printJson({{"runs", t.runs},
-             {"successes", t.successes},
-             {"targets", t.targets},
-             {"targets_reached", t.targets_reached},
-             {"calibrations", t.calibrations},
-             {"calibrations_accepted", t.calibrations_accepted},
-             {"failures_by_cause", causes},
-             {"sweep_wall_s", sweep_wall_s},
-             {"results", dir + "/results.csv"},
-             {"summary", dir + "/summary.md"},
-             {"plots", plots}});
+  writeResults(o, all, all.size(), o.resume ? -1.0 : elapsed());
 }
 
 }  // namespace
@@ -134,6 +148,8 @@ void addEvaluateCommands(CLI::App& app) {
   evaluate->add_flag("--resume", o->resume, "Keep the finished runs in --out (run.json or summary.json) and run the rest");
   evaluate->add_flag("--list-jobs", o->list_jobs, "Write the scenarios and print each run's command (one a line, for a "
                                                   "Slurm array or GNU parallel), then stop");
+  evaluate->add_flag("--collect", o->collect, "Run nothing: results, summary and plots of the runs finished in --out so "
+                                             "far (a sweep still running, or one run elsewhere from --list-jobs)");
   evaluate->callback([o] { runEvaluate(*o); });
 }
 

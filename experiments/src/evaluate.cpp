@@ -6,13 +6,17 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <regex>
 #include <sstream>
 
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/scenario_yaml.hpp"
+#include "vine/experiments/run_metrics.hpp"
+#include "vine/nodes/recorded_run.hpp"
 #include "vine/number_text.hpp"
+#include "vine/servo/jacobian_calibration.hpp"
 
 namespace vine::experiments {
 namespace {
@@ -53,8 +57,13 @@ std::vector<std::string> writeGeneratedScenarios(const SweepOptions& o) {
   files.camera_file = "files/" + copySupportFile(base.camera_path, dir, "camera", true);
   std::vector<std::string> paths;
   for (int index = 1; index <= o.count; ++index) {
-    const GeneratedScenario g = generateScenario(base, o.generator, o.seed, index);
     const std::string id = indexId(index);
+    const std::string existing = o.out_dir + "/scenarios/" + id + ".yaml";
+    if (o.keep_existing_scenarios && fs::exists(existing)) {
+      paths.push_back(existing);
+      continue;
+    }
+    const GeneratedScenario g = generateScenario(base, o.generator, o.seed, index);
     files.truth_file = "files/" + id + "_truth.yaml";
     io::writeTextFileAtomically(o.out_dir + "/scenarios/" + files.truth_file, io::robotYamlText(g.scenario.truth));
     const std::string path = o.out_dir + "/scenarios/" + id + ".yaml";
@@ -168,10 +177,29 @@ void readSummary(const nlohmann::json& j, RunResult& r) {
   }
 }
 
+/// How well the tracker followed each target, from the run's log (truth and features).
+void readTracking(const std::string& log_path, const sim::Scenario& scenario, RunResult& r) {
+  const LoopMetrics m = loopMetrics(nodes::readLcmLog(log_path), scenario);
+  for (std::size_t k = 0; k < r.targets.size() && k < m.tracked_frames.size(); ++k) {
+    r.targets[k].tracked_frames = m.tracked_frames[k];
+    r.targets[k].false_lock_frames = m.false_lock_frames[k];
+  }
+}
+
 std::string centimetres(double m) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(1) << 100.0 * m << " cm";
   return out.str();
+}
+
+/// The calibrator's sentence for a status that carries only its code ("refused (failure
+/// code 3)", as the servo node publishes it): calibrationFailureText; other statuses as they are.
+std::string refusalSentence(const std::string& status) {
+  std::smatch code;
+  if (!std::regex_search(status, code, std::regex("failure code ([0-9]+)"))) return status;
+  const int value = std::stoi(code[1]);
+  if (value <= 0 || value > static_cast<int>(servo::CalibrationFailure::kNotPositivelySpanning)) return status;
+  return servo::calibrationFailureText(static_cast<servo::CalibrationFailure>(value));
 }
 
 /// The named cause of a failed run: how the process ended, then the calibration, then the
@@ -196,7 +224,8 @@ void nameCause(const SweepJob& job, const nlohmann::json& run, RunResult& r) {
     r.cause_detail = (r.process.empty() ? std::string("not run") : r.process) + ": " + fileLine(stderr_path, true);
   } else if (!r.calibration_ok) {
     const bool refused = !r.calibration_status.empty() && r.calibration_status != "ok";
-    r.cause = refused ? "calibration refused: " + r.calibration_status : "calibration did not finish";
+    r.cause = refused ? "calibration refused: " + refusalSentence(r.calibration_status) : "calibration did not finish";
+    r.cause_detail = r.calibration_status;
   } else {
     for (std::size_t k = 0; k < r.targets.size(); ++k) {
       const TargetResult& t = r.targets[k];
@@ -208,11 +237,16 @@ void nameCause(const SweepJob& job, const nlohmann::json& run, RunResult& r) {
   }
 }
 
-/// Misses by what the run shows: the servo ended with its target lost, the tip came within
-/// two reach radii, or it stayed farther.
+/// Misses by what the run shows: the tracker never reported the target or mostly followed
+/// something else, the servo ended with its target lost, the tip came within two reach
+/// radii, or it stayed farther.
 std::string missCause(const RunResult& r, const sim::Scenario& s) {
   for (std::size_t k = 0; k < r.targets.size(); ++k) {
     if (r.targets[k].reached) continue;
+    if (r.targets[k].tracked_frames == 0) return "tracker never acquired the target";
+    if (r.targets[k].tracked_frames > 0 && 2 * r.targets[k].false_lock_frames > r.targets[k].tracked_frames) {
+      return "tracker followed something else (false lock)";
+    }
     if (r.final_servo_state == "target lost") return "missed, target lost at the end";
     if (r.targets[k].closest_approach_m >= 0.0 && r.targets[k].closest_approach_m < 2.0 * s.targets[k].reach_radius_m) {
       return "near miss (within 2 reach radii)";
@@ -384,6 +418,8 @@ std::vector<RunResult> collectResults(const std::vector<SweepJob>& jobs) {
         continue;
       }
     }
+    const std::string log_path = job.run_dir + "/vine.lcmlog";
+    if (r.has_summary && fs::exists(log_path)) readTracking(log_path, scenario, r);
     nameCause(job, run, r);
     if (r.cause.empty()) r.cause = missCause(r, scenario);
   }
@@ -400,7 +436,7 @@ std::string resultsCsv(const std::vector<RunResult>& results) {
   for (std::size_t k = 1; k <= max_targets; ++k) {
     const std::string t = ",target" + std::to_string(k) + "_";
     for (const char* c : {"kind", "off_axis_start_deg", "distance_start_m", "hidden", "reached", "time_s",
-                          "closest_approach_m", "overshoot_percent"}) {
+                          "closest_approach_m", "overshoot_percent", "tracked_frames", "false_lock_frames"}) {
       out += t + c;
     }
   }
@@ -411,14 +447,15 @@ std::string resultsCsv(const std::vector<RunResult>& results) {
     for (const auto& [name, value] : r.factors) out += "," + csvNumber(value);
     for (std::size_t k = 0; k < max_targets; ++k) {
       if (k >= r.targets.size()) {
-        out += std::string(8, ',');
+        out += std::string(10, ',');
         continue;
       }
       const TargetResult& t = r.targets[k];
       const bool known = r.has_summary;
       out += "," + t.kind + "," + csvNumber(t.off_axis_start_deg) + "," + csvNumber(t.distance_start_m) + "," +
              (t.hidden ? "1" : "0") + "," + (known ? (t.reached ? "1" : "0") : "") + "," + csvNumber(t.time_s, true) +
-             "," + csvNumber(t.closest_approach_m, true) + "," + csvNumber(t.overshoot_percent, true);
+             "," + csvNumber(t.closest_approach_m, true) + "," + csvNumber(t.overshoot_percent, true) + "," +
+             csvNumber(t.tracked_frames, true) + "," + csvNumber(t.false_lock_frames, true);
     }
     out += "," + std::string(r.has_summary ? (r.calibration_ok ? "1" : "0") : "") + "," + csvField(r.calibration_status) +
            "," + (r.has_summary ? csvNumber(r.calibration_s) : "") + "," + csvNumber(r.beta_rms_error_deg, true) + "," +

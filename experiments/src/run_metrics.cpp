@@ -17,12 +17,17 @@ constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 double wrappedRad(double angle_rad) { return std::remainder(angle_rad, 2.0 * 3.14159265358979323846); }
 
 struct Accumulator {
-  explicit Accumulator(const sim::Scenario& s) : scenario(s) {}
+  explicit Accumulator(const sim::Scenario& s) : scenario(s) {
+    metrics.tracked_frames.assign(s.targets.size(), 0);
+    metrics.false_lock_frames.assign(s.targets.size(), 0);
+  }
 
   void truth(const vine_lcm::sim_truth_t& m) {
     last_truth_beta_rad = m.beta_rad;
     tip_Base = Eigen::Vector3d(m.tip_position_m[0], m.tip_position_m[1], m.tip_position_m[2]);
     has_truth = true;
+    truth_target = m.target_index;
+    truth_off_axis_deg = m.target_off_axis_deg;
     if (reached.empty()) reached.assign(scenario.targets.size(), false);
     for (std::size_t k = 0; k < reached.size(); ++k) {
       reached[k] = reached[k] || (tip_Base - scenario.targets[k].position_m).norm() <= scenario.targets[k].reach_radius_m;
@@ -60,10 +65,15 @@ struct Accumulator {
   void feature(const vine_lcm::image_feature_t& m) {
     if (!m.valid || !has_truth || m.target_id < 0 || m.target_id >= static_cast<int>(scenario.targets.size())) return;
     const Eigen::Vector2d s(m.normalised_xy[0], m.normalised_xy[1]);
+    const double off_axis_deg = std::atan(s.norm()) * kDegPerRad;
+    ++metrics.tracked_frames[m.target_id];
+    if (truth_target == m.target_id && std::abs(off_axis_deg - truth_off_axis_deg) > kFalseLockDeg) {
+      ++metrics.false_lock_frames[m.target_id];
+    }
     trace.t_s.push_back(m.frame_utime * 1e-6);
     trace.designated.push_back(m.target_id);
     trace.error_s.push_back(s);
-    trace.error_deg.push_back(std::atan(s.norm()) * kDegPerRad);  // off the optical axis
+    trace.error_deg.push_back(off_axis_deg);
     trace.distance_m.push_back((tip_Base - scenario.targets[m.target_id].position_m).norm());
   }
 
@@ -106,6 +116,8 @@ struct Accumulator {
   Eigen::Vector3d tip_Base = Eigen::Vector3d::Zero();
   std::vector<bool> reached;  // per target, by the truth
   bool has_truth = false, calibrated = false;
+  int truth_target = -1;
+  double truth_off_axis_deg = 0.0;
   double last_truth_beta_rad = 0.0, truth_beta_at_calibration_rad = 0.0, beta_sum_sq = 0.0;
   int last_state = -1;
   std::int64_t last_status_us = 0;

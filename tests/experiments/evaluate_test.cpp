@@ -99,16 +99,19 @@ TEST(SweepResults, PrepareWritesAStandAloneScenarioAndTheJobsCommand) {
 TEST(SweepResults, EveryFailureHasANamedCause) {
   FakeSweep sweep;
   EXPECT_EQ(sweep.result().cause, "no summary");  // never run
-  sweep.write("run.json", R"({"kind": "timed_out", "process": "timed out after 300 s", "wall_s": 300.2})");
+  sweep.write("run.json", R"j({"kind": "timed_out", "process": "timed out after 300 s", "wall_s": 300.2})j");
   EXPECT_TRUE(runFinished(sweep.jobs[0]));
   EXPECT_EQ(sweep.result().cause, "timed out");
   EXPECT_EQ(sweep.result().wall_s, 300.2);
-  sweep.write("run.json", R"({"kind": "signalled", "signal": 11, "process": "killed by signal 11 (Segmentation fault)"})");
+  sweep.write("run.json", R"j({"kind": "signalled", "signal": 11, "process": "killed by signal 11 (Segmentation fault)"})j");
   EXPECT_EQ(sweep.result().cause, "crashed");
   EXPECT_EQ(sweep.result().cause_detail, "killed by signal 11 (Segmentation fault)");
-  sweep.write("run.json", R"({"kind": "exited", "exit_status": 1, "process": "exit status 1", "wall_s": 20.0})");
+  sweep.write("run.json", R"j({"kind": "exited", "exit_status": 1, "process": "exit status 1", "wall_s": 20.0})j");
   sweep.write("summary.json", summaryJson(false, "an sPAM's response is below the feature noise", false, 0.3));
   EXPECT_EQ(sweep.result().cause, "calibration refused: an sPAM's response is below the feature noise");
+  sweep.write("summary.json", summaryJson(false, "refused (failure code 3)", false, 0.3));  // the servo node's status
+  EXPECT_EQ(sweep.result().cause, "calibration refused: an sPAM's response is below the feature noise (dead actuator or plant?)");
+  EXPECT_EQ(sweep.result().cause_detail, "refused (failure code 3)");
   sweep.write("summary.json", summaryJson(true, "ok", false, 0.06));
   const RunResult near = sweep.result();
   EXPECT_EQ(near.cause, "near miss (within 2 reach radii)");
@@ -125,7 +128,7 @@ TEST(SweepResults, EveryFailureHasANamedCause) {
 
 TEST(SweepResults, CsvHasOneRowARunAndSummaryCountsCauses) {
   FakeSweep sweep;
-  sweep.write("run.json", R"({"kind": "exited", "exit_status": 1, "process": "exit status 1", "wall_s": 20.0})");
+  sweep.write("run.json", R"j({"kind": "exited", "exit_status": 1, "process": "exit status 1", "wall_s": 20.0})j");
   sweep.write("summary.json", summaryJson(true, "ok", false, 0.06));
   const std::vector<RunResult> results = collectResults(sweep.jobs);
   const std::string csv = resultsCsv(results);

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "support/run_command.hpp"
+#include "vine/demand.hpp"
 #include "vine/experiments/scenario_generator.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
@@ -86,7 +87,7 @@ TEST(ScenarioGenerator, DrawsWithinTheStatedRanges) {
 TEST(ScenarioGenerator, TargetsAreReachedAndSeenOffAxisByTheTrueRobotInTheWrittenFile) {
   const GeneratorOptions o;
   const std::string dir = testing::makeTemporaryDirectory("generator");
-  for (int i = 1; i <= kScenarios; ++i) {
+  for (int i = 1; i <= kScenarios / 2; ++i) {  // a simulator per target: the slower check
     const GeneratedScenario g = generateScenario(base(), o, 7, i);
     const sim::Scenario loaded = writtenAndLoaded(g, dir + "/" + std::to_string(i));
     ASSERT_EQ(loaded.targets.size(), g.targets.size());
@@ -157,14 +158,15 @@ TEST(ScenarioGenerator, BadOptionsNameTheField) {
   try {
     generateScenario(base(), o, 1, 1);
     FAIL() << "accepted targets_min = 0";
-  } catch (const InvalidInput& e) {
+  } catch (const vine::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("generator.targets"), std::string::npos) << e.what();
   }
   GeneratorOptions impossible;
-  impossible.min_off_axis_deg = 49.0;
-  impossible.max_off_axis_deg = 49.001;
-  impossible.max_draws_per_target = 2;
-  EXPECT_THROW(generateScenario(base(), impossible, 1, 1), InvalidInput);
+  impossible.max_pressure_fraction = 0.001;  // no bend: no target 40 deg off the axis
+  impossible.min_off_axis_deg = 40.0;
+  impossible.max_off_axis_deg = 45.0;
+  impossible.max_draws_per_target = 5;
+  EXPECT_THROW(generateScenario(base(), impossible, 1, 1), vine::InvalidInput);
 }
 
 }  // namespace

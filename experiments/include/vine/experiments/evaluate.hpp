@@ -35,6 +35,7 @@ struct SweepOptions {
   double timeout_s = 0.0;         // per run; 0: 120 s + 20 x (scenario duration + calibration limit)
   double max_calibration_s = 90.0;  // passed to every run (vine demo --max-calibration-s)
   GeneratorOptions generator;
+  bool keep_existing_scenarios = false;  // --resume, --collect: the folder's scenario files stand
 
   void validate() const;          // throws vine::InvalidInput naming the option
 };
@@ -70,6 +71,8 @@ struct TargetResult {
   double time_s = -1.0;           // scenario time when first reached (-1: never)
   double closest_approach_m = -1.0;
   double overshoot_percent = -1.0;  // -1: never tracked
+  int tracked_frames = -1;        // from the run's vine.lcmlog (-1: no log)
+  int false_lock_frames = -1;     // of them, far from the truth (LoopMetrics)
 };
 
 /// One run: the scenario's factors, the outcome and the named cause of a failure.
@@ -97,7 +100,8 @@ struct RunResult {
 /// model (ratios, angle offsets), start length, growth rate, spin, targets and effects.
 std::vector<std::pair<std::string, double>> scenarioFactors(const sim::Scenario& scenario);
 
-/// Reads each job's folder (scenario, run.json, summary.json) into a result.
+/// Reads each job's folder (scenario, run.json, summary.json, and the tracking of each target
+/// from vine.lcmlog) into a result.
 std::vector<RunResult> collectResults(const std::vector<SweepJob>& jobs);
 
 /// results.csv: one row a run (seed/id, factors, per target reached/time/closest approach/

@@ -11,6 +11,8 @@
 
 namespace vine::experiments {
 
+inline constexpr double kFalseLockDeg = 10.0;
+
 struct LoopMetrics {
   /// The last VINE_JACOBIAN_CALIBRATION's status: "ok" or the calibrator's refusal sentence
   /// (empty: no calibration result was published).
@@ -26,6 +28,11 @@ struct LoopMetrics {
   /// started from when the target was engaged, until the tip passed it (as StepMetrics, on
   /// the tracker's features), in percent of that start; NaN if never tracked.
   std::vector<double> overshoot_percent;
+  /// Per scenario target: frames with a valid feature of it, and those of them whose angle
+  /// off the optical axis (atan |s|, undistorted) is more than kFalseLockDeg from the truth's
+  /// (VINE_SIM_TRUTH while it is the designated target): the tracker followed something else.
+  std::vector<int> tracked_frames;
+  std::vector<int> false_lock_frames;
   std::string final_servo_state;  // the last VINE_SERVO_STATUS state ("servoing", "target lost", ...)
   double target_lost_s = 0.0;     // time the servo spent in "target lost" after the calibration
 };
