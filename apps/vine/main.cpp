@@ -1,4 +1,4 @@
-// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report, export).
+// `vine`: the command-line tool (kinematics, calibrate, camera, hardware, imu, demo, op, replay, plot, report, export, evaluate).
 // Exit status: 0 success, 1 failure of the run, 2 bad input (see cli_support.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   vine::cli::addPlotCommands(app);
   vine::cli::addReportCommands(app);
   vine::cli::addExportCommands(app);
+  vine::cli::addEvaluateCommands(app);
   try {
     checkSubcommandNames(app, argc, argv);
     app.parse(argc, argv);
