@@ -19,19 +19,26 @@ gains:
 rate:
   filter_time_constant_s: 0.05  # low-pass on s_dot from frame timestamps (0: none)
   max_gap_s: 0.25               # a longer gap between frames restarts s_dot
-calibration:                    # start-up J_hat (Eqs. 45-47), from the straight robot
-  delta_kpa: 0.5                # stroke size (+delta, then the return stroke)
-  strokes_per_spam: 2           # up-strokes per sPAM (each with its return)
+calibration:                    # start-up J_hat (Eqs. 45-47), from the straight robot (docs/servo.md)
+  delta_kpa: 0.5                # first and smallest stroke d_i: levels 0 -> d_i (pre-load) -> 2 d_i
+  strokes_per_spam: 2           # up-strokes per sPAM (each with its return to the pre-load)
+  min_response_to_noise: 10.0   # grow d_i until an up-stroke moves the feature >= this x the noise at rest
+  min_response: 0.001           # ... and >= this (normalised units, ~0.06 deg)
+  max_bend_deg: 15.0            # no level bends the model further at this length (the stroke's bound)
+  max_stroke_growth: 4.0        # a too small stroke grows at most this factor per try
+  min_preload_response: 0.3     # the pre-load from 0 must move >= this x an up-stroke (past the play)
+  max_repeat_disagreement: 0.2  # refuse if repeated strokes differ by more (x the response, + 3 sigma)
+  max_up_return_disagreement: 0.2   # refuse if up and return strokes differ by more (same units)
   min_settle_wait_s: 0.6        # after each new level before settle detection
   settle_speed_per_s: 0.01      # fitted |s_dot| over the window below this = settled (~0.6 deg/s)
   window_samples: 15            # frames per settle window (level = mean, noise = scatter)
   settle_timeout_s: 8.0         # a level that does not settle in this time: refused
   target_lost_timeout_s: 0.5    # no target for this long: refused
-  min_response_to_noise: 8.0    # each column's response |J_i| delta >= this x feature noise
-  min_response: 0.001           # ... and >= this (normalised units, ~0.06 deg)
   min_column_ratio: 0.25        # each |J_i| >= this x the largest (a dead sPAM otherwise)
   min_singular_value_ratio: 0.2 # sigma_2 / sigma_1 of J_hat (near-degenerate below)
   require_positive_span: true   # columns must positively span the image plane
+  hold_growth: true             # hold growth (VINE_GROWTH_CMD) during the strokes; released when accepted
+  retry_after_growth_alpha: 0.1 # after a refusal, calibrate again once alpha has grown this much (0: never)
 spin:
   estimator: model_aided        # none | eq50 (paper baseline) | model_aided (DESIGN.md sec. 3)
   unobservable_cone_deg: 10.0   # gravity this close to the optical axis: hold beta, flag it

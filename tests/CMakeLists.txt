@@ -159,6 +159,12 @@ if(VINE_BUILD_APPS)
   target_compile_definitions(vine_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_lockstep_tests DISCOVERY_TIMEOUT 60)
 
+  # The start-up calibration against the simulator's true Jacobian, growth hold and retry.
+  add_executable(vine_calibration_lockstep_tests system/calibration_lockstep_test.cpp)
+  target_link_libraries(vine_calibration_lockstep_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
+  target_compile_definitions(vine_calibration_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(vine_calibration_lockstep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_lcm_types_tests DISCOVERY_TIMEOUT 60)

@@ -65,7 +65,11 @@ nlohmann::json summaryJson(const nodes::RunSummary& s) {
           {"final_angular_error_deg", s.final_angular_error_deg},
           {"final_pixel_error_px", s.final_pixel_error_px},
           {"max_pressure_kpa", s.max_pressure_kpa},
-          {"calibration", {{"ok", s.calibration_ok}, {"jacobian", matrixRowsJson(s.calibrated_jacobian)}}},
+          {"calibration",
+           {{"ok", s.calibration_ok},
+            {"status", s.calibration_ok ? std::string("ok") : s.calibration_failure},  // the refusal's sentence
+            {"attempts", s.calibration_attempts},
+            {"jacobian", matrixRowsJson(s.calibrated_jacobian)}}},
           {"messages", s.messages_per_channel},
           {"drops", s.drops_per_channel},
           {"calibration_s", s.calibration_s},

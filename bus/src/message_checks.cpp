@@ -46,7 +46,10 @@ bool isWellFormed(const vine_lcm::pressure_state_t& m) {
          allFinite({m.measured_main_tube_pressure_kpa, m.setpoint_main_tube_pressure_kpa}) &&
          m.watchdog >= 0 && m.watchdog <= 3;
 }
-bool isWellFormed(const vine_lcm::growth_command_t& m) { return std::isfinite(m.rate_per_s); }
+bool isWellFormed(const vine_lcm::growth_command_t& m) {
+  return std::isfinite(m.rate_per_s) && m.kind >= vine_lcm::growth_command_t::KIND_RATE &&
+         m.kind <= vine_lcm::growth_command_t::KIND_RELEASE;
+}
 bool isWellFormed(const vine_lcm::growth_state_t& m) {
   return allFinite({m.alpha, m.rate_per_s}) && m.alpha > 0.0;
 }

@@ -98,7 +98,7 @@ void ValveController::stopGrowth(std::int64_t now_us) {
   state_.setpoint_main_tube_kpa = std::min(state_.setpoint_main_tube_kpa, options_.main_tube_safe_kpa);
   if (growth_stopped_) return;
   growth_stopped_ = true;
-  vine_lcm::growth_command_t stop;
+  vine_lcm::growth_command_t stop{};  // kind: KIND_RATE (a stop)
   stop.utime = now_us;
   stop.sequence = ++growth_stop_sequence_;
   stop.rate_per_s = 0.0;

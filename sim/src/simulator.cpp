@@ -157,8 +157,14 @@ void Simulator::updateStiffnessPressures() {
   for (int i = 0; i < kNumSpams; ++i) {
     if (!scenario_.effects.hysteresis) {
       stiffness_pressure_kpa_[i] = p[i];
-    } else {  // play operator: follows only once the pressure moves half the width away
-      stiffness_pressure_kpa_[i] = std::max(0.0, std::clamp(stiffness_pressure_kpa_[i], p[i] - half_width, p[i] + half_width));
+    } else {
+      // Play operator: follows only once the pressure moves half the width away, with the
+      // play closing at zero gauge (a slack sPAM carries no tension): the band is
+      // [max(0, p - w/2), p + min(w/2, p)], so p = 0 gives a stiffness pressure of 0.
+      const double chamber_kpa = std::max(0.0, p[i]);
+      const double lowest_kpa = std::max(0.0, chamber_kpa - half_width);
+      const double highest_kpa = chamber_kpa + std::min(half_width, chamber_kpa);
+      stiffness_pressure_kpa_[i] = std::clamp(stiffness_pressure_kpa_[i], lowest_kpa, highest_kpa);
     }
   }
 }

@@ -148,7 +148,10 @@ MessageKind sensorPressuresKind() {
 MessageKind growthCommandKind() {
   vine_lcm::growth_command_t m{};
   m.rate_per_s = 0.01;
-  return {"growth_command_t", encoded(m), nonFinite(m, [](auto& g) { return std::vector<double*>{&g.rate_per_s}; }), {}};
+  MessageKind kind{"growth_command_t", encoded(m), nonFinite(m, [](auto& g) { return std::vector<double*>{&g.rate_per_s}; }), {}};
+  kind.invalid.push_back(variant("kind 3", m, [](auto& g) { g.kind = 3; }));
+  kind.invalid.push_back(variant("kind -1", m, [](auto& g) { g.kind = -1; }));
+  return kind;
 }
 
 MessageKind growthStateKind() {
@@ -505,16 +508,16 @@ class ServoUnderTest final : public NodeUnderTest {
     rig_.targets[2] = servo::testing::directionOffAxis(5.0 * M_PI / 180.0, 2.0);
   }
   RecordingBus& bus() override { return rig_.bus; }
-  int ticks() const override { return 720; }  // 24 s at 30 Hz
+  int ticks() const override { return 960; }  // 32 s at 30 Hz
   void tick(int k, const std::function<void()>& inject) override {
-    if (k == 520) {
+    if (k == 760) {  // after the start-up calibration (~26 s)
       vine_lcm::waypoint_list_t list{};
       list.count = 2;
       list.waypoints = {goodDesignation(1), goodDesignation(2)};
       for (auto& d : list.waypoints) d.kind = vine_lcm::designation_t::KIND_OBJECT;
       bus::publish(rig_.bus, bus::channels::kWaypoints, list);
     }
-    if (k == 540) rig_.node.command(servo::OperatorCommand::kNextWaypoint);
+    if (k == 780) rig_.node.command(servo::OperatorCommand::kNextWaypoint);
     rig_.frame(inject);
   }
   std::int64_t inputsDropped() const override { return rig_.node.inputsDropped(); }

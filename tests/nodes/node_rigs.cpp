@@ -92,8 +92,16 @@ ServoRig::ServoRig(const nodes::ServoNodeOptions& options, const servo::testing:
       bus, bus::channels::kPressureCommand, [this](const vine_lcm::pressure_command_t& c) { commands.push_back(c); });
   growth_sub = std::make_unique<bus::Subscription<vine_lcm::growth_command_t>>(
       bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& g) {
-        growth_commands.push_back(g);
-        plant.setGrowthRate(std::max(0.0, g.rate_per_s));
+        growth_commands.push_back(g);  // obeyed as the simulator's node does (growth_command_t)
+        if (g.kind == vine_lcm::growth_command_t::KIND_HOLD) {
+          growth_held = true;
+        } else if (g.kind == vine_lcm::growth_command_t::KIND_RELEASE) {
+          growth_held = false;
+        } else {
+          operator_rate_per_s = std::max(0.0, g.rate_per_s);
+          growth_held = false;
+        }
+        plant.setGrowthRate(growth_held ? 0.0 : operator_rate_per_s);
       });
   status_sub = std::make_unique<bus::Subscription<vine_lcm::servo_status_t>>(
       bus, bus::channels::kServoStatus, [this](const vine_lcm::servo_status_t& s) { statuses.push_back(s); });

@@ -88,7 +88,8 @@ class ValveRig {
 /// ServoNode against a SimulatedVine at the camera rate: each frame publishes the tracker's
 /// feature of the servo's current target (valid unless `target_lost`), the IMU, the pressure
 /// state and the growth state, steps the node, and holds the commanded set-point on the
-/// plant for one frame. Growth commands on VINE_GROWTH_CMD set the plant's growth rate.
+/// plant for one frame. Growth commands on VINE_GROWTH_CMD set the plant's growth rate (a
+/// rate latches and lifts a hold; a hold stops growth until released).
 class ServoRig {
  public:
   static constexpr std::int64_t kFrameUs = 33333;
@@ -112,6 +113,8 @@ class ServoRig {
   servo::testing::SimulatedVine plant;
   nodes::ServoNode node;
   bool target_lost = false;
+  bool growth_held = false;          // a KIND_HOLD not yet released or overridden
+  double operator_rate_per_s = 0.0;  // the latched KIND_RATE
   std::int64_t now_us = 1'000'000;
   std::int64_t sequence = 0, growth_sequence = 0;
   std::map<int, Eigen::Vector3d> targets;

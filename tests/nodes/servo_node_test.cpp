@@ -1,16 +1,28 @@
 // The servo node on the bus against a simulated vine: tracker loss holds the commanded
 // pressures (and, with stop_growth_on_loss, stops growth until the operator resumes it), and
-// re-acquisition resumes servoing with s_dot restarted and no kick.
+// re-acquisition resumes servoing with s_dot restarted and no kick. The start-up calibration
+// holds growth while it strokes and releases it once accepted; a refusal keeps the hold, says
+// why (VINE_JACOBIAN_CALIBRATION, the status), and the servo tries again once the operator
+// has grown the robot.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "node_rigs.hpp"
+#include "vine/servo/image_jacobian.hpp"
 
 namespace vine::testing {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+using Growth = vine_lcm::growth_command_t;
+
+int countOf(const ServoRig& rig, std::int8_t kind) {
+  int n = 0;
+  for (const Growth& g : rig.growth_commands) n += g.kind == kind;
+  return n;
+}
 
 bool sameSetpoint(const vine_lcm::pressure_command_t& a, const vine_lcm::pressure_command_t& b) {
   for (int i = 0; i < 3; ++i) {
@@ -63,7 +75,7 @@ TEST(ServoNode, TargetLossHoldsThePressuresAndReacquisitionResumesWithoutAKick) 
     ASSERT_TRUE(sameSetpoint(rig.commands[k], held)) << "command " << k - first_lost << " while lost";
   }
   EXPECT_GT(rig.commands.back().sequence, held.sequence);  // still commanding (feeds the watchdog)
-  EXPECT_TRUE(rig.growth_commands.empty());                 // the option is off by default
+  EXPECT_EQ(countOf(rig, Growth::KIND_RATE), 0);             // the option is off by default
 
   rig.target_lost = false;  // re-acquired (the plant kept settling under the held pressures)
   rig.frame();
@@ -99,11 +111,12 @@ TEST(ServoNode, StopGrowthOnLossStopsGrowthOnceAndTheOperatorResumesIt) {
   rig.frames(30);
   const double alpha_growing = rig.plant.alpha();
   EXPECT_GT(alpha_growing, 0.6);
-  ASSERT_EQ(rig.growth_commands.size(), 1u);
+  ASSERT_EQ(countOf(rig, Growth::KIND_RATE), 1);
+  const std::size_t before_loss = rig.growth_commands.size();  // and the calibration's hold, release
 
   rig.target_lost = true;
   rig.frames(60);
-  ASSERT_EQ(rig.growth_commands.size(), 2u);  // one stop on entering TargetLost, not one per frame
+  ASSERT_EQ(rig.growth_commands.size(), before_loss + 1);  // one stop on entering TargetLost, not one per frame
   EXPECT_EQ(rig.growth_commands.back().rate_per_s, 0.0);
   const double alpha_stopped = rig.plant.alpha();
   EXPECT_LT(alpha_stopped - alpha_growing, 0.02 * 0.6);  // grew at most until the loss was declared
@@ -114,12 +127,84 @@ TEST(ServoNode, StopGrowthOnLossStopsGrowthOnceAndTheOperatorResumesIt) {
   rig.target_lost = false;
   rig.frames(10);
   EXPECT_EQ(rig.plant.alpha(), alpha_stopped);  // re-acquisition alone does not resume growth
-  EXPECT_EQ(rig.growth_commands.size(), 2u);
+  EXPECT_EQ(rig.growth_commands.size(), before_loss + 1);
   rig.growthCommand(0.02);  // the operator resumes
   rig.frames(30);
   EXPECT_GT(rig.plant.alpha(), alpha_stopped);
   EXPECT_NE(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_TARGET_LOST);
   EXPECT_LT(rig.currentErrorDeg(), 1.0);  // kept on the target while growing again
+  expectWithinLimits(rig);
+}
+
+// The image motion of a far target `d_Base` when sPAM `spam` goes from `from_kpa` to `to_kpa`
+// on the model at growth alpha (the camera on the tip, beta = 0).
+double strokeResponse(const KinematicsModel& model, double alpha, int spam, double from_kpa, double to_kpa,
+                      const Eigen::Vector3d& d_Base) {
+  const auto feature = [&](double p_kpa) {
+    Pressures p = Pressures::Zero();
+    p[spam] = p_kpa;
+    return servo::projectDirection(model.tipPose(alpha, p).R_BaseTip, d_Base).s;
+  };
+  return (feature(to_kpa) - feature(from_kpa)).norm();
+}
+
+// A short robot with a low pressure limit: its largest stroke (1 to 2 kPa) answers less than
+// calibration.min_response at alpha 0.15 and more at 0.25 (min_response is set between the
+// model's responses at 0.15 and 0.3). Refused at 0.15 with the hold kept; the operator grows
+// the robot on purpose (a rate lifts the hold); at 0.15 + retry_after_growth_alpha the servo
+// holds growth again, calibrates, is accepted, and releases growth to the operator's rate.
+TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.15;
+  plant.robot.limits.max_pressure_kpa = 2.0;
+  const Eigen::Vector3d target = servo::testing::directionOffAxis(3.0 * kDeg, 0.5);
+  const KinematicsModel model(plant.robot);
+  nodes::ServoNodeOptions options = ServoRig::defaultOptions();
+  options.servo.calibration.min_response =
+      std::sqrt(strokeResponse(model, 0.15, 0, 1.0, 2.0, target) * strokeResponse(model, 0.3, 0, 1.0, 2.0, target));
+  options.servo.calibration.retry_after_growth_alpha = 0.1;
+  ServoRig rig(options, plant);
+  std::vector<vine_lcm::jacobian_calibration_t> outcomes;
+  bus::Subscription<vine_lcm::jacobian_calibration_t> calibrations(
+      rig.bus, bus::channels::kJacobianCalibration,
+      [&](const vine_lcm::jacobian_calibration_t& c) { outcomes.push_back(c); });
+  rig.designate(0, target);
+  for (int k = 0; k < 3000 && outcomes.empty(); ++k) rig.frame();
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_FALSE(outcomes[0].ok);
+  EXPECT_EQ(outcomes[0].status.rfind("sPAM 1's largest stroke (1.00 to 2.00 kPa, set by limits.max_pressure_kpa)", 0), 0u)
+      << outcomes[0].status;
+  EXPECT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED);
+  EXPECT_EQ(rig.statuses.back().calibration_status, outcomes[0].status);
+  EXPECT_EQ(countOf(rig, Growth::KIND_HOLD), 1);
+  EXPECT_EQ(countOf(rig, Growth::KIND_RELEASE), 0);  // a refusal never releases growth
+  EXPECT_TRUE(rig.growth_held);
+  rig.frames(60);
+  EXPECT_EQ(rig.plant.alpha(), 0.15);
+
+  rig.growthCommand(0.05);  // the operator grows the robot anyway
+  double alpha_at_retry = 0.0;
+  for (int k = 0; k < 3000 && outcomes.size() < 2; ++k) {
+    rig.frame();
+    if (alpha_at_retry == 0.0 && rig.statuses.back().state == vine_lcm::servo_status_t::STATE_CALIBRATING) {
+      alpha_at_retry = rig.plant.alpha();
+    }
+    if (alpha_at_retry > 0.0) {
+      ASSERT_NEAR(rig.plant.alpha(), alpha_at_retry, 0.05 * ServoRig::kFrameUs * 1e-6) << "held";
+    }
+  }
+  ASSERT_EQ(outcomes.size(), 2u);
+  EXPECT_TRUE(outcomes[1].ok) << outcomes[1].status;
+  EXPECT_EQ(outcomes[1].status, "ok");
+  EXPECT_GE(alpha_at_retry, 0.25);
+  EXPECT_LT(alpha_at_retry, 0.25 + 0.05 * 0.1);
+  EXPECT_NEAR(outcomes[1].alpha, alpha_at_retry, 0.01);
+  EXPECT_EQ(countOf(rig, Growth::KIND_HOLD), 2);
+  EXPECT_EQ(countOf(rig, Growth::KIND_RELEASE), 1);
+  EXPECT_EQ(rig.node.output().status.calibration_attempts, 2);
+  const double alpha_accepted = rig.plant.alpha();
+  rig.frames(30);
+  EXPECT_GT(rig.plant.alpha(), alpha_accepted + 0.04);  // released: the operator's rate again
   expectWithinLimits(rig);
 }
 

@@ -1,11 +1,16 @@
 // The start-up Jacobian calibration (Eqs. 45-47): recovers a known Jacobian from a simulated
-// linear plant (first-order pressures, feature noise), stays within [0, p_max] from the
-// straight robot, and refuses a dead plant, a lost target, a feature that never settles,
-// near-degenerate and not positively spanning columns. And the persisted record.
+// linear plant (first-order pressures, feature noise, optionally sPAM hysteresis: a play
+// between the chamber pressure and the pressure that acts, closing at zero gauge), stays
+// within [0, p_max] from the straight robot, grows a stroke that is too small for the noise
+// or inside the play, and refuses a dead plant, a lost target, a feature that never settles,
+// repeats or up and return strokes that disagree, near-degenerate and not positively spanning
+// columns, each with a sentence. And the persisted record.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "support/test_helpers.hpp"
 #include "vine/demand.hpp"
@@ -33,6 +38,10 @@ struct LinearPlant {
   double tau_s = 1.0 / (2 * M_PI * 0.5);
   Eigen::Vector2d drift_per_s = Eigen::Vector2d::Zero();
   bool visible = true;
+  double play_kpa = 0.0;  // hysteresis: full width of the play (as the simulator's)
+  // J becomes J * gain_after once the calibrator has settled this many levels (-1: never).
+  int change_after_levels = -1;
+  double gain_after = 1.0;
 };
 
 struct CalibrationRun {
@@ -41,26 +50,50 @@ struct CalibrationRun {
   double max_setpoint = 0.0, min_setpoint = 0.0;
 };
 
+// The pressure that acts (sets the stiffness) follows the chamber's through a play of full
+// width w that closes at zero gauge: band [max(0, p - w/2), p + min(w/2, p)].
+Pressures throughPlay(const Pressures& acting, const Pressures& chamber, double play_kpa) {
+  Pressures out;
+  for (int i = 0; i < 3; ++i) {
+    const double p = std::max(0.0, chamber[i]), half = 0.5 * play_kpa;
+    out[i] = std::clamp(acting[i], std::max(0.0, p - half), p + std::min(half, p));
+  }
+  return out;
+}
+
 CalibrationRun calibrate(LinearPlant plant, const CalibrationOptions& options = {},
-                         double max_s = 200.0) {
+                         double max_s = 200.0,
+                         const StrokePlan& plan = pressureLimitedPlan(13.8)) {
   CalibrationRun run{JacobianCalibrator(options, 13.8)};
   std::mt19937_64 rng(7);
   std::normal_distribution<double> normal(0.0, 1.0);
-  Pressures p = Pressures::Zero();
+  Pressures p = Pressures::Zero(), acting = Pressures::Zero();
   std::int64_t now = 5000000;
-  run.calibrator.start(now, 0.8);
+  run.calibrator.start(now, 0.8, plan);
   for (int k = 0; k < max_s * 30 && run.calibrator.phase() == CalibrationPhase::kRunning; ++k) {
     const double t_s = 1e-6 * now;
-    TimedFeature frame{now, plant.s0 + plant.J * p + plant.drift_per_s * t_s +
+    const bool changed = plant.change_after_levels >= 0 && run.calibrator.levelIndex() >= plant.change_after_levels;
+    const ImageJacobian J = changed ? (plant.gain_after * plant.J).eval() : plant.J;
+    TimedFeature frame{now, plant.s0 + J * acting + plant.drift_per_s * t_s +
                                 plant.noise * Eigen::Vector2d(normal(rng), normal(rng))};
     const Pressures& setpoint = run.calibrator.step(now, plant.visible ? &frame : nullptr);
     run.max_setpoint = std::max(run.max_setpoint, setpoint.maxCoeff());
     run.min_setpoint = std::min(run.min_setpoint, setpoint.minCoeff());
     p = setpoint + (p - setpoint) * std::exp(-1.0 / 30 / plant.tau_s);
+    acting = throughPlay(acting, p, plant.play_kpa);
     now += kFrameUs;
     run.duration_s = 1e-6 * (now - 5000000);
   }
   return run;
+}
+
+std::string sentenceOf(const CalibrationRun& run) { return run.calibrator.failureSentence(); }
+
+// The largest column error relative to the column: |J_hat_i - J_i| / |J_i|.
+double worstColumnError(const ImageJacobian& J_hat, const ImageJacobian& J) {
+  double worst = 0.0;
+  for (int i = 0; i < 3; ++i) worst = std::max(worst, (J_hat.col(i) - J.col(i)).norm() / J.col(i).norm());
+  return worst;
 }
 
 TEST(JacobianCalibration, RecoversAKnownJacobianWithFeatureNoise) {
@@ -79,7 +112,7 @@ TEST(JacobianCalibration, RecoversAKnownJacobianWithFeatureNoise) {
   EXPECT_MATRIX_NEAR(result.pressures_kpa, Pressures::Zero(), 0.0);
   EXPECT_EQ(result.strokes_per_spam, options.strokes_per_spam);
   EXPECT_GE(run.min_setpoint, 0.0);
-  EXPECT_LE(run.max_setpoint, options.delta_kpa);
+  EXPECT_LE(run.max_setpoint, 2.0 * options.delta_kpa);  // the stroke top, large enough already
   EXPECT_MATRIX_NEAR(run.calibrator.setpoint(), Pressures::Zero(), 0.0);  // ends straight
   std::printf("calibration took %.1f s (simulated); |J_hat - J| / |J| = %.3f\n", run.duration_s,
               (result.D_p_s - plant.J).norm() / plant.J.norm());
@@ -102,6 +135,135 @@ TEST(JacobianCalibration, MoreStrokesAverageTheNoise) {
   EXPECT_LT(error_six, error_one);
 }
 
+// Hysteresis (Sec. IV-D with a real sPAM): strokes 0 -> delta -> 0 lose half the play on
+// every up-stroke (0.5 kPa against 0.4 kPa of play read 60 % of J, 0.8 kPa of play 20 %).
+// Approached from below through a pre-load, every stroke moves the acting pressure by the
+// full stroke: J within 5 %, and the pre-load's own response shows the play.
+TEST(JacobianCalibration, RecoversTheJacobianThroughHysteresis) {
+  for (double play_kpa : {0.4, 0.8}) {
+    LinearPlant plant;
+    plant.J = columnsAt(95, 200, 335, 0.35);
+    plant.play_kpa = play_kpa;
+    const CalibrationRun run = calibrate(plant);
+    ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+    const double error = worstColumnError(run.calibrator.result().D_p_s, plant.J);
+    EXPECT_LT(error, 0.05) << "play " << play_kpa << " kPa";
+    const CalibrationDiagnostics& d = run.calibrator.diagnostics();
+    for (int i = 0; i < 3; ++i) {
+      // The pre-load d from 0 moves the acting pressure by d - w/2 (when past the play).
+      const double stroke = d.stroke_kpa[i];
+      EXPECT_NEAR(d.preload_response[i], (stroke - 0.5 * play_kpa) / stroke, 0.08) << i;
+      EXPECT_LT(d.repeat_disagreement[i], 0.1);
+      EXPECT_LT(d.up_return_disagreement[i], 0.1);
+    }
+    std::printf("play %.1f kPa: strokes %.2f %.2f %.2f kPa, worst column error %.3f\n", play_kpa,
+                d.stroke_kpa[0], d.stroke_kpa[1], d.stroke_kpa[2], error);
+  }
+}
+
+// A pre-load inside the play (w/2 = 0.6 kPa > delta = 0.5 kPa) moves nothing: the stroke
+// grows (through a dip back to 0) until the pre-load clears the play, then J is right.
+TEST(JacobianCalibration, GrowsAStrokeWhosePreloadIsInsideThePlay) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.35);
+  plant.play_kpa = 1.2;
+  const CalibrationRun run = calibrate(plant);
+  ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+  EXPECT_LT(worstColumnError(run.calibrator.result().D_p_s, plant.J), 0.05);
+  const CalibrationDiagnostics& d = run.calibrator.diagnostics();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(d.tries[i], 2) << i;
+    EXPECT_GT(d.stroke_kpa[i], 0.6) << i;
+    EXPECT_GE(d.preload_response[i], CalibrationOptions{}.min_preload_response) << i;
+  }
+}
+
+// The stroke is chosen from what is measured: a weak response against the noise at rest
+// makes the strokes grow until each up-stroke is min_response_to_noise x the noise.
+TEST(JacobianCalibration, GrowsTheStrokeUntilTheResponseIsWellAboveTheNoise) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.02);  // 0.5 kPa moves the feature by 0.01 = 5 x noise
+  const CalibrationRun run = calibrate(plant);
+  ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+  const CalibrationDiagnostics& d = run.calibrator.diagnostics();
+  const double noise = d.noise_at_rest;
+  EXPECT_NEAR(noise, plant.noise, 0.35 * plant.noise);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(run.calibrator.result().D_p_s.col(i).norm() * d.stroke_kpa[i], 10.0 * noise) << i;
+    EXPECT_GT(d.stroke_kpa[i], 0.5) << i;
+  }
+  EXPECT_LT(worstColumnError(run.calibrator.result().D_p_s, plant.J), 0.1);
+}
+
+// ... but never past the largest level the plan allows (pressure limit, bend limit): there it
+// refuses, saying which sPAM, the stroke and the limit.
+TEST(JacobianCalibration, RefusesAResponseBelowTheNoiseAtTheLargestStroke) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.02);
+  StrokePlan plan = pressureLimitedPlan(13.8);
+  plan.max_level_kpa = {1.2, 1.2, 1.2};
+  plan.bend_limited = {true, true, true};
+  const CalibrationRun run = calibrate(plant, {}, 200.0, plan);
+  EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kResponseBelowNoise);
+  EXPECT_EQ(run.calibrator.failedSpam(), 0);
+  EXPECT_LE(run.max_setpoint, 1.2);
+  EXPECT_NE(sentenceOf(run).find("sPAM 1's largest stroke (0.60 to 1.20 kPa, set by calibration.max_bend_deg)"),
+            std::string::npos) << sentenceOf(run);
+}
+
+// The model's plan: the first stroke from the predicted response and the noise, the largest
+// level where the model bends by max_bend_deg (at a short robot, the pressure limit).
+TEST(JacobianCalibration, PlanFromTheModelBoundsTheBendAndSeedsTheStroke) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  CalibrationOptions options;
+  const StrokePlan full = planStrokes(model, 1.0, options, 13.8);
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(full.bend_limited[i]);
+    Pressures p = Pressures::Zero();
+    p[i] = full.max_level_kpa[i];
+    const double bend_deg = std::acos(model.tipPose(1.0, p).R_BaseTip(2, 2)) * 180.0 / M_PI;
+    EXPECT_NEAR(bend_deg, options.max_bend_deg, 1e-6);
+    EXPECT_GT(full.response_per_kpa[i], 0.0);
+  }
+  const StrokePlan half = planStrokes(model, 0.5, options, 13.8);
+  EXPECT_GT(half.max_level_kpa[0], 1.5 * full.max_level_kpa[0]);  // a shorter robot bends less per kPa
+  EXPECT_LT(half.response_per_kpa[0], full.response_per_kpa[0]);
+  const StrokePlan tiny = planStrokes(model, 0.05, options, 13.8);
+  EXPECT_FALSE(tiny.bend_limited[0]);
+  EXPECT_DOUBLE_EQ(tiny.max_level_kpa[0], 13.8);
+}
+
+// Repeats must agree: a plant whose response halves after the first repetition (the robot,
+// the camera or the target moved) is refused, naming the sPAM and the disagreement.
+TEST(JacobianCalibration, RefusesRepeatsThatDisagree) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.35);
+  plant.play_kpa = 0.4;
+  plant.change_after_levels = 7;  // rest + the first repetition's six levels
+  plant.gain_after = 0.5;
+  const CalibrationRun run = calibrate(plant);
+  EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kRepeatsDisagree) << sentenceOf(run);
+  EXPECT_EQ(run.calibrator.failedSpam(), 0);
+  EXPECT_NE(sentenceOf(run).find("sPAM 1's repeated strokes differ by"), std::string::npos) << sentenceOf(run);
+  EXPECT_MATRIX_NEAR(run.calibrator.setpoint(), Pressures::Zero(), 0.0);
+  plant.change_after_levels = -1;
+  EXPECT_EQ(calibrate(plant).calibrator.phase(), CalibrationPhase::kDone);
+}
+
+// Up and return strokes must agree: a slow drift (below the settle threshold, as growth that
+// is not held) shifts every return against its up-stroke; refused with a sentence.
+TEST(JacobianCalibration, RefusesUpAndReturnStrokesThatDisagree) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.35);
+  plant.noise = 0.0005;
+  plant.drift_per_s = Eigen::Vector2d(0.006, 0.0);
+  const CalibrationRun run = calibrate(plant);
+  EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kUpReturnDisagree) << sentenceOf(run);
+  EXPECT_NE(sentenceOf(run).find("up and return strokes differ by"), std::string::npos) << sentenceOf(run);
+  plant.drift_per_s.setZero();
+  EXPECT_EQ(calibrate(plant).calibrator.phase(), CalibrationPhase::kDone);
+}
+
 TEST(JacobianCalibration, RefusesADeadPlant) {
   LinearPlant plant;
   plant.J = ImageJacobian::Zero();
@@ -110,6 +272,8 @@ TEST(JacobianCalibration, RefusesADeadPlant) {
   EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kResponseBelowNoise);
   EXPECT_EQ(run.calibrator.failedSpam(), 0);
   EXPECT_MATRIX_NEAR(run.calibrator.setpoint(), Pressures::Zero(), 0.0);
+  EXPECT_LE(run.max_setpoint, 13.8);
+  EXPECT_NE(sentenceOf(run).find("set by limits.max_pressure_kpa"), std::string::npos) << sentenceOf(run);
 }
 
 TEST(JacobianCalibration, RefusesOneDeadSpam) {
@@ -119,6 +283,7 @@ TEST(JacobianCalibration, RefusesOneDeadSpam) {
   const CalibrationRun run = calibrate(plant);
   EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kResponseBelowNoise);
   EXPECT_EQ(run.calibrator.failedSpam(), 2);
+  EXPECT_EQ(sentenceOf(run).rfind("sPAM 3's largest stroke", 0), 0u) << sentenceOf(run);
 }
 
 TEST(JacobianCalibration, RefusesWhenTheTargetIsLost) {
@@ -161,6 +326,12 @@ TEST(JacobianCalibration, RefusesColumnsThatDoNotPositivelySpan) {
 TEST(JacobianCalibration, OptionsNameTheField) {
   CalibrationOptions options;
   options.delta_kpa = 20.0;
+  EXPECT_THROW(options.validate(13.8), InvalidInput);
+  options = {};
+  options.max_bend_deg = 0.0;
+  EXPECT_THROW(options.validate(13.8), InvalidInput);
+  options = {};
+  options.retry_after_growth_alpha = -0.1;
   EXPECT_THROW(options.validate(13.8), InvalidInput);
   options = {};
   options.window_samples = 2;

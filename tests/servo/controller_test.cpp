@@ -238,6 +238,8 @@ TEST(ServoController, CalibrationFailureIsReportedAndStraight) {
   rig.loop.runUntilCalibrated(120.0);
   EXPECT_EQ(rig.servo.state(), ServoState::kCalibrationFailed);
   EXPECT_EQ(rig.servo.output().status.calibration_failure, CalibrationFailure::kWeakActuator);
+  const std::string sentence = rig.servo.output().status.calibration_sentence;
+  EXPECT_EQ(sentence.rfind("sPAM 2's response per kPa is", 0), 0u) << sentence;
   EXPECT_MATRIX_NEAR(rig.servo.output().command.setpoint_kpa, Pressures::Zero(), 0.0);
 }
 

@@ -43,6 +43,13 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_DOUBLE_EQ(c.min_column_ratio, d.min_column_ratio);
   EXPECT_DOUBLE_EQ(c.min_singular_value_ratio, d.min_singular_value_ratio);
   EXPECT_EQ(c.require_positive_span, d.require_positive_span);
+  EXPECT_DOUBLE_EQ(c.max_bend_deg, d.max_bend_deg);
+  EXPECT_DOUBLE_EQ(c.max_stroke_growth, d.max_stroke_growth);
+  EXPECT_DOUBLE_EQ(c.min_preload_response, d.min_preload_response);
+  EXPECT_DOUBLE_EQ(c.max_repeat_disagreement, d.max_repeat_disagreement);
+  EXPECT_DOUBLE_EQ(c.max_up_return_disagreement, d.max_up_return_disagreement);
+  EXPECT_EQ(c.hold_growth, d.hold_growth);
+  EXPECT_DOUBLE_EQ(c.retry_after_growth_alpha, d.retry_after_growth_alpha);
   EXPECT_EQ(a.spin.estimator, b.spin.estimator);
   EXPECT_DOUBLE_EQ(a.spin.unobservable_cone_rad, b.spin.unobservable_cone_rad);
   EXPECT_DOUBLE_EQ(a.spin.imu_timeout_s, b.spin.imu_timeout_s);

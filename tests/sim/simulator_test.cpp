@@ -224,6 +224,30 @@ TEST(Simulator, HysteresisMakesUpAndDownSweepsDiffer) {
   }
 }
 
+// A vented sPAM is slack: with hysteresis on, whatever the pressure's history, zero gauge
+// pressure leaves no stiffness pressure (no tension), so the robot is as straight as one
+// that was never pressurised; small pressures stay within their own value of the chamber's.
+TEST(Simulator, HysteresisLeavesNoTensionAtZeroGauge) {
+  Scenario s = shippedScenario("fig17_step_15deg.yaml");
+  s.effects = Effects{false, false, false, true};
+  Simulator never_pressurised(s);
+  never_pressurised.step(0.5);
+  Simulator sim(s);
+  for (double p : {3.0, 0.0, 0.5, 0.1, 0.0}) {
+    sim.setPressureSetpoints({Pressures(p, 0.0, 0.0), 13.8});
+    sim.step(1.5);
+    const double chamber_kpa = sim.groundTruth().spam_pressure_kpa[0];
+    const double stiffness_kpa = sim.groundTruth().stiffness_pressure_kpa[0];
+    EXPECT_LE(stiffness_kpa, 2.0 * std::max(chamber_kpa, 0.0) + 1e-12) << "after " << p << " kPa";
+  }
+  sim.setValveOutputs({{-1.0, -1.0, -1.0}, 0.0});  // vent to the atmosphere: zero gauge
+  sim.step(1.0);
+  EXPECT_LT(sim.groundTruth().spam_pressure_kpa[0], 1e-4);
+  EXPECT_LT(sim.groundTruth().stiffness_pressure_kpa[0], 2e-4);  // the play used to leave 0.2 kPa
+  const Eigen::Vector3d vented = sim.groundTruth().tip.p_BaseTip_Base;
+  EXPECT_LT((vented - never_pressurised.groundTruth().tip.p_BaseTip_Base).norm(), 1e-4);
+}
+
 // Pressure sensors: white noise of the configured sigma on the true pressure, on the ADC
 // grid when one is set.
 TEST(Simulator, PressureSensorsReadTheChambersWithNoise) {

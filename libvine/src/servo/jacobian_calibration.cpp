@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <string>
 
 #include "vine/demand.hpp"
@@ -11,8 +13,14 @@
 namespace vine::servo {
 namespace {
 
-constexpr int kLevelsPerRepetition = 2 * kNumSpams;
 constexpr double kMinNullComponentRatio = 0.1;  // positive span with some margin
+constexpr double kRadToDeg = 57.29577951308232;
+// The first stroke aims at this many times the needed response (the model's far-target
+// prediction ignores parallax and the play; the measurement then corrects it).
+constexpr double kFirstStrokeMargin = 2.0;
+// A too small stroke grows to this many times what would just pass.
+constexpr double kStrokeGrowthMargin = 1.5;
+constexpr int kBendBisections = 40;
 
 void requirePositive(double value, const char* key) {
   if (!std::isfinite(value) || value <= 0.0) {
@@ -23,10 +31,6 @@ void requirePositive(double value, const char* key) {
 void requireFinite(double value, const std::string& key) {
   if (!std::isfinite(value)) throw InvalidInput(key + ": must be finite");
 }
-
-// Level k >= 1 belongs to stroke k: sPAM (k-1) % 6 / 2, an up level if (k-1) is even.
-int strokeSpam(int level) { return ((level - 1) % kLevelsPerRepetition) / 2; }
-bool isUpLevel(int level) { return level > 0 && (level - 1) % 2 == 0; }
 
 // sigma_2 / sigma_1 of a 2x3 matrix from the eigenvalues of A A^T.
 double singularValueRatio(const ImageJacobian& J) {
@@ -79,16 +83,37 @@ bool positivelySpans(const ImageJacobian& J) {
   return n.minCoeff() >= kMinNullComponentRatio * n.maxCoeff();
 }
 
+// The model's total bend theta [rad] with sPAM `spam` alone at `pressure_kpa`.
+double bendRad(const KinematicsModel& model, double alpha, int spam, double pressure_kpa) {
+  Pressures p = Pressures::Zero();
+  p[spam] = pressure_kpa;
+  const double cos_theta = model.tipPose(alpha, p).R_BaseTip(2, 2);
+  return std::acos(std::clamp(cos_theta, -1.0, 1.0));
+}
+
 }  // namespace
 
 void CalibrationOptions::validate(double max_pressure_kpa) const {
   requirePositive(delta_kpa, "calibration.delta_kpa");
-  if (delta_kpa > max_pressure_kpa) {
-    throw InvalidInput("calibration.delta_kpa: must be <= the robot's limits.max_pressure_kpa");
+  if (2.0 * delta_kpa > max_pressure_kpa) {
+    throw InvalidInput("calibration.delta_kpa: the stroke top 2 x delta_kpa must be <= the robot's limits.max_pressure_kpa");
   }
-  if (strokes_per_spam < 1 || strokes_per_spam > 16) {
+  if (strokes_per_spam < 1 || strokes_per_spam > kMaxStrokesPerSpam) {
     throw InvalidInput("calibration.strokes_per_spam: must be in [1, 16]");
   }
+  requirePositive(min_response_to_noise, "calibration.min_response_to_noise");
+  requirePositive(min_response, "calibration.min_response");
+  if (!std::isfinite(max_bend_deg) || max_bend_deg <= 0.0 || max_bend_deg > 90.0) {
+    throw InvalidInput("calibration.max_bend_deg: must be in (0, 90]");
+  }
+  if (!std::isfinite(max_stroke_growth) || max_stroke_growth <= 1.0) {
+    throw InvalidInput("calibration.max_stroke_growth: must be finite and > 1");
+  }
+  if (!std::isfinite(min_preload_response) || min_preload_response < 0.0 || min_preload_response >= 1.0) {
+    throw InvalidInput("calibration.min_preload_response: must be in [0, 1)");
+  }
+  requirePositive(max_repeat_disagreement, "calibration.max_repeat_disagreement");
+  requirePositive(max_up_return_disagreement, "calibration.max_up_return_disagreement");
   if (!std::isfinite(min_settle_wait_s) || min_settle_wait_s < 0.0) {
     throw InvalidInput("calibration.min_settle_wait_s: must be finite and >= 0");
   }
@@ -98,8 +123,6 @@ void CalibrationOptions::validate(double max_pressure_kpa) const {
   }
   requirePositive(settle_timeout_s, "calibration.settle_timeout_s");
   requirePositive(target_lost_timeout_s, "calibration.target_lost_timeout_s");
-  requirePositive(min_response_to_noise, "calibration.min_response_to_noise");
-  requirePositive(min_response, "calibration.min_response");
   if (!std::isfinite(min_column_ratio) || min_column_ratio < 0.0 || min_column_ratio > 1.0) {
     throw InvalidInput("calibration.min_column_ratio: must be in [0, 1]");
   }
@@ -107,6 +130,36 @@ void CalibrationOptions::validate(double max_pressure_kpa) const {
       min_singular_value_ratio > 1.0) {
     throw InvalidInput("calibration.min_singular_value_ratio: must be in (0, 1]");
   }
+  if (!std::isfinite(retry_after_growth_alpha) || retry_after_growth_alpha < 0.0) {
+    throw InvalidInput("calibration.retry_after_growth_alpha: must be finite and >= 0 (0: no retry)");
+  }
+}
+
+StrokePlan pressureLimitedPlan(double max_pressure_kpa) {
+  StrokePlan plan;
+  plan.max_level_kpa.fill(max_pressure_kpa);
+  return plan;
+}
+
+StrokePlan planStrokes(const KinematicsModel& model, double alpha, const CalibrationOptions& options,
+                       double max_pressure_kpa) {
+  StrokePlan plan = pressureLimitedPlan(max_pressure_kpa);
+  ImageJacobianPoint straight;
+  straight.alpha = alpha;
+  const ImageJacobian J_model = modelImageJacobian(model, straight);
+  const double max_bend_rad = options.max_bend_deg / kRadToDeg;
+  for (int i = 0; i < kNumSpams; ++i) {
+    plan.response_per_kpa[i] = J_model.col(i).norm();
+    if (bendRad(model, alpha, i, max_pressure_kpa) <= max_bend_rad) continue;
+    double low = 0.0, high = max_pressure_kpa;  // bend(low) <= limit < bend(high)
+    for (int k = 0; k < kBendBisections; ++k) {
+      const double middle = 0.5 * (low + high);
+      (bendRad(model, alpha, i, middle) <= max_bend_rad ? low : high) = middle;
+    }
+    plan.max_level_kpa[i] = low;
+    plan.bend_limited[i] = true;
+  }
+  return plan;
 }
 
 const char* calibrationFailureText(CalibrationFailure failure) {
@@ -123,6 +176,12 @@ const char* calibrationFailureText(CalibrationFailure failure) {
       return "the Jacobian columns are near-degenerate (cannot steer in two directions)";
     case CalibrationFailure::kNotPositivelySpanning:
       return "the Jacobian columns do not positively span the image plane";
+    case CalibrationFailure::kPreloadInsidePlay:
+      return "an sPAM's pre-load stays inside its hysteresis (play) even at the largest stroke";
+    case CalibrationFailure::kRepeatsDisagree:
+      return "an sPAM's repeated strokes disagree (the robot or the target moved?)";
+    case CalibrationFailure::kUpReturnDisagree:
+      return "an sPAM's up and return strokes disagree (hysteresis or drift)";
   }
   return "unknown";
 }
@@ -192,27 +251,38 @@ CalibratedJacobian fromRecord(const JacobianCalibrationRecord& r) {
 JacobianCalibrator::JacobianCalibrator(const CalibrationOptions& options, double max_pressure_kpa)
     : options_(options), max_pressure_kpa_(max_pressure_kpa) {
   options_.validate(max_pressure_kpa_);
+  std::snprintf(sentence_.data(), sentence_.size(), "not started");
 }
 
-void JacobianCalibrator::start(std::int64_t now_us, double alpha) {
+void JacobianCalibrator::start(std::int64_t now_us, double alpha, const StrokePlan& plan) {
   VINE_DEMAND(alpha > 0.0);
+  for (int i = 0; i < kNumSpams; ++i) {
+    VINE_DEMAND(plan.max_level_kpa[i] > 0.0 && plan.max_level_kpa[i] <= max_pressure_kpa_);
+    VINE_DEMAND(std::isfinite(plan.response_per_kpa[i]) && plan.response_per_kpa[i] >= 0.0);
+  }
   alpha_ = alpha;
+  plan_ = plan;
   phase_ = CalibrationPhase::kRunning;
   failure_ = CalibrationFailure::kNone;
   failed_spam_ = -1;
+  std::snprintf(sentence_.data(), sentence_.size(), "calibrating");
   residual_sum_squares_ = 0.0;
   residual_dof_ = 0;
+  diagnostics_ = CalibrationDiagnostics{};
+  for (int i = 0; i < kNumSpams; ++i) stroke_kpa_[i] = std::min(options_.delta_kpa, 0.5 * plan_.max_level_kpa[i]);
   last_seen_us_ = now_us;
-  beginLevel(now_us, 0);
+  levels_done_ = 0;
+  beginLevel(now_us, Level{LevelKind::kRest, 0, 0});
 }
 
-Pressures JacobianCalibrator::levelSetpoint(int level) const {
-  Pressures p = Pressures::Zero();  // the straight configuration
-  if (isUpLevel(level)) p[strokeSpam(level)] = options_.delta_kpa;
+Pressures JacobianCalibrator::levelSetpoint(const Level& level) const {
+  Pressures p = Pressures::Zero();  // rest and dips: the straight configuration
+  if (level.kind == LevelKind::kPreload) p[level.spam] = stroke_kpa_[level.spam];
+  if (level.kind == LevelKind::kStrokeTop) p[level.spam] = 2.0 * stroke_kpa_[level.spam];
   return p;
 }
 
-void JacobianCalibrator::beginLevel(std::int64_t now_us, int level) {
+void JacobianCalibrator::beginLevel(std::int64_t now_us, const Level& level) {
   level_ = level;
   level_start_us_ = now_us;
   window_count_ = 0;
@@ -224,21 +294,27 @@ const Pressures& JacobianCalibrator::step(std::int64_t now_us, const TimedFeatur
   if (phase_ != CalibrationPhase::kRunning) return setpoint_;
   if (feature) last_seen_us_ = now_us;
   if (1e-6 * static_cast<double>(now_us - last_seen_us_) > options_.target_lost_timeout_s) {
-    fail(CalibrationFailure::kTargetLost);
+    refuse(CalibrationFailure::kTargetLost, -1,
+           "the target was not seen for %.2f s during calibration (calibration.target_lost_timeout_s)",
+           options_.target_lost_timeout_s);
     return setpoint_;
   }
   const double in_level_s = 1e-6 * static_cast<double>(now_us - level_start_us_);
-  if (feature && in_level_s >= options_.min_settle_wait_s && addSample(*feature)) {
-    finishLevel(now_us);
+  Eigen::Vector2d settled;
+  if (feature && in_level_s >= options_.min_settle_wait_s && addSample(*feature, settled)) {
+    finishLevel(now_us, settled);
   } else if (in_level_s > options_.settle_timeout_s) {
-    fail(CalibrationFailure::kDidNotSettle);
+    refuse(CalibrationFailure::kDidNotSettle, level_.kind == LevelKind::kRest ? -1 : level_.spam,
+           "the feature did not settle within %.1f s (calibration.settle_timeout_s) with the set-points at "
+           "(%.2f, %.2f, %.2f) kPa: is the robot, the camera or the target moving?",
+           options_.settle_timeout_s, setpoint_[0], setpoint_[1], setpoint_[2]);
   }
   return setpoint_;
 }
 
 // Adds a frame to the window; true when the window is full and its fitted speed is below
-// the threshold. On settling, records the level (window mean) and its residual scatter.
-bool JacobianCalibrator::addSample(const TimedFeature& feature) {
+// the threshold, with the level (window mean) in `settled` and its scatter counted as noise.
+bool JacobianCalibrator::addSample(const TimedFeature& feature, Eigen::Vector2d& settled) {
   const int capacity = options_.window_samples;
   window_utime_[window_next_] = feature.frame_utime_us;
   window_s_[window_next_] = feature.s;
@@ -249,30 +325,185 @@ bool JacobianCalibrator::addSample(const TimedFeature& feature) {
   if (!fit.valid || fit.slope_per_s.norm() >= options_.settle_speed_per_s) return false;
   residual_sum_squares_ += fit.residual_sum_squares;
   residual_dof_ += 2 * (capacity - 2);
-  levels_[level_] = fit.mean;
+  last_window_noise_ = std::sqrt(fit.residual_sum_squares / (2 * (capacity - 2)));
+  settled = fit.mean;
   return true;
 }
 
-void JacobianCalibrator::finishLevel(std::int64_t now_us) {
-  if (level_ + 1 < levelCount()) {
-    beginLevel(now_us, level_ + 1);
-  } else {
-    finish(now_us);
+void JacobianCalibrator::finishLevel(std::int64_t now_us, const Eigen::Vector2d& value) {
+  ++levels_done_;
+  const int i = level_.spam, r = level_.repetition, R = options_.strokes_per_spam;
+  switch (level_.kind) {
+    case LevelKind::kRest:
+      rest_ = zero_ = value;
+      diagnostics_.noise_at_rest = last_window_noise_;
+      chooseFirstStrokes();
+      beginLevel(now_us, Level{LevelKind::kPreload, 0, 0});
+      return;
+    case LevelKind::kDip:  // back to straight before a larger first pair
+      zero_ = value;
+      beginLevel(now_us, Level{LevelKind::kPreload, i, 0});
+      return;
+    case LevelKind::kPreload:
+      preload_[i][r] = value;
+      if (r < R) {
+        beginLevel(now_us, Level{LevelKind::kStrokeTop, i, r});
+      } else if (i + 1 < kNumSpams) {
+        beginLevel(now_us, Level{LevelKind::kPreload, i + 1, R});  // the last returns' ends
+      } else {
+        finish(now_us);
+      }
+      return;
+    case LevelKind::kStrokeTop:
+      top_[i][r] = value;
+      if (r == 0 && !firstPairIsGood(i)) {
+        if (phase_ == CalibrationPhase::kRunning) beginLevel(now_us, Level{LevelKind::kDip, i, 0});
+        return;
+      }
+      beginLevel(now_us, nextAfterStrokeTop(i, r));
+      return;
   }
 }
 
+JacobianCalibrator::Level JacobianCalibrator::nextAfterStrokeTop(int spam, int repetition) const {
+  if (spam + 1 < kNumSpams) return Level{LevelKind::kPreload, spam + 1, repetition};
+  const int next = std::min(repetition + 1, options_.strokes_per_spam);  // R: the last returns
+  return Level{LevelKind::kPreload, 0, next};
+}
+
+double JacobianCalibrator::neededResponse() const {
+  return std::max(options_.min_response, options_.min_response_to_noise * diagnostics_.noise_at_rest);
+}
+
+// The first strokes from the noise at rest and the model's response at this length: twice
+// what would just pass, at least delta_kpa, and the stroke top within the plan's largest.
+void JacobianCalibrator::chooseFirstStrokes() {
+  for (int i = 0; i < kNumSpams; ++i) {
+    double stroke_kpa = options_.delta_kpa;
+    if (plan_.response_per_kpa[i] > 0.0) {
+      stroke_kpa = std::max(stroke_kpa, kFirstStrokeMargin * neededResponse() / plan_.response_per_kpa[i]);
+    }
+    stroke_kpa_[i] = std::min(stroke_kpa, 0.5 * plan_.max_level_kpa[i]);
+  }
+  diagnostics_.stroke_kpa = stroke_kpa_;
+}
+
+// After sPAM i's first pair: true if its stroke is large enough (response above the noise,
+// pre-load past the play). Otherwise grows the stroke (false, still running) or, at the
+// largest stroke, refuses (false).
+bool JacobianCalibrator::firstPairIsGood(int spam) {
+  ++diagnostics_.tries[spam];
+  const Eigen::Vector2d up = top_[spam][0] - preload_[spam][0];
+  const Eigen::Vector2d from_zero = preload_[spam][0] - zero_;
+  const double up_norm = up.norm();
+  const double preload_ratio = up_norm > 0.0 ? from_zero.dot(up) / (up_norm * up_norm) : 0.0;
+  diagnostics_.preload_response[spam] = preload_ratio;
+  diagnostics_.up_response[spam] = up_norm;
+  const double needed = neededResponse();
+  const double stroke_kpa = stroke_kpa_[spam];
+  double wanted_kpa = stroke_kpa;
+  if (up_norm < needed) {
+    const double factor = kStrokeGrowthMargin * needed / std::max(up_norm, 1e-12);
+    wanted_kpa = stroke_kpa * std::min(options_.max_stroke_growth, factor);
+  } else if (preload_ratio < options_.min_preload_response) {
+    wanted_kpa = stroke_kpa * std::min(options_.max_stroke_growth, 2.0);
+  } else {
+    return true;
+  }
+  const double largest_kpa = 0.5 * plan_.max_level_kpa[spam];
+  if (stroke_kpa < largest_kpa * (1.0 - 1e-9)) {
+    stroke_kpa_[spam] = std::min(wanted_kpa, largest_kpa);
+    diagnostics_.stroke_kpa = stroke_kpa_;
+    return false;
+  }
+  if (up_norm >= needed) return true;  // the pre-load is judged with the columns (finish)
+  refuse(CalibrationFailure::kResponseBelowNoise, spam,
+         "sPAM %d's largest stroke (%.2f to %.2f kPa, set by %s) moves the feature by %.4f, below "
+         "%.0f x the feature noise at rest (%.4f) or calibration.min_response (%.4f): a dead sPAM, or a "
+         "target where the bend and the tip's shift cancel in the image",
+         spam + 1, stroke_kpa, 2.0 * stroke_kpa, strokeLimitName(spam), up_norm, options_.min_response_to_noise,
+         diagnostics_.noise_at_rest, options_.min_response);
+  return false;
+}
+
+const char* JacobianCalibrator::strokeLimitName(int spam) const {
+  return plan_.bend_limited[spam] ? "calibration.max_bend_deg" : "limits.max_pressure_kpa";
+}
+
+// A pre-load still inside the play at the largest stroke (checked after the columns, so that
+// a dead sPAM, whose "response" is only what the others left unsettled, is named as such).
+bool JacobianCalibrator::checkPreloads() {
+  for (int i = 0; i < kNumSpams; ++i) {
+    const double ratio = diagnostics_.preload_response[i];
+    if (ratio >= options_.min_preload_response) continue;
+    refuse(CalibrationFailure::kPreloadInsidePlay, i,
+           "sPAM %d's pre-load of %.2f kPa (the largest, set by %s) moves the feature by only %.0f %% of an "
+           "up-stroke (calibration.min_preload_response %.0f %%): its hysteresis (play) is wider than the stroke",
+           i + 1, stroke_kpa_[i], strokeLimitName(i), 100.0 * ratio, 100.0 * options_.min_preload_response);
+    return false;
+  }
+  return true;
+}
+
+// Repeats against repeats and up-strokes against returns, with an allowance of 3 sigma of a
+// difference of two strokes for the noise.
+bool JacobianCalibrator::checkConsistency(int spam, const ImageJacobian& J, double noise) {
+  const int R = options_.strokes_per_spam;
+  const double response = J.col(spam).norm() * stroke_kpa_[spam];
+  const double allowance = 3.0 * 2.0 * noise / std::sqrt(static_cast<double>(options_.window_samples));
+  double repeat = 0.0;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();  // sum_r (U_r + R_r) = A_R - A_0: drift and play
+  for (int r = 0; r < R; ++r) {
+    const Eigen::Vector2d up = top_[spam][r] - preload_[spam][r];
+    const Eigen::Vector2d back = preload_[spam][r + 1] - top_[spam][r];
+    sum += up + back;
+    for (int q = 0; q < r; ++q) {
+      const Eigen::Vector2d other_up = top_[spam][q] - preload_[spam][q];
+      const Eigen::Vector2d other_back = preload_[spam][q + 1] - top_[spam][q];
+      repeat = std::max({repeat, (up - other_up).norm(), (back - other_back).norm()});
+    }
+  }
+  const double up_return = sum.norm() / R;
+  diagnostics_.repeat_disagreement[spam] = repeat / response;
+  diagnostics_.up_return_disagreement[spam] = up_return / response;
+  if (repeat > options_.max_repeat_disagreement * response + allowance) {
+    refuse(CalibrationFailure::kRepeatsDisagree, spam,
+           "sPAM %d's repeated strokes differ by %.0f %% of its response (calibration.max_repeat_disagreement "
+           "%.0f %%, plus %.4f for the noise): the robot, the camera or the target moved, or the sPAM does "
+           "not repeat",
+           spam + 1, 100.0 * repeat / response, 100.0 * options_.max_repeat_disagreement, allowance);
+    return false;
+  }
+  if (up_return > options_.max_up_return_disagreement * response + allowance) {
+    refuse(CalibrationFailure::kUpReturnDisagree, spam,
+           "sPAM %d's up and return strokes differ by %.0f %% of its response "
+           "(calibration.max_up_return_disagreement %.0f %%, plus %.4f for the noise): hysteresis beyond the "
+           "pre-load, or drift (is growth held?)",
+           spam + 1, 100.0 * up_return / response, 100.0 * options_.max_up_return_disagreement, allowance);
+    return false;
+  }
+  return true;
+}
+
 // The response checks per column: above the noise, and not far below the strongest.
-bool JacobianCalibrator::checkColumns(const ImageJacobian& J, double noise) {
-  const double needed = std::max(options_.min_response, options_.min_response_to_noise * noise);
+bool JacobianCalibrator::checkColumns(const ImageJacobian& J) {
+  const double needed = neededResponse();
   const double strongest = J.colwise().norm().maxCoeff();
   for (int i = 0; i < kNumSpams; ++i) {
-    const double response = J.col(i).norm();
-    if (response * options_.delta_kpa < needed) {
-      fail(CalibrationFailure::kResponseBelowNoise, i);
+    const double response = J.col(i).norm() * stroke_kpa_[i];
+    if (response < needed) {
+      refuse(CalibrationFailure::kResponseBelowNoise, i,
+             "sPAM %d's strokes of %.2f kPa move the feature by %.4f on average, below %.0f x the feature noise "
+             "at rest (%.4f) or calibration.min_response (%.4f)",
+             i + 1, stroke_kpa_[i], response, options_.min_response_to_noise, diagnostics_.noise_at_rest,
+             options_.min_response);
       return false;
     }
-    if (response < options_.min_column_ratio * strongest) {
-      fail(CalibrationFailure::kWeakActuator, i);
+    if (J.col(i).norm() < options_.min_column_ratio * strongest) {
+      refuse(CalibrationFailure::kWeakActuator, i,
+             "sPAM %d's response per kPa is %.0f %% of the strongest sPAM's (calibration.min_column_ratio "
+             "%.0f %%): a dead or disconnected sPAM?",
+             i + 1, 100.0 * J.col(i).norm() / strongest, 100.0 * options_.min_column_ratio);
       return false;
     }
   }
@@ -281,40 +512,62 @@ bool JacobianCalibrator::checkColumns(const ImageJacobian& J, double noise) {
 
 // Eqs. 45-47 over all strokes, then the refusal checks.
 void JacobianCalibrator::finish(std::int64_t now_us) {
+  const int R = options_.strokes_per_spam;
   ImageJacobian J = ImageJacobian::Zero();
-  const double strokes = 2.0 * options_.strokes_per_spam;  // up and return per repetition
-  for (int level = 1; level < levelCount(); ++level) {
-    const double delta_q = isUpLevel(level) ? options_.delta_kpa : -options_.delta_kpa;
-    J.col(strokeSpam(level)) += delta_q * (levels_[level] - levels_[level - 1]);
+  for (int i = 0; i < kNumSpams; ++i) {
+    for (int r = 0; r < R; ++r) {
+      const Eigen::Vector2d up = top_[i][r] - preload_[i][r];        // dq = +d_i
+      const Eigen::Vector2d back = preload_[i][r + 1] - top_[i][r];  // dq = -d_i
+      J.col(i) += up - back;
+    }
+    J.col(i) /= 2.0 * R * stroke_kpa_[i];  // sum dq ds / sum dq^2
   }
-  J /= strokes * options_.delta_kpa * options_.delta_kpa;  // sum_k delta_q_k^2
   const double noise = residual_dof_ > 0 ? std::sqrt(residual_sum_squares_ / residual_dof_) : 0.0;
-  if (!checkColumns(J, noise)) return;
-  if (singularValueRatio(J) < options_.min_singular_value_ratio) {
-    fail(CalibrationFailure::kDegenerateColumns);
+  if (!checkColumns(J) || !checkPreloads()) return;
+  for (int i = 0; i < kNumSpams; ++i) {
+    if (!checkConsistency(i, J, noise)) return;
+  }
+  const double sigma_ratio = singularValueRatio(J);
+  if (sigma_ratio < options_.min_singular_value_ratio) {
+    refuse(CalibrationFailure::kDegenerateColumns, -1,
+           "the Jacobian columns are near-degenerate (sigma_2 / sigma_1 = %.2f, below "
+           "calibration.min_singular_value_ratio %.2f): the sPAMs cannot steer the target in two directions",
+           sigma_ratio, options_.min_singular_value_ratio);
     return;
   }
   if (options_.require_positive_span && !positivelySpans(J)) {
-    fail(CalibrationFailure::kNotPositivelySpanning);
+    refuse(CalibrationFailure::kNotPositivelySpanning, -1,
+           "the Jacobian columns do not positively span the image plane: some directions cannot be reached "
+           "from the straight robot with pressures >= 0 (calibration.require_positive_span)");
     return;
   }
   result_ = CalibratedJacobian{};
   result_.D_p_s = J;
   result_.alpha = alpha_;
-  result_.pressures_kpa = levelSetpoint(0);
+  result_.pressures_kpa = Pressures::Zero();  // the straight configuration
   result_.utime_us = now_us;
-  result_.s0 = levels_[0];
+  result_.s0 = rest_;
   result_.feature_noise = noise;
-  result_.delta_kpa = options_.delta_kpa;
-  result_.strokes_per_spam = options_.strokes_per_spam;
+  result_.delta_kpa = stroke_kpa_.maxCoeff();
+  result_.strokes_per_spam = R;
   phase_ = CalibrationPhase::kDone;
+  std::snprintf(sentence_.data(), sentence_.size(), "ok");
+  setpoint_ = Pressures::Zero();  // ends straight
 }
 
 void JacobianCalibrator::fail(CalibrationFailure failure, int spam) {
   phase_ = CalibrationPhase::kFailed;
   failure_ = failure;
   failed_spam_ = spam;
-  setpoint_ = levelSetpoint(0);  // back to straight
+  setpoint_ = Pressures::Zero();  // back to straight
+}
+
+void JacobianCalibrator::refuse(CalibrationFailure failure, int spam, const char* format, ...) {
+  std::va_list arguments;
+  va_start(arguments, format);
+  std::vsnprintf(sentence_.data(), sentence_.size(), format, arguments);
+  va_end(arguments);
+  fail(failure, spam);
 }
 
 }  // namespace vine::servo

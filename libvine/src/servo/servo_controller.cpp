@@ -114,9 +114,9 @@ const ServoOutput& ServoController::step(std::int64_t now_us, const ServoInputs&
     case ServoState::kAligned:
     case ServoState::kTargetLost: stepServo(now_us, in.feature, visible, joints); break;
     case ServoState::kManual: stepManual(now_us, in.manual, joints); break;
+    case ServoState::kCalibrationFailed: retryAfterGrowth(now_us, joints, visible); break;
     case ServoState::kIdle:
-    case ServoState::kHolding:
-    case ServoState::kCalibrationFailed: break;  // hold the set-point
+    case ServoState::kHolding: break;  // hold the set-point
   }
   finishOutput(now_us);
   return output_;
@@ -209,19 +209,33 @@ void ServoController::begin(std::int64_t now_us, const Joints& joints, bool targ
   }
 }
 
+// Strokes sized from the model at this length (bend and pressure limits, expected response).
 void ServoController::startCalibration(std::int64_t now_us, const Joints& joints) {
   calibration_.reset();
   spin_ = SpinEstimator(options_.spin);
-  calibrator_.start(now_us, joints.alpha);
+  ++calibration_attempts_;
+  calibrator_.start(now_us, joints.alpha,
+                    planStrokes(model_, joints.alpha, options_.calibration, model_.robot().limits.max_pressure_kpa));
   setpoint_kpa_ = calibrator_.setpoint();
   state_ = ServoState::kCalibrating;
+}
+
+// After a refusal: calibrate again once the robot has grown by retry_after_growth_alpha
+// (a longer robot answers a stroke more, Sec. IV-B), from the next frame of the target.
+void ServoController::retryAfterGrowth(std::int64_t now_us, const Joints& joints, bool visible) {
+  const double growth = options_.calibration.retry_after_growth_alpha;
+  if (growth <= 0.0 || !visible || !joints.measured_alpha) return;
+  if (*joints.measured_alpha >= refused_alpha_ + growth) startCalibration(now_us, joints);
 }
 
 void ServoController::stepCalibration(std::int64_t now_us, const ServoInputs& in, bool visible) {
   const TimedFeature frame{in.feature.frame_utime_us, in.feature.s};
   if (visible) last_frame_utime_us_ = in.feature.frame_utime_us;
   setpoint_kpa_ = calibrator_.step(now_us, visible ? &frame : nullptr);
-  if (calibrator_.phase() == CalibrationPhase::kFailed) state_ = ServoState::kCalibrationFailed;
+  if (calibrator_.phase() == CalibrationPhase::kFailed) {
+    state_ = ServoState::kCalibrationFailed;
+    refused_alpha_ = currentJoints(in).alpha;
+  }
   if (calibrator_.phase() != CalibrationPhase::kDone) return;
   CalibratedJacobian calibration = calibrator_.result();
   if (imuFresh(now_us, in.imu)) calibration.gravity_Cam = in.imu.gravity_Cam.normalized();
@@ -383,6 +397,8 @@ void ServoController::finishOutput(std::int64_t now_us) {
   status.calibration_phase = calibrator_.phase();
   status.calibration_failure = calibrator_.failure();
   status.calibration_level = calibrator_.levelIndex();
+  status.calibration_attempts = calibration_attempts_;
+  status.calibration_sentence = calibrator_.failureSentence();
   status.jacobian_source = options_.law.jacobian;
   status.beta = spin_.estimate();
   status.setpoint_kpa = setpoint_kpa_;

@@ -130,17 +130,42 @@ void ServoNode::step(std::int64_t now_us) {
   pending_command_ = servo::OperatorCommand::kNone;
   controller_.step(now_us, inputs_);
   publishOutputs(now_us);
+  publishCalibration(now_us);
+  holdGrowthWhileCalibrating(now_us);
   stopGrowthOnLoss(now_us);
+}
+
+void ServoNode::publishGrowth(std::int64_t now_us, std::int8_t kind, double rate_per_s) {
+  vine_lcm::growth_command_t g{};
+  g.utime = now_us;
+  g.sequence = ++growth_stop_sequence_;
+  g.kind = kind;
+  g.rate_per_s = rate_per_s;
+  bus::publish(bus_, bus::channels::kGrowthCommand, g);
+}
+
+// Sec. IV-D: the strokes assume a robot of one length. The servo holds growth from the first
+// stroke of every attempt and releases it only once an attempt is accepted: a refused
+// calibration keeps the robot where it is (the operator may grow it on purpose, which lifts
+// the hold, and the servo then tries again: calibration.retry_after_growth_alpha).
+void ServoNode::holdGrowthWhileCalibrating(std::int64_t now_us) {
+  const bool calibrating = controller_.state() == servo::ServoState::kCalibrating;
+  const int attempt = controller_.output().status.calibration_attempts;
+  if (!options_.servo.calibration.hold_growth) return;
+  if (calibrating && attempt != growth_held_for_attempt_) {
+    growth_held_for_attempt_ = attempt;
+    growth_held_ = true;
+    publishGrowth(now_us, vine_lcm::growth_command_t::KIND_HOLD, 0.0);
+  } else if (growth_held_ && controller_.calibration()) {
+    growth_held_ = false;
+    publishGrowth(now_us, vine_lcm::growth_command_t::KIND_RELEASE, 0.0);
+  }
 }
 
 void ServoNode::stopGrowthOnLoss(std::int64_t now_us) {
   const bool lost = controller_.state() == servo::ServoState::kTargetLost;
   if (lost && !target_was_lost_ && options_.servo.stop_growth_on_loss) {
-    vine_lcm::growth_command_t stop{};
-    stop.utime = now_us;
-    stop.sequence = ++growth_stop_sequence_;
-    stop.rate_per_s = 0.0;
-    bus::publish(bus_, bus::channels::kGrowthCommand, stop);
+    publishGrowth(now_us, vine_lcm::growth_command_t::KIND_RATE, 0.0);
   }
   target_was_lost_ = lost;
 }
@@ -184,31 +209,37 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   m.operator_command = static_cast<std::int8_t>(s.inputs.command);
   m.command_sequence = s.command_sequence;
   m.target_id = s.target_id;
+  if (s.state == servo::ServoState::kCalibrationFailed) m.calibration_status = s.calibration_sentence;
   bus::publish(bus_, bus::channels::kServoStatus, m);
-  if (!calibration_published_ && controller_.calibration()) {
-    calibration_published_ = true;
-    const servo::CalibratedJacobian& cal = *controller_.calibration();
-    vine_lcm::jacobian_calibration_t r{};
-    r.utime = cal.utime_us;
-    r.ok = true;
-    r.status = "ok";
-    copyJacobian(cal.D_p_s, r.image_jacobian);
-    r.alpha = cal.alpha;
-    for (int i = 0; i < 3; ++i) r.spam_pressure_kpa[i] = cal.pressures_kpa[i];
-    r.feature_noise = cal.feature_noise;
-    r.s0[0] = cal.s0[0];
-    r.s0[1] = cal.s0[1];
-    r.delta_kpa = cal.delta_kpa;
-    r.strokes_per_spam = cal.strokes_per_spam;
-    bus::publish(bus_, bus::channels::kJacobianCalibration, r);
-  } else if (!calibration_published_ && s.state == servo::ServoState::kCalibrationFailed) {
-    calibration_published_ = true;
-    vine_lcm::jacobian_calibration_t r{};
-    r.utime = now_us;
-    r.ok = false;
-    r.status = "refused (failure code " + std::to_string(static_cast<int>(s.calibration_failure)) + ")";
-    bus::publish(bus_, bus::channels::kJacobianCalibration, r);
+}
+
+// Each attempt's outcome once on VINE_JACOBIAN_CALIBRATION: the Jacobian, or ok = false with
+// the refusal's sentence (calibrationFailureText's code made specific: which sPAM, how much).
+void ServoNode::publishCalibration(std::int64_t now_us) {
+  const servo::ServoStatus& s = controller_.output().status;
+  const int attempt = s.calibration_attempts;  // 0: a stored calibration (useCalibration)
+  if (attempt == calibration_published_for_attempt_) return;
+  const std::optional<servo::CalibratedJacobian>& cal = controller_.calibration();
+  const bool refused = s.state == servo::ServoState::kCalibrationFailed;
+  const bool accepted = cal && (attempt == 0 || s.calibration_phase == servo::CalibrationPhase::kDone);
+  if (!refused && !accepted) return;
+  calibration_published_for_attempt_ = attempt;
+  vine_lcm::jacobian_calibration_t r{};
+  r.utime = now_us;
+  r.ok = !refused;
+  r.status = refused ? s.calibration_sentence : "ok";
+  if (!refused) {
+    r.utime = cal->utime_us;
+    copyJacobian(cal->D_p_s, r.image_jacobian);
+    r.alpha = cal->alpha;
+    for (int i = 0; i < 3; ++i) r.spam_pressure_kpa[i] = cal->pressures_kpa[i];
+    r.feature_noise = cal->feature_noise;
+    r.s0[0] = cal->s0[0];
+    r.s0[1] = cal->s0[1];
+    r.delta_kpa = cal->delta_kpa;
+    r.strokes_per_spam = cal->strokes_per_spam;
   }
+  bus::publish(bus_, bus::channels::kJacobianCalibration, r);
 }
 
 }  // namespace vine::nodes

@@ -22,14 +22,20 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
                 simulator_.setValveOutputs(out);
               }),
       growth_(bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& m) {
-        growth_override_per_s_ = std::max(0.0, m.rate_per_s);
+        switch (m.kind) {
+          case vine_lcm::growth_command_t::KIND_HOLD: growth_held_ = true; break;
+          case vine_lcm::growth_command_t::KIND_RELEASE: growth_held_ = false; break;
+          default:  // a rate: the operator's newest word, which also lifts a hold
+            growth_override_per_s_ = std::max(0.0, m.rate_per_s);
+            growth_held_ = false;
+        }
       }) {}
 
 void SimNode::step(std::int64_t now_us) {
   if (start_us_ < 0) start_us_ = now_us;
   if (!hold_scenario_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
   if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);  // a stop wins
-  if (hold_scenario_) simulator_.setGrowthRate(0.0);
+  if (hold_scenario_ || growth_held_) simulator_.setGrowthRate(0.0);  // the start-up phase; the servo's hold
   simulator_.advanceTo(now_us - start_us_);
   publishSensors(now_us);
   publishImu();

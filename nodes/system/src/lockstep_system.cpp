@@ -149,11 +149,14 @@ void LockstepSystem::finishSummary(RunSummary& summary) {
   summary.final_angular_error_deg = status.angular_error_deg;
   summary.final_pixel_error_px = status.pixel_error_px;
   summary.max_pressure_kpa = nodes_->max_setpoint_kpa;
+  summary.calibration_attempts = status.calibration_attempts;
   if (const auto& cal = nodes_->servo.controller().calibration()) {
     summary.calibration_ok = true;
     summary.calibrated_jacobian = cal->D_p_s;
   } else if (status.calibration_failure != servo::CalibrationFailure::kNone) {
-    summary.calibration_failure = servo::calibrationFailureText(status.calibration_failure);
+    summary.calibration_failure = status.calibration_sentence;
+  } else if (status.state == servo::ServoState::kCalibrating) {
+    summary.calibration_failure = "the calibration had not finished when the run ended";
   }
   summary.messages_per_channel = message_counts_;
   summary.drops_per_channel[bus::channels::kPressureCommand] = nodes_->valves.state().commands_dropped;

@@ -35,7 +35,9 @@ struct Accumulator {
 
   void calibration(const vine_lcm::jacobian_calibration_t& m) {
     summary.calibration_ok = m.ok;
-    calibration_us = m.utime;
+    summary.calibration_failure = m.ok ? "" : m.status;
+    ++summary.calibration_attempts;
+    if (calibration_us < 0) calibration_us = m.utime;  // the first outcome starts the scenario
     for (int r = 0; r < 2; ++r) {
       for (int c = 0; c < 3; ++c) summary.calibrated_jacobian(r, c) = m.image_jacobian[r][c];
     }

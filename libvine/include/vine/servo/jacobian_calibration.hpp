@@ -1,31 +1,54 @@
 #pragma once
-// The empirical image Jacobian at start-up (Sec. IV-D, Eqs. 45-47).
+// The empirical image Jacobian at start-up (Sec. IV-D, Eqs. 45-47), with strokes sized from
+// what is measured and checked against hysteresis.
 //
-// From the straight configuration p_base = 0 (where no pressure can go lower, so every
-// stroke is an up-stroke +delta and its return), the state machine commands the levels
+// From the straight configuration (p = 0: no pressure can go lower, so every stroke starts
+// with an up-stroke) the state machine settles at these levels, sPAM i at a time, the sPAMs
+// interleaved within each repetition r = 0..R-1 so that slow drift averages out:
 //
-//     L_0 = p_base,  then per repetition r and sPAM i:  p_base + delta e_i,  p_base
+//     rest:  p = 0                         the feature s0 and the noise at rest sigma
+//     A_ir:  p = d_i e_i     (pre-load)    always approached from below (from p_i = 0)
+//     B_ir:  p = 2 d_i e_i   (stroke top)  approached from below (from A_ir)
+//     A_iR:  p = d_i e_i     once more, after the last repetition (the last return's end)
 //
-// (the sPAMs interleaved within each repetition, so slow drift averages out). At every level
-// it waits `min_settle_wait_s`, then fits a line s(t) = s_level + s_dot (t - t_mean) to the
-// last `window_samples` frames (their own timestamps); the level has settled when
-// |s_dot| < settle_speed_per_s (speed threshold), and fails after settle_timeout_s
-// (timeout). The level is the window mean; the residual scatter about the line estimates
-// the per-frame feature noise. Each pair of consecutive levels is one stroke k of sPAM i:
-// delta_s_k = L_k - L_(k-1), delta_q_k = +-delta (Eq. 47: delta_s = s - s_0), and column i
-// is the least-squares fit over all of that sPAM's strokes (Eq. 46 generalised to several):
+// Hysteresis. An sPAM's stiffness pressure follows its chamber pressure through a play (a
+// band of width w; none at zero gauge, where a vented sPAM is slack). Every measured level is
+// approached from the same side, from below, with the pre-load d_i past the play, so that
+// the stiffness pressure is p - w/2 at every level and a stroke A -> B moves it by exactly
+// d_i: the play cancels. The return strokes B_ir -> A_i(r+1) come back to the pre-load from
+// below too (through p_i = 0 while the other sPAMs stroke). Strokes that started at 0 (the
+// paper's, and this file's before) lose w/2 of every up-stroke: with 0.5 kPa strokes against
+// 0.4 kPa of play the Jacobian read about 40 % of the truth.
 //
-//     J_hat^(i) = sum_k delta_q_k delta_s_k / sum_k delta_q_k^2,   J_hat = [J^(1) J^(2) J^(3)]
-//                                                                   (Eq. 45)
-// Refusals (clear status, no Jacobian): the target lost for longer than
-// target_lost_timeout_s; a level that does not settle; a column whose response |J^(i)| delta
-// is below min_response_to_noise x the feature noise (or below min_response: a dead plant);
-// a column below min_column_ratio x the largest one (a dead or disconnected sPAM, whose
-// "response" is only what the others' strokes left unsettled); near-degenerate columns
-// (sigma_2 / sigma_1 of J_hat below min_singular_value_ratio); and,
-// if required, columns that do not positively span the image plane (J_hat's null vector,
-// the co-contraction, must have all components of one sign: otherwise some directions
-// cannot be reached from the straight robot with pressures >= 0).
+// Stroke size. d_i starts where the model (at this length, far target, Eq. 39) predicts a
+// response of 2 x min_response_to_noise x sigma, at least delta_kpa; after sPAM i's first
+// pair, d_i grows (by at most max_stroke_growth per try, through a dip back to 0) while the
+// measured up-stroke |s(B) - s(A)| is below min_response_to_noise x sigma (or min_response),
+// or while the pre-load moved the feature by less than min_preload_response of a stroke
+// (the pre-load is inside the play). No level exceeds the largest the pressure limit and
+// max_bend_deg (the model's bend at this length) allow (StrokePlan); at that limit it refuses.
+//
+// Each level waits min_settle_wait_s, then fits s(t) = s_level + s_dot (t - t_mean) to the
+// last window_samples frames (their own timestamps); settled when |s_dot| <
+// settle_speed_per_s, refused after settle_timeout_s. The level is the window mean; the
+// residual scatter about the line estimates the per-frame feature noise. Column i is the
+// least-squares fit over sPAM i's up-strokes U_ir = s(B_ir) - s(A_ir) (dq = +d_i) and returns
+// R_ir = s(A_i(r+1)) - s(B_ir) (dq = -d_i) (Eqs. 46-47 generalised to several strokes):
+//
+//     J_hat^(i) = sum_r (U_ir - R_ir) / (2 R d_i),     J_hat = [J^(1) J^(2) J^(3)]   (Eq. 45)
+//
+// Refusals (no Jacobian; a code, failedSpam() and a sentence, failureSentence()), in this
+// order: the target lost for longer than target_lost_timeout_s; a level that does not settle;
+// a response below the noise at the largest stroke; a column below min_column_ratio x the
+// largest (a dead or disconnected sPAM); a pre-load still inside the play at the largest
+// stroke; repeats that disagree (max_r,r' |U_ir - U_ir'| or the same of the returns above
+// max_repeat_disagreement x |J^(i)| d_i + 3 sigma_diff) or up and return strokes that do
+// (|mean U_i + mean R_i| above max_up_return_disagreement x |J^(i)| d_i + 3 sigma_diff), with
+// sigma_diff = 2 sigma / sqrt(window_samples) the noise of a difference of two strokes;
+// near-degenerate columns (sigma_2 / sigma_1 below min_singular_value_ratio); and, if
+// required, columns that do not positively span the image plane (J_hat's null vector, the
+// co-contraction, must have all components of one sign: otherwise some directions cannot be
+// reached from the straight robot with pressures >= 0).
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -37,24 +60,55 @@
 namespace vine::servo {
 
 struct CalibrationOptions {
-  double delta_kpa = 0.5;             // stroke size delta q_i
+  // Strokes, sized from what is measured.
+  double delta_kpa = 0.5;             // the first and smallest stroke (and pre-load) d_i
   int strokes_per_spam = 2;           // up-strokes per sPAM, each with its return stroke
+  double min_response_to_noise = 10.0;  // each up-stroke |J^(i)| d_i >= this x the noise at rest
+  double min_response = 1e-3;         // ... and >= this (normalised units, ~0.06 deg)
+  double max_bend_deg = 15.0;         // no level bends the model further (at this length)
+  double max_stroke_growth = 4.0;     // a too small stroke grows at most this factor per try
+  // Hysteresis checks.
+  double min_preload_response = 0.3;  // the pre-load from 0 moves >= this x an up-stroke
+  double max_repeat_disagreement = 0.2;     // of |J^(i)| d_i, between repeats
+  double max_up_return_disagreement = 0.2;  // of |J^(i)| d_i, mean up vs mean return
+  // Settling.
   double min_settle_wait_s = 0.6;     // after each new level, before settle detection
   double settle_speed_per_s = 0.01;   // |fitted s_dot| threshold [1/s] (~0.6 deg/s)
   int window_samples = 15;            // frames per settle window (<= kMaxWindowSamples)
   double settle_timeout_s = 8.0;      // per level
   double target_lost_timeout_s = 0.5;
-  double min_response_to_noise = 8.0;
-  double min_response = 1e-3;         // normalised units (~0.06 deg)
+  // The columns.
   double min_column_ratio = 0.25;     // each |J^(i)| >= this x the largest
   double min_singular_value_ratio = 0.2;
   bool require_positive_span = true;
+  // Around the strokes (the servo controller and node).
+  bool hold_growth = true;            // the servo holds growth (VINE_GROWTH_CMD) while it strokes
+  double retry_after_growth_alpha = 0.1;  // after a refusal, calibrate again once alpha grew
+                                          // by this much (0: only on the operator's recalibrate)
 
   static constexpr int kMaxWindowSamples = 64;
+  static constexpr int kMaxStrokesPerSpam = 16;
 
   /// Throws vine::InvalidInput naming the field ("calibration.delta_kpa").
   void validate(double max_pressure_kpa) const;
 };
+
+/// What the kinematic model predicts for the strokes at the calibration's length, per sPAM:
+/// the image response per kPa (|column i| of the far-target J_s at the straight robot,
+/// Eq. 39; 0 if unknown: start from delta_kpa) and the largest level that the pressure limit
+/// and max_bend_deg allow (bend_limited: the bend set it).
+struct StrokePlan {
+  std::array<double, kNumSpams> response_per_kpa{};
+  std::array<double, kNumSpams> max_level_kpa{};
+  std::array<bool, kNumSpams> bend_limited{};
+};
+
+/// The plan from the model at growth alpha (the bend of one sPAM's level, by bisection).
+StrokePlan planStrokes(const KinematicsModel& model, double alpha, const CalibrationOptions& options,
+                       double max_pressure_kpa);
+
+/// Without a model: no predicted response, every level up to the pressure limit.
+StrokePlan pressureLimitedPlan(double max_pressure_kpa);
 
 /// A calibrated Jacobian and the conditions it holds for.
 struct CalibratedJacobian {
@@ -64,9 +118,20 @@ struct CalibratedJacobian {
   std::int64_t utime_us = 0;                    // when it finished
   Eigen::Vector2d s0 = Eigen::Vector2d::Zero(); // the feature at the base level
   double feature_noise = 0.0;                   // per-frame feature noise (normalised)
-  double delta_kpa = 0.0;
+  double delta_kpa = 0.0;                       // the largest stroke of the three
   int strokes_per_spam = 0;
   std::optional<Eigen::Vector3d> gravity_Cam;   // IMU gravity at the end (beta = 0 reference)
+};
+
+/// What the strokes measured (for status, reports and refusals), per sPAM.
+struct CalibrationDiagnostics {
+  double noise_at_rest = 0.0;            // sigma from the rest level's window (normalised)
+  Pressures stroke_kpa = Pressures::Zero();  // d_i used (the pre-load; the stroke top is 2 d_i)
+  std::array<int, kNumSpams> tries{};    // first pairs measured (1 + stroke growths)
+  Pressures up_response = Pressures::Zero();       // |mean U_i|
+  Pressures preload_response = Pressures::Zero();  // (s(A) - s0) . U / |U|^2, first pair
+  Pressures repeat_disagreement = Pressures::Zero();     // of |J^(i)| d_i
+  Pressures up_return_disagreement = Pressures::Zero();  // of |J^(i)| d_i
 };
 
 /// The plain, file-ready form (vine::io reads and writes it: io/jacobian_calibration_file.hpp).
@@ -101,9 +166,13 @@ enum class CalibrationFailure : std::uint8_t {
   kWeakActuator,
   kDegenerateColumns,
   kNotPositivelySpanning,
+  kPreloadInsidePlay,
+  kRepeatsDisagree,
+  kUpReturnDisagree,
 };
 
-/// A sentence for people ("sPAM 2's response is below the feature noise", ...).
+/// A short sentence for people per code ("an sPAM's response is below the feature noise",
+/// ...); JacobianCalibrator::failureSentence() says which sPAM and by how much.
 const char* calibrationFailureText(CalibrationFailure failure);
 
 /// One frame of the designated target: its capture time and normalised position.
@@ -116,8 +185,10 @@ class JacobianCalibrator {
  public:
   JacobianCalibrator(const CalibrationOptions& options, double max_pressure_kpa);
 
-  /// Begins from the straight configuration at growth `alpha`.
-  void start(std::int64_t now_us, double alpha);
+  /// Begins from the straight configuration at growth `alpha`; `plan` bounds and seeds the
+  /// strokes (planStrokes from the model; without one, pressureLimitedPlan).
+  void start(std::int64_t now_us, double alpha, const StrokePlan& plan);
+  void start(std::int64_t now_us, double alpha) { start(now_us, alpha, pressureLimitedPlan(max_pressure_kpa_)); }
 
   /// One step: `feature` is this step's new frame of the target, or nullptr (no new frame,
   /// or the target is not visible). Returns the set-points to command.
@@ -126,30 +197,54 @@ class JacobianCalibrator {
   CalibrationPhase phase() const { return phase_; }
   CalibrationFailure failure() const { return failure_; }
   int failedSpam() const { return failed_spam_; }  // 0-based, -1 if not column-specific
-  int levelIndex() const { return level_; }
-  int levelCount() const { return 1 + 2 * kNumSpams * options_.strokes_per_spam; }
+  /// Why it refused, with the sPAM (1-based, as people count) and the numbers; "ok" or
+  /// "calibrating" otherwise.
+  const char* failureSentence() const { return sentence_.data(); }
+  int levelIndex() const { return levels_done_; }
   const Pressures& setpoint() const { return setpoint_; }
+  const CalibrationDiagnostics& diagnostics() const { return diagnostics_; }
 
   /// Valid when phase() == kDone.
   const CalibratedJacobian& result() const { return result_; }
 
  private:
-  Pressures levelSetpoint(int level) const;
-  void beginLevel(std::int64_t now_us, int level);
-  bool addSample(const TimedFeature& feature);
-  void finishLevel(std::int64_t now_us);
+  enum class LevelKind : std::uint8_t { kRest, kPreload, kStrokeTop, kDip };
+  struct Level {
+    LevelKind kind = LevelKind::kRest;
+    int spam = 0;
+    int repetition = 0;
+  };
+
+  Pressures levelSetpoint(const Level& level) const;
+  void beginLevel(std::int64_t now_us, const Level& level);
+  bool addSample(const TimedFeature& feature, Eigen::Vector2d& settled);
+  void finishLevel(std::int64_t now_us, const Eigen::Vector2d& value);
+  double neededResponse() const;
+  void chooseFirstStrokes();
+  bool firstPairIsGood(int spam);
+  Level nextAfterStrokeTop(int spam, int repetition) const;
   void finish(std::int64_t now_us);
-  bool checkColumns(const ImageJacobian& J, double noise);
+  bool checkConsistency(int spam, const ImageJacobian& J, double noise);
+  bool checkColumns(const ImageJacobian& J);
+  bool checkPreloads();
+  const char* strokeLimitName(int spam) const;
   void fail(CalibrationFailure failure, int spam = -1);
+  /// fail() with a printf-formatted sentence.
+  void refuse(CalibrationFailure failure, int spam, const char* format, ...)
+      __attribute__((format(printf, 4, 5)));
 
   CalibrationOptions options_;
   double max_pressure_kpa_;
   CalibrationPhase phase_ = CalibrationPhase::kIdle;
   CalibrationFailure failure_ = CalibrationFailure::kNone;
   int failed_spam_ = -1;
+  std::array<char, 320> sentence_{};
   double alpha_ = 1.0;
+  StrokePlan plan_;
+  Pressures stroke_kpa_ = Pressures::Zero();
   Pressures setpoint_ = Pressures::Zero();
-  int level_ = 0;
+  Level level_;
+  int levels_done_ = 0;
   std::int64_t level_start_us_ = 0;
   std::int64_t last_seen_us_ = 0;
   // The settle window (ring buffer of the newest frames of the current level).
@@ -157,11 +252,16 @@ class JacobianCalibrator {
   std::array<Eigen::Vector2d, CalibrationOptions::kMaxWindowSamples> window_s_{};
   int window_count_ = 0;
   int window_next_ = 0;
-  // Per level: the settled value and its residual sum of squares (noise).
-  static constexpr int kMaxLevels = 1 + 2 * kNumSpams * 16;
-  std::array<Eigen::Vector2d, kMaxLevels> levels_{};
+  double last_window_noise_ = 0.0;  // the scatter of the last settled window
+  // The settled levels: rest (and the last dip), pre-loads A[i][r] (r = 0..R), tops B[i][r].
+  Eigen::Vector2d rest_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d zero_ = Eigen::Vector2d::Zero();
+  static constexpr int kMaxR = CalibrationOptions::kMaxStrokesPerSpam;
+  std::array<std::array<Eigen::Vector2d, kMaxR + 1>, kNumSpams> preload_{};
+  std::array<std::array<Eigen::Vector2d, kMaxR>, kNumSpams> top_{};
   double residual_sum_squares_ = 0.0;
   int residual_dof_ = 0;
+  CalibrationDiagnostics diagnostics_;
   CalibratedJacobian result_;
 };
 

@@ -3,8 +3,8 @@
 // runs: time comes in (step(now_us, inputs)), nothing reads a clock, a file or a bus.
 //
 //   Idle --target--> Calibrating (Eqs. 45-47, from straight) --ok--> Servoing <--> Aligned
-//                        | refused                                target |  ^ re-
-//                        v                                          lost v  | acquired
+//                        | refused   ^ grown by calibration.          target |  ^ re-
+//                        v           | retry_after_growth_alpha       lost v  | acquired
 //                      CalibrationFailed (straight)                  TargetLost (hold)
 //   Aligned for the dwell: the next waypoint (if enabled). Operator: Hold (Holding keeps the
 //   set-point; the operator's pause), Resume, NextWaypoint, Recalibrate (back to
@@ -155,7 +155,9 @@ struct ServoStatus {
   bool new_frame = false;       // a new frame of the current target was used
   CalibrationPhase calibration_phase = CalibrationPhase::kIdle;
   CalibrationFailure calibration_failure = CalibrationFailure::kNone;
-  int calibration_level = 0;
+  int calibration_level = 0;         // levels settled in the current attempt
+  int calibration_attempts = 0;      // start-up, retries after growth and recalibrations
+  const char* calibration_sentence = "not started";  // "ok", "calibrating" or why it refused
   double angular_error_deg = 0.0;  // between the bearings of s and s*
   double pixel_error_px = 0.0;     // |uv - uv*| in the fisheye image
   Eigen::Vector2d feature_error = Eigen::Vector2d::Zero();  // s* - s
@@ -218,6 +220,7 @@ class ServoController {
   void begin(std::int64_t now_us, const Joints& joints, bool target_visible);
   void startCalibration(std::int64_t now_us, const Joints& joints);
   void stepCalibration(std::int64_t now_us, const ServoInputs& in, bool visible);
+  void retryAfterGrowth(std::int64_t now_us, const Joints& joints, bool visible);
   void enterServoing(std::int64_t now_us, bool continuous);
   void restartTrack();
   void switchTarget(std::int64_t now_us);
@@ -243,6 +246,8 @@ class ServoController {
   WaypointQueue waypoints_;
   AlignmentDetector alignment_;
   std::optional<CalibratedJacobian> calibration_;
+  int calibration_attempts_ = 0;
+  double refused_alpha_ = 0.0;  // growth at the last refusal
 
   ServoState state_ = ServoState::kIdle;
   Pressures setpoint_kpa_ = Pressures::Zero();

@@ -66,7 +66,8 @@ struct SpamForceParameters {
   // the cross-section of a 2.4 cm tube).
   double max_tension_per_kpa_n = 0.45;
   // Hysteresis: the pressure that sets K_i = k_i p_i follows the chamber pressure through a
-  // play (backlash) operator of this full width.
+  // play (backlash) operator of this full width, narrowing to none at zero gauge pressure
+  // (band [max(0, p - w/2), p + min(w/2, p)]: a slack sPAM has no tension).
   double hysteresis_kpa = 0.4;
 };
 

@@ -3,7 +3,10 @@
 // servo::ServoController::step(now), its command out on VINE_PRESSURE_CMD (with the main-tube
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
 // VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
-// calibration's result on VINE_JACOBIAN_CALIBRATION. Waypoints arrive on VINE_WAYPOINTS or one
+// calibration's result on VINE_JACOBIAN_CALIBRATION (every attempt's: the Jacobian, or the
+// refusal's sentence, also in the status while refused). With calibration.hold_growth it holds
+// growth (VINE_GROWTH_CMD, KIND_HOLD) from the first stroke of every attempt and releases it
+// when one is accepted; a refusal keeps it. Waypoints arrive on VINE_WAYPOINTS or one
 // at a time on VINE_DESIGNATION (a designation repeating the last one's sequence is the
 // publisher's latched repeat, not a new waypoint). Manual steering (manual_command_t) arrives on VINE_MANUAL or
 // from manual() (a keyboard). Features come from VINE_FEATURE, or (subscribe_features false:
@@ -47,6 +50,9 @@ class ServoNode {
 
  private:
   void publishOutputs(std::int64_t now_us);
+  void publishCalibration(std::int64_t now_us);
+  void publishGrowth(std::int64_t now_us, std::int8_t kind, double rate_per_s);
+  void holdGrowthWhileCalibrating(std::int64_t now_us);
   void stopGrowthOnLoss(std::int64_t now_us);
   void addWaypoint(const vine_lcm::designation_t& d);
 
@@ -58,7 +64,9 @@ class ServoNode {
   std::int64_t last_published_command_ = 0;
   std::int64_t manual_inputs_ = 0;
   std::int64_t last_designation_sequence_ = -1;
-  bool calibration_published_ = false;
+  int calibration_published_for_attempt_ = -1;  // the attempt whose outcome was published
+  int growth_held_for_attempt_ = 0;            // the attempt that published a growth hold
+  bool growth_held_ = false;
   std::int32_t designations_received_ = 0;    // counts for the status (replay feeds as many)
   std::int32_t waypoint_lists_received_ = 0;
   bool feature_pending_ = false;

@@ -1,6 +1,6 @@
 #pragma once
 // The simulator as a process node: valve outputs (VINE_VALVE_OUTPUT) and growth commands
-// (VINE_GROWTH_CMD) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
+// (VINE_GROWTH_CMD: a rate latches and lifts any hold; a hold stops growth until released) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
 // growth state (100 Hz), camera frames (30 Hz) and ground truth out, and the scenario
 // operator's designations (VINE_DESIGNATION: KIND_PIXEL at the target's pixel when the camera
 // shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
@@ -59,6 +59,7 @@ class SimNode {
   std::int64_t designation_sequence_ = 0;
   std::int64_t start_us_ = -1;
   std::optional<double> growth_override_per_s_;  // from VINE_GROWTH_CMD (a stop latches)
+  bool growth_held_ = false;                     // a KIND_HOLD not yet released
   bool hold_scenario_ = false;
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;

@@ -38,7 +38,8 @@ struct RunSummary {
   double final_pixel_error_px = 0.0;
   double max_pressure_kpa = 0.0;   // largest sPAM set-point the valve controller accepted
   bool calibration_ok = false;
-  std::string calibration_failure;  // the calibrator's refusal (calibrationFailureText), if any
+  std::string calibration_failure;  // the last refusal's sentence (JacobianCalibrator::failureSentence), if any
+  int calibration_attempts = 0;     // start-up, retries after growth, recalibrations
   servo::ImageJacobian calibrated_jacobian = servo::ImageJacobian::Zero();
   std::map<std::string, std::int64_t> messages_per_channel;
   std::map<std::string, std::int64_t> drops_per_channel;
