@@ -14,7 +14,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -110,6 +112,75 @@ TEST(CalibrationLockstep, Fig19WithoutHysteresisMatchesTheTrueJacobian) {
 
 TEST(CalibrationLockstep, OrdinarySetUpIsAcceptedAndMatchesTheTrueJacobian) {
   expectCalibrationMatchesTheTruth(shipped("ordinary_marker_setup"), "ordinary set-up");
+}
+
+// A true robot around the controller's model as `vine evaluate` draws them (each stiffness
+// +-20 %, sPAM angles +-8 deg, equilibrium lengths +-2 %), a start length alpha 0.15-0.7 and
+// one target 5-30 degrees off the axis, 0.1-0.6 m beyond the tip (a light, or a marker for odd
+// seeds), on Fig. 19's scene without its stand; gravity, tip mass, saturation, hysteresis on.
+sim::Scenario randomSetUp(std::uint64_t seed) {
+  sim::Scenario s = shipped("fig19_grow_to_light");
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&](double low, double high) { return std::uniform_real_distribution<double>(low, high)(rng); };
+  RobotParameters& truth = s.truth;
+  truth = s.robot;
+  truth.backbone.axial_stiffness_n_per_m *= uniform(0.8, 1.2);
+  truth.backbone.bending_stiffness_nm_per_rad *= uniform(0.8, 1.2);
+  const double length_scale = uniform(0.98, 1.02);
+  truth.backbone.equilibrium_length_m *= length_scale;
+  for (SpamParameters& spam : truth.spams) {
+    spam.stiffness_per_kpa_n_per_m *= uniform(0.8, 1.2);
+    spam.angle_rad += uniform(-8.0, 8.0) / kRadToDeg;
+    spam.equilibrium_length_m *= length_scale * uniform(0.98, 1.02);
+  }
+  s.growth.initial_alpha = uniform(0.15, 0.7);
+  s.seed = seed;
+  const double off_axis = uniform(5.0, 30.0) / kRadToDeg, azimuth = uniform(0.0, 2.0 * M_PI);
+  const double distance_m = uniform(0.1, 0.6);
+  const Eigen::Vector3d tip(0.0, 0.0, s.growth.initial_alpha * truth.backbone.equilibrium_length_m);
+  sim::TargetSpec& target = s.targets.at(0);
+  target.position_m = tip + distance_m * Eigen::Vector3d(std::sin(off_axis) * std::cos(azimuth),
+                                                         std::sin(off_axis) * std::sin(azimuth), std::cos(off_axis));
+  target.light.position_m = target.position_m;
+  if (seed % 2 == 1) {
+    target.kind = sim::TargetKind::kMarker;
+    target.marker.position_m = target.position_m;
+    target.marker.radius_m = 0.02;
+  }
+  s.scene.boxes.clear();
+  s.effects = sim::Effects{true, true, true, true};
+  return s;
+}
+
+// Measured, not a pass/fail gate (the eval helper's `vine evaluate` runs the 200-run sweep):
+// acceptance and accuracy over a handful of random set-ups. Run with
+// --gtest_also_run_disabled_tests --gtest_filter='*RandomSetUps*' (VINE_CALIBRATION_SEEDS=N).
+TEST(CalibrationLockstep, DISABLED_RandomSetUps) {
+  const char* seeds_env = std::getenv("VINE_CALIBRATION_SEEDS");
+  const int seeds = seeds_env ? std::atoi(seeds_env) : 8;
+  int accepted = 0, within = 0;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    sim::Scenario scenario = randomSetUp(static_cast<std::uint64_t>(seed));
+    scenario.duration_s = 0.1;
+    LockstepSystem system(scenario, shippedOptions(scenario));
+    const RunSummary summary = system.run();
+    const Eigen::Vector3d tip(0.0, 0.0, scenario.growth.initial_alpha * scenario.truth.backbone.equilibrium_length_m);
+    const Eigen::Vector3d to_target = scenario.targets[0].position_m - tip;
+    std::printf("seed %d: alpha %.2f, %s %.2f m beyond the tip, %.1f deg off the axis: ", seed,
+                scenario.growth.initial_alpha, scenario.targets[0].kind == sim::TargetKind::kMarker ? "marker" : "light",
+                to_target.norm(), std::acos(to_target.normalized().z()) * kRadToDeg);
+    if (!summary.calibration_ok) {
+      std::printf("refused: %s\n", summary.calibration_failure.c_str());
+      continue;
+    }
+    ++accepted;
+    const ColumnErrors e =
+        compareColumns(summary.calibrated_jacobian, trueImageJacobian(scenario), "  seed " + std::to_string(seed));
+    within += e.worst_norm_error < 0.15 && e.worst_angle_deg < 10.0;
+    std::printf("accepted in %.1f s, worst norm error %.1f %%, worst direction %.1f deg\n", summary.calibration_s,
+                100.0 * e.worst_norm_error, e.worst_angle_deg);
+  }
+  std::printf("accepted %d of %d; within 15 %% and 10 deg of the truth: %d\n", accepted, seeds, within);
 }
 
 // What one run saw of growth and of the calibration's messages.
