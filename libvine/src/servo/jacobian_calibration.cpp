@@ -445,6 +445,14 @@ bool JacobianCalibrator::checkPreloads() {
   return true;
 }
 
+Eigen::Vector2d JacobianCalibrator::upStroke(int spam, int repetition) const {
+  return top_[spam][repetition] - preload_[spam][repetition];  // U_ir: A_ir -> B_ir
+}
+
+Eigen::Vector2d JacobianCalibrator::returnStroke(int spam, int repetition) const {
+  return preload_[spam][repetition + 1] - top_[spam][repetition];  // R_ir: B_ir -> A_i(r+1)
+}
+
 // Repeats against repeats and up-strokes against returns, with an allowance of 3 sigma of a
 // difference of two strokes for the noise.
 bool JacobianCalibrator::checkConsistency(int spam, const ImageJacobian& J, double noise) {
@@ -454,13 +462,10 @@ bool JacobianCalibrator::checkConsistency(int spam, const ImageJacobian& J, doub
   double repeat = 0.0;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();  // sum_r (U_r + R_r) = A_R - A_0: drift and play
   for (int r = 0; r < R; ++r) {
-    const Eigen::Vector2d up = top_[spam][r] - preload_[spam][r];
-    const Eigen::Vector2d back = preload_[spam][r + 1] - top_[spam][r];
-    sum += up + back;
+    sum += upStroke(spam, r) + returnStroke(spam, r);
     for (int q = 0; q < r; ++q) {
-      const Eigen::Vector2d other_up = top_[spam][q] - preload_[spam][q];
-      const Eigen::Vector2d other_back = preload_[spam][q + 1] - top_[spam][q];
-      repeat = std::max({repeat, (up - other_up).norm(), (back - other_back).norm()});
+      repeat = std::max({repeat, (upStroke(spam, r) - upStroke(spam, q)).norm(),
+                         (returnStroke(spam, r) - returnStroke(spam, q)).norm()});
     }
   }
   const double up_return = sum.norm() / R;
@@ -515,11 +520,7 @@ void JacobianCalibrator::finish(std::int64_t now_us) {
   const int R = options_.strokes_per_spam;
   ImageJacobian J = ImageJacobian::Zero();
   for (int i = 0; i < kNumSpams; ++i) {
-    for (int r = 0; r < R; ++r) {
-      const Eigen::Vector2d up = top_[i][r] - preload_[i][r];        // dq = +d_i
-      const Eigen::Vector2d back = preload_[i][r + 1] - top_[i][r];  // dq = -d_i
-      J.col(i) += up - back;
-    }
+    for (int r = 0; r < R; ++r) J.col(i) += upStroke(i, r) - returnStroke(i, r);  // dq = +d_i, -d_i
     J.col(i) /= 2.0 * R * stroke_kpa_[i];  // sum dq ds / sum dq^2
   }
   const double noise = residual_dof_ > 0 ? std::sqrt(residual_sum_squares_ / residual_dof_) : 0.0;

@@ -224,6 +224,8 @@ class JacobianCalibrator {
   bool firstPairIsGood(int spam);
   Level nextAfterStrokeTop(int spam, int repetition) const;
   void finish(std::int64_t now_us);
+  Eigen::Vector2d upStroke(int spam, int repetition) const;
+  Eigen::Vector2d returnStroke(int spam, int repetition) const;
   bool checkConsistency(int spam, const ImageJacobian& J, double noise);
   bool checkColumns(const ImageJacobian& J);
   bool checkPreloads();
