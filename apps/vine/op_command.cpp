@@ -110,7 +110,8 @@ bool waitUntilAligned(bus::MessageBus& bus, double wait_s) {
 bool growFor(bus::MessageBus& bus, double duration_s, std::int64_t own_sequence) {
   bool stopped = false;
   bus::Subscription<vine_lcm::growth_command_t> stops(bus, bus::channels::kGrowthCommand, [&](const vine_lcm::growth_command_t& m) {
-    if (m.rate_per_s != 0.0 || m.sequence == own_sequence) return;
+    const bool a_stop = m.kind == vine_lcm::growth_command_t::KIND_RATE && m.rate_per_s == 0.0;  // not the servo's hold/release
+    if (!a_stop || m.sequence == own_sequence) return;
     std::cerr << "vine op grow: growth stopped by another sender (VINE_GROWTH_CMD rate 0, utime " << m.utime
               << "); resume with `vine op grow --when-aligned S`" << std::endl;
     stopped = true;

@@ -26,6 +26,15 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
       servo_status_(bus, bus::channels::kServoStatus, [this](const vine_lcm::servo_status_t& m) { onServoStatus(m); }) {}
 
 void SimNode::onGrowthCommand(const vine_lcm::growth_command_t& m) {
+  if (m.kind == vine_lcm::growth_command_t::KIND_HOLD) {
+    growth_held_ = true;
+    return;
+  }
+  if (m.kind == vine_lcm::growth_command_t::KIND_RELEASE) {
+    growth_held_ = false;
+    return;
+  }
+  growth_held_ = false;  // a rate: the operator's newest word, which also lifts a hold
   if (m.rate_per_s > 0.0) {
     growth_override_per_s_ = m.rate_per_s;
     growth_stopped_ = false;
@@ -62,7 +71,7 @@ void SimNode::step(std::int64_t now_us) {
   boardWatchdog(now_us);
   if (!hold_scenario_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
   if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);
-  if (hold_scenario_ || growth_stopped_) simulator_.setGrowthRate(0.0);  // a stop wins
+  if (hold_scenario_ || growth_stopped_ || growth_held_) simulator_.setGrowthRate(0.0);  // a stop or the servo's hold wins
   simulator_.advanceTo(now_us - start_us_);
   publishSensors(now_us);
   publishImu();

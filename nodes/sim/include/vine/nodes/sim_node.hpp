@@ -1,6 +1,6 @@
 #pragma once
 // The simulator as a process node: valve outputs (VINE_VALVE_OUTPUT) and growth commands
-// (VINE_GROWTH_CMD) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
+// (VINE_GROWTH_CMD: a rate latches and lifts any hold; a hold stops growth until released) in; sensor pressures (500 Hz), raw IMU in the IMU frame (100 Hz),
 // growth state (100 Hz), camera frames (30 Hz) and ground truth out, and the scenario
 // operator's designations (VINE_DESIGNATION: KIND_PIXEL at the target's pixel when the camera
 // shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
@@ -14,7 +14,9 @@
 // loss, `vine op stop`) are not latched for ever: the scenario's operator is told (the stop
 // itself) and resumes its growth schedule once the servo is aligned again (VINE_SERVO_STATUS
 // enters STATE_ALIGNED after the stop). A growth command with a rate > 0 (`vine op grow`)
-// sets that rate instead of the scenario's and also lifts a stop.
+// sets that rate instead of the scenario's and also lifts a stop. The servo's KIND_HOLD (while
+// it calibrates, Sec. IV-D) stops growth until its KIND_RELEASE or a newer rate (the operator's
+// newest word decides).
 #include <memory>
 #include <optional>
 
@@ -54,6 +56,8 @@ class SimNode {
   bool scenarioHeld() const { return hold_scenario_; }
   /// A growth stop is in force (until the servo is aligned again or a rate > 0 arrives).
   bool growthStopped() const { return growth_stopped_; }
+  /// The servo holds growth (KIND_HOLD, start-up calibration) until KIND_RELEASE or a rate.
+  bool growthHeld() const { return growth_held_; }
   /// The valve board's watchdog has opened the vents (no valve outputs for board_watchdog_ms).
   bool boardWatchdogTripped() const { return board_watchdog_tripped_; }
   std::int64_t growthStops() const { return growth_stops_; }
@@ -87,6 +91,7 @@ class SimNode {
   bool valve_output_received_ = false;           // since the last step
   std::int64_t last_valve_output_us_ = -1;
   bool board_watchdog_tripped_ = false;
+  bool growth_held_ = false;                     // a KIND_HOLD from the servo, not yet released
   bool hold_scenario_ = false;
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;
