@@ -11,11 +11,14 @@ law:
   rate_limit_kpa_per_s: none    # optional |q_dot| bound, intersected with the step bounds
   target_inverse_depth_per_m: 0.0         # 1/Z for the model Jacobian (0: far target, Eq. 39)
 gains:
-  kp_tuned_per_s: 8.0           # K_p^*: tuned right after calibration [1/s]
-  kd_tuned: 2.0                 # K_d^*: damping, opposing feature motion (Eq. 43)
+  kp_tuned_per_s: 6.0           # K_p^*: tuned right after calibration [1/s]; with the
+  kd_tuned: 0.2                 # K_d^*: damping (Eq. 43): stable up to 7x the calibrated J_s
+                                # at 30 Hz frames and loop_delay_s (docs/servo.md, Gains)
   conservative_factor: 0.5      # Sec. IV-D: run K = K^* / 2
   length_aware: true            # scale gains by alpha_cal / alpha when alpha is known (IV-B)
   max_length_scale: 4.0         # bound on that factor (and on its inverse)
+  loop_delay_s: 0.005           # frame-to-command delay the gains are chosen for (measured,
+                                # docs/system.md); lockstep runs delay features by this much
 rate:
   filter_time_constant_s: 0.05  # low-pass on s_dot from frame timestamps (0: none)
   max_gap_s: 0.25               # a longer gap between frames restarts s_dot
@@ -40,7 +43,12 @@ waypoints:
   aligned_threshold_deg: 1.0    # aligned: angular error below this ...
   aligned_dwell_s: 1.0          # ... for this long
   advance_when_aligned: true    # then switch to the next waypoint (else wait for the operator)
-target_lost_timeout_s: 0.5      # servoing without the target this long: target lost (hold)
+search:                         # after a loss: back toward the last tracked-and-steady set-point
+  enabled: true                 # false: target lost holds the set-point
+  return_rate_kpa_per_s: 2.0    # bound on |dp/dt| of that return (growth held meanwhile)
+  steady_rate_per_s: 0.05       # steady: |s_dot| below this (normalised units/s, ~3 deg/s) ...
+  steady_time_s: 0.3            # ... for this long
+target_lost_timeout_s: 0.5      # servoing without the target this long: target lost (search)
 manual_timeout_s: 0.5           # manual steering: a heading rate older than this counts as zero
 stop_growth_on_loss: false      # true: the servo node also stops growth (VINE_GROWTH_CMD rate 0)
                                 # when the target is lost; the operator resumes it

@@ -13,6 +13,7 @@ add_library(vine
   src/servo/damped_error.cpp
   src/servo/fisheye_camera.cpp
   src/servo/gains.cpp
+  src/servo/loop_margin.cpp
   src/servo/image_jacobian.cpp
   src/servo/jacobian_calibration.cpp
   src/servo/servo_controller.cpp

@@ -94,6 +94,7 @@ servo::ServoOptions readOptions(YamlDocument& document) {
     m.read("conservative_factor", o.gains.conservative_factor);
     m.read("length_aware", o.gains.length_aware);
     m.read("max_length_scale", o.gains.max_length_scale);
+    m.read("loop_delay_s", o.gains.loop_delay_s);
   });
   readGroup(top, "rate", [&](StrictYamlMap& m) {
     m.read("filter_time_constant_s", o.rate.filter_time_constant_s);
@@ -123,6 +124,12 @@ servo::ServoOptions readOptions(YamlDocument& document) {
     readDegrees(m, "aligned_threshold_deg", o.waypoints.aligned_threshold_rad);
     m.read("aligned_dwell_s", o.waypoints.aligned_dwell_s);
     m.read("advance_when_aligned", o.waypoints.advance_when_aligned);
+  });
+  readGroup(top, "search", [&](StrictYamlMap& m) {
+    m.read("enabled", o.search.enabled);
+    m.read("return_rate_kpa_per_s", o.search.return_rate_kpa_per_s);
+    m.read("steady_rate_per_s", o.search.steady_rate_per_s);
+    m.read("steady_time_s", o.search.steady_time_s);
   });
   top.read("target_lost_timeout_s", o.target_lost_timeout_s);
   top.read("manual_timeout_s", o.manual_timeout_s);
@@ -195,6 +202,7 @@ std::string servoYamlText(const servo::ServoOptions& o) {
   line(out, "conservative_factor", o.gains.conservative_factor);
   line(out, "length_aware", o.gains.length_aware);
   line(out, "max_length_scale", o.gains.max_length_scale);
+  line(out, "loop_delay_s", o.gains.loop_delay_s);
   out += "rate:\n";
   line(out, "filter_time_constant_s", o.rate.filter_time_constant_s);
   line(out, "max_gap_s", o.rate.max_gap_s);
@@ -220,6 +228,11 @@ std::string servoYamlText(const servo::ServoOptions& o) {
   line(out, "aligned_threshold_deg", o.waypoints.aligned_threshold_rad * kRadToDeg);
   line(out, "aligned_dwell_s", o.waypoints.aligned_dwell_s);
   line(out, "advance_when_aligned", o.waypoints.advance_when_aligned);
+  out += "search:\n";
+  line(out, "enabled", o.search.enabled);
+  line(out, "return_rate_kpa_per_s", o.search.return_rate_kpa_per_s);
+  line(out, "steady_rate_per_s", o.search.steady_rate_per_s);
+  line(out, "steady_time_s", o.search.steady_time_s);
   out += "target_lost_timeout_s: ";
   appendNumber(out, o.target_lost_timeout_s);
   out += "\nmanual_timeout_s: ";

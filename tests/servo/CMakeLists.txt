@@ -12,6 +12,8 @@ add_executable(vine_servo_tests
   closed_loop_test.cpp
   controller_test.cpp
   damped_error_test.cpp
+  loop_margin_test.cpp
+  search_test.cpp
   image_jacobian_test.cpp
   spin_test.cpp
   waypoint_test.cpp

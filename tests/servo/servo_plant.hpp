@@ -40,6 +40,7 @@ class SimulatedVine {
   void advance(double dt_s, const Pressures& setpoint_kpa);
 
   void setGrowthRate(double alpha_rate_per_s) { options_.alpha_rate_per_s = alpha_rate_per_s; }
+  double growthRate() const { return options_.alpha_rate_per_s; }
   void setSpinRate(double spin_rate_rad_per_s) {
     options_.spin_rate_rad_per_s = spin_rate_rad_per_s;
   }

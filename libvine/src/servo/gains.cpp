@@ -21,6 +21,9 @@ void GainOptions::validate() const {
   if (!std::isfinite(max_length_scale) || max_length_scale < 1.0) {
     throw InvalidInput("gains.max_length_scale: must be finite and >= 1");
   }
+  if (!std::isfinite(loop_delay_s) || loop_delay_s < 0.0 || loop_delay_s > 1.0) {
+    throw InvalidInput("gains.loop_delay_s: must be in [0, 1] s");
+  }
 }
 
 Gains conservativeGains(const GainOptions& options) {

@@ -33,6 +33,18 @@ const KannalaBrandtIntrinsics& validated(const KannalaBrandtIntrinsics& camera) 
 
 }  // namespace
 
+void SearchOptions::validate() const {
+  if (!std::isfinite(return_rate_kpa_per_s) || return_rate_kpa_per_s <= 0.0) {
+    throw InvalidInput("search.return_rate_kpa_per_s: must be finite and > 0");
+  }
+  if (!std::isfinite(steady_rate_per_s) || steady_rate_per_s <= 0.0) {
+    throw InvalidInput("search.steady_rate_per_s: must be finite and > 0");
+  }
+  if (!std::isfinite(steady_time_s) || steady_time_s < 0.0) {
+    throw InvalidInput("search.steady_time_s: must be finite and >= 0");
+  }
+}
+
 void ServoOptions::validate(const RobotParameters& robot) const {
   law.validate();
   gains.validate();
@@ -40,6 +52,7 @@ void ServoOptions::validate(const RobotParameters& robot) const {
   calibration.validate(robot.limits.max_pressure_kpa);
   spin.validate();
   waypoints.validate();
+  search.validate();
   if (!std::isfinite(target_lost_timeout_s) || target_lost_timeout_s <= 0.0) {
     throw InvalidInput("target_lost_timeout_s: must be finite and > 0");
   }
@@ -119,6 +132,8 @@ const ServoOutput& ServoController::step(std::int64_t now_us, const ServoInputs&
     case ServoState::kCalibrationFailed: break;  // hold the set-point
   }
   finishOutput(now_us);
+  last_step_us_ = now_us;
+  has_last_step_ = true;
   return output_;
 }
 
@@ -231,6 +246,8 @@ void ServoController::stepCalibration(std::int64_t now_us, const ServoInputs& in
 
 void ServoController::enterServoing(std::int64_t now_us, bool continuous) {
   state_ = ServoState::kServoing;
+  steady_setpoint_kpa_.reset();  // a new target (or a new start): nothing steady on it yet
+  steady_since_us_.reset();
   restartTrack();
   alignment_.reset();
   last_visible_us_ = now_us;
@@ -254,10 +271,12 @@ void ServoController::stepServo(std::int64_t now_us, const FeatureInput& feature
   if (!visible) {
     if (state_ != ServoState::kTargetLost &&
         secondsBetween(last_visible_us_, now_us) > options_.target_lost_timeout_s) {
-      state_ = ServoState::kTargetLost;  // hold the set-point until re-acquired
+      state_ = ServoState::kTargetLost;  // search (or hold) until re-acquired
       restartTrack();
       alignment_.reset();
+      steady_since_us_.reset();
     }
+    if (state_ == ServoState::kTargetLost) stepSearch(now_us);
     return;
   }
   if (track_interrupted_ || state_ == ServoState::kTargetLost) restartTrack();
@@ -269,7 +288,32 @@ void ServoController::stepServo(std::int64_t now_us, const FeatureInput& feature
   if (!rate_.update(feature.frame_utime_us, feature.s)) return;  // not newer: ignore
   last_frame_utime_us_ = feature.frame_utime_us;
   const double error_rad = updateLaw(now_us, feature, joints);
+  updateSteady(now_us);
   updateAlignment(now_us, error_rad);
+}
+
+// Remembers the set-point while the target is tracked and steady (see the header).
+void ServoController::updateSteady(std::int64_t now_us) {
+  if (!rate_.hasRate() || rate_.rate().norm() >= options_.search.steady_rate_per_s) {
+    steady_since_us_.reset();
+    return;
+  }
+  if (!steady_since_us_) steady_since_us_ = now_us;
+  if (secondsBetween(*steady_since_us_, now_us) >= options_.search.steady_time_s) {
+    steady_setpoint_kpa_ = setpoint_kpa_;
+  }
+}
+
+// TargetLost: the set-point toward the last steady one, |step| <= rate x (time since the
+// last step), then held there.
+void ServoController::stepSearch(std::int64_t now_us) {
+  if (!options_.search.enabled || !steady_setpoint_kpa_ || !has_last_step_) return;
+  const Pressures to_go = *steady_setpoint_kpa_ - setpoint_kpa_;
+  const double max_step_kpa = options_.search.return_rate_kpa_per_s *
+                              std::clamp(secondsBetween(last_step_us_, now_us), 0.0,
+                                         options_.law.max_step_interval_s);
+  const double distance_kpa = to_go.norm();
+  setpoint_kpa_ += distance_kpa <= max_step_kpa ? to_go : (max_step_kpa / distance_kpa * to_go).eval();
 }
 
 ImageJacobian ServoController::currentJacobian(const Eigen::Vector2d& s,
@@ -386,6 +430,9 @@ void ServoController::finishOutput(std::int64_t now_us) {
   status.jacobian_source = options_.law.jacobian;
   status.beta = spin_.estimate();
   status.setpoint_kpa = setpoint_kpa_;
+  status.searching = state_ == ServoState::kTargetLost && options_.search.enabled &&
+                     steady_setpoint_kpa_.has_value();
+  status.search_setpoint_kpa = status.searching ? *steady_setpoint_kpa_ : Pressures::Zero();
   status.command_sequence = ++command_sequence_;
   output_.command.utime_us = now_us;
   output_.command.sequence = command_sequence_;

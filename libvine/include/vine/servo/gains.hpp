@@ -18,11 +18,21 @@
 namespace vine::servo {
 
 struct GainOptions {
-  double kp_tuned_per_s = 8.0;       // K_p^* [1/s]
-  double kd_tuned = 2.0;             // K_d^* (dimensionless, >= 0)
+  // Chosen for a stated stability margin on the sampled loop with the delay the
+  // multi-process system has (loop_margin.hpp, docs/servo.md "Gains"): halved, K_p = 3/s and
+  // K_d = 0.1 keep the loop stable for a true Jacobian up to 7x the calibrated one at 30 Hz
+  // (4.4x at 10 Hz frames). The former K_p^* = 8, K_d^* = 2 left 2.6x (1.04x at 10 Hz):
+  // with pressures that follow a set-point within tens of ms, the damping term is a rate
+  // feedback whose gain alone (K_d g) must stay below about 1.
+  double kp_tuned_per_s = 6.0;       // K_p^* [1/s]
+  double kd_tuned = 0.2;             // K_d^* (dimensionless, >= 0)
   double conservative_factor = 0.5;  // f (Sec. IV-D: 1/2)
   bool length_aware = true;
   double max_length_scale = 4.0;     // bound on the schedule's factor (and its inverse)
+  /// The frame-to-command delay of the real loop the gains are chosen for [s] (measured on
+  /// the processes: docs/system.md, Latency). The lockstep system delays every feature to
+  /// the servo by this much, so lockstep runs see the loop the processes have.
+  double loop_delay_s = 0.005;
 
   /// Throws vine::InvalidInput naming the field ("gains.kp_tuned_per_s").
   void validate() const;

@@ -5,7 +5,7 @@
 //   Idle --target--> Calibrating (Eqs. 45-47, from straight) --ok--> Servoing <--> Aligned
 //                        | refused                                target |  ^ re-
 //                        v                                          lost v  | acquired
-//                      CalibrationFailed (straight)                  TargetLost (hold)
+//                      CalibrationFailed (straight)                  TargetLost (search, hold)
 //   Aligned for the dwell: the next waypoint (if enabled). Operator: Hold (Holding keeps the
 //   set-point; the operator's pause), Resume, NextWaypoint, Recalibrate (back to
 //   Calibrating). With the model Jacobian there are no strokes: Idle goes straight to
@@ -18,6 +18,15 @@
 //   with the calibrated J_s turned by beta (Eq. 51), or without a calibration the model's
 //   (Eq. 34) at s*. A rate older than manual_timeout_s counts as zero (hold). Leaving
 //   manual (enable false): Servoing if a Jacobian and a waypoint exist, else Idle.
+//
+// Search after a loss (TargetLost, search.enabled): while the target is tracked and steady
+// (visible, |s_dot| below search.steady_rate_per_s for search.steady_time_s) the set-point
+// is remembered; once lost, the set-point returns toward the last such one at no more than
+// search.return_rate_kpa_per_s (|p_k+1 - p_k| <= rate dt), then holds there, so a target that
+// the loop itself moved out of view (an oscillation near it, a saturated set-point) comes
+// back into view; the status says `searching` and the servo node holds growth meanwhile.
+// Without a steady set-point of the current target (a switch forgets it) TargetLost holds.
+// A visible frame of the target ends the search (back to Servoing, s_dot restarted).
 //
 // Every step: spin beta from the newest IMU sample (spin_estimator.hpp), then on a new frame
 // of the current target the law (servo_law.hpp) with one Jacobian: the calibrated one turned
@@ -41,6 +50,16 @@
 
 namespace vine::servo {
 
+struct SearchOptions {
+  bool enabled = true;
+  double return_rate_kpa_per_s = 2.0;  // bound on |dp/dt| while returning [kPa/s]
+  double steady_rate_per_s = 0.05;     // "steady": |s_dot| below this (normalised/s, ~3 deg/s) ...
+  double steady_time_s = 0.3;          // ... for at least this long
+
+  /// Throws vine::InvalidInput naming the field ("search.return_rate_kpa_per_s").
+  void validate() const;
+};
+
 struct ServoOptions {
   LawOptions law;
   GainOptions gains;
@@ -48,6 +67,7 @@ struct ServoOptions {
   CalibrationOptions calibration;
   SpinOptions spin;
   WaypointOptions waypoints;
+  SearchOptions search;
   double target_lost_timeout_s = 0.5;
   double manual_timeout_s = 0.5;  // a manual heading rate older than this counts as zero
   /// On entering TargetLost the servo node also publishes a growth stop (rate 0) on
@@ -169,6 +189,8 @@ struct ServoStatus {
   Pressures setpoint_kpa = Pressures::Zero();
   int solver_iterations = 0;
   std::int64_t command_sequence = 0;
+  bool searching = false;  // TargetLost, returning to (or at) the last steady set-point
+  Pressures search_setpoint_kpa = Pressures::Zero();  // that set-point, while searching
 };
 
 struct ServoOutput {
@@ -227,6 +249,8 @@ class ServoController {
   ImageJacobian modelJacobianAt(const Eigen::Vector2d& s, const Joints& joints) const;
   double updateLaw(std::int64_t now_us, const FeatureInput& feature, const Joints& joints);
   void updateAlignment(std::int64_t now_us, double error_rad);
+  void updateSteady(std::int64_t now_us);
+  void stepSearch(std::int64_t now_us);
   void finishOutput(std::int64_t now_us);
   void updateManual(std::int64_t now_us, const ManualInput& manual);
   void stepManual(std::int64_t now_us, const ManualInput& manual, const Joints& joints);
@@ -254,6 +278,10 @@ class ServoController {
   std::int64_t last_update_us_ = 0;
   bool has_last_update_ = false;
   bool track_interrupted_ = false;
+  std::optional<Pressures> steady_setpoint_kpa_;  // the last tracked-and-steady set-point
+  std::optional<std::int64_t> steady_since_us_;
+  std::int64_t last_step_us_ = 0;
+  bool has_last_step_ = false;
   std::int64_t command_sequence_ = 0;
   ServoOutput output_;
 };
