@@ -152,6 +152,8 @@ void ServoRig::frame(const std::function<void()>& between) {
   vine_lcm::growth_state_t g{};
   g.utime = now_us;
   g.alpha = plant.alpha();
+  g.rate_per_s = plant.growthRate();
+  g.growing = plant.growthRate() > 0.0;
   bus::publish(bus, bus::channels::kGrowthState, g);
   if (between) between();
   bus.dispatch(0);

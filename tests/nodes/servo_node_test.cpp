@@ -123,5 +123,62 @@ TEST(ServoNode, StopGrowthOnLossStopsGrowthOnceAndTheOperatorResumesIt) {
   expectWithinLimits(rig);
 }
 
+// Aligned (steady) on a target 8 degrees off the axis while the operator grows the robot,
+// then the target jumps and the servo swings after it; mid-swing the tracker loses it.
+void loseMidSwing(ServoRig& rig) {
+  rig.designate(0, servo::testing::directionOffAxis(8.0 * kDeg, 0.5));
+  ASSERT_TRUE(rig.calibrate());
+  rig.growthCommand(0.02);
+  rig.frames(90);
+  ASSERT_EQ(rig.growth_commands.size(), 1u);
+  rig.targets[0] = servo::testing::directionOffAxis(25.0 * kDeg, 0.5 + M_PI);
+  rig.frames(12);
+  rig.target_lost = true;
+  rig.frames(60);
+  ASSERT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_TARGET_LOST);
+}
+
+TEST(ServoNode, ASearchAfterALossHoldsGrowthAndRestoresItWhenTheTargetIsBack) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.6;
+  ServoRig rig(ServoRig::defaultOptions(), plant);
+  loseMidSwing(rig);
+  EXPECT_TRUE(rig.statuses.back().searching);
+  double to_steady = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    to_steady += std::pow(rig.statuses.back().search_setpoint_kpa[i] - rig.statuses.back().commanded_spam_pressure_kpa[i], 2);
+  }
+  EXPECT_LT(std::sqrt(to_steady), 0.05);  // back at the steady set-point after 2 s
+  ASSERT_EQ(rig.growth_commands.size(), 2u);  // one stop when the search began
+  EXPECT_EQ(rig.growth_commands.back().rate_per_s, 0.0);
+  const double alpha_held = rig.plant.alpha();
+  rig.frames(30);
+  EXPECT_EQ(rig.plant.alpha(), alpha_held);
+
+  rig.target_lost = false;  // the return brought it back into view; the tracker has it
+  rig.frames(5);
+  EXPECT_FALSE(rig.statuses.back().searching);
+  EXPECT_NE(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_TARGET_LOST);
+  ASSERT_EQ(rig.growth_commands.size(), 3u);  // the hold lifted: the rate from before it
+  EXPECT_EQ(rig.growth_commands.back().rate_per_s, 0.02);
+  rig.frames(30);
+  EXPECT_GT(rig.plant.alpha(), alpha_held);
+  expectWithinLimits(rig);
+}
+
+TEST(ServoNode, AnOperatorsGrowthCommandDuringASearchStands) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.6;
+  ServoRig rig(ServoRig::defaultOptions(), plant);
+  loseMidSwing(rig);
+  ASSERT_EQ(rig.growth_commands.size(), 2u);
+  rig.growthCommand(0.0);  // the operator stops growth while the servo searches
+  rig.frames(2);
+  rig.target_lost = false;
+  rig.frames(10);
+  EXPECT_EQ(rig.growth_commands.size(), 3u);  // nothing from the servo: the stop stands
+  EXPECT_EQ(rig.plant.growthRate(), 0.0);
+}
+
 }  // namespace
 }  // namespace vine::testing

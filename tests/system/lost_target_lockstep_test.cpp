@@ -1,7 +1,10 @@
 // The whole system in lockstep on config/scenarios/target_lost_reacquired.yaml: the light is
-// hidden for 1.5 s while the servo steers to it; the servo must hold its set-point while the
-// target is lost (TARGET_LOST) and resume when it is back, and the robot must still reach it.
+// hidden for 1.5 s while the servo steers to it; while the target is lost (TARGET_LOST) the
+// servo searches: its set-point moves only toward the last steady one, at the bounded rate,
+// and growth is held; it resumes when the light is back, and the robot must still reach it.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "vine/bus/typed_channel.hpp"
 #include "vine/io/scenario_yaml.hpp"
@@ -46,14 +49,34 @@ TEST(LockstepLostTarget, ServoHoldsWhileTheTargetIsHiddenAndReachesItAfterwards)
     if (t < hidden.from_s) servoing_before |= steering;
     if (t > hidden.to_s + 0.5) servoing_after |= steering;
     if (t < hidden.from_s + timeout_s + 0.1 || t >= hidden.to_s) continue;
-    // Lost: the state says so and the set-point is held, unchanged, until the light is back.
+    // Lost: the state says so, the servo searches, and the set-point moves only toward the
+    // last steady one, no faster than the bound, until the light is back.
     EXPECT_EQ(s.state, vine_lcm::servo_status_t::STATE_TARGET_LOST) << "t = " << t;
-    if (!first_lost) first_lost = &s;
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_EQ(s.commanded_spam_pressure_kpa[i], first_lost->commanded_spam_pressure_kpa[i]) << "t = " << t;
+    EXPECT_TRUE(s.searching) << "t = " << t;
+    if (first_lost) {
+      const vine_lcm::servo_status_t& before = *(&s - 1);
+      double step2 = 0.0, before_to_go2 = 0.0, to_go2 = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        step2 += std::pow(s.commanded_spam_pressure_kpa[i] - before.commanded_spam_pressure_kpa[i], 2);
+        before_to_go2 += std::pow(s.search_setpoint_kpa[i] - before.commanded_spam_pressure_kpa[i], 2);
+        to_go2 += std::pow(s.search_setpoint_kpa[i] - s.commanded_spam_pressure_kpa[i], 2);
+      }
+      EXPECT_LE(std::sqrt(step2), options.servo.search.return_rate_kpa_per_s * (s.utime - before.utime) * 1e-6 + 1e-9);
+      EXPECT_LE(to_go2, before_to_go2 + 1e-12) << "t = " << t;
     }
+    if (!first_lost) first_lost = &s;
   }
   ASSERT_NE(first_lost, nullptr);
+  // Growth held while searching (from a little after the loss until the light is back).
+  std::vector<double> held_alphas;
+  for (const nodes::RecordedMessage& m : system.recorded()) {
+    if (m.channel != bus::channels::kGrowthState) continue;
+    const auto g = bus::decodeChecked<vine_lcm::growth_state_t>(m.bytes.data(), m.bytes.size(), counters);
+    const double t = (m.utime - options.start_utime) * 1e-6 - summary.calibration_s;
+    if (g && t > hidden.from_s + timeout_s + 0.2 && t < hidden.to_s) held_alphas.push_back(g->alpha);
+  }
+  ASSERT_FALSE(held_alphas.empty());
+  EXPECT_EQ(held_alphas.front(), held_alphas.back());
   EXPECT_TRUE(servoing_before);
   EXPECT_TRUE(servoing_after) << "the servo did not resume after re-acquisition";
   ASSERT_EQ(summary.targets.size(), 1u);

@@ -60,7 +60,13 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                 inputs_.growth.received = true;
                 inputs_.growth.utime_us = m.utime;
                 inputs_.growth.alpha = m.alpha;
+                if (!search_holds_growth_) last_growth_rate_per_s_ = m.rate_per_s;
               }),
+      growth_commands_(bus, bus::channels::kGrowthCommand,
+                       [this](const vine_lcm::growth_command_t& m) {
+                         const bool own = m.sequence == own_growth_sequence_ && m.utime == last_growth_utime_;
+                         if (!own && search_holds_growth_) operator_grew_during_hold_ = true;
+                       }),
       waypoints_(bus, bus::channels::kWaypoints,
                  [this](const vine_lcm::waypoint_list_t& list) {
                    ++waypoint_lists_received_;
@@ -121,7 +127,7 @@ void ServoNode::addWaypoint(const vine_lcm::designation_t& d) {
 std::int64_t ServoNode::inputsDropped() const {
   return (features_ ? features_->counters().dropped() : 0) + manual_.counters().dropped() + imu_.counters().dropped() +
          pressure_.counters().dropped() + growth_.counters().dropped() + waypoints_.counters().dropped() +
-         designation_.counters().dropped() + operator_.counters().dropped();
+         designation_.counters().dropped() + operator_.counters().dropped() + growth_commands_.counters().dropped();
 }
 
 void ServoNode::step(std::int64_t now_us) {
@@ -133,16 +139,33 @@ void ServoNode::step(std::int64_t now_us) {
   stopGrowthOnLoss(now_us);
 }
 
+// Growth while the target is lost: stop_growth_on_loss stops it on entering TargetLost and
+// the operator resumes it; a search (without that option) holds it while it lasts and then
+// restores the rate growth had before the hold (unless the operator commanded growth since).
 void ServoNode::stopGrowthOnLoss(std::int64_t now_us) {
+  const servo::ServoStatus& status = controller_.output().status;
   const bool lost = controller_.state() == servo::ServoState::kTargetLost;
-  if (lost && !target_was_lost_ && options_.servo.stop_growth_on_loss) {
-    vine_lcm::growth_command_t stop{};
-    stop.utime = now_us;
-    stop.sequence = ++growth_stop_sequence_;
-    stop.rate_per_s = 0.0;
-    bus::publish(bus_, bus::channels::kGrowthCommand, stop);
+  if (lost && !target_was_lost_ && options_.servo.stop_growth_on_loss) publishGrowth(now_us, 0.0);
+  if (status.searching && !search_holds_growth_ && !options_.servo.stop_growth_on_loss) {
+    search_holds_growth_ = true;
+    rate_before_hold_per_s_ = last_growth_rate_per_s_;
+    operator_grew_during_hold_ = false;
+    publishGrowth(now_us, 0.0);
+  } else if (!lost && search_holds_growth_) {
+    search_holds_growth_ = false;
+    if (!operator_grew_during_hold_ && rate_before_hold_per_s_ > 0.0) publishGrowth(now_us, rate_before_hold_per_s_);
   }
   target_was_lost_ = lost;
+}
+
+void ServoNode::publishGrowth(std::int64_t now_us, double rate_per_s) {
+  vine_lcm::growth_command_t command{};
+  command.utime = now_us;
+  command.sequence = ++growth_stop_sequence_;
+  command.rate_per_s = rate_per_s;
+  own_growth_sequence_ = command.sequence;
+  last_growth_utime_ = command.utime;
+  bus::publish(bus_, bus::channels::kGrowthCommand, command);
 }
 
 void ServoNode::publishOutputs(std::int64_t now_us) {
@@ -184,6 +207,8 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   m.operator_command = static_cast<std::int8_t>(s.inputs.command);
   m.command_sequence = s.command_sequence;
   m.target_id = s.target_id;
+  m.searching = s.searching;
+  for (int i = 0; i < 3; ++i) m.search_setpoint_kpa[i] = s.search_setpoint_kpa[i];
   bus::publish(bus_, bus::channels::kServoStatus, m);
   if (!calibration_published_ && controller_.calibration()) {
     calibration_published_ = true;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <optional>
 
 #include "vine/demand.hpp"
 #include "vine/io/camera_yaml.hpp"
@@ -55,7 +57,7 @@ struct LockstepSystem::Nodes {
         imu_source(bus),
         imu(imuOptions(scenario), bus, imu_source),
         tracker(trackerOptions(scenario, o), visp::toVispCamera(camera), bus),
-        servo(ServoNodeOptions{o.servo, o.main_tube_kpa}, scenario.robot, camera, bus),
+        servo(ServoNodeOptions{o.servo, o.main_tube_kpa, /*subscribe_features=*/false}, scenario.robot, camera, bus),
         accepted_commands(bus, bus::channels::kPressureState, [this](const vine_lcm::pressure_state_t& s) {
           for (double p : s.setpoint_spam_pressure_kpa) max_setpoint_kpa = std::max(max_setpoint_kpa, p);
         }) {}
@@ -70,6 +72,7 @@ struct LockstepSystem::Nodes {
   ServoNode servo;
   double max_setpoint_kpa = 0.0;
   bus::Subscription<vine_lcm::pressure_state_t> accepted_commands;
+  std::optional<bus::Subscription<vine_lcm::image_feature_t>> features;  // to the servo, delayed
 };
 
 LockstepSystem::LockstepSystem(const sim::Scenario& scenario, const LockstepOptions& options)
@@ -77,6 +80,12 @@ LockstepSystem::LockstepSystem(const sim::Scenario& scenario, const LockstepOpti
   if (options_.tick_us <= 0 || options_.servo_period_us <= 0 || options_.servo_period_us % options_.tick_us != 0) {
     throw InvalidInput("servo period: must be a positive multiple of the " + std::to_string(options_.tick_us) + " us tick");
   }
+  feature_delay_us_ = options_.feature_delay_us >= 0
+                          ? options_.feature_delay_us
+                          : static_cast<std::int64_t>(std::llround(options_.servo.gains.loop_delay_s * 1e6));
+  nodes_->features.emplace(nodes_->bus, bus::channels::kFeature, [this](const vine_lcm::image_feature_t& f) {
+    features_in_flight_.push_back({now_us_ + feature_delay_us_, f});
+  });
   nodes_->bus.subscribeAll([this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
     if (options_.record && (options_.record_images || channel != bus::channels::kCamera)) recorded_.push_back({now_us_, channel, std::vector<std::uint8_t>(data, data + size)});
     ++message_counts_[channel];
@@ -117,6 +126,7 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
     n.imu.step(now_us_);
     n.tracker.step(now_us_);
     n.bus.dispatch(0);
+    deliverDelayedFeatures();
     if ((now_us_ - options_.start_utime) % options_.servo_period_us == 0) {
       n.servo.step(now_us_);
       n.bus.dispatch(0);
@@ -128,6 +138,14 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
   summary.simulated_s = (end_us - options_.start_utime) * 1e-6;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
+}
+
+// The features whose delay has passed, in order, to the servo (as its subscription would).
+void LockstepSystem::deliverDelayedFeatures() {
+  while (!features_in_flight_.empty() && features_in_flight_.front().due_us <= now_us_) {
+    nodes_->servo.feedFeature(features_in_flight_.front().feature);
+    features_in_flight_.pop_front();
+  }
 }
 
 void LockstepSystem::trackTargets(RunSummary& summary) {
@@ -158,6 +176,7 @@ void LockstepSystem::finishSummary(RunSummary& summary) {
   summary.messages_per_channel = message_counts_;
   summary.drops_per_channel[bus::channels::kPressureCommand] = nodes_->valves.state().commands_dropped;
   summary.drops_per_channel[bus::channels::kCamera] = nodes_->tracker.cameraCounters().dropped();
+  summary.drops_per_channel[bus::channels::kFeature] = nodes_->features->counters().dropped();
   summary.drops_per_channel[bus::channels::kSensorPressures] = nodes_->valve_backend.droppedReadings();
   summary.drops_per_channel["servo inputs"] = nodes_->servo.inputsDropped();
 }

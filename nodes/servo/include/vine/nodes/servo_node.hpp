@@ -11,7 +11,10 @@
 // VINE_OPERATOR.
 // A designation of another target than the current one also switches to the next waypoint at
 // once (the operator's "go there now"). With servo.stop_growth_on_loss, entering TargetLost
-// also publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth).
+// also publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth). Otherwise a
+// search after a loss (status.searching) holds growth with a stop while it lasts and, on
+// re-acquisition, restores the rate VINE_GROWTH_STATE showed before (not if an operator's
+// growth command arrived meanwhile: that one stands).
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
@@ -48,6 +51,7 @@ class ServoNode {
  private:
   void publishOutputs(std::int64_t now_us);
   void stopGrowthOnLoss(std::int64_t now_us);
+  void publishGrowth(std::int64_t now_us, double rate_per_s);
   void addWaypoint(const vine_lcm::designation_t& d);
 
   ServoNodeOptions options_;
@@ -64,10 +68,17 @@ class ServoNode {
   bool feature_pending_ = false;
   bool target_was_lost_ = false;
   std::int64_t growth_stop_sequence_ = 0;
+  std::int64_t own_growth_sequence_ = -1;  // the last growth command this node sent ...
+  std::int64_t last_growth_utime_ = -1;     // ... and its utime
+  double last_growth_rate_per_s_ = 0.0;     // from VINE_GROWTH_STATE
+  bool search_holds_growth_ = false;
+  double rate_before_hold_per_s_ = 0.0;
+  bool operator_grew_during_hold_ = false;
   std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;
   bus::Subscription<vine_lcm::growth_state_t> growth_;
+  bus::Subscription<vine_lcm::growth_command_t> growth_commands_;  // the operator's, during a hold
   bus::Subscription<vine_lcm::waypoint_list_t> waypoints_;
   bus::Subscription<vine_lcm::designation_t> designation_;
   bus::Subscription<vine_lcm::manual_command_t> manual_;

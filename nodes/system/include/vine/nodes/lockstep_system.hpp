@@ -4,13 +4,14 @@
 // IMU with its sim source, tracker, servo), stepped in a fixed order every 1 ms tick,
 // deterministic and faster than real time. Every message is recorded (channel, time, bytes)
 // for the LCM log and the summary.
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "vine/bus/message_bus.hpp"
+#include "vine/bus/typed_channel.hpp"
 #include "vine/nodes/feature_tracker.hpp"
 #include "vine/sim/scenario.hpp"
 #include "vine/sim/scenario_operator.hpp"
@@ -61,6 +62,10 @@ struct LockstepOptions {
   double max_calibration_s = 90.0;
   /// The tracker for coloured-marker targets (lights get the dot tracker).
   TrackerKind marker_tracker = TrackerKind::kTemplate;
+  /// Every feature reaches the servo this long after the tracker published it, as over the
+  /// processes' loop (frame to command); negative: servo.gains.loop_delay_s (the measured
+  /// delay the gains are chosen for), 0: none.
+  std::int64_t feature_delay_us = -1;
 };
 
 class LockstepSystem {
@@ -78,6 +83,11 @@ class LockstepSystem {
 
  private:
   struct Nodes;
+  struct DelayedFeature {
+    std::int64_t due_us;
+    vine_lcm::image_feature_t feature;
+  };
+  void deliverDelayedFeatures();
   void trackTargets(RunSummary& summary);
   void finishSummary(RunSummary& summary);
   sim::Scenario scenario_;
@@ -85,6 +95,8 @@ class LockstepSystem {
   std::unique_ptr<Nodes> nodes_;
   std::vector<RecordedMessage> recorded_;
   std::map<std::string, std::int64_t> message_counts_;
+  std::int64_t feature_delay_us_ = 0;
+  std::deque<DelayedFeature> features_in_flight_;
   std::int64_t now_us_ = 0;
 };
 
