@@ -77,12 +77,13 @@ double obstacleClearance(const sim::Scenario& scenario, const std::vector<Eigen:
   return clearance;
 }
 
-ScenarioRun runScenario(const std::string& name) {
+ScenarioRun runScenario(const std::string& name, std::int64_t feature_delay_us = -1) {
   ScenarioRun run;
   run.scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/" + name + ".yaml");
   LockstepOptions options;
   options.servo = io::loadServoYaml(VINE_SOURCE_DIR "/config/servo.yaml", run.scenario.robot);
   options.record = false;
+  options.feature_delay_us = feature_delay_us;  // -1: servo.yaml's gains.loop_delay_s
   LockstepSystem system(run.scenario, options);
   std::optional<std::int64_t> scenario_start_us;
   bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
@@ -170,6 +171,16 @@ TEST(LockstepScenario, Fig18ReachesTheTunnelMouthThenPointsAtTheLight) {
 
 TEST(LockstepScenario, Fig19GrowsToTheLight) {
   const ScenarioRun run = runScenario("fig19_grow_to_light");
+  expectReachedInOrder(run.summary, 1);
+  EXPECT_LT(run.summary.targets[0].closest_approach_m, 0.05);
+}
+
+// Issue 12: on a loaded machine the processes answer frames a median 21 ms and a p99 of
+// 160-280 ms after exposure (docs/system.md, Latency). With 50 ms of delay the former gains
+// (Kp* 8, Kd* 2: Kd = 1, gain margin 1.76 there) missed the light by 10.6 cm; the new ones
+// (gain margin 7.2, docs/servo.md) reach it.
+TEST(LockstepScenario, Fig19GrowsToTheLightWithA50msLoopDelay) {
+  const ScenarioRun run = runScenario("fig19_grow_to_light", 50'000);
   expectReachedInOrder(run.summary, 1);
   EXPECT_LT(run.summary.targets[0].closest_approach_m, 0.05);
 }
