@@ -135,7 +135,7 @@ void loseMidSwing(ServoRig& rig) {
   rig.frames(12);
   rig.target_lost = true;
   rig.frames(60);
-  ASSERT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_TARGET_LOST);
+  ASSERT_EQ(rig.node.controller().state(), servo::ServoState::kTargetLost);
 }
 
 TEST(ServoNode, ASearchAfterALossHoldsGrowthAndRestoresItWhenTheTargetIsBack) {
@@ -143,12 +143,10 @@ TEST(ServoNode, ASearchAfterALossHoldsGrowthAndRestoresItWhenTheTargetIsBack) {
   plant.alpha = 0.6;
   ServoRig rig(ServoRig::defaultOptions(), plant);
   loseMidSwing(rig);
-  EXPECT_TRUE(rig.statuses.back().searching);
-  double to_steady = 0.0;
-  for (int i = 0; i < 3; ++i) {
-    to_steady += std::pow(rig.statuses.back().search_setpoint_kpa[i] - rig.statuses.back().commanded_spam_pressure_kpa[i], 2);
-  }
-  EXPECT_LT(std::sqrt(to_steady), 0.05);  // back at the steady set-point after 2 s
+  EXPECT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_SEARCHING);
+  const servo::ServoStatus& searching = rig.node.output().status;
+  EXPECT_TRUE(searching.searching);
+  EXPECT_LT((searching.search_setpoint_kpa - searching.setpoint_kpa).norm(), 0.05);  // back after 2 s
   ASSERT_EQ(rig.growth_commands.size(), 2u);  // one stop when the search began
   EXPECT_EQ(rig.growth_commands.back().rate_per_s, 0.0);
   const double alpha_held = rig.plant.alpha();
@@ -157,7 +155,8 @@ TEST(ServoNode, ASearchAfterALossHoldsGrowthAndRestoresItWhenTheTargetIsBack) {
 
   rig.target_lost = false;  // the return brought it back into view; the tracker has it
   rig.frames(5);
-  EXPECT_FALSE(rig.statuses.back().searching);
+  EXPECT_FALSE(rig.node.output().status.searching);
+  EXPECT_NE(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_SEARCHING);
   EXPECT_NE(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_TARGET_LOST);
   ASSERT_EQ(rig.growth_commands.size(), 3u);  // the hold lifted: the rate from before it
   EXPECT_EQ(rig.growth_commands.back().rate_per_s, 0.02);

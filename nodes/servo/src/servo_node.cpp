@@ -183,7 +183,8 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   const servo::ServoStatus& s = out.status;
   vine_lcm::servo_status_t m{};
   m.utime = now_us;
-  m.state = static_cast<std::int8_t>(s.state);
+  // A search is TargetLost in the controller, STATE_SEARCHING on the bus.
+  m.state = s.searching ? vine_lcm::servo_status_t::STATE_SEARCHING : static_cast<std::int8_t>(s.state);
   m.angular_error_deg = s.angular_error_deg;
   m.pixel_error_px = s.pixel_error_px;
   m.feature_velocity_xy[0] = s.s_dot_per_s[0];
@@ -207,8 +208,6 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   m.operator_command = static_cast<std::int8_t>(s.inputs.command);
   m.command_sequence = s.command_sequence;
   m.target_id = s.target_id;
-  m.searching = s.searching;
-  for (int i = 0; i < 3; ++i) m.search_setpoint_kpa[i] = s.search_setpoint_kpa[i];
   bus::publish(bus_, bus::channels::kServoStatus, m);
   if (!calibration_published_ && controller_.calibration()) {
     calibration_published_ = true;
