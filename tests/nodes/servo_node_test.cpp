@@ -208,5 +208,65 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
   expectWithinLimits(rig);
 }
 
+// Aligned (steady) on a target 8 degrees off the axis while the operator grows the robot,
+// then the target jumps and the servo swings after it; mid-swing the tracker loses it.
+void loseMidSwing(ServoRig& rig) {
+  rig.designate(0, servo::testing::directionOffAxis(8.0 * kDeg, 0.5));
+  ASSERT_TRUE(rig.calibrate());
+  rig.growthCommand(0.02);
+  rig.frames(90);
+  ASSERT_EQ(countOf(rig, Growth::KIND_HOLD), countOf(rig, Growth::KIND_RELEASE));  // the calibration's, released
+  ASSERT_EQ(rig.plant.growthRate(), 0.02);
+  rig.targets[0] = servo::testing::directionOffAxis(25.0 * kDeg, 0.5 + M_PI);
+  rig.frames(12);
+  rig.target_lost = true;
+  rig.frames(60);
+  ASSERT_EQ(rig.node.controller().state(), servo::ServoState::kTargetLost);
+}
+
+TEST(ServoNode, ASearchAfterALossHoldsGrowthAndReleasesItWhenTheTargetIsBack) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.6;
+  ServoRig rig(ServoRig::defaultOptions(), plant);
+  loseMidSwing(rig);
+  EXPECT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_SEARCHING);
+  const servo::ServoStatus& searching = rig.node.output().status;
+  EXPECT_TRUE(searching.searching);
+  EXPECT_LT((searching.search_setpoint_kpa - searching.setpoint_kpa).norm(), 0.05);  // back after 2 s
+  EXPECT_EQ(rig.growth_commands.back().kind, Growth::KIND_HOLD);  // one hold when the search began
+  const int holds = countOf(rig, Growth::KIND_HOLD), releases = countOf(rig, Growth::KIND_RELEASE);
+  EXPECT_EQ(holds, releases + 1);
+  const double alpha_held = rig.plant.alpha();
+  rig.frames(30);
+  EXPECT_EQ(rig.plant.alpha(), alpha_held);
+
+  rig.target_lost = false;  // the return brought it back into view; the tracker has it
+  rig.frames(5);
+  EXPECT_FALSE(rig.node.output().status.searching);
+  EXPECT_NE(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_SEARCHING);
+  EXPECT_NE(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_TARGET_LOST);
+  EXPECT_EQ(countOf(rig, Growth::KIND_HOLD), holds);  // one hold per search, not one per frame
+  EXPECT_EQ(countOf(rig, Growth::KIND_RELEASE), releases + 1);  // the hold lifted ...
+  EXPECT_EQ(rig.growth_commands.back().kind, Growth::KIND_RELEASE);
+  EXPECT_EQ(rig.plant.growthRate(), 0.02);  // ... and the operator's latched rate applies again
+  rig.frames(30);
+  EXPECT_GT(rig.plant.alpha(), alpha_held);
+  expectWithinLimits(rig);
+}
+
+TEST(ServoNode, AnOperatorsGrowthCommandDuringASearchStands) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.6;
+  ServoRig rig(ServoRig::defaultOptions(), plant);
+  loseMidSwing(rig);
+  ASSERT_EQ(rig.growth_commands.back().kind, Growth::KIND_HOLD);
+  rig.growthCommand(0.0);  // the operator stops growth while the servo searches
+  rig.frames(2);
+  rig.target_lost = false;
+  rig.frames(10);
+  EXPECT_EQ(rig.growth_commands.back().kind, Growth::KIND_RELEASE);  // the servo's release ...
+  EXPECT_EQ(rig.plant.growthRate(), 0.0);  // ... does not undo the operator's stop: it stands
+}
+
 }  // namespace
 }  // namespace vine::testing

@@ -187,10 +187,22 @@ void ServoNode::holdGrowthWhileCalibrating(std::int64_t now_us) {
   }
 }
 
+// Growth while the target is lost: stop_growth_on_loss stops it on entering TargetLost and
+// the operator resumes it; otherwise a search holds it (KIND_HOLD) while it lasts and
+// releases it (KIND_RELEASE) once the target is back (the latched rate applies again; an
+// operator's rate during the search lifted the hold already and stands).
 void ServoNode::stopGrowthOnLoss(std::int64_t now_us) {
+  const servo::ServoStatus& status = controller_.output().status;
   const bool lost = controller_.state() == servo::ServoState::kTargetLost;
   if (lost && !target_was_lost_ && options_.servo.stop_growth_on_loss) {
     publishGrowth(now_us, vine_lcm::growth_command_t::KIND_RATE, 0.0);
+  }
+  if (status.searching && !search_holds_growth_ && !options_.servo.stop_growth_on_loss) {
+    search_holds_growth_ = true;
+    publishGrowth(now_us, vine_lcm::growth_command_t::KIND_HOLD, 0.0);
+  } else if (!lost && search_holds_growth_) {
+    search_holds_growth_ = false;
+    publishGrowth(now_us, vine_lcm::growth_command_t::KIND_RELEASE, 0.0);
   }
   target_was_lost_ = lost;
 }
@@ -210,7 +222,8 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   const servo::ServoStatus& s = out.status;
   vine_lcm::servo_status_t m{};
   m.utime = now_us;
-  m.state = static_cast<std::int8_t>(s.state);
+  // A search is TargetLost in the controller, STATE_SEARCHING on the bus.
+  m.state = s.searching ? vine_lcm::servo_status_t::STATE_SEARCHING : static_cast<std::int8_t>(s.state);
   m.angular_error_deg = s.angular_error_deg;
   m.pixel_error_px = s.pixel_error_px;
   m.feature_velocity_xy[0] = s.s_dot_per_s[0];

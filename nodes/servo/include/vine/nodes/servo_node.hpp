@@ -14,7 +14,10 @@
 // VINE_OPERATOR.
 // A designation of another target than the current one also switches to the next waypoint at
 // once (the operator's "go there now"). With servo.stop_growth_on_loss, entering TargetLost
-// also publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth).
+// also publishes a growth stop on VINE_GROWTH_CMD (the operator resumes growth). Otherwise a
+// search after a loss (status.searching) holds growth (KIND_HOLD) while it lasts and
+// releases it (KIND_RELEASE) once the target is back: the latched rate (the operator's or
+// the scenario's) applies again, and an operator's growth command during the search stands.
 // Recovery (a restarted servo): with calibration_path set, every new start-up calibration is
 // written there (atomically), and at construction a file already there is loaded, checked
 // (io::loadCalibratedJacobian: names file, line and key; vine::InvalidInput) and used, so the
@@ -86,6 +89,7 @@ class ServoNode {
   std::int64_t growth_stop_sequence_ = 0;
   bool resumed_calibration_ = false;
   std::optional<std::int64_t> persisted_utime_;  // of the calibration on disk
+  bool search_holds_growth_ = false;
   std::optional<bus::Subscription<vine_lcm::image_feature_t>> features_;
   bus::Subscription<vine_lcm::imu_t> imu_;
   bus::Subscription<vine_lcm::pressure_state_t> pressure_;

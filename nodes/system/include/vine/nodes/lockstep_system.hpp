@@ -4,6 +4,7 @@
 // IMU with its sim source, tracker, servo), stepped in a fixed order every 1 ms tick,
 // deterministic and faster than real time. Every message is recorded (channel, time, bytes)
 // for the LCM log and the summary.
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -12,6 +13,7 @@
 
 #include "vine/bus/lossy_bus.hpp"
 #include "vine/bus/message_bus.hpp"
+#include "vine/bus/typed_channel.hpp"
 #include "vine/nodes/feature_tracker.hpp"
 #include "vine/sim/scenario.hpp"
 #include "vine/sim/scenario_operator.hpp"
@@ -66,6 +68,10 @@ struct LockstepOptions {
   TrackerKind marker_tracker = TrackerKind::kTemplate;
   /// A lossy bus between every node (bus/lossy_bus.hpp); the log records what was delivered.
   bus::LossOptions loss;
+  /// Every feature reaches the servo this long after the tracker published it, as over the
+  /// processes' loop (frame to command); negative: servo.gains.loop_delay_s (the measured
+  /// delay the gains are chosen for), 0: none.
+  std::int64_t feature_delay_us = -1;
 };
 
 class LockstepSystem {
@@ -83,6 +89,11 @@ class LockstepSystem {
 
  private:
   struct Nodes;
+  struct DelayedFeature {
+    std::int64_t due_us;
+    vine_lcm::image_feature_t feature;
+  };
+  void deliverDelayedFeatures();
   void trackTargets(RunSummary& summary);
   void finishSummary(RunSummary& summary);
   sim::Scenario scenario_;
@@ -90,6 +101,8 @@ class LockstepSystem {
   std::unique_ptr<Nodes> nodes_;
   std::vector<RecordedMessage> recorded_;
   std::map<std::string, std::int64_t> message_counts_;
+  std::int64_t feature_delay_us_ = 0;
+  std::deque<DelayedFeature> features_in_flight_;
   std::int64_t now_us_ = 0;
 };
 
