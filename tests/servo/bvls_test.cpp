@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cfloat>
 #include <cmath>
 #include <limits>
 
@@ -18,7 +19,7 @@ using vine::testing::Sampler;
 
 // The reference: for every assignment of each variable to {lower, upper, free}, the free
 // variables take the least-squares solution nearest to `preferred` (complete orthogonal
-// decomposition, independent of the solver's Gram formula); among the feasible candidates
+// decomposition in long double, independent of the solver's iteration); among the feasible candidates
 // the least cost, then the least distance to `preferred`. Exact for the lexicographic
 // problem: its solution lies in the relative interior of one face, where it is that face's
 // candidate.
@@ -27,37 +28,50 @@ struct Reference {
   double cost;
 };
 
+// In long double (64-bit mantissa, 2^11 times finer than double), so that the reference
+// stays right where the solver works at the limit of double precision (ill-conditioned free
+// sets, nearly parallel columns, large bounds).
+using Real = long double;
+using Vector3r = Eigen::Matrix<Real, 3, 1>;
+using Vector2r = Eigen::Matrix<Real, 2, 1>;
+
 Reference bruteForce(const BoxLeastSquaresProblem& p) {
-  Reference best{Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity()};
-  double best_distance = std::numeric_limits<double>::infinity();
-  const double cost_tol = 1e-10 * (p.b.squaredNorm() + 1e-300) + 1e-13 * p.A.squaredNorm();
+  const Eigen::Matrix<Real, 2, 3> A = p.A.cast<Real>();
+  const Vector2r b = p.b.cast<Real>();
+  const Vector3r lower = p.lower.cast<Real>(), upper = p.upper.cast<Real>();
+  Vector3r best_x = Vector3r::Zero();
+  Real best_cost = std::numeric_limits<Real>::infinity(), best_distance = best_cost;
+  const Real cost_tol = 1e-10L * (b.squaredNorm() + 1e-300L) + 1e-13L * A.squaredNorm();
+  const Real slack = 1e-9L * (1 + lower.cwiseAbs().maxCoeff() + upper.cwiseAbs().maxCoeff());
   for (int code = 0; code < 27; ++code) {
-    Eigen::Vector3d x = p.preferred;
+    Vector3r x = p.preferred.cast<Real>();
     int free_index[3], n_free = 0;
     for (int i = 0, c = code; i < 3; ++i, c /= 3) {
-      if (c % 3 == 0) x[i] = p.lower[i];
-      if (c % 3 == 1) x[i] = p.upper[i];
+      if (c % 3 == 0) x[i] = lower[i];
+      if (c % 3 == 1) x[i] = upper[i];
       if (c % 3 == 2) free_index[n_free++] = i;
     }
     if (n_free > 0) {
-      Eigen::MatrixXd A_free(2, n_free);
-      for (int k = 0; k < n_free; ++k) A_free.col(k) = p.A.col(free_index[k]);
-      const Eigen::Vector2d residual = p.b - p.A * x;  // with free variables at `preferred`
-      const Eigen::VectorXd step = A_free.completeOrthogonalDecomposition().solve(residual);
+      Eigen::Matrix<Real, Eigen::Dynamic, Eigen::Dynamic> A_free(2, n_free);
+      for (int k = 0; k < n_free; ++k) A_free.col(k) = A.col(free_index[k]);
+      const Vector2r residual = b - A * x;  // with free variables at `preferred`
+      Eigen::CompleteOrthogonalDecomposition<decltype(A_free)> cod;
+      cod.setThreshold(1e-12L);  // the solver's free-set rank cut
+      cod.compute(A_free);
+      const Eigen::Matrix<Real, Eigen::Dynamic, 1> step = cod.solve(residual);
       for (int k = 0; k < n_free; ++k) x[free_index[k]] += step[k];
     }
-    const double slack =
-        1e-9 * (1.0 + p.lower.cwiseAbs().maxCoeff() + p.upper.cwiseAbs().maxCoeff());
-    if (((x - p.lower).array() < -slack).any() || ((x - p.upper).array() > slack).any()) continue;
-    x = x.cwiseMax(p.lower).cwiseMin(p.upper);
-    const double cost = (p.A * x - p.b).squaredNorm();
-    const double distance = (x - p.preferred).squaredNorm();
-    if (cost < best.cost - cost_tol || (cost <= best.cost + cost_tol && distance < best_distance)) {
-      best = {x, cost};
+    if (((x - lower).array() < -slack).any() || ((x - upper).array() > slack).any()) continue;
+    x = x.cwiseMax(lower).cwiseMin(upper);
+    const Real cost = (A * x - b).squaredNorm();
+    const Real distance = (x - p.preferred.cast<Real>()).squaredNorm();
+    if (cost < best_cost - cost_tol || (cost <= best_cost + cost_tol && distance < best_distance)) {
+      best_x = x;
+      best_cost = cost;
       best_distance = distance;
     }
   }
-  return best;
+  return {best_x.cast<double>(), static_cast<double>(best_cost)};
 }
 
 BoxLeastSquaresProblem randomProblem(Sampler& s, int kind) {
@@ -86,10 +100,13 @@ BoxLeastSquaresProblem randomProblem(Sampler& s, int kind) {
     if (x[i] < p.lower[i] - 1e-12 || x[i] > p.upper[i] + 1e-12) {
       return ::testing::AssertionFailure() << "x[" << i << "] outside the box";
     }
-    const bool at_lower = x[i] <= p.lower[i] + 1e-10, at_upper = x[i] >= p.upper[i] - 1e-10;
+    const double on_bound = 1e-10 * (1.0 + std::fabs(p.lower[i]) + std::fabs(p.upper[i]));
+    const bool at_lower = x[i] <= p.lower[i] + on_bound, at_upper = x[i] >= p.upper[i] - on_bound;
     if (at_lower && at_upper) continue;
     if (at_lower ? w[i] > tol : at_upper ? w[i] < -tol : std::fabs(w[i]) > tol) {
-      return ::testing::AssertionFailure() << "KKT fails at " << i << ": w = " << w.transpose();
+      return ::testing::AssertionFailure() << "KKT fails at " << i << ": w = " << w.transpose()
+                                           << " x = " << x.transpose() << " lower "
+                                           << p.lower.transpose() << " upper " << p.upper.transpose();
     }
   }
   return ::testing::AssertionSuccess();
@@ -175,6 +192,73 @@ TEST(BoxLeastSquares, ZeroMatrixClampsThePreferredPoint) {
   const BoxLeastSquaresResult result = solveBoxLeastSquares(p);
   EXPECT_EQ(result.rank, 0);
   EXPECT_MATRIX_NEAR(result.x, Eigen::Vector3d(-1, 0.5, 1), 0.0);
+}
+
+// Issue 12's example: two nearly parallel columns (det of the first two 7e-5), bounds +-1e4
+// on them and [0, 1] on the third, preferred 0. The first two columns alone fit b exactly
+// (x = (9285.000, -9285.714, 0)); the Gram-matrix solve returned a residual of 5.6e-8.
+TEST(BoxLeastSquares, NearlyParallelColumnsFitExactly) {
+  BoxLeastSquaresProblem p;
+  p.A << 0.7, 0.7, 0.2, 0.6, 0.5999, -0.6;
+  p.b = Eigen::Vector2d(-0.5, 0.5);
+  p.lower = Eigen::Vector3d(-1e4, -1e4, 0.0);
+  p.upper = Eigen::Vector3d(1e4, 1e4, 1.0);
+  const BoxLeastSquaresResult result = solveBoxLeastSquares(p);
+  ASSERT_TRUE(result.converged);
+  const Reference reference = bruteForce(p);
+  EXPECT_LT(reference.cost, 1e-24);
+  // Rounding of A x at |x| ~ 1e4: a few eps * 1e4 ~ 1e-12 in each residual component.
+  EXPECT_LT(std::sqrt(result.residual_squared), 1e-11) << result.x.transpose();
+  EXPECT_MATRIX_NEAR(result.x, reference.x, 1e-6);
+  EXPECT_TRUE(satisfiesKkt(p, result.x));
+}
+
+// |cost - optimum| within what rounding of the residual at this x allows: a residual
+// accurate to dr = 1e3 eps (|b| + |A| |x|) changes the cost by 2 |r| dr + dr^2.
+double costTolerance(const BoxLeastSquaresProblem& p, const Eigen::Vector3d& x, double optimum) {
+  const double dr = 1e3 * DBL_EPSILON * (p.b.cwiseAbs() + p.A.cwiseAbs() * x.cwiseAbs()).norm();
+  return 2.0 * std::sqrt(optimum) * dr + dr * dr + 1e-12 * (1.0 + optimum);
+}
+
+// Ill-conditioned problems: the second column is the first plus a perturbation of relative
+// size 1e-2 .. 1e-6 (singular-value ratios of A kept above 1e-6, off the rank cut of 1e-7), bounds
+// up to 1e7 (the issue's second case: bounds ~6e6, sigma_2 / sigma_1 ~ 2e-6, where a
+// stationarity test proportional to the bounds stopped at a residual of 1.36 against an
+// optimum of 0.23). The cost must equal the long-double reference's to rounding, and KKT
+// hold.
+TEST(BoxLeastSquares, IllConditionedAndLargeBoundsReachTheOptimum) {
+  Sampler sampler(54);
+  int worse = 0, tried = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    BoxLeastSquaresProblem p;
+    for (int r = 0; r < 2; ++r) {
+      for (int c = 0; c < 3; ++c) p.A(r, c) = sampler.uniform(-1, 1);
+    }
+    const double delta = std::pow(10.0, sampler.uniform(-6, -2));
+    p.A.col(1) = p.A.col(0) + delta * Eigen::Vector2d(sampler.uniform(-1, 1), sampler.uniform(-1, 1));
+    if (trial % 3 == 0) p.A.col(2) = -sampler.uniform(0.5, 2) * p.A.col(0);  // three nearly parallel
+    const Eigen::Vector2d sigma = Eigen::JacobiSVD<Matrix23>(p.A).singularValues();
+    if (sigma[1] < 1e-6 * sigma[0]) continue;  // keep off the rank cut of 1e-7 (ambiguous rank)
+    ++tried;
+    const double scale = std::pow(10.0, sampler.uniform(0, 7));
+    for (int i = 0; i < 3; ++i) {
+      p.lower[i] = sampler.uniform(0, 1) < 0.3 ? 0.0 : -scale * sampler.uniform(0, 1);
+      p.upper[i] = sampler.uniform(0, 1) < 0.3 ? 0.0 : scale * sampler.uniform(0, 1);
+    }
+    p.b = Eigen::Vector2d(sampler.uniform(-3, 3), sampler.uniform(-3, 3));
+    p.preferred = Eigen::Vector3d::Zero();
+    const BoxLeastSquaresResult result = solveBoxLeastSquares(p);
+    const Reference reference = bruteForce(p);
+    ASSERT_TRUE(result.converged) << trial;
+    const double tol = costTolerance(p, result.x, reference.cost);
+    if (result.residual_squared > reference.cost + tol) ++worse;
+    EXPECT_NEAR(result.residual_squared, reference.cost, tol)
+        << "trial " << trial << " x = " << result.x.transpose()
+        << " reference " << reference.x.transpose();
+    EXPECT_TRUE(satisfiesKkt(p, result.x)) << trial;
+  }
+  EXPECT_EQ(worse, 0);
+  EXPECT_GT(tried, 2000);
 }
 
 TEST(StepBounds, NextSetPointStaysInRangeAndRateLimitIntersects) {

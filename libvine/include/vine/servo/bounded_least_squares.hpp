@@ -16,9 +16,18 @@
 // |p_k + dt q_dot|, i.e. the least co-contraction (least pressure, least air). How:
 //
 //  1. Stark-Parker BVLS finds one minimiser x1 (active set on the bounds; on the free set
-//     the subproblem is solved by the minimum-distance correction
-//     z = x + A_F^T (A_F A_F^T)^+ (b - A x), A_F = A with bound columns zeroed, which is
-//     exact for any free-set size and rank).
+//     the subproblem is solved by the minimum-distance correction z = x + A_F^+ (b - A x),
+//     A_F = A with bound columns zeroed, for any free-set size and rank). In floating point:
+//     A_F^+ comes from a complete orthogonal decomposition (pivoted Householder QR; its
+//     error grows with cond(A_F), where the Gram form A_F^T (A_F A_F^T)^-1 grows with
+//     cond(A_F)^2), refined on its own residual until the free variables are stationary;
+//     the multipliers w_i = a_i^T (b - A x) of the bound variables are called zero only
+//     within their rounding error at the box's largest |x|. So: the cost is minimal to
+//     working precision on the free set the iteration ends with, and no multiplier has the
+//     wrong sign by more than its rounding error. The result's accuracy is that of a
+//     backward-stable least-squares solve: a relative error in x of about cond(A_F) * eps,
+//     a residual within a few eps (|b| + |A| |x|) of the optimum. Singular values below
+//     1e-7 sigma_1 count as zero (rank), as in numericalRank().
 //  2. Least pressure: project `preferred` onto the minimiser set. Rank 2: a clamp of
 //     t = n.(preferred - x1) to the box's interval on the line. Rank 1: the set is
 //     {a.x = a.x1} in the box, projected by x(l) = clamp(preferred + l a) with l found
@@ -66,12 +75,13 @@ BoxLeastSquaresResult solveBoxLeastSquares(const BoxLeastSquaresProblem& problem
 /// singular-value ratio above ~1e-7), 1 if A != 0, else 0.
 int numericalRank(const Matrix23& A);
 
-/// argmin_x |A x - b| nearest to x0: x0 + A^T (A A^T)^+ (b - A x0). With x0 = 0 it is the
-/// pseudo-inverse solution A^+ b of Eq. 42.
+/// argmin_x |A x - b| nearest to x0: x0 + A^+ (b - A x0) (complete orthogonal
+/// decomposition). With x0 = 0 it is the pseudo-inverse solution A^+ b of Eq. 42.
 Eigen::Vector3d nearestLeastSquaresSolution(const Matrix23& A, const Eigen::Vector2d& b,
                                             const Eigen::Vector3d& x0);
 
-/// The unit null vector a1 x a2 / |a1 x a2| of a rank-2 2x3 matrix (rows a1, a2).
+/// The unit null vector of a rank-2 2x3 matrix (rows a1, a2), along a1 x a2; from a
+/// Householder QR of A^T, so that |A n| is at rounding level also for nearly parallel rows.
 Eigen::Vector3d nullDirection(const Matrix23& A);
 
 /// Bounds on the step's pressure rate (see above). rate_limit_kpa_per_s may be +infinity.
