@@ -18,3 +18,10 @@ if(TARGET vine_system)
   target_link_libraries(vine_bench PRIVATE vine::system vine::io)
   target_compile_definitions(vine_bench PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# Issue 12's closed-loop comparisons (online Jacobian, spin estimators): a sweep, not a timed
+# benchmark; see the header of adapt_sweep.cpp.
+if(TARGET vine_experiments AND TARGET vine::io)
+  add_executable(vine_adapt_sweep adapt_sweep.cpp)
+  target_link_libraries(vine_adapt_sweep PRIVATE vine::experiments vine::io vine_warnings)
+  target_compile_definitions(vine_adapt_sweep PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -32,10 +32,26 @@ calibration:                    # start-up J_hat (Eqs. 45-47), from the straight
   min_column_ratio: 0.25        # each |J_i| >= this x the largest (a dead sPAM otherwise)
   min_singular_value_ratio: 0.2 # sigma_2 / sigma_1 of J_hat (near-degenerate below)
   require_positive_span: true   # columns must positively span the image plane
+online_jacobian:                # refine J_hat while servoing (RLS with forgetting; docs/servo.md)
+  enabled: false                # false: J_hat stays as calibrated
+  forgetting: 0.9               # lambda per update
+  min_excitation_kpa: 0.15      # |dp| since the last update that triggers the next one
+  max_anchor_age_s: 1.5         # an older baseline restarts without an update
+  max_step_fraction: 0.1        # |change of J_hat| per update <= this x |J_hat|
+  min_singular_value_ratio: 0.1 # an update that leaves sigma_2 / sigma_1 below this is refused
+  initial_covariance_per_kpa2: 20.0  # P at a (re)calibration [1/kPa^2]
+  max_covariance_per_kpa2: 100.0     # cap on P's diagonal (no wind-up)
+  alpha_scale: 0.05             # the growth regressor's unit of alpha
 spin:
-  estimator: model_aided        # none | eq50 (paper baseline) | model_aided (DESIGN.md sec. 3)
+  estimator: bend_checked       # none | eq50 (paper baseline) | model_aided (DESIGN.md sec. 3)
+                                # | bend_checked: the model's bend scaled by k so that the
+                                #   optical axis's elevation from gravity (beta-free) matches
+                                #   the IMU's; k = 0 is Eq. 50, k = 1 model-aided
   unobservable_cone_deg: 10.0   # gravity this close to the optical axis: hold beta, flag it
   imu_timeout_s: 0.5            # older IMU data: hold beta, flag it
+  bend_scale_forgetting: 0.995  # bend_checked: per IMU sample (100 Hz: ~2 s memory)
+  max_bend_scale: 1.5           # bend_checked: k in [0, this]
+  bend_scale_prior_weight: 0.002 # bend_checked: pull toward k = 1 where the elevation says nothing
 waypoints:
   aligned_threshold_deg: 1.0    # aligned: angular error below this ...
   aligned_dwell_s: 1.0          # ... for this long

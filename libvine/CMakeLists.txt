@@ -14,6 +14,7 @@ add_library(vine
   src/servo/fisheye_camera.cpp
   src/servo/gains.cpp
   src/servo/image_jacobian.cpp
+  src/servo/online_jacobian.cpp
   src/servo/jacobian_calibration.cpp
   src/servo/servo_controller.cpp
   src/servo/servo_law.cpp

@@ -8,6 +8,7 @@ namespace vine::cli {
 namespace {
 
 const cv::Scalar kColours[3] = {{200, 80, 30}, {40, 160, 40}, {30, 60, 200}};
+const cv::Scalar kPurple{150, 40, 150};
 
 plot::Range rangeOf(const std::vector<const Series*>& all, bool use_t) {
   plot::Range r;
@@ -80,7 +81,7 @@ void RunPlots::add(std::int64_t utime, const std::string& channel, const std::ui
 void RunPlots::addStatus(double t, const vine_lcm::servo_status_t& s) {
   angular_.add(t, s.angular_error_deg);
   pixel_.add(t, s.pixel_error_px);
-  if (s.beta_estimator >= 1 && s.beta_estimator <= 2) beta_[s.beta_estimator].add(t, s.beta_rad);
+  if (s.beta_estimator >= 1 && s.beta_estimator <= 3) beta_[s.beta_estimator].add(t, s.beta_rad);
 }
 
 void RunPlots::addTruth(double t, const vine_lcm::sim_truth_t& s) {
@@ -143,9 +144,10 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
              "pressure [kPa]", lines);
     written.push_back(dir + "/pressures.png");
   }
-  if (anyData(beta_, 3) || !beta_truth_.t.empty()) {
-    linePlot(dir + "/beta.png", "beta: Eq. 50 (blue), model-aided (green), true (red)", "beta [rad]",
-             {{&beta_[1], kColours[0]}, {&beta_[2], kColours[1]}, {&beta_truth_, kColours[2]}});
+  if (anyData(beta_, 4) || !beta_truth_.t.empty()) {
+    linePlot(dir + "/beta.png", "beta: Eq. 50 (blue), model-aided (green), bend-checked (purple), true (red)",
+             "beta [rad]",
+             {{&beta_[1], kColours[0]}, {&beta_[2], kColours[1]}, {&beta_[3], kPurple}, {&beta_truth_, kColours[2]}});
     written.push_back(dir + "/beta.png");
   }
   if (!tip_x_.t.empty()) {

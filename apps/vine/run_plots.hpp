@@ -47,7 +47,7 @@ class RunPlots {
   bool have_t0_ = false;
   double t0_s_ = 0.0;
   bus::ChannelCounters counters_;
-  Series angular_, pixel_, setpoint_[3], measured_[3], beta_truth_, beta_[3];
+  Series angular_, pixel_, setpoint_[3], measured_[3], beta_truth_, beta_[4];  // by servo_status_t.beta_estimator
   Series tip_x_, tip_y_;  // against base z
   std::vector<cv::Point2d> track_px_;
   cv::Mat frame_;

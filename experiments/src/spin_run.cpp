@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vine/bus/typed_channel.hpp"
 #include "vine/kinematics.hpp"
 #include "vine/servo/spin_estimator.hpp"
 #include "vine/sim/simulator.hpp"
@@ -102,6 +103,40 @@ SpinRun runSpinExperiment(const sim::Scenario& scenario, const SpinRunOptions& o
     run.eq50.rms_deg = std::sqrt(run.eq50.rms_deg / run.samples);
     run.model_aided.rms_deg = std::sqrt(run.model_aided.rms_deg / run.samples);
   }
+  return run;
+}
+
+ClosedLoopSpinRun runClosedLoopSpin(const sim::Scenario& scenario, nodes::LockstepOptions options,
+                                    servo::SpinEstimatorKind estimator) {
+  constexpr std::int64_t kFrameUs = 33000;
+  options.servo.spin.estimator = estimator;
+  options.record = false;
+  nodes::LockstepSystem system(scenario, options);
+  vine_lcm::servo_status_t last_status{};
+  bool has_status = false;
+  bus::Subscription<vine_lcm::servo_status_t> status(system.bus(), bus::channels::kServoStatus,
+                                                     [&](const vine_lcm::servo_status_t& m) {
+                                                       last_status = m;
+                                                       has_status = true;
+                                                     });
+  ClosedLoopSpinRun run;
+  std::vector<double> t_all, true_all, estimate_all;
+  run.summary = system.run([&](std::int64_t now_us) {
+    const std::int64_t since_start_us = now_us - options.start_utime;
+    if (!has_status || since_start_us % kFrameUs != 0) return;
+    t_all.push_back(since_start_us * 1e-6);
+    true_all.push_back(system.simulator().groundTruth().beta_rad / kDeg);
+    estimate_all.push_back(last_status.beta_rad / kDeg);
+  });
+  for (std::size_t k = 0; k < t_all.size(); ++k) {
+    if (t_all[k] < run.summary.calibration_s) continue;  // the scenario phase only
+    run.t_s.push_back(t_all[k] - run.summary.calibration_s);
+    run.true_beta_deg.push_back(true_all[k]);
+    run.estimate_deg.push_back(estimate_all[k]);
+    accumulate(run.beta, std::remainder(estimate_all[k] - true_all[k], 360.0));
+    ++run.samples;
+  }
+  if (run.samples > 0) run.beta.rms_deg = std::sqrt(run.beta.rms_deg / run.samples);
   return run;
 }
 

@@ -28,7 +28,8 @@ constexpr EnumName<servo::RateSolver> kSolverNames[] = {
 constexpr EnumName<servo::SpinEstimatorKind> kSpinNames[] = {
     {servo::SpinEstimatorKind::kNone, "none"},
     {servo::SpinEstimatorKind::kEq50, "eq50"},
-    {servo::SpinEstimatorKind::kModelAided, "model_aided"}};
+    {servo::SpinEstimatorKind::kModelAided, "model_aided"},
+    {servo::SpinEstimatorKind::kBendChecked, "bend_checked"}};
 
 template <typename E, std::size_t N>
 void readEnum(StrictYamlMap& map, const std::string& key, const EnumName<E> (&names)[N], E& value) {
@@ -114,10 +115,25 @@ servo::ServoOptions readOptions(YamlDocument& document) {
     m.read("min_singular_value_ratio", c.min_singular_value_ratio);
     m.read("require_positive_span", c.require_positive_span);
   });
+  readGroup(top, "online_jacobian", [&](StrictYamlMap& m) {
+    servo::OnlineJacobianOptions& j = o.online_jacobian;
+    m.read("enabled", j.enabled);
+    m.read("forgetting", j.forgetting);
+    m.read("min_excitation_kpa", j.min_excitation_kpa);
+    m.read("max_anchor_age_s", j.max_anchor_age_s);
+    m.read("max_step_fraction", j.max_step_fraction);
+    m.read("min_singular_value_ratio", j.min_singular_value_ratio);
+    m.read("initial_covariance_per_kpa2", j.initial_covariance_per_kpa2);
+    m.read("max_covariance_per_kpa2", j.max_covariance_per_kpa2);
+    m.read("alpha_scale", j.alpha_scale);
+  });
   readGroup(top, "spin", [&](StrictYamlMap& m) {
     readEnum(m, "estimator", kSpinNames, o.spin.estimator);
     readDegrees(m, "unobservable_cone_deg", o.spin.unobservable_cone_rad);
     m.read("imu_timeout_s", o.spin.imu_timeout_s);
+    m.read("bend_scale_forgetting", o.spin.bend_scale_forgetting);
+    m.read("max_bend_scale", o.spin.max_bend_scale);
+    m.read("bend_scale_prior_weight", o.spin.bend_scale_prior_weight);
   });
   readGroup(top, "waypoints", [&](StrictYamlMap& m) {
     readDegrees(m, "aligned_threshold_deg", o.waypoints.aligned_threshold_rad);
@@ -212,10 +228,24 @@ std::string servoYamlText(const servo::ServoOptions& o) {
   line(out, "min_column_ratio", c.min_column_ratio);
   line(out, "min_singular_value_ratio", c.min_singular_value_ratio);
   line(out, "require_positive_span", c.require_positive_span);
+  const servo::OnlineJacobianOptions& j = o.online_jacobian;
+  out += "online_jacobian:\n";
+  line(out, "enabled", j.enabled);
+  line(out, "forgetting", j.forgetting);
+  line(out, "min_excitation_kpa", j.min_excitation_kpa);
+  line(out, "max_anchor_age_s", j.max_anchor_age_s);
+  line(out, "max_step_fraction", j.max_step_fraction);
+  line(out, "min_singular_value_ratio", j.min_singular_value_ratio);
+  line(out, "initial_covariance_per_kpa2", j.initial_covariance_per_kpa2);
+  line(out, "max_covariance_per_kpa2", j.max_covariance_per_kpa2);
+  line(out, "alpha_scale", j.alpha_scale);
   out += "spin:\n";
   line(out, "estimator", enumName(kSpinNames, o.spin.estimator));
   line(out, "unobservable_cone_deg", o.spin.unobservable_cone_rad * kRadToDeg);
   line(out, "imu_timeout_s", o.spin.imu_timeout_s);
+  line(out, "bend_scale_forgetting", o.spin.bend_scale_forgetting);
+  line(out, "max_bend_scale", o.spin.max_bend_scale);
+  line(out, "bend_scale_prior_weight", o.spin.bend_scale_prior_weight);
   out += "waypoints:\n";
   line(out, "aligned_threshold_deg", o.waypoints.aligned_threshold_rad * kRadToDeg);
   line(out, "aligned_dwell_s", o.waypoints.aligned_dwell_s);

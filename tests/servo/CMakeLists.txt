@@ -13,6 +13,7 @@ add_executable(vine_servo_tests
   controller_test.cpp
   damped_error_test.cpp
   image_jacobian_test.cpp
+  online_jacobian_test.cpp
   spin_test.cpp
   waypoint_test.cpp
   kinematics_allocation_test.cpp

@@ -103,6 +103,7 @@ TEST(Spin, ModelAidedStaysRightForADiagonalBendWhereEq50IsOff18Degrees) {
   const Eigen::Matrix3d R_bent = model.tipPose(1.0, p).R_BaseTip;
   SpinOptions eq50_options, model_options;
   eq50_options.estimator = SpinEstimatorKind::kEq50;
+  model_options.estimator = SpinEstimatorKind::kModelAided;
   SpinEstimator eq50(eq50_options), aided(model_options);
   const GravityReference reference =
       gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base));
@@ -128,7 +129,9 @@ TEST(Spin, GravityOnTheOpticalAxisHoldsBeta) {
   const Eigen::Vector3d g_Base = Eigen::Vector3d::UnitZ();  // looking straight down
   const Eigen::Matrix3d R_straight = model.tipPose(1.0, Pressures::Zero()).R_BaseTip;
   const Eigen::Matrix3d R_bent = model.tipPose(1.0, Pressures(2.0, 0.0, 0.0)).R_BaseTip;
-  SpinEstimator aided;
+  SpinOptions model_options;
+  model_options.estimator = SpinEstimatorKind::kModelAided;
+  SpinEstimator aided(model_options);
   aided.setReference(gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base)));
   const SpinEstimate first = aided.update(imuReading(R_bent, 0.4, g_Base), R_bent);
   ASSERT_TRUE(first.observable);
@@ -146,6 +149,85 @@ TEST(Spin, GravityOnTheOpticalAxisHoldsBeta) {
   EXPECT_EQ(eq50.estimate().beta_rad, 0.0);
 }
 
+// The bend-checked estimate (the default) on a robot whose true bend is true_fraction of
+// the model's, in the vertical plane through the optical axis (where the elevation from
+// gravity sees the bend), with the camera turned by beta. Returns the errors [deg] of Eq. 50,
+// model-aided and bend-checked after `samples` IMU samples, and the bend scale k.
+struct BendCheck {
+  double eq50_deg, model_deg, checked_deg, k;
+};
+
+BendCheck bendCheck(double model_theta_deg, double true_fraction, double phi_deg, double beta_deg,
+                    int samples = 300) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  const Eigen::Vector3d g_Base = Eigen::Vector3d::UnitY();  // horizontal base, image down
+  const Eigen::Matrix3d R_straight = model.tipPose(1.0, Pressures::Zero()).R_BaseTip;
+  const Pressures p = bendToward(model, model_theta_deg * kDeg, phi_deg * kDeg);
+  const Eigen::Matrix3d R_model = model.tipPose(1.0, p).R_BaseTip;
+  const Eigen::Matrix3d R_true = scaledBend(R_model, true_fraction);
+  const GravityReference reference =
+      gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base));
+  SpinOptions eq50_options, model_options, checked_options;
+  eq50_options.estimator = SpinEstimatorKind::kEq50;
+  model_options.estimator = SpinEstimatorKind::kModelAided;
+  EXPECT_EQ(checked_options.estimator, SpinEstimatorKind::kBendChecked);  // the default
+  SpinEstimator eq50(eq50_options), aided(model_options), checked(checked_options);
+  eq50.setReference(reference);
+  aided.setReference(reference);
+  checked.setReference(reference);
+  Sampler noise(81);
+  const double beta = beta_deg * kDeg;
+  for (int k = 0; k < samples; ++k) {
+    Eigen::Vector3d g_Cam = imuReading(R_true, beta, g_Base);
+    for (int i = 0; i < 3; ++i) g_Cam[i] += noise.uniform(-0.05, 0.05);  // m/s^2
+    eq50.update(g_Cam, R_model);
+    aided.update(g_Cam, R_model);
+    checked.update(g_Cam, R_model);
+  }
+  return {wrap(eq50.estimate().beta_rad - beta) / kDeg, wrap(aided.estimate().beta_rad - beta) / kDeg,
+          wrap(checked.estimate().beta_rad - beta) / kDeg, checked.estimate().bend_scale};
+}
+
+// The model says 40 deg of bend, the robot does not bend at all (a stuck robot, a model far
+// off): the elevation from gravity shows it, k goes toward 0 and the estimate is Eq. 50's
+// (here exact, the robot being straight). Bent obliquely, the model-aided estimate is then
+// off by degrees (bent in the vertical plane, phi = 90, the bend does not turn gravity in the
+// image and all three agree).
+TEST(Spin, BendCheckFallsBackToEq50WhenTheModelsBendIsWrong) {
+  for (const double phi_deg : {90.0, 60.0, -20.0}) {  // toward gravity, oblique, slightly up
+    const BendCheck c = bendCheck(40.0, 0.0, phi_deg, 25.0);
+    std::printf("model 40 deg, robot straight, phi %.0f: Eq. 50 %.2f, model-aided %.2f, "
+                "bend-checked %.2f deg, k %.3f\n", phi_deg, c.eq50_deg, c.model_deg, c.checked_deg, c.k);
+    if (phi_deg != 90.0) EXPECT_GT(std::fabs(c.model_deg), 4.0);
+    EXPECT_LT(c.k, 0.1);
+    EXPECT_NEAR(c.checked_deg, c.eq50_deg, 0.3);
+    EXPECT_LT(std::fabs(c.checked_deg), 0.3);
+  }
+}
+
+// The model right: k stays at 1 and the estimate is the model-aided one (where Eq. 50 is off).
+// The model's bend 40 % too large (as in Fig. 19): k ~ 0.7 and the estimate beats both.
+TEST(Spin, BendCheckKeepsARightModelAndScalesAWrongOne) {
+  const BendCheck right = bendCheck(45.0, 1.0, 60.0, -40.0);
+  EXPECT_NEAR(right.k, 1.0, 0.03);
+  EXPECT_NEAR(right.checked_deg, right.model_deg, 0.3);
+  EXPECT_GT(std::fabs(right.eq50_deg), 3.0);
+  const BendCheck wrong = bendCheck(45.0, 0.7, 60.0, -40.0);
+  std::printf("model 45 deg, robot 31.5 deg: Eq. 50 %.2f, model-aided %.2f, bend-checked %.2f deg, "
+              "k %.3f\n", wrong.eq50_deg, wrong.model_deg, wrong.checked_deg, wrong.k);
+  EXPECT_NEAR(wrong.k, 0.7, 0.03);
+  EXPECT_LT(std::fabs(wrong.checked_deg), 0.5 * std::min(std::fabs(wrong.eq50_deg), std::fabs(wrong.model_deg)));
+}
+
+// Bending across gravity (phi = 0: the bend turns the optical axis sideways, its elevation
+// unchanged to first order) the elevation says nothing about k: it stays near its prior, the
+// model (k = 1), instead of following noise.
+TEST(Spin, BendCheckHoldsWhereTheElevationSaysNothing) {
+  const BendCheck c = bendCheck(30.0, 1.0, 0.0, 10.0, 100);
+  EXPECT_NEAR(c.k, 1.0, 0.1);
+  EXPECT_NEAR(c.checked_deg, c.model_deg, 1.0);
+}
+
 TEST(Spin, ObservabilityConeAndOptions) {
   const double cone = 10 * kDeg;
   EXPECT_FALSE(gravityObservable(Eigen::Vector3d(std::sin(9 * kDeg), 0, std::cos(9 * kDeg)), cone));
@@ -160,6 +242,12 @@ TEST(Spin, ObservabilityConeAndOptions) {
   EXPECT_EQ(off.update(Eigen::Vector3d(1, 0, 0), Eigen::Matrix3d::Identity()).beta_rad, 0.0);
   SpinOptions bad;
   bad.unobservable_cone_rad = 2.0;
+  EXPECT_THROW(bad.validate(), InvalidInput);
+  bad = {};
+  bad.max_bend_scale = 0.5;
+  EXPECT_THROW(bad.validate(), InvalidInput);
+  bad = {};
+  bad.bend_scale_forgetting = 0.0;
   EXPECT_THROW(bad.validate(), InvalidInput);
 }
 

@@ -38,6 +38,7 @@ void ServoOptions::validate(const RobotParameters& robot) const {
   gains.validate();
   rate.validate();
   calibration.validate(robot.limits.max_pressure_kpa);
+  online_jacobian.validate();
   spin.validate();
   waypoints.validate();
   if (!std::isfinite(target_lost_timeout_s) || target_lost_timeout_s <= 0.0) {
@@ -75,6 +76,7 @@ ServoController::ServoController(const ServoOptions& options, const RobotParamet
       law_(options_.law, robot.limits.max_pressure_kpa),
       rate_(options_.rate),
       calibrator_(options_.calibration, robot.limits.max_pressure_kpa),
+      online_jacobian_(options_.online_jacobian),
       spin_(options_.spin),
       alignment_(options_.waypoints) {
   s_desired_ = normalizedFromPixel(camera_, uv_desired_px_);
@@ -91,6 +93,7 @@ void ServoController::setDesiredFeaturePx(const Eigen::Vector2d& uv_px) {
 
 void ServoController::useCalibration(const CalibratedJacobian& calibration) {
   calibration_ = calibration;
+  online_jacobian_.reset(calibration.D_p_s, calibration.alpha);
   spin_ = SpinEstimator(options_.spin);
   if (calibration.gravity_Cam) {
     const TipPose pose = model_.tipPose(calibration.alpha, calibration.pressures_kpa);
@@ -242,6 +245,7 @@ void ServoController::enterServoing(std::int64_t now_us, bool continuous) {
 
 void ServoController::restartTrack() {
   rate_.reset();
+  online_jacobian_.restartAnchor();
   track_interrupted_ = false;
 }
 
@@ -268,6 +272,7 @@ void ServoController::stepServo(std::int64_t now_us, const FeatureInput& feature
   last_visible_us_ = now_us;
   if (!rate_.update(feature.frame_utime_us, feature.s)) return;  // not newer: ignore
   last_frame_utime_us_ = feature.frame_utime_us;
+  updateOnlineJacobian(feature, joints);
   const double error_rad = updateLaw(now_us, feature, joints);
   updateAlignment(now_us, error_rad);
 }
@@ -276,8 +281,33 @@ ImageJacobian ServoController::currentJacobian(const Eigen::Vector2d& s,
                                                const Joints& joints) const {
   const double beta_rad = spin_.estimate().beta_rad;
   if (options_.law.jacobian == JacobianSource::kModel) return modelJacobianAt(s, joints);
+  return compensateSpin(calibratedJacobian(), beta_rad);  // Eq. 51
+}
+
+const ImageJacobian& ServoController::calibratedJacobian() const {
   VINE_DEMAND(calibration_.has_value());
-  return compensateSpin(calibration_->D_p_s, beta_rad);  // Eq. 51
+  return options_.online_jacobian.enabled ? online_jacobian_.jacobian() : calibration_->D_p_s;
+}
+
+double ServoController::jacobianAlpha() const {
+  VINE_DEMAND(calibration_.has_value());
+  return options_.online_jacobian.enabled ? online_jacobian_.alphaRef() : calibration_->alpha;
+}
+
+// The online refinement sees the frame, the spin and the measured joints (alpha as the
+// controller knows it: measured, else the calibration's).
+void ServoController::updateOnlineJacobian(const FeatureInput& feature, const Joints& joints) {
+  if (!options_.online_jacobian.enabled || !calibration_ ||
+      options_.law.jacobian != JacobianSource::kCalibrated) {
+    return;
+  }
+  OnlineJacobianSample sample;
+  sample.utime_us = feature.frame_utime_us;
+  sample.s = feature.s;
+  sample.beta_rad = spin_.estimate().beta_rad;
+  sample.pressures_kpa = joints.pressures_kpa;
+  sample.alpha = joints.alpha;
+  online_jacobian_.update(sample);
 }
 
 ImageJacobian ServoController::modelJacobianAt(const Eigen::Vector2d& s, const Joints& joints) const {
@@ -298,8 +328,7 @@ double ServoController::updateLaw(std::int64_t now_us, const FeatureInput& featu
                                                     kMinStepInterval_s, law.max_step_interval_s)
                                        : law.control_period_s;
   const Gains gains = law.jacobian == JacobianSource::kCalibrated
-                          ? scheduledGains(options_.gains, calibration_->alpha,
-                                           joints.measured_alpha)
+                          ? scheduledGains(options_.gains, jacobianAlpha(), joints.measured_alpha)
                           : conservativeGains(options_.gains);
   const ImageJacobian J = currentJacobian(feature.s, joints);
   const LawStep& result =
@@ -362,7 +391,7 @@ void ServoController::stepManual(std::int64_t now_us, const ManualInput& manual,
   const bool fresh = manual.heading_rate_per_s.allFinite() &&
                      secondsBetween(manual.utime_us, now_us) <= options_.manual_timeout_s;
   const Eigen::Vector2d rate = fresh ? manual.heading_rate_per_s : Eigen::Vector2d::Zero();
-  const ImageJacobian J = calibration_ ? compensateSpin(calibration_->D_p_s, spin_.estimate().beta_rad)
+  const ImageJacobian J = calibration_ ? compensateSpin(calibratedJacobian(), spin_.estimate().beta_rad)
                                        : modelJacobianAt(s_desired_, joints);
   const LawStep& result = law_.stepRate(J, rate, setpoint_kpa_, dt_s);
   setpoint_kpa_ = result.setpoint_kpa;
@@ -383,6 +412,7 @@ void ServoController::finishOutput(std::int64_t now_us) {
   status.calibration_phase = calibrator_.phase();
   status.calibration_failure = calibrator_.failure();
   status.calibration_level = calibrator_.levelIndex();
+  status.online_jacobian_updates = options_.online_jacobian.enabled ? online_jacobian_.updates() : 0;
   status.jacobian_source = options_.law.jacobian;
   status.beta = spin_.estimate();
   status.setpoint_kpa = setpoint_kpa_;

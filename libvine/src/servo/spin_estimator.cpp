@@ -1,5 +1,7 @@
 #include "vine/servo/spin_estimator.hpp"
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "vine/demand.hpp"
@@ -25,6 +27,16 @@ void SpinOptions::validate() const {
   }
   if (!std::isfinite(imu_timeout_s) || imu_timeout_s <= 0.0) {
     throw InvalidInput("spin.imu_timeout_s: must be finite and > 0");
+  }
+  if (!std::isfinite(bend_scale_forgetting) || bend_scale_forgetting <= 0.0 ||
+      bend_scale_forgetting > 1.0) {
+    throw InvalidInput("spin.bend_scale_forgetting: must be in (0, 1]");
+  }
+  if (!std::isfinite(max_bend_scale) || max_bend_scale < 1.0) {
+    throw InvalidInput("spin.max_bend_scale: must be finite and >= 1");
+  }
+  if (!std::isfinite(bend_scale_prior_weight) || bend_scale_prior_weight <= 0.0) {
+    throw InvalidInput("spin.bend_scale_prior_weight: must be finite and > 0");
   }
 }
 
@@ -56,6 +68,16 @@ double modelAidedBetaRad(const Eigen::Vector3d& g_Base, const Eigen::Matrix3d& R
   return betaFromPredictedGravity(predictedGravityTip(g_Base, R_BaseTip), gravity_Cam);
 }
 
+Eigen::Matrix3d scaledBend(const Eigen::Matrix3d& R_BaseTip, double k) {
+  const Eigen::AngleAxisd bend(R_BaseTip);
+  return Eigen::AngleAxisd(k * bend.angle(), bend.axis()).toRotationMatrix();
+}
+
+double opticalAxisElevationRad(const Eigen::Vector3d& g) {
+  VINE_DEMAND(g.norm() > 0.0);
+  return std::asin(std::clamp(-g.z() / g.norm(), -1.0, 1.0));
+}
+
 bool gravityObservable(const Eigen::Vector3d& g, double cone_rad) {
   // Off-axis angle > cone  <=>  |g_xy| > sin(cone) |g|.
   return g.head<2>().norm() > std::sin(cone_rad) * g.norm();
@@ -69,22 +91,60 @@ SpinEstimator::SpinEstimator(const SpinOptions& options) : options_(options) {
 void SpinEstimator::setReference(const GravityReference& reference) {
   reference_ = reference;
   has_reference_ = true;
+  bend_scale_information_ = 0.0;
   estimate_ = SpinEstimate{};
   estimate_.estimator = options_.estimator;
   estimate_.held = false;
 }
 
+// The bend scale k (see the header): one Newton step on g_Tip(k)_z = g_Cam,z from the
+// current k, weighed by (dg_z/dk)^2 in a recursive mean with forgetting and a weak prior at
+// k = 1 (the model, where the elevation says nothing).
+void SpinEstimator::updateBendScale(const Eigen::Vector3d& gravity_Cam,
+                                    const Eigen::Matrix3d& R_BaseTip) {
+  constexpr double kStep = 0.02;  // central difference in k
+  const auto predicted_z = [&](double k) {
+    return (scaledBend(R_BaseTip, k).transpose() * reference_.g_Base).z();
+  };
+  const double measured_z = gravity_Cam.normalized().z();
+  const double k = estimate_.bend_scale;
+  const double slope = (predicted_z(k + kStep) - predicted_z(k - kStep)) / (2.0 * kStep);
+  estimate_.elevation_residual_rad =
+      opticalAxisElevationRad(gravity_Cam) -
+      opticalAxisElevationRad(predictedGravityTip(reference_.g_Base, R_BaseTip));
+  const double weight = slope * slope;
+  const double k_sample =
+      weight > 1e-12 ? std::clamp(k + (measured_z - predicted_z(k)) / slope, 0.0,
+                                  options_.max_bend_scale)
+                     : k;
+  const double prior = options_.bend_scale_prior_weight;
+  const double remembered = options_.bend_scale_forgetting * bend_scale_information_;
+  estimate_.bend_scale = (remembered * k + weight * k_sample + prior * 1.0) /
+                         (remembered + weight + prior);
+  bend_scale_information_ = remembered + weight;
+}
+
+Eigen::Vector3d SpinEstimator::predictedGravity(const Eigen::Vector3d& gravity_Cam,
+                                                const Eigen::Matrix3d& R_BaseTip) {
+  switch (options_.estimator) {
+    case SpinEstimatorKind::kModelAided: return predictedGravityTip(reference_.g_Base, R_BaseTip);
+    case SpinEstimatorKind::kBendChecked:
+      updateBendScale(gravity_Cam, R_BaseTip);
+      return predictedGravityTip(reference_.g_Base, scaledBend(R_BaseTip, estimate_.bend_scale));
+    case SpinEstimatorKind::kEq50:
+    case SpinEstimatorKind::kNone: break;
+  }
+  return reference_.g_Cam0;
+}
+
 const SpinEstimate& SpinEstimator::update(const Eigen::Vector3d& gravity_Cam,
                                           const Eigen::Matrix3d& R_BaseTip) {
   if (options_.estimator == SpinEstimatorKind::kNone || !has_reference_ ||
-      !gravity_Cam.allFinite()) {
+      !gravity_Cam.allFinite() || !(gravity_Cam.norm() > 0.0)) {
     hold();
     return estimate_;
   }
-  const Eigen::Vector3d predicted_Tip =
-      options_.estimator == SpinEstimatorKind::kModelAided
-          ? predictedGravityTip(reference_.g_Base, R_BaseTip)
-          : reference_.g_Cam0;
+  const Eigen::Vector3d predicted_Tip = predictedGravity(gravity_Cam, R_BaseTip);
   estimate_.observable = gravityObservable(gravity_Cam, options_.unobservable_cone_rad) &&
                          gravityObservable(predicted_Tip, options_.unobservable_cone_rad);
   estimate_.held = !estimate_.observable;

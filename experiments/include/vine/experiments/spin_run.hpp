@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "vine/nodes/lockstep_system.hpp"
+#include "vine/servo/spin_estimator.hpp"
 #include "vine/sim/scenario.hpp"
 
 namespace vine::experiments {
@@ -38,5 +40,19 @@ struct SpinRun {
 /// Runs `scenario`'s true robot (targets, open loop and growth removed) through the bend and
 /// spin of `options`.
 SpinRun runSpinExperiment(const sim::Scenario& scenario, const SpinRunOptions& options);
+
+/// Closed loop (issue 12): the whole system in lockstep on a scenario with growth, the servo
+/// using `estimator`'s beta; every frame (33 ms) of the scenario phase (after the start-up
+/// calibration) the servo's beta (its status) against the simulator's true beta.
+struct ClosedLoopSpinRun {
+  SpinErrorStats beta;         // over the frames of the scenario phase
+  int samples = 0;
+  nodes::RunSummary summary;
+  std::vector<double> t_s, true_beta_deg, estimate_deg;  // the trace, per frame
+};
+
+/// `options.servo.spin.estimator` is replaced by `estimator`.
+ClosedLoopSpinRun runClosedLoopSpin(const sim::Scenario& scenario, nodes::LockstepOptions options,
+                                    servo::SpinEstimatorKind estimator);
 
 }  // namespace vine::experiments

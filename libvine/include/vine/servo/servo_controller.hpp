@@ -21,7 +21,10 @@
 //
 // Every step: spin beta from the newest IMU sample (spin_estimator.hpp), then on a new frame
 // of the current target the law (servo_law.hpp) with one Jacobian: the calibrated one turned
-// by beta (Eq. 51) or the model's with cV_f(beta) (Eq. 34), never both rotations. The step
+// by beta (Eq. 51) or the model's with cV_f(beta) (Eq. 34), never both rotations. With
+// online_jacobian.enabled the calibrated J_hat is refined on every frame of the target
+// (online_jacobian.hpp) and reset by each (re)calibration; the length-aware gain schedule
+// then refers to the alpha of its last update. The step
 // always emits a command (holding when there is nothing new) and a status that records its
 // inputs (sequence numbers, utimes, now) for replay. Fixed-size state: no allocation.
 #include <Eigen/Core>
@@ -35,6 +38,7 @@
 #include "vine/servo/gains.hpp"
 #include "vine/servo/image_jacobian.hpp"
 #include "vine/servo/jacobian_calibration.hpp"
+#include "vine/servo/online_jacobian.hpp"
 #include "vine/servo/servo_law.hpp"
 #include "vine/servo/spin_estimator.hpp"
 #include "vine/servo/waypoints.hpp"
@@ -46,6 +50,7 @@ struct ServoOptions {
   GainOptions gains;
   FeatureRateOptions rate;
   CalibrationOptions calibration;
+  OnlineJacobianOptions online_jacobian;  // refine J_hat while servoing (online_jacobian.hpp)
   SpinOptions spin;
   WaypointOptions waypoints;
   double target_lost_timeout_s = 0.5;
@@ -168,6 +173,7 @@ struct ServoStatus {
   Eigen::Vector3d q_dot_kpa_per_s = Eigen::Vector3d::Zero();
   Pressures setpoint_kpa = Pressures::Zero();
   int solver_iterations = 0;
+  int online_jacobian_updates = 0;  // since the last calibration (0 when online is off)
   std::int64_t command_sequence = 0;
 };
 
@@ -224,6 +230,9 @@ class ServoController {
   void stepServo(std::int64_t now_us, const FeatureInput& feature, bool visible,
                  const Joints& joints);
   ImageJacobian currentJacobian(const Eigen::Vector2d& s, const Joints& joints) const;
+  const ImageJacobian& calibratedJacobian() const;  // J_hat, fixed or refined online
+  double jacobianAlpha() const;                      // the alpha J_hat describes
+  void updateOnlineJacobian(const FeatureInput& feature, const Joints& joints);
   ImageJacobian modelJacobianAt(const Eigen::Vector2d& s, const Joints& joints) const;
   double updateLaw(std::int64_t now_us, const FeatureInput& feature, const Joints& joints);
   void updateAlignment(std::int64_t now_us, double error_rad);
@@ -239,6 +248,7 @@ class ServoController {
   ServoLaw law_;
   FeatureRateEstimator rate_;
   JacobianCalibrator calibrator_;
+  OnlineJacobian online_jacobian_;
   SpinEstimator spin_;
   WaypointQueue waypoints_;
   AlignmentDetector alignment_;

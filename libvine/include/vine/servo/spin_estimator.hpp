@@ -24,6 +24,23 @@
 //     g_Tip = R_BaseTip(q)^T g_Base      (libvine kinematics at the current alpha, pressures)
 //     beta  = atan2(g_Tip,y, g_Tip,x) - atan2(g_Cam,y, g_Cam,x).
 //
+// Bend-checked (issue 12; the default): the model's bend may be wrong (parameters, gravity
+// droop, saturation, hysteresis: Fig. 19's model bends 31-49 deg where the robot bends
+// 24-31 deg), and the model-aided beta is then worse than Eq. 50. The IMU tells without
+// beta: a spin about the optical axis leaves gravity's z component unchanged, so
+//
+//     g_Cam,z = g_Tip,z                  (measured)  vs  (R_BaseTip(q)^T g_Base)_z (predicted)
+//
+// compare the optical axis's elevation from gravity as predicted with what is measured. The
+// estimate scales the model's bend: R_k = rotation by k theta about the model's bending axis
+// (R_BaseTip(q) = rotation by theta about (-sin phi, cos phi, 0)), g_Tip(k) = R_k^T g_Base, so
+// k = 0 is Eq. 50 (the straight robot of the calibration) and k = 1 the model-aided estimate.
+// Each sample solves g_Tip(k)_z = g_Cam,z for k (one Newton step from the current k, within
+// [0, max_bend_scale]) and weighs it by the elevation's sensitivity (dg_z/dk)^2 (no
+// information where the bend does not change the elevation: bending across gravity) in a
+// recursive mean with forgetting; the k so filtered carries over those samples, and the model
+// error it stands for changes slowly. beta = the spin between g_Tip(k) and g_Cam.
+//
 // Observability: when gravity is within `unobservable_cone_rad` of the optical axis (either
 // way), its image-plane direction is noise; beta is then held at its last value and flagged.
 #include <Eigen/Core>
@@ -32,12 +49,21 @@
 namespace vine::servo {
 
 /// Numbering as in vine_lcm::servo_status_t.beta_estimator.
-enum class SpinEstimatorKind : std::uint8_t { kNone = 0, kEq50 = 1, kModelAided = 2 };
+enum class SpinEstimatorKind : std::uint8_t {
+  kNone = 0,
+  kEq50 = 1,
+  kModelAided = 2,
+  kBendChecked = 3,
+};
 
 struct SpinOptions {
-  SpinEstimatorKind estimator = SpinEstimatorKind::kModelAided;
+  SpinEstimatorKind estimator = SpinEstimatorKind::kBendChecked;
   double unobservable_cone_rad = 0.17453292519943295;  // 10 deg
   double imu_timeout_s = 0.5;  // older IMU data: beta held and flagged
+  // Bend-checked only:
+  double bend_scale_forgetting = 0.995;  // per IMU sample (100 Hz: a memory of ~2 s)
+  double max_bend_scale = 1.5;           // k in [0, this]
+  double bend_scale_prior_weight = 0.002; // the prior k = 1's weight, in (dg_z/dk)^2 units
 
   /// Throws vine::InvalidInput naming the field ("spin.unobservable_cone_deg").
   void validate() const;
@@ -69,6 +95,13 @@ double eq50BetaRad(const Eigen::Vector3d& g_Cam0, const Eigen::Vector3d& gravity
 double modelAidedBetaRad(const Eigen::Vector3d& g_Base, const Eigen::Matrix3d& R_BaseTip,
                          const Eigen::Vector3d& gravity_Cam);
 
+/// The model's rotation with its bend scaled by k: the same axis, k times the angle.
+Eigen::Matrix3d scaledBend(const Eigen::Matrix3d& R_BaseTip, double k);
+
+/// The optical axis's elevation above the horizontal [rad] from a gravity direction in the
+/// camera (or tip) frame, asin(-g_z / |g|): beta-free.
+double opticalAxisElevationRad(const Eigen::Vector3d& g);
+
 /// True if `g` is more than `cone_rad` away from both directions of the optical axis.
 bool gravityObservable(const Eigen::Vector3d& g, double cone_rad);
 
@@ -77,6 +110,8 @@ struct SpinEstimate {
   SpinEstimatorKind estimator = SpinEstimatorKind::kNone;
   bool observable = false;  // this update's gravity was usable
   bool held = true;         // beta is a previous value (unobservable, stale or no reference)
+  double bend_scale = 1.0;  // bend-checked: k (0: Eq. 50, 1: model-aided)
+  double elevation_residual_rad = 0.0;  // measured - model-predicted optical-axis elevation
 };
 
 /// Holds the reference and the last beta; one update per IMU sample.
@@ -88,7 +123,8 @@ class SpinEstimator {
   bool hasReference() const { return has_reference_; }
   const GravityReference& reference() const { return reference_; }
 
-  /// Re-estimates beta from one IMU reading and the current R_BaseTip (model-aided only).
+  /// Re-estimates beta from one IMU reading and the current R_BaseTip (model-aided and
+  /// bend-checked).
   const SpinEstimate& update(const Eigen::Vector3d& gravity_Cam,
                              const Eigen::Matrix3d& R_BaseTip);
 
@@ -99,9 +135,14 @@ class SpinEstimator {
 
  private:
   SpinOptions options_;
+  Eigen::Vector3d predictedGravity(const Eigen::Vector3d& gravity_Cam,
+                                   const Eigen::Matrix3d& R_BaseTip);
+  void updateBendScale(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip);
+
   GravityReference reference_;
   bool has_reference_ = false;
   SpinEstimate estimate_;
+  double bend_scale_information_ = 0.0;  // sum of forgotten (dg_z/dk)^2
 };
 
 }  // namespace vine::servo
