@@ -56,6 +56,7 @@ SpinRun runSpinExperiment(const sim::Scenario& scenario, const SpinRunOptions& o
   const KinematicsModel model(s.robot);  // the controller's (wrong) model
   servo::SpinOptions eq50_options, aided_options;
   eq50_options.estimator = servo::SpinEstimatorKind::kEq50;
+  aided_options.estimator = servo::SpinEstimatorKind::kModelAided;  // not the default (bend-checked)
   servo::SpinEstimator eq50(eq50_options), aided(aided_options);
   const double alpha = s.growth.initial_alpha;
   std::vector<sim::ImuSample> imu;
