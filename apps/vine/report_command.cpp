@@ -106,6 +106,8 @@ class Report {
     markdown_ += "## " + heading + "\n\n" + markdown + "\n";
   }
 
+  const std::string& servoBasePath() const { return servo_base_path_; }
+
   const experiments::ClosedLoopRun& closedLoop(const ClosedLoopScenario& c, const Law& law) {
     const std::string key = c.file + "/" + law.key;
     auto it = runs_.find(key);
@@ -417,6 +419,36 @@ void calibrationSection(Report& r) {
   r.section("calibration", "Model accuracy after calibration (Sec. V-A)", j, md);
 }
 
+// Closed loop with growth (issue 12): Fig. 19 in lockstep, the servo using each estimator's
+// beta (its own start-up calibration each), the servo's beta against the true one per frame.
+std::string closedLoopSpin(Report& r, nlohmann::json& j) {
+  if (r.quick()) {  // three full lockstep runs: the full report only
+    for (int k = 0; k < 3; ++k) r.advance();
+    return "\n\nClosed-loop runs with growth: in the full report (not --quick).\n";
+  }
+  const sim::Scenario s = r.scenario("fig19_grow_to_light.yaml");
+  nodes::LockstepOptions options;
+  options.servo = io::loadServoYaml(r.servoBasePath(), s.robot);
+  std::string md = "\n\nClosed loop with growth: Fig. 19 (" + fixed(s.growth.initial_alpha, 2) + " to " +
+                   "full growth, saturation, hysteresis, spin drifting), each estimator driving the servo; the "
+                   "servo's beta against the true one every frame of the scenario phase:\n\n"
+                   "| estimator | RMS error [deg] | max error [deg] | light reached |\n|---|---|---|---|\n";
+  const std::pair<const char*, servo::SpinEstimatorKind> kinds[] = {
+      {"eq50", servo::SpinEstimatorKind::kEq50},
+      {"model_aided", servo::SpinEstimatorKind::kModelAided},
+      {"bend_checked", servo::SpinEstimatorKind::kBendChecked}};
+  for (const auto& [name, kind] : kinds) {
+    const experiments::ClosedLoopSpinRun run = experiments::runClosedLoopSpin(s, options, kind);
+    r.advance();
+    j["closed_loop_fig19"][name] = {{"rms_deg", run.beta.rms_deg}, {"max_deg", run.beta.max_deg},
+                                    {"samples", run.samples}, {"reached", run.summary.allReached()}};
+    md += std::string("| ") + name + " | " + fixed(run.beta.rms_deg, 2) + " | " + fixed(run.beta.max_deg, 2) +
+          " | " + (run.summary.allReached() ? "yes" : "no") + " |\n";
+  }
+  return md + "\nbend_checked (the default) scales the model's bend so that the optical axis's elevation from "
+              "gravity, which a spin does not change, matches the IMU's (docs/servo.md).\n";
+}
+
 void spinSection(Report& r) {
   const sim::Scenario s = r.scenario("fig17_step_15deg.yaml");
   experiments::SpinRunOptions o;
@@ -424,7 +456,7 @@ void spinSection(Report& r) {
   const experiments::SpinRun run = experiments::runSpinExperiment(s, o);
   r.advance();
   writeSpinFigure(run, r.png("spin.png"));
-  const nlohmann::json j = {{"samples", run.samples}, {"duration_s", o.duration_s}, {"max_bend_deg", run.max_bend_deg},
+  nlohmann::json j = {{"samples", run.samples}, {"duration_s", o.duration_s}, {"max_bend_deg", run.max_bend_deg},
                             {"eq50", {{"rms_deg", run.eq50.rms_deg}, {"max_deg", run.eq50.max_deg}}},
                             {"model_aided", {{"rms_deg", run.model_aided.rms_deg}, {"max_deg", run.model_aided.max_deg}}}};
   const std::string md = "Horizontal base; the robot bends up to " + fixed(run.max_bend_deg, 0) + " deg in a turning "
@@ -434,7 +466,8 @@ void spinSection(Report& r) {
                          " observable samples:\n\n| estimate | RMS error [deg] | max error [deg] |\n|---|---|---|\n"
                          "| Eq. 50 (paper) | " + fixed(run.eq50.rms_deg, 2) + " | " + fixed(run.eq50.max_deg, 2) + " |\n"
                          "| model-aided | " + fixed(run.model_aided.rms_deg, 2) + " | " + fixed(run.model_aided.max_deg, 2) + " |\n\n"
-                         "The paper's Eq. 50 is exact only for a straight robot.\n\n" + image("spin.png", "spin estimates");
+                         "The paper's Eq. 50 is exact only for a straight robot.\n\n" + image("spin.png", "spin estimates") +
+                         closedLoopSpin(r, j);
   r.section("spin", "Camera spin: Eq. 50 against the model-aided estimate", j, md);
 }
 
@@ -465,6 +498,7 @@ std::uint64_t unitsOf(const std::string& section) {
   if (section == "curvature" || section == "bode") return 4;
   if (section == "workspace") return 2;
   if (section == "laws") return 9;
+  if (section == "spin") return 4;  // the open-loop bend and three closed-loop runs
   return 1;
 }
 
