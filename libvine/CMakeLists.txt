@@ -15,6 +15,7 @@ add_library(vine
   src/servo/gains.cpp
   src/servo/loop_margin.cpp
   src/servo/image_jacobian.cpp
+  src/servo/online_jacobian.cpp
   src/servo/jacobian_calibration.cpp
   src/servo/servo_controller.cpp
   src/servo/servo_law.cpp

@@ -74,7 +74,7 @@ void RunPlots::addStatus(double t, const vine_lcm::servo_status_t& s) {
   last_calibrating_ = calibrating;
   angular_.add(t, calibrating ? NAN : s.angular_error_deg);
   pixel_.add(t, calibrating ? NAN : s.pixel_error_px);
-  if (s.beta_estimator >= 1 && s.beta_estimator <= 2) beta_[s.beta_estimator].add(t, s.beta_rad);
+  if (s.beta_estimator >= 1 && s.beta_estimator <= 3) beta_[s.beta_estimator].add(t, s.beta_rad);
 }
 
 void RunPlots::addTruth(double t, const vine_lcm::sim_truth_t& s) {
@@ -167,12 +167,13 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
     figure.save(dir + "/pressures.png");
     written.push_back(dir + "/pressures.png");
   }
-  if (anyData(beta_, 3) || !beta_truth_.t.empty()) {
+  if (anyData(beta_, 4) || !beta_truth_.t.empty()) {
     plot::Figure figure(1, 1, 900, 420);
     plot::Panel& panel = figure.panel(0, 0, "Camera spin about the optical axis (beta)", "time [s]", "beta [rad]");
     markRun(panel, "Jacobian calibration");
     if (!beta_[1].t.empty()) panel.line(beta_[1].t, beta_[1].v, {"servo, Eq. 50", 0});
     if (!beta_[2].t.empty()) panel.line(beta_[2].t, beta_[2].v, {"servo, model-aided", 1});
+    if (!beta_[3].t.empty()) panel.line(beta_[3].t, beta_[3].v, {"servo, bend-checked", 3});
     if (!beta_truth_.t.empty()) panel.line(beta_truth_.t, beta_truth_.v, {"true (simulator)", 7, true, 1.0});
     figure.save(dir + "/beta.png");
     written.push_back(dir + "/beta.png");

@@ -53,7 +53,7 @@ class RunPlots {
   bool have_t0_ = false;
   double t0_s_ = 0.0;
   bus::ChannelCounters counters_;
-  Series angular_, pixel_, setpoint_[3], measured_[3], beta_truth_, beta_[3];
+  Series angular_, pixel_, setpoint_[3], measured_[3], beta_truth_, beta_[4];  // by servo_status_t.beta_estimator
   std::vector<std::pair<double, double>> calibrating_s_;
   bool last_calibrating_ = false;  // [start, end] of each calibration period
   struct Approach {

@@ -15,6 +15,7 @@ add_executable(vine_servo_tests
   loop_margin_test.cpp
   search_test.cpp
   image_jacobian_test.cpp
+  online_jacobian_test.cpp
   spin_test.cpp
   waypoint_test.cpp
   kinematics_allocation_test.cpp
