@@ -91,7 +91,7 @@ bool isWellFormed(const vine_lcm::servo_status_t& m) {
   return allFinite(m.feature_velocity_xy) && allFinite(m.commanded_spam_pressure_kpa) &&
          allFinite({m.angular_error_deg, m.pixel_error_px, m.beta_rad, m.kp_per_s, m.kd}) &&
          m.state >= vine_lcm::servo_status_t::STATE_IDLE &&
-         m.state <= vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED &&
+         m.state <= vine_lcm::servo_status_t::STATE_SEARCHING &&  // the last state (a search)
          m.operator_command >= vine_lcm::servo_status_t::OPERATOR_NONE &&
          m.operator_command <= vine_lcm::servo_status_t::OPERATOR_RECALIBRATE &&
          m.designations_received >= 0 && m.waypoint_lists_received >= 0;

@@ -247,7 +247,7 @@ std::string missCause(const RunResult& r, const sim::Scenario& s) {
     if (r.targets[k].tracked_frames > 0 && 2 * r.targets[k].false_lock_frames > r.targets[k].tracked_frames) {
       return "tracker followed something else (false lock)";
     }
-    if (r.final_servo_state == "target lost") return "missed, target lost at the end";
+    if (r.final_servo_state == "target lost" || r.final_servo_state == "searching") return "missed, target lost at the end";
     if (r.targets[k].closest_approach_m >= 0.0 && r.targets[k].closest_approach_m < 2.0 * s.targets[k].reach_radius_m) {
       return "near miss (within 2 reach radii)";
     }

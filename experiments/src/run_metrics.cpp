@@ -48,7 +48,8 @@ struct Accumulator {
 
   void status(const Status& m) {
     if (m.state == Status::STATE_CALIBRATING) return;
-    if (!metrics.final_servo_state.empty() && last_state == Status::STATE_TARGET_LOST) {
+    const bool lost = last_state == Status::STATE_TARGET_LOST || last_state == Status::STATE_SEARCHING;
+    if (!metrics.final_servo_state.empty() && lost) {
       metrics.target_lost_s += (m.utime - last_status_us) * 1e-6;
     }
     metrics.final_servo_state = servoStateName(m.state);
@@ -136,6 +137,7 @@ std::string servoStateName(int state) {
     case Status::STATE_MANUAL: return "manual";
     case Status::STATE_PAUSED: return "paused";
     case Status::STATE_CALIBRATION_FAILED: return "calibration failed";
+    case Status::STATE_SEARCHING: return "searching";
     default: return "unknown";
   }
 }

@@ -21,6 +21,7 @@
 #include "node_rigs.hpp"
 #include "support/camera_frames.hpp"
 #include "vine/io/camera_yaml.hpp"
+#include "vine/bus/message_checks.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/sim_node.hpp"
@@ -289,6 +290,21 @@ MessageKind servoStatusKind() {
             return f;
           }),
           {}};
+}
+
+// Every state the servo publishes is well-formed, STATE_SEARCHING (the last) included: a check
+// that stopped at STATE_CALIBRATION_FAILED dropped every status of a search as malformed, in
+// every subscriber (the simulator's operator, the monitors, the tests' own readers).
+TEST(MalformedMessages, EveryServoStateIsWellFormedAndNoOther) {
+  vine_lcm::servo_status_t m{};
+  for (int state = vine_lcm::servo_status_t::STATE_IDLE; state <= vine_lcm::servo_status_t::STATE_SEARCHING; ++state) {
+    m.state = static_cast<std::int8_t>(state);
+    EXPECT_TRUE(bus::isWellFormed(m)) << "state " << state;
+  }
+  m.state = vine_lcm::servo_status_t::STATE_SEARCHING + 1;
+  EXPECT_FALSE(bus::isWellFormed(m));
+  m.state = -1;
+  EXPECT_FALSE(bus::isWellFormed(m));
 }
 
 MessageKind jacobianCalibrationKind() {

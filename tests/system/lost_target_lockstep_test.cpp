@@ -63,6 +63,20 @@ TEST(LockstepLostTarget, ServoHoldsWhileTheTargetIsHiddenAndReachesItAfterwards)
     if (!first_lost) first_lost = &s;
   }
   ASSERT_NE(first_lost, nullptr);
+  // ... and only toward it: the set-point's distance to where the search ends (the last steady
+  // set-point, or on the straight way to it) never grows while the light is hidden.
+  std::vector<Pressures> lost_setpoints;
+  for (const vine_lcm::servo_status_t& s : statuses) {
+    const double t = time_s(s);
+    if (t < hidden.from_s + timeout_s + 0.1 || t >= hidden.to_s) continue;
+    lost_setpoints.emplace_back(s.commanded_spam_pressure_kpa[0], s.commanded_spam_pressure_kpa[1],
+                                s.commanded_spam_pressure_kpa[2]);
+  }
+  for (std::size_t k = 1; k < lost_setpoints.size(); ++k) {
+    EXPECT_LE((lost_setpoints[k] - lost_setpoints.back()).norm(),
+              (lost_setpoints[k - 1] - lost_setpoints.back()).norm() + 1e-9)
+        << "the search moved away from where it ends, step " << k;
+  }
   // Growth held while searching (from a little after the loss until the light is back).
   std::vector<double> held_alphas;
   for (const nodes::RecordedMessage& m : system.recorded()) {
