@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "legacy_box_least_squares.hpp"
 #include "vine/servo/servo_controller.hpp"
 #include "vine/visp/quadprog_box.hpp"
 
@@ -136,6 +137,21 @@ void BM_ServoBoxLeastSquares_Vine(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ServoBoxLeastSquares_Vine);
+
+// The same problems with the solve as it was before issue 12's floating-point refinement
+// (legacy_box_least_squares.cpp): the baseline of the refined solve's cost, in the same run.
+void BM_ServoBoxLeastSquares_Legacy(benchmark::State& state) {
+  const std::vector<BoxLeastSquaresProblem>& problems = recordedProblems();
+  ActiveSet warm{};
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const BoxLeastSquaresResult r = legacy::solveBoxLeastSquares(problems[k], &warm);
+    warm = r.active;
+    benchmark::DoNotOptimize(r.x);
+    k = (k + 1) % problems.size();
+  }
+}
+BENCHMARK(BM_ServoBoxLeastSquares_Legacy);
 
 void BM_ServoBoxLeastSquares_VpQuadProg(benchmark::State& state) {
   const std::vector<BoxLeastSquaresProblem>& problems = recordedProblems();
