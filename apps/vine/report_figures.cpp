@@ -128,11 +128,21 @@ void writeClosedLoopFigure(const experiments::ClosedLoopRun& run, const std::vec
   }
   plot::Figure figure(3, 1, 900, 340);
   figure.title(title);
-  plot::Panel& error = figure.panel(0, 0, "true angle between the optical axis and the target", "time [s]", "error [deg]");
-  error.line(t.t_s, t.error_deg, {"true angular error", 0});
+  plot::Panel& error = figure.panel(0, 0, "true angle between the optical axis and the target (from the end of the start-up calibration)",
+                                    "time [s]", "error [deg]");
+  std::vector<double> error_deg = t.error_deg;  // no target engaged (none designated yet): a gap, not 0 deg
+  for (std::size_t k = 0; k < error_deg.size(); ++k) {
+    if (t.designated[k] < 0) error_deg[k] = NAN;
+  }
+  error.line(t.t_s, error_deg, {"true angular error", 0});
   const double band = experiments::kSettleFraction * run.step.initial_error_deg;
   error.hline(band, "5 % of the step");
   error.vline(run.step.step_at_s, "step", 7);
+  for (const experiments::TargetPass& pass : experiments::targetPasses(t)) {
+    char label[96];
+    std::snprintf(label, sizeof label, "tip passed target %d (closest %.1f cm)", pass.target, 100.0 * pass.distance_m);
+    error.vline(pass.t_s, label, 3);
+  }
   plot::Panel& pressure = figure.panel(1, 0, "chamber pressures", "time [s]", "pressure [kPa]");
   for (int i = 0; i < 3; ++i) pressure.line(t.t_s, p[i], {"sPAM " + std::to_string(i + 1), i});
   std::vector<double> tz, tx, ty;

@@ -30,7 +30,36 @@ void sample(sim::Simulator& sim, int target, double t_s, ClosedLoopTrace& trace)
   trace.distance_m.push_back(truth.distance_from_tip_m);
 }
 
+// The closest approach in [first, end), and whether the tip passed the target there: after it
+// the target ends up far off the axis.
+std::size_t closestApproach(const ClosedLoopTrace& trace, std::size_t first, std::size_t end) {
+  std::size_t closest = first;
+  for (std::size_t k = first; k < end; ++k) {
+    if (trace.distance_m[k] < trace.distance_m[closest]) closest = k;
+  }
+  return closest;
+}
+
+bool passedAfter(const ClosedLoopTrace& trace, std::size_t closest, std::size_t end) {
+  return std::any_of(trace.error_deg.begin() + closest, trace.error_deg.begin() + end,
+                     [](double e) { return e > kPassedDeg; });
+}
+
 }  // namespace
+
+std::vector<TargetPass> targetPasses(const ClosedLoopTrace& trace) {
+  std::vector<TargetPass> passes;
+  for (std::size_t first = 0; first < trace.t_s.size();) {
+    std::size_t end = first + 1;
+    while (end < trace.t_s.size() && trace.designated[end] == trace.designated[first]) ++end;
+    const std::size_t closest = closestApproach(trace, first, end);
+    if (trace.designated[first] >= 0 && passedAfter(trace, closest, end)) {
+      passes.push_back({trace.designated[first], trace.t_s[closest], trace.distance_m[closest]});
+    }
+    first = end;
+  }
+  return passes;
+}
 
 StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction) {
   StepMetrics m;
@@ -42,14 +71,9 @@ StepMetrics stepMetrics(const ClosedLoopTrace& trace, double settle_fraction) {
   if (end_of_target == 0) return m;
   first = end_of_target - 1;
   while (first > 0 && trace.designated[first - 1] == trace.designated[end_of_target - 1]) --first;
-  std::size_t end = end_of_target, closest = first;
-  for (std::size_t k = first; k < end; ++k) {
-    if (trace.distance_m[k] < trace.distance_m[closest]) closest = k;
-  }
-  // The tip passed the target: after the closest approach it ends up far off the axis.
-  const bool passed = std::any_of(trace.error_deg.begin() + closest, trace.error_deg.begin() + end,
-                                  [](double e) { return e > kPassedDeg; });
-  if (passed) end = closest + 1;
+  std::size_t end = end_of_target;
+  const std::size_t closest = closestApproach(trace, first, end);
+  if (passedAfter(trace, closest, end)) end = closest + 1;  // the segment ends where the tip passed it
   m.step_at_s = trace.t_s[first];
   m.initial_error_deg = trace.error_deg[first];
   m.final_error_deg = trace.error_deg[end - 1];

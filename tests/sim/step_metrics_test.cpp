@@ -77,6 +77,26 @@ TEST(StepMetrics, TheStepIsTheLastTargetEngagedAndEndsWhenTheTipPassesIt) {
   EXPECT_TRUE(std::isinf(stepMetrics(t).settle_s));
 }
 
+// The report's error plots mark where the tip passed each target (targetPasses): the closest
+// approach of every engaged segment after which the target ended up far off the axis; a
+// segment whose target stays in front of the tip, and rows with no target, give none.
+TEST(StepMetrics, TargetPassesAreTheClosestApproachesOfThePassedTargets) {
+  ClosedLoopTrace t = exponentialStep(15.0, 0.4, 0.0, 6.0);
+  for (std::size_t k = 0; k < t.t_s.size(); ++k) {
+    const double time = t.t_s[k];
+    t.designated[k] = time < 0.5 ? -1 : time < 3.5 ? 0 : 1;  // none yet, then target 0, then 1
+    t.distance_m[k] = t.designated[k] == 0 ? std::fabs(time - 2.0) + 0.03 : 0.4;
+    if (t.designated[k] == 0 && time > 2.2) t.error_deg[k] = 80.0;  // target 0 passed at 2 s
+  }
+  const std::vector<TargetPass> passes = targetPasses(t);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_EQ(passes[0].target, 0);
+  EXPECT_NEAR(passes[0].t_s, 2.0, 0.034);
+  EXPECT_NEAR(passes[0].distance_m, 0.03, 0.034);
+  for (auto& e : t.error_deg) e = std::min(e, 30.0);  // never far off the axis: not passed
+  EXPECT_TRUE(targetPasses(t).empty());
+}
+
 TEST(SettlingTime, StaysBelowToTheEnd) {
   EXPECT_EQ(settlingTime({0, 1, 2, 3}, {5, 0.5, 2, 0.5}, 1.0), 3.0);
   EXPECT_EQ(settlingTime({0, 1}, {0.1, 0.2}, 1.0), 0.0);

@@ -47,6 +47,17 @@ struct ClosedLoopRun {
   std::vector<nodes::RecordedMessage> recorded;  // when record is on
 };
 
+/// Where the tip passed a target: its closest approach while the servo was engaged on it, when
+/// the target ended up more than 45 deg off the axis afterwards (the same test as StepMetrics).
+struct TargetPass {
+  int target = -1;
+  double t_s = 0.0;
+  double distance_m = 0.0;
+};
+
+/// Every target of `trace` that the tip passed (one per engaged segment at most), in time order.
+std::vector<TargetPass> targetPasses(const ClosedLoopTrace& trace);
+
 /// The threshold of Fig. 17: "pixel error below 5%" (of the step).
 inline constexpr double kSettleFraction = 0.05;
 
