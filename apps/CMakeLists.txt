@@ -13,7 +13,7 @@ foreach(name valves imu sim tracker servo)
   set_target_properties(process_${name} PROPERTIES OUTPUT_NAME vine-${name})
   target_link_libraries(process_${name} PRIVATE vine::app CLI11::CLI11 vine_warnings)
 endforeach()
-target_link_libraries(process_sim PRIVATE vine::sim_node)
+target_link_libraries(process_sim PRIVATE vine::sim_node vine::scenario_yaml)
 target_link_libraries(process_tracker PRIVATE vine::tracker_node vine::visp)
 target_link_libraries(process_servo PRIVATE vine::eye_in_hand vine::visp)
 
@@ -22,7 +22,7 @@ add_library(vine_camera_calibration camera_calibration/src/fisheye_calibration.c
 add_library(vine::camera_calibration ALIAS vine_camera_calibration)
 target_include_directories(vine_camera_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/camera_calibration/include)
 target_include_directories(vine_camera_calibration SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(vine_camera_calibration PUBLIC vine::sim opencv_core PRIVATE opencv_calib3d opencv_imgproc vine_warnings)
+target_link_libraries(vine_camera_calibration PUBLIC vine::vine vine::visp opencv_core PRIVATE opencv_calib3d opencv_imgproc vine_warnings)
 
 add_executable(vine_cli
   vine/camera_command.cpp

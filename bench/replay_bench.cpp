@@ -2,7 +2,7 @@
 // (data/logs/fig19_grow_to_light.lcmlog), and reading the log strictly.
 #include <benchmark/benchmark.h>
 
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/servo_replay.hpp"
@@ -21,7 +21,7 @@ void BM_ReplayServo(benchmark::State& state) {
   const vine::RobotParameters robot = vine::io::loadRobotYaml(kSource + "/config/robot.yaml");
   vine::nodes::ServoNodeOptions options;
   options.servo = vine::io::loadServoYaml(kSource + "/config/servo.yaml", robot);
-  const auto camera = vine::io::servoIntrinsics(vine::io::loadCameraYaml(kSource + "/config/cameras/tip_fisheye_170.yaml"));
+  const auto camera = vine::visp::loadCameraYaml(kSource + "/config/cameras/tip_fisheye_170.yaml");
   const vine::nodes::ServoLog log = vine::nodes::readServoLog(kLog);
   std::int64_t steps = 0;
   for (auto _ : state) steps += vine::nodes::replayServo(log, options, robot, camera).steps;

@@ -54,7 +54,7 @@ ServoController benchController(JacobianSource jacobian = JacobianSource::kCalib
   ServoOptions options;
   options.waypoints.advance_when_aligned = false;
   options.law.jacobian = jacobian;
-  ServoController servo(options, RobotParameters::paperDefault(), KannalaBrandtIntrinsics{});
+  ServoController servo(options, RobotParameters::paperDefault(), KannalaBrandtCamera{});
   servo.addWaypoint({1, DesignationKind::kObject, {}});
   servo.useCalibration(benchCalibration());
   return servo;

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/scenario_operator.hpp"
 #include "vine/sim/simulator.hpp"
 
@@ -15,7 +15,7 @@ namespace vine::sim {
 namespace {
 
 Scenario scenarioFile(const std::string& name) {
-  return io::loadScenarioYaml(std::string(VINE_SOURCE_DIR) + "/config/scenarios/" + name);
+  return sim::loadScenarioYaml(std::string(VINE_SOURCE_DIR) + "/config/scenarios/" + name);
 }
 
 // One 640x480 frame of the grow-to-light scene (Fig. 19), camera at the robot's tip.

@@ -1,4 +1,5 @@
-# vine::io: files in and out (robot YAML, numeric CSV, exact number text). Above libvine.
+# vine::io: the configuration layer: strict YAML and the loaders of libvine's structs (robot,
+# servo, Jacobian calibration), numeric CSV, exact number text. On libvine and yaml-cpp only.
 add_library(vine_io
   src/closest_name.cpp
   src/csv.cpp
@@ -8,13 +9,9 @@ add_library(vine_io
   src/jacobian_calibration_file.cpp
   src/servo_yaml.cpp
   src/strict_yaml.cpp
-  src/camera_yaml.cpp
-  src/scenario_yaml.cpp
 )
 add_library(vine::io ALIAS vine_io)
 target_include_directories(vine_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vine_io PUBLIC vine::vine yaml-cpp PRIVATE vine_warnings)
 # Data files of a tool in build/bin are found in this source tree (data_path.hpp).
 target_compile_definitions(vine_io PRIVATE VINE_IO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Camera and simulator-scenario files (camera_yaml, scenario_yaml) fill vine::sim's structs.
-target_link_libraries(vine_io PUBLIC vine_sim)

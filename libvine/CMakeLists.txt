@@ -3,6 +3,7 @@ add_library(vine
   src/calibration.cpp
   src/curvature_fit.cpp
   src/demand.cpp
+  src/kannala_brandt_camera.cpp
   src/kinematics.cpp
   src/number_text.cpp
   src/robot_parameters.cpp
@@ -11,7 +12,6 @@ add_library(vine
   src/workspace.cpp
   src/servo/bounded_least_squares.cpp
   src/servo/damped_error.cpp
-  src/servo/fisheye_camera.cpp
   src/servo/gains.cpp
   src/servo/image_jacobian.cpp
   src/servo/jacobian_calibration.cpp

@@ -51,7 +51,7 @@ if(VINE_BUILD_APPS)
             --board 9x6 --square-m 0.03 --views 20 --seed 3 --out ${camera_views})
   set_tests_properties(camera_views_synthesize PROPERTIES FIXTURES_SETUP camera_views)
   vine_cli_test(vine_camera_calibrate_tests SOURCES cli/camera_calibrate_test.cpp
-    LIBS vine::io opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json
+    LIBS vine::io vine::visp opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json
     PROPERTIES FIXTURES_REQUIRED camera_views)
   target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(vine_camera_calibrate_tests PRIVATE VINE_CAMERA_VIEWS="${camera_views}")
@@ -102,7 +102,7 @@ if(VINE_BUILD_APPS)
 
   # The robot's launch file and configs load and validate with the processes' own loaders.
   add_executable(vine_robot_config_tests system/robot_launch_config_test.cpp)
-  target_link_libraries(vine_robot_config_tests PRIVATE vine_launcher vine::app vine::io vine::tracker_node
+  target_link_libraries(vine_robot_config_tests PRIVATE vine_launcher vine::app vine::io vine::visp vine::tracker_node
                         GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_robot_config_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_robot_config_tests DISCOVERY_TIMEOUT 60)
@@ -162,7 +162,7 @@ if(VINE_BUILD_APPS)
   gtest_discover_tests(vine_process_loop_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(vine_servo_operator_tests nodes/servo_operator_test.cpp)
-  target_link_libraries(vine_servo_operator_tests PRIVATE vine::servo_node vine::io GTest::gtest_main vine_warnings)
+  target_link_libraries(vine_servo_operator_tests PRIVATE vine::servo_node vine::io vine::visp GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_servo_operator_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_servo_operator_tests DISCOVERY_TIMEOUT 60)
 
@@ -170,7 +170,7 @@ if(VINE_BUILD_APPS)
   add_executable(vine_tracker_tests nodes/tracker_node_test.cpp nodes/feature_tracker_test.cpp
     nodes/frame_source_test.cpp)
   target_include_directories(vine_tracker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
+  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node vine::sim vine::scenario_yaml vine::io vine_test_support
                         GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
@@ -186,7 +186,7 @@ if(VINE_BUILD_APPS)
   # vine-tracker processes on file sources (memq://).
   add_executable(vine_eye_in_hand_tests nodes/eye_in_hand_test.cpp)
   target_include_directories(vine_eye_in_hand_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_eye_in_hand_tests PRIVATE vine::eye_in_hand vine::sim vine::io vine::visp
+  target_link_libraries(vine_eye_in_hand_tests PRIVATE vine::eye_in_hand vine::sim vine::scenario_yaml vine::io vine::visp
                         vine_test_support GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_eye_in_hand_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VINE_BIN_DIR="$<TARGET_FILE_DIR:process_servo>")
@@ -196,7 +196,7 @@ if(VINE_BUILD_APPS)
   # The ViSP display under a virtual X server (xvfb-run, Debian's xvfb package).
   add_executable(vine_display_tests nodes/display_test.cpp)
   target_include_directories(vine_display_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_display_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
+  target_link_libraries(vine_display_tests PRIVATE vine::tracker_node vine::sim vine::scenario_yaml vine::io vine_test_support
                         GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_display_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VINE_BIN_DIR="$<TARGET_FILE_DIR:process_tracker>")
@@ -216,6 +216,16 @@ if(VINE_BUILD_APPS)
   target_link_libraries(vine_lockstep_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_lockstep_tests DISCOVERY_TIMEOUT 60)
+
+  # The safety processes link neither ViSP, nor OpenCV, nor the simulator (issue 13): checked on
+  # the libraries CMake gives their linker (cmake/VineLinkClosure.cmake), which --as-needed
+  # would hide from ldd.
+  include(${PROJECT_SOURCE_DIR}/cmake/VineLinkClosure.cmake)
+  vine_write_link_closures(${PROJECT_BINARY_DIR}/link_closures.txt
+    process_valves process_imu process_sim process_tracker process_servo vine_launch vine_cli)
+  add_test(NAME process_links_valves_imu
+    COMMAND ${CMAKE_COMMAND} -DCLOSURES=${PROJECT_BINARY_DIR}/link_closures.txt
+            -DTARGETS=process_valves,process_imu -P ${CMAKE_CURRENT_SOURCE_DIR}/check_process_links.cmake)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)

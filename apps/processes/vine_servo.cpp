@@ -6,7 +6,7 @@
 
 #include "process_main.hpp"
 #include "tracking_cli.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
@@ -73,8 +73,7 @@ int main(int argc, char** argv) {
     options.calibration_path = calibration_path;
     options.recalibrate = recalibrate;
     std::cout << vine::io::servoYamlText(options.servo);
-    const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
-    const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
+    const vine::KannalaBrandtCamera c = vine::visp::loadCameraYaml(camera_path);
     vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, ""));
     std::cout << "bus: " << process_bus.describe() << std::endl;
     vine::bus::MessageBus& bus = process_bus.bus();
@@ -83,9 +82,9 @@ int main(int argc, char** argv) {
       throw vine::InvalidInput("--display: needs the servo's own camera (--source lcm, v4l2:, video: or images:)");
     }
     std::unique_ptr<vine::nodes::TrackerNode> tracker;
-    if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), c.width, c.height, bus);
+    if (own_tracker) tracker = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(c), c.width, c.height, bus);
     options.subscribe_features = !own_tracker;
-    vine::nodes::ServoNode node(options, robot, k, bus);
+    vine::nodes::ServoNode node(options, robot, c, bus);
     if (node.resumedCalibration()) std::cout << "calibration: resumed from " << calibration_path << std::endl;
     if (own_tracker) {  // the command line chose the target: it is the first waypoint
       vine::servo::Waypoint w;

@@ -2,7 +2,7 @@
 // sensor pressures, raw IMU, growth state and ground truth out), in real time.
 #include "process_main.hpp"
 #include "vine/bus/typed_channel.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/nodes/sim_node.hpp"
 
 int main(int argc, char** argv) {
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   cli.add_flag("--grey", options.grey_frames, "Publish grey frames (a third of the bandwidth of BGR)");
   cli.add_flag("--hold-growth-until-calibrated", hold, "Hold the scenario (growth, target switches) until VINE_JACOBIAN_CALIBRATION arrives (Sec. IV-D)");
   return vine::app::runProcessMain("vine-sim", cli, argc, argv, lcm_url, [&] {
-    const vine::sim::Scenario scenario = vine::io::loadScenarioYaml(scenario_path);
+    const vine::sim::Scenario scenario = vine::sim::loadScenarioYaml(scenario_path);
     std::cout << "scenario: " << scenario_path << " (" << scenario.duration_s << " s)" << std::endl;
     vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, ""));
     std::cout << "bus: " << process_bus.describe() << std::endl;

@@ -4,7 +4,7 @@
 
 #include "process_main.hpp"
 #include "tracking_cli.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/nodes/camera_display.hpp"
 #include "vine/nodes/serial_feature_node.hpp"
 #include "vine/visp/camera.hpp"
@@ -47,8 +47,7 @@ int main(int argc, char** argv) {
   cli.add_option("--serial-latency-ms", serial_latency_ms, "serial: the device's delay from exposure to report (frame_utime)")
       ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
   return vine::app::runProcessMain("vine-tracker", cli, argc, argv, lcm_url, [&] {
-    const vine::sim::CameraIntrinsics c = vine::io::loadCameraYaml(camera_path);
-    const vine::servo::KannalaBrandtIntrinsics k = vine::io::servoIntrinsics(c);
+    const vine::KannalaBrandtCamera c = vine::visp::loadCameraYaml(camera_path);
     vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, ""));
     std::cout << "bus: " << process_bus.describe() << std::endl;
     vine::bus::MessageBus& bus = process_bus.bus();
@@ -61,7 +60,7 @@ int main(int argc, char** argv) {
       o.target_id = tracking.target_id;
       o.latency_ms = serial_latency_ms;
       o.camera_rate_hz = c.rate_hz;
-      vine::nodes::SerialFeatureNode node(o, vine::visp::toVispCamera(k), bus);
+      vine::nodes::SerialFeatureNode node(o, vine::visp::toVispCamera(c), bus);
       std::cout << "source: serial tracker on " << o.device << " at " << o.baud << " baud" << std::endl;
       vine::app::LoopOptions loop;
       loop.rate_hz = rate_hz;
@@ -73,8 +72,8 @@ int main(int argc, char** argv) {
                 << node.sequenceGaps() << " sequence gaps" << std::endl;
       return;
     }
-    std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(k), c.width, c.height, bus);
-    std::cout << "camera: " << camera_path << " px " << k.px << " u0 " << k.u0 << " v0 " << k.v0 << "\nsource: "
+    std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(c), c.width, c.height, bus);
+    std::cout << "camera: " << camera_path << " px " << c.px << " u0 " << c.u0 << " v0 " << c.v0 << "\nsource: "
               << node->source().describe() << "\ntracker: " << tracking.tracker << std::endl;
     std::unique_ptr<vine::nodes::CameraDisplay> display;
     if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-tracker");

@@ -16,7 +16,7 @@
 #include "cli_support.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/nodes/v4l2_camera.hpp"
 
 namespace vine::cli {
@@ -38,7 +38,7 @@ double median(std::vector<double> v) {
 
 int runCameraCheck(CameraCheckOptions o) {
   if (!o.camera.empty()) {
-    const sim::CameraIntrinsics c = io::loadCameraYaml(o.camera);
+    const KannalaBrandtCamera c = visp::loadCameraYaml(o.camera);
     o.v4l2.width = c.width;
     o.v4l2.height = c.height;
     o.v4l2.fps = c.rate_hz;

@@ -19,7 +19,7 @@
 #include "cli_support.hpp"
 #include "vine/camera_calibration/fisheye_calibration.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/sim/chessboard_view.hpp"
@@ -164,18 +164,18 @@ nlohmann::json writeCalibrationFiles(const CalibrateOptions& o, const camcal::Ca
   const std::string xml = o.xml.empty() ? withSuffix(o.output, ".xml") : o.xml;
   const std::string coverage = o.coverage.empty() ? withSuffix(o.output, "_coverage.png") : o.coverage;
   const std::string coverage_png = pngBytes(camcal::coveragePicture(result, views), coverage);
-  io::writeCameraXml(result.camera, xml + ".tmp");
+  visp::writeCameraXml(result.camera, xml + ".tmp");
   fs::rename(xml + ".tmp", xml);
   io::writeTextFileAtomically(coverage, coverage_png);
   io::writeTextFileAtomically(
-      o.output, io::formatCameraYaml(result.camera, "Written by vine camera calibrate from " + o.images + " (" + o.board +
+      o.output, visp::formatCameraYaml(result.camera, "Written by vine camera calibrate from " + o.images + " (" + o.board +
                                                         " board, " + std::to_string(result.viewsUsed()) + " views, rms " +
                                                         io::formatNumber(result.rms_px) + " px)."));
   return {o.output, xml, coverage};
 }
 
-sim::CameraIntrinsics cameraLike(const CalibrateOptions& o, const cv::Mat& image) {
-  sim::CameraIntrinsics like;
+KannalaBrandtCamera cameraLike(const CalibrateOptions& o, const cv::Mat& image) {
+  KannalaBrandtCamera like;
   like.name = requireCameraName(o.name.empty() ? fs::path(o.output).stem().string() : o.name);
   like.width = static_cast<unsigned>(image.cols);
   like.height = static_cast<unsigned>(image.rows);
@@ -233,7 +233,7 @@ struct BoardPose {
 };
 
 /// Whether the whole board (its margin included, edges sampled) lies in the image, 4 px in.
-bool boardInImage(const sim::FisheyeCamera& camera, const sim::Chessboard& board, const BoardPose& pose) {
+bool boardInImage(const visp::FisheyeCamera& camera, const sim::Chessboard& board, const BoardPose& pose) {
   const std::vector<Eigen::Vector3d> outline = board.outline_Board();
   for (std::size_t c = 0; c < outline.size(); ++c) {
     for (int s = 0; s < 16; ++s) {
@@ -249,7 +249,7 @@ bool boardInImage(const sim::FisheyeCamera& camera, const sim::Chessboard& board
 /// View i of n: the board's centre spread over the field (equal area, golden-angle
 /// azimuths), facing the camera within 40 degrees, turned in its plane, at 0.6-1.1 board
 /// widths; pulled toward the axis until the whole board is in the image.
-BoardPose boardPose(int i, int n, const SynthesizeOptions& o, const sim::FisheyeCamera& camera, const sim::Chessboard& board,
+BoardPose boardPose(int i, int n, const SynthesizeOptions& o, const visp::FisheyeCamera& camera, const sim::Chessboard& board,
                     std::mt19937& rng) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double width_m = (board.inner_cols + 1) * board.square_m;
@@ -284,7 +284,7 @@ void runSynthesize(const SynthesizeOptions& o) {
   if (o.views < 1 || o.views > 1000) throw InvalidInput("--views: must be in 1..1000");
   if (o.samples < 1 || o.samples > 64) throw InvalidInput("--samples: must be in 1..64");
   if (!(o.noise_dn >= 0.0)) throw InvalidInput("--noise-dn: must be >= 0");
-  const sim::FisheyeCamera camera(io::loadCamera(o.camera));
+  const visp::FisheyeCamera camera(visp::loadCamera(o.camera));
   const sim::ChessboardRenderer renderer(camera, o.samples);
   fs::create_directories(o.out);
   std::mt19937 rng(o.seed);

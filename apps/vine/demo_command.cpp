@@ -19,7 +19,7 @@
 #include "vine/demand.hpp"
 #include "vine/experiments/run_metrics.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 #include "vine/nodes/recorded_run.hpp"
@@ -203,7 +203,7 @@ void runDemo(const DemoOptions& o) {
   if (!o.lockstep && !o.loss.lossless()) {
     throw InvalidInput("--loss, --delay-fraction: only with --lockstep (the processes' bus is LCM's own)");
   }
-  const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
+  const sim::Scenario scenario = sim::loadScenarioYaml(o.scenario_path);
   if (o.lockstep) {
     runLockstepDemo(o, scenario);
   } else {

@@ -8,7 +8,7 @@
 #include "cli_support.hpp"
 #include "vine/plot/python_tools.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
 
@@ -26,7 +26,7 @@ struct ExportOptions {
 
 void runExport(const ExportOptions& o) {
   if (!std::filesystem::is_regular_file(o.log_path)) throw InvalidInput(o.log_path + ": cannot open (no such file)");
-  const sim::CameraIntrinsics camera = io::loadCameraYaml(o.camera_path);
+  const KannalaBrandtCamera camera = visp::loadCameraYaml(o.camera_path);
   std::string desired_px;
   io::appendNumber(desired_px, camera.u0);
   desired_px += ',';

@@ -10,7 +10,7 @@
 #include "run_plots.hpp"
 #include "vine/bus/lcm_log.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine_lcm/field_visitors.hpp"
@@ -123,7 +123,7 @@ void runCsv(const PlotOptions& o) {
 void runPlot(const PlotOptions& o) {
   if (!o.csv_channel.empty()) return runCsv(o);
   if (o.out_dir.empty()) throw InvalidInput("vine plot: give --out DIR (plots) or --csv CHANNEL --output FILE");
-  const sim::CameraIntrinsics camera = io::loadCameraYaml(o.camera_path);
+  const KannalaBrandtCamera camera = visp::loadCameraYaml(o.camera_path);
   RunPlots plots(static_cast<int>(camera.width), static_cast<int>(camera.height));
   bus::LcmLogReader reader(o.log_path);
   bus::LogEvent e;

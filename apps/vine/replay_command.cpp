@@ -8,7 +8,7 @@
 
 #include "cli_support.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
@@ -80,7 +80,7 @@ void runReplay(const ReplayOptions& o) {
   options.servo = io::loadServoYaml(o.servo_config_path, robot);
   options.main_tube_kpa = o.main_tube_kpa;
   options.validate(robot);
-  const servo::KannalaBrandtIntrinsics camera = io::servoIntrinsics(io::loadCameraYaml(o.camera_path));
+  const KannalaBrandtCamera camera = visp::loadCameraYaml(o.camera_path);
   const nodes::ServoLog log = nodes::readServoLog(o.log_path);
   if (log.statuses.empty() && !log.defect) {
     throw InvalidInput(o.log_path + ": no " + bus::channels::kServoStatus + " messages: nothing to replay");

@@ -22,7 +22,7 @@
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/plot/figure.hpp"
 #include "vine/workspace.hpp"
@@ -85,7 +85,7 @@ class Report {
   /// `coarse`: with --quick, coarser physics ticks (open-loop runs only: the valve
   /// controller's 500 Hz loop needs the 1 ms tick).
   sim::Scenario scenario(const std::string& file, bool coarse = true) const {
-    sim::Scenario s = io::loadScenarioYaml(config("scenarios/" + file));
+    sim::Scenario s = sim::loadScenarioYaml(config("scenarios/" + file));
     if (o_.quick && coarse) {
       s.physics_step_us = 2000;
       s.shape_period_us = 10000;
@@ -496,7 +496,7 @@ void runReport(const ReportOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::set<std::string> sections = parseSections(o.only);
   // Every input is read and checked before anything runs or is written.
-  const sim::Scenario check = io::loadScenarioYaml(o.config_dir + "/scenarios/fig17_step_15deg.yaml");
+  const sim::Scenario check = sim::loadScenarioYaml(o.config_dir + "/scenarios/fig17_step_15deg.yaml");
   io::loadServoYaml(o.servo_config_path, check.robot);
   io::loadRobotYaml(o.config_dir + "/robots/robot_2m.yaml");
   prepareOutDir(o.out_dir);

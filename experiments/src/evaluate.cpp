@@ -12,7 +12,7 @@
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/experiments/run_metrics.hpp"
 #include "vine/nodes/recorded_run.hpp"
 #include "vine/number_text.hpp"
@@ -47,7 +47,7 @@ std::string copySupportFile(const std::string& from, const std::string& dir, std
 /// Generates scenarios 1..count of the seed into DIR/scenarios (their robot, physics and
 /// camera files in DIR/scenarios/files, so the folder stands alone).
 std::vector<std::string> writeGeneratedScenarios(const SweepOptions& o) {
-  const sim::Scenario base = io::loadScenarioYaml(o.base_scenario);
+  const sim::Scenario base = sim::loadScenarioYaml(o.base_scenario);
   const std::string base_text = io::readTextFile(o.base_scenario);
   const std::string dir = supportDir(o);
   fs::create_directories(dir);
@@ -83,7 +83,7 @@ std::vector<std::string> userScenarios(const std::string& dir) {
   }
   std::sort(paths.begin(), paths.end());
   if (paths.empty()) throw InvalidInput("--scenarios: '" + dir + "' holds no *.yaml scenario file");
-  for (const std::string& p : paths) io::loadScenarioYaml(p);
+  for (const std::string& p : paths) sim::loadScenarioYaml(p);
   return paths;
 }
 
@@ -104,7 +104,7 @@ SweepJob makeJob(const SweepOptions& o, const std::string& id, const std::string
                       "--log-channels", kLoggedChannels, "--out", absolute(job.run_dir)};
   job.process.stdout_path = job.run_dir + "/stdout.txt";
   job.process.stderr_path = job.run_dir + "/stderr.txt";
-  job.process.timeout_s = defaultTimeoutS(o, io::loadScenarioYaml(scenario_path));
+  job.process.timeout_s = defaultTimeoutS(o, sim::loadScenarioYaml(scenario_path));
   return job;
 }
 
@@ -308,7 +308,7 @@ std::vector<SweepJob> prepareSweep(const SweepOptions& o) {
   // Every input is checked before anything is written.
   std::vector<std::string> user_paths;
   if (o.scenarios_dir.empty()) {
-    io::loadScenarioYaml(o.base_scenario);
+    sim::loadScenarioYaml(o.base_scenario);
   } else {
     user_paths = userScenarios(o.scenarios_dir);
   }
@@ -397,7 +397,7 @@ std::vector<RunResult> collectResults(const std::vector<SweepJob>& jobs) {
     RunResult& r = results.emplace_back();
     r.id = job.id;
     r.scenario_path = job.scenario_path;
-    const sim::Scenario scenario = io::loadScenarioYaml(job.scenario_path);
+    const sim::Scenario scenario = sim::loadScenarioYaml(job.scenario_path);
     r.seed = scenario.seed;
     r.factors = scenarioFactors(scenario);
     r.targets = targetFactors(scenario);

@@ -62,7 +62,7 @@ double Chessboard::reflectance(double x_m, double y_m) const {
   return in_squares && (a + b) % 2 == 0 ? black : white;  // square (-1, -1) is black
 }
 
-ChessboardRenderer::ChessboardRenderer(const FisheyeCamera& camera, int samples)
+ChessboardRenderer::ChessboardRenderer(const visp::FisheyeCamera& camera, int samples)
     : camera_(camera), samples_(samples) {
   if (samples < 1 || samples > 64) throw InvalidInput("samples: must be in 1..64");
   const int w = static_cast<int>(camera_.intrinsics().width), h = static_cast<int>(camera_.intrinsics().height);

@@ -259,7 +259,7 @@ namespace {
 
 constexpr int kTile = Renderer::kTileSize;
 
-RayTable buildRayTable(const FisheyeCamera& camera) {
+RayTable buildRayTable(const visp::FisheyeCamera& camera) {
   RayTable m;
   m.width = static_cast<int>(camera.intrinsics().width);
   m.height = static_cast<int>(camera.intrinsics().height);
@@ -309,8 +309,8 @@ RayTable buildRayTable(const FisheyeCamera& camera) {
 
 /// The ray table of `camera`, computed once per process for each distinct camera model (a
 /// 640x480 table takes ~0.2 s of ViSP unprojections and 5 MB).
-std::shared_ptr<const RayTable> rayTableFor(const FisheyeCamera& camera) {
-  const CameraIntrinsics& c = camera.intrinsics();
+std::shared_ptr<const RayTable> rayTableFor(const visp::FisheyeCamera& camera) {
+  const KannalaBrandtCamera& c = camera.intrinsics();
   const std::array<double, 11> key{double(c.width), double(c.height), c.px, c.py, c.u0, c.v0, c.kb_coefficients[0],
                                    c.kb_coefficients[1], c.kb_coefficients[2], c.kb_coefficients[3], c.fov_deg};
   static std::mutex mutex;
@@ -650,7 +650,7 @@ RenderScene makeRenderScene(const SceneSpec& spec, const std::vector<TargetSpec>
   return scene;
 }
 
-Renderer::Renderer(const FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
+Renderer::Renderer(const visp::FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
                    std::uint64_t noise_table_seed)
     : camera_(camera), scene_(std::move(scene)), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;

@@ -150,26 +150,6 @@ void RobotPhysics::validate() const {
   }
 }
 
-void CameraIntrinsics::validate() const {
-  if (width < 16 || height < 16 || width > 4096 || height > 4096) fail("image_width", "image size must be in 16..4096");
-  requirePositive(px, "px");
-  requirePositive(py, "py");
-  requireFinite(u0, "u0");
-  requireFinite(v0, "v0");
-  for (double k : kb_coefficients) requireFinite(k, "kb_coefficients");
-  if (!(fov_deg > 0.0 && fov_deg < 180.0)) fail("fov_deg", "must be in (0, 180): ViSP's model needs Z > 0");
-  requirePositive(rate_hz, "rate_hz");
-  requirePositive(exposure, "exposure");
-  // r_d(theta) must increase over the field of view, or unprojection is ambiguous.
-  const double half_fov = 0.5 * fov_deg * kPi / 180.0;
-  for (int i = 1; i <= 100; ++i) {
-    const double t = half_fov * i / 100.0, t2 = t * t;
-    const double slope = 1 + t2 * (3 * kb_coefficients[0] + t2 * (5 * kb_coefficients[1] +
-                         t2 * (7 * kb_coefficients[2] + t2 * 9 * kb_coefficients[3])));
-    if (slope <= 0.0) fail("kb_coefficients", "r_d(theta) must increase up to fov_deg / 2");
-  }
-}
-
 void SceneSpec::validate() const {
   requireNonNegative(ambient, "scene.ambient");
   requireNonNegative(sun, "scene.sun");

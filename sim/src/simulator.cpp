@@ -56,7 +56,7 @@ Simulator::Simulator(const Scenario& scenario)
       imu_period_us_(std::max<std::int64_t>(step_us_, std::llround(1e6 / scenario.imu_rate_hz))),
       pneumatics_(scenario.physics.pneumatics, scenario.truth.backbone.equilibrium_length_m),
       backbone_(scenario.truth, scenario.physics, scenario.effects.spam_saturation),
-      renderer_(FisheyeCamera(scenario.camera), makeRenderScene(scenario.scene, scenario.targets, scenario.base_pose),
+      renderer_(visp::FisheyeCamera(scenario.camera), makeRenderScene(scenario.scene, scenario.targets, scenario.base_pose),
                 scenario.noise, RandomStream(scenario.seed, StreamId::kCamera).nextU64()),
       alpha_(scenario.growth.initial_alpha),
       beta_rad_(scenario.spin.initial_deg * kDegToRad),

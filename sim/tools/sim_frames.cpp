@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "vine/demand.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/scenario_operator.hpp"
 #include "vine/sim/simulator.hpp"
 
@@ -35,7 +35,7 @@ int run(int argc, char** argv) {
     std::cerr << "usage: vine_sim_frames SCENARIO.yaml OUT_PREFIX [--at T1,T2,...] [--pressures P1,P2,P3]\n";
     return 2;
   }
-  const vine::sim::Scenario scenario = vine::io::loadScenarioYaml(argv[1]);
+  const vine::sim::Scenario scenario = vine::sim::loadScenarioYaml(argv[1]);
   const std::string prefix = argv[2];
   std::vector<double> times{0.0, scenario.duration_s};
   std::vector<double> pressures;

@@ -11,14 +11,15 @@
 
 #include "vine/camera_calibration/fisheye_calibration.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/sim/chessboard_view.hpp"
 
 namespace vine::camcal {
 namespace {
 
-sim::CameraIntrinsics strongFisheye() {
-  sim::CameraIntrinsics c;
+KannalaBrandtCamera strongFisheye() {
+  KannalaBrandtCamera c;
   c.px = 210.0;
   c.py = 214.0;
   c.u0 = 322.25;
@@ -28,9 +29,9 @@ sim::CameraIntrinsics strongFisheye() {
 }
 
 TEST(FisheyeMapping, OpenCvAndVispProjectEveryPointAlike) {
-  const sim::CameraIntrinsics camera = strongFisheye();
+  const KannalaBrandtCamera camera = strongFisheye();
   const OpenCvFisheye cv_camera = toOpenCv(camera);
-  const vpCameraParameters visp = sim::toVisp(camera);
+  const vpCameraParameters visp = vine::visp::kannalaBrandtParameters(camera);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> angle(0.0, 84.0 * M_PI / 180.0), azimuth(-M_PI, M_PI), depth(0.05, 3.0);
   std::vector<cv::Point3d> points;
@@ -56,7 +57,7 @@ TEST(FisheyeMapping, OpenCvAndVispProjectEveryPointAlike) {
   std::swap(swapped.D[0], swapped.D[1]);
   EXPECT_GT(largestDifferencePx(swapped), 1.0);
 
-  const sim::CameraIntrinsics back = fromOpenCv(cv_camera, camera);
+  const KannalaBrandtCamera back = fromOpenCv(cv_camera, camera);
   EXPECT_EQ(back.px, camera.px);
   EXPECT_EQ(back.v0, camera.v0);
   for (int k = 0; k < 4; ++k) EXPECT_EQ(back.kb_coefficients[k], camera.kb_coefficients[k]);
@@ -64,7 +65,7 @@ TEST(FisheyeMapping, OpenCvAndVispProjectEveryPointAlike) {
 
 /// Corners found in a rendered view against ViSP's projection of the true corners.
 double worstCornerErrorPx(int samples) {
-  const sim::FisheyeCamera camera(io::loadCameraYaml(std::string(VINE_SOURCE_DIR) + "/config/cameras/tip_fisheye_170.yaml"));
+  const visp::FisheyeCamera camera(visp::loadCameraYaml(std::string(VINE_SOURCE_DIR) + "/config/cameras/tip_fisheye_170.yaml"));
   const sim::ChessboardRenderer renderer(camera, samples);
   sim::Chessboard board;
   board.margin_m = 0.018;
@@ -111,17 +112,17 @@ TEST(ChessboardView, SquaresMarginAndBackground) {
   sim::Chessboard bad;
   bad.margin_m = 0.05;
   EXPECT_THROW(bad.validate(), InvalidInput);
-  EXPECT_THROW(sim::ChessboardRenderer(sim::FisheyeCamera(sim::CameraIntrinsics{}), 0), InvalidInput);
+  EXPECT_THROW(sim::ChessboardRenderer(visp::FisheyeCamera(KannalaBrandtCamera{}), 0), InvalidInput);
 }
 
 TEST(CameraYaml, FormattedCameraReadsBackExactly) {
-  sim::CameraIntrinsics c = strongFisheye();
+  KannalaBrandtCamera c = strongFisheye();
   c.name = "calibrated_tip";
   c.fov_deg = 160.0;
   c.rate_hz = 25.0;
-  const std::string text = io::formatCameraYaml(c, "line one\nline two");
+  const std::string text = visp::formatCameraYaml(c, "line one\nline two");
   EXPECT_EQ(text.rfind("# line one\n# line two\n", 0), 0u) << text;
-  const sim::CameraIntrinsics back = io::parseCameraYaml(text, "calibrated.yaml", ".");
+  const KannalaBrandtCamera back = visp::parseCameraYaml(text, "calibrated.yaml", ".");
   EXPECT_EQ(back.name, c.name);
   EXPECT_EQ(back.width, c.width);
   EXPECT_EQ(back.height, c.height);

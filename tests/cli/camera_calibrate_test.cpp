@@ -16,8 +16,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "support/run_command.hpp"
-#include "vine/io/camera_yaml.hpp"
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/camera.hpp"
+#include "vine/visp/camera_file.hpp"
+#include "vine/visp/fisheye_camera.hpp"
 
 namespace vine {
 namespace {
@@ -51,8 +52,8 @@ class CameraCalibrate : public ::testing::Test {
 std::string CameraCalibrate::views_;
 
 /// Largest pixel distance between the two models' projections of rays up to `max_deg` off axis.
-double largestProjectionDifferencePx(const sim::CameraIntrinsics& a, const sim::CameraIntrinsics& b, double max_deg) {
-  const vpCameraParameters va = sim::toVisp(a), vb = sim::toVisp(b);
+double largestProjectionDifferencePx(const KannalaBrandtCamera& a, const KannalaBrandtCamera& b, double max_deg) {
+  const vpCameraParameters va = vine::visp::kannalaBrandtParameters(a), vb = vine::visp::kannalaBrandtParameters(b);
   double worst = 0.0;
   for (double deg = 0.0; deg <= max_deg; deg += 2.5) {
     for (double azimuth = 0.0; azimuth < 360.0; azimuth += 30.0) {
@@ -71,7 +72,7 @@ TEST_F(CameraCalibrate, RecoversTheSimulatedFisheyeAndWritesFilesTheOtherToolsRe
   const testing::CommandResult r = calibrate(views_, out + "/tip.yaml", " --check " + out + "/check");
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  const sim::CameraIntrinsics truth = io::loadCameraYaml(kTrueCamera);
+  const KannalaBrandtCamera truth = visp::loadCameraYaml(kTrueCamera);
   const double px = j.at("px"), py = j.at("py"), u0 = j.at("u0"), v0 = j.at("v0"), rms = j.at("rms_px");
   std::printf("relative errors: px %.2e py %.2e u0 %.2e v0 %.2e; rms %.3f px; %d views; corners to %.1f deg\n",
               px / truth.px - 1, py / truth.py - 1, u0 / truth.u0 - 1, v0 / truth.v0 - 1, rms, j.at("views_used").get<int>(),
@@ -87,7 +88,7 @@ TEST_F(CameraCalibrate, RecoversTheSimulatedFisheyeAndWritesFilesTheOtherToolsRe
   EXPECT_GT(j.at("max_corner_angle_deg").get<double>(), 70.0);  // the views reach far out
 
   // The camera YAML, as the tracker, servo and simulator load it.
-  const sim::CameraIntrinsics yaml = io::loadCameraYaml(out + "/tip.yaml");
+  const KannalaBrandtCamera yaml = visp::loadCameraYaml(out + "/tip.yaml");
   EXPECT_EQ(yaml.px, px);
   EXPECT_EQ(yaml.v0, v0);
   EXPECT_EQ(yaml.kb_coefficients[3], j.at("k")[3].get<double>());
@@ -121,10 +122,10 @@ TEST_F(CameraCalibrate, RecoversTheSimulatedFisheyeAndWritesFilesTheOtherToolsRe
 TEST_F(CameraCalibrate, DropsAViewTakenWithAnotherLens) {
   const std::string dir = testing::makeTemporaryDirectory("camera_mixed");
   for (int i = 0; i < 12; ++i) fs::copy_file(view(i), dir + "/a_" + std::to_string(100 + i) + ".png");
-  sim::CameraIntrinsics other = io::loadCameraYaml(kTrueCamera);
+  KannalaBrandtCamera other = visp::loadCameraYaml(kTrueCamera);
   other.px *= 1.06;
   other.kb_coefficients[0] = 0.05;
-  testing::writeFile(dir + "/other.yaml", io::formatCameraYaml(other, "another lens"));
+  testing::writeFile(dir + "/other.yaml", visp::formatCameraYaml(other, "another lens"));
   const std::string other_views = testing::makeTemporaryDirectory("camera_other_views");
   ASSERT_EQ(testing::runCommand(kCli + " camera synthesize --camera " + dir + "/other.yaml" + kBoard +
                                 " --views 1 --max-angle-deg 60 --seed 5 --out " + other_views).exit_status, 0);
@@ -161,7 +162,7 @@ TEST_F(CameraCalibrate, ReadsEveryNthFrameOfAVideo) {
   EXPECT_EQ(j.at("views_used").get<int>(), 20);
   EXPECT_NE(j.at("views")[1].at("image").get<std::string>().find("views.avi#3"), std::string::npos);
   EXPECT_LT(j.at("rms_px").get<double>(), 0.2);
-  EXPECT_NEAR(io::loadCameraYaml(dir + "/cam.yaml").px / io::loadCameraYaml(kTrueCamera).px, 1.0, 0.005);
+  EXPECT_NEAR(visp::loadCameraYaml(dir + "/cam.yaml").px / visp::loadCameraYaml(kTrueCamera).px, 1.0, 0.005);
 }
 
 TEST_F(CameraCalibrate, WarnsWhenTheCornersMissTheOuterField) {

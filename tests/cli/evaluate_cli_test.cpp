@@ -10,7 +10,7 @@
 #include <regex>
 
 #include "support/run_command.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 
 namespace vine {
 namespace {
@@ -108,7 +108,7 @@ TEST(CliEvaluate, ListJobsWritesLoadableScenariosAndPrintsOneCommandEach) {
   EXPECT_NE(commands[2].find(" demo --lockstep --scenario " + out + "/scenarios/0003.yaml"), std::string::npos) << commands[2];
   EXPECT_NE(commands[2].find("--out " + out + "/runs/0003"), std::string::npos) << commands[2];
   for (const char* id : {"0001", "0002", "0003"}) {
-    EXPECT_NO_THROW(io::loadScenarioYaml(out + "/scenarios/" + id + ".yaml")) << id;
+    EXPECT_NO_THROW(sim::loadScenarioYaml(out + "/scenarios/" + id + ".yaml")) << id;
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/results.csv"));
   // The same seed gives the same scenario files.

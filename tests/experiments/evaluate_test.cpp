@@ -12,7 +12,7 @@
 
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 
 namespace vine::experiments {
 namespace {
@@ -88,7 +88,7 @@ std::string summaryJson(bool calibration_ok, const std::string& status, bool rea
 
 TEST(SweepResults, PrepareWritesAStandAloneScenarioAndTheJobsCommand) {
   FakeSweep sweep;
-  EXPECT_NO_THROW(io::loadScenarioYaml(sweep.jobs[0].scenario_path));
+  EXPECT_NO_THROW(sim::loadScenarioYaml(sweep.jobs[0].scenario_path));
   EXPECT_EQ(sweep.jobs[0].id, "0001");
   const std::string jobs = testing::readFile(sweep.options.out_dir + "/jobs.txt");
   EXPECT_NE(jobs.find("/bin/true demo --lockstep --scenario " + sweep.jobs[0].scenario_path), std::string::npos) << jobs;

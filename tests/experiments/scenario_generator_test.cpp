@@ -12,7 +12,7 @@
 #include "vine/experiments/scenario_generator.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/simulator.hpp"
 
 namespace vine::experiments {
@@ -23,7 +23,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kScenarios = 24;
 
 const sim::Scenario& base() {
-  static const sim::Scenario s = io::loadScenarioYaml(kBase);
+  static const sim::Scenario s = sim::loadScenarioYaml(kBase);
   return s;
 }
 
@@ -36,7 +36,7 @@ sim::Scenario writtenAndLoaded(const GeneratedScenario& g, const std::string& di
   io::writeTextFileAtomically(dir + "/files/camera.yaml", io::readTextFile(base().camera_path));
   io::writeRobotYaml(g.scenario.truth, dir + "/files/truth.yaml");
   io::writeTextFileAtomically(dir + "/scenario.yaml", generatedScenarioYaml(g, io::readTextFile(kBase), files));
-  return io::loadScenarioYaml(dir + "/scenario.yaml");
+  return sim::loadScenarioYaml(dir + "/scenario.yaml");
 }
 
 /// The simulator's own view of target k with the true robot held at (alpha, p).

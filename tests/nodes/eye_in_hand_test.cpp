@@ -10,9 +10,9 @@
 
 #include "support/run_command.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/eye_in_hand.hpp"
 #include "vine/sim/simulator.hpp"
@@ -27,7 +27,7 @@ constexpr double kFps = 30.0;
 
 std::string source(const std::string& relative) { return std::string(VINE_SOURCE_DIR) + "/" + relative; }
 
-sim::Scenario scenario() { return io::loadScenarioYaml(source("config/scenarios/fig19_grow_to_light.yaml")); }
+sim::Scenario scenario() { return sim::loadScenarioYaml(source("config/scenarios/fig19_grow_to_light.yaml")); }
 
 struct RenderedVideo {
   std::string path;
@@ -75,7 +75,7 @@ servo::ServoOptions modelJacobianServo(const RobotParameters& robot) {
 
 struct EyeInHandRig {
   sim::Scenario s = scenario();
-  servo::KannalaBrandtIntrinsics camera = io::servoIntrinsics(s.camera);
+  KannalaBrandtCamera camera = s.camera;
   bus::InMemoryBus bus;
   std::unique_ptr<TrackerNode> tracker;
   std::unique_ptr<ServoNode> servo;

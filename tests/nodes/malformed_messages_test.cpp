@@ -20,8 +20,8 @@
 
 #include "node_rigs.hpp"
 #include "support/camera_frames.hpp"
-#include "vine/io/camera_yaml.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/sim_node.hpp"
 #include "vine/nodes/tracker_node.hpp"
@@ -532,7 +532,7 @@ class ServoUnderTest final : public NodeUnderTest {
 // The simulator of Fig. 19 without frames: valve outputs fill sPAM 1, a growth command.
 class SimUnderTest final : public NodeUnderTest {
  public:
-  SimUnderTest() : node_(options(), io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig19_grow_to_light.yaml"), bus_) {
+  SimUnderTest() : node_(options(), sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig19_grow_to_light.yaml"), bus_) {
     bus_.freezeSubscriptions();
   }
   static nodes::SimNodeOptions options() {

@@ -11,7 +11,7 @@
 
 #include "node_rigs.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/nodes/sim_node.hpp"
 
 namespace vine::testing {
@@ -122,7 +122,7 @@ struct SimRig {
     return o;
   }
   static sim::Scenario scenario() {
-    sim::Scenario s = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig19_grow_to_light.yaml");
+    sim::Scenario s = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig19_grow_to_light.yaml");
     s.growth.start_s = 0.0;  // growing from the start
     return s;
   }

@@ -17,7 +17,7 @@
 #include "support/pseudo_terminal.hpp"
 #include "support/run_command.hpp"
 #include "vine/bus/typed_channel.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/nodes/serial_feature_node.hpp"
 #include "vine/visp/camera.hpp"
 
@@ -25,7 +25,7 @@ namespace vine::nodes {
 namespace {
 
 vpCameraParameters robotCamera() {
-  return visp::toVispCamera(io::servoIntrinsics(io::loadCameraYaml(std::string(VINE_SOURCE_DIR) + "/config/robot/camera.yaml")));
+  return visp::toVispCamera(visp::loadCameraYaml(std::string(VINE_SOURCE_DIR) + "/config/robot/camera.yaml"));
 }
 
 TEST(SerialTrackerLine, RoundTripsAndRejectsWhatIsNotAReport) {

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "vine/bus/typed_channel.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/nodes/servo_node.hpp"
 
@@ -15,7 +15,7 @@ class ServoOperatorTest : public ::testing::Test {
  protected:
   ServoOperatorTest()
       : robot_(io::loadRobotYaml(VINE_SOURCE_DIR "/config/robot.yaml")),
-        node_(options(), robot_, io::servoIntrinsics(io::loadCameraYaml(VINE_SOURCE_DIR "/config/cameras/tip_fisheye_170.yaml")),
+        node_(options(), robot_, visp::loadCameraYaml(VINE_SOURCE_DIR "/config/cameras/tip_fisheye_170.yaml"),
               bus_) {
     vine_lcm::designation_t d{};
     d.kind = vine_lcm::designation_t::KIND_OBJECT;

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "node_rigs.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/nodes/sim_node.hpp"
 
 namespace vine::testing {
@@ -11,7 +11,7 @@ namespace {
 
 TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
   // Fig. 17: light B is designated at t = 1 s; Fig. 19's growth starts at t = 1 s.
-  sim::Scenario scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
+  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
   scenario.growth.initial_alpha = 0.5;
   scenario.growth.rate_per_s = 0.04;
   scenario.growth.start_s = 1.0;

@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/simulator.hpp"
 
 namespace vine::testing {
@@ -18,7 +18,7 @@ class SyntheticFrames {
   static constexpr int kMarkerPx = 40;
 
   explicit SyntheticFrames(const std::string& scenario = "fig19_grow_to_light.yaml") {
-    sim::Simulator simulator(io::loadScenarioYaml(std::string(VINE_SOURCE_DIR) + "/config/scenarios/" + scenario));
+    sim::Simulator simulator(sim::loadScenarioYaml(std::string(VINE_SOURCE_DIR) + "/config/scenarios/" + scenario));
     sim::CameraFrame frame;
     simulator.renderFrame(frame);
     const cv::Mat bgr(static_cast<int>(frame.height), static_cast<int>(frame.width), CV_8UC3, frame.bgr.data());

@@ -211,7 +211,7 @@ TEST(ServoController, DesiredFeatureIsConfigurable) {
   EXPECT_LT(status.angular_error_deg, 0.3);
   // s* is that pixel through the camera model, and the target sits there (ground truth).
   const Eigen::Vector2d s_star = rig.servo.desiredFeature();
-  EXPECT_MATRIX_NEAR(pixelFromNormalized(KannalaBrandtIntrinsics{}, s_star),
+  EXPECT_MATRIX_NEAR(pixelFromNormalized(testing::equidistantFisheye(), s_star),
                      Eigen::Vector2d(400, 260), 1e-9);
   const Projection truth =
       projectDirection(rig.plant.R_BaseCam(), testing::directionOffAxis(0.05, 0.3));

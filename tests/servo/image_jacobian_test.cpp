@@ -9,7 +9,7 @@
 
 #include "support/test_helpers.hpp"
 #include "vine/demand.hpp"
-#include "vine/servo/fisheye_camera.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/servo/image_jacobian.hpp"
 
 namespace vine::servo {
@@ -223,8 +223,8 @@ TEST(ImageJacobian, BearingAngle) {
 }
 
 TEST(FisheyeCamera, PixelAndNormalisedRoundTrip) {
-  KannalaBrandtIntrinsics camera;
-  camera.k = {-0.01, 0.002, -0.0003, 0.00001};
+  KannalaBrandtCamera camera;
+  camera.kb_coefficients = {-0.01, 0.002, -0.0003, 0.00001, 0.0};
   Sampler sampler(45);
   for (int trial = 0; trial < 1000; ++trial) {
     const double off_axis = sampler.uniform(0.0, 1.45);  // up to 83 deg
@@ -236,7 +236,7 @@ TEST(FisheyeCamera, PixelAndNormalisedRoundTrip) {
   }
   EXPECT_MATRIX_NEAR(pixelFromNormalized(camera, Eigen::Vector2d::Zero()),
                      Eigen::Vector2d(camera.u0, camera.v0), 0.0);
-  KannalaBrandtIntrinsics bad;
+  KannalaBrandtCamera bad;
   bad.px = -1;
   EXPECT_THROW(bad.validate(), InvalidInput);
 }

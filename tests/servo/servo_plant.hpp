@@ -12,11 +12,23 @@
 #include <vector>
 
 #include "vine/kinematics.hpp"
-#include "vine/servo/fisheye_camera.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/servo/image_jacobian.hpp"
 #include "vine/servo/servo_controller.hpp"
 
 namespace vine::servo::testing {
+
+/// The camera these tests were written with: a 640x480, 170 degree equidistant fisheye
+/// (r_d = theta: 85 deg at 320 px from the principal point (320, 240)), stated here rather
+/// than taken from KannalaBrandtCamera's defaults (the shipped tip camera's).
+inline KannalaBrandtCamera equidistantFisheye() {
+  KannalaBrandtCamera camera;
+  camera.px = camera.py = 215.7;
+  camera.u0 = 320.0;
+  camera.v0 = 240.0;
+  camera.kb_coefficients = {0.0, 0.0, 0.0, 0.0, 0.0};
+  return camera;
+}
 
 struct PlantOptions {
   RobotParameters robot = RobotParameters::paperDefault();
@@ -29,7 +41,7 @@ struct PlantOptions {
   double feature_noise = 0.0;  // normalised, per coordinate, per frame
   double imu_noise = 0.0;      // on the unit gravity direction, per axis
   std::uint64_t seed = 1;
-  KannalaBrandtIntrinsics camera;
+  KannalaBrandtCamera camera = equidistantFisheye();
 };
 
 class SimulatedVine {

@@ -8,7 +8,7 @@
 
 #include "support/test_helpers.hpp"
 #include "vine/servo/bounded_least_squares.hpp"
-#include "vine/servo/fisheye_camera.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/servo/image_jacobian.hpp"
 #include "vine/visp/camera.hpp"
 #include "vine/visp/eigen_conversions.hpp"
@@ -64,12 +64,12 @@ TEST(VispCrossCheck, ImageJacobianEqualsViSPsProduct) {
 }
 
 TEST(VispCrossCheck, KannalaBrandtEqualsViSP) {
-  servo::KannalaBrandtIntrinsics intrinsics;
+  KannalaBrandtCamera intrinsics;
   intrinsics.px = 220.0;
   intrinsics.py = 218.0;
   intrinsics.u0 = 321.5;
   intrinsics.v0 = 239.0;
-  intrinsics.k = {-0.012, 0.003, -0.0004, 0.00002};
+  intrinsics.kb_coefficients = {-0.012, 0.003, -0.0004, 0.00002, 0.0};
   const vpCameraParameters camera = visp::toVispCamera(intrinsics);
   Sampler sampler(84);
   for (int trial = 0; trial < 1000; ++trial) {

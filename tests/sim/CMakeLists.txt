@@ -13,6 +13,6 @@ add_executable(vine_sim_tests
   simulator_test.cpp
   step_metrics_test.cpp
 )
-target_link_libraries(vine_sim_tests PRIVATE vine::sim vine::experiments vine::io vine_test_support GTest::gtest_main vine_warnings)
+target_link_libraries(vine_sim_tests PRIVATE vine::sim vine::scenario_yaml vine::experiments vine::io vine_test_support GTest::gtest_main vine_warnings)
 target_compile_definitions(vine_sim_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(vine_sim_tests DISCOVERY_TIMEOUT 60)

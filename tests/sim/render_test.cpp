@@ -72,7 +72,7 @@ TEST(Render, PointsLandWhereVispProjectsThemAcrossTheField) {
 // exactly within half the field of view (the black corners of a 170 degree fisheye).
 TEST(Render, PixelRaysAreVispUnprojectionsWithinTheFieldOfView) {
   const Scenario s = darkScenario();
-  const FisheyeCamera camera(s.camera);
+  const visp::FisheyeCamera camera(s.camera);
   int inside = 0;
   for (int v = 0; v < static_cast<int>(s.camera.height); v += 7) {
     for (int u = 0; u < static_cast<int>(s.camera.width); u += 7) {

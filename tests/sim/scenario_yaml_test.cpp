@@ -8,9 +8,9 @@
 
 #include "sim_test_support.hpp"
 #include "support/test_helpers.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 
 namespace vine::sim {
 namespace {
@@ -40,7 +40,7 @@ TEST(ScenarioFiles, EveryShippedScenarioLoadsAndRuns) {
   }
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
-    const Scenario s = io::loadScenarioYaml(file);
+    const Scenario s = sim::loadScenarioYaml(file);
     EXPECT_EQ(s.name, std::filesystem::path(file).stem().string());
     EXPECT_GT(s.duration_s, 0.0);
     Simulator sim(s);
@@ -66,7 +66,7 @@ class BadScenario : public ::testing::Test {
   void expectError(const std::string& text, const std::string& key, const std::string& words) {
     const std::string file = write(text);
     try {
-      io::loadScenarioYaml(file);
+      sim::loadScenarioYaml(file);
       ADD_FAILURE() << "no error for " << key;
     } catch (const InvalidInput& e) {
       const std::string message = e.what();
@@ -116,7 +116,7 @@ TEST_F(BadScenario, HiddenIntervalsAreChecked) {
               "not overlap");
   expectError(with("[{from_s: 1.0, until_s: 3.0}]"), "targets[0].hidden_intervals[0]", "to_s");
   const std::string file = write(with("[{from_s: 1.0, to_s: 3.0}, {from_s: 5.0, to_s: 6.5}]"));
-  const Scenario s = io::loadScenarioYaml(file);
+  const Scenario s = sim::loadScenarioYaml(file);
   ASSERT_EQ(s.targets[0].hidden_intervals.size(), 2u);
   EXPECT_FALSE(s.targets[0].hiddenAt(0.999));
   EXPECT_TRUE(s.targets[0].hiddenAt(1.0));
@@ -128,10 +128,10 @@ TEST_F(BadScenario, HiddenIntervalsAreChecked) {
 // The physics file is strict too, with its own file name in the message.
 TEST(PhysicsFile, ErrorsNameFileAndKey) {
   const std::string good = io::readTextFile(configPath("robots/paper_physics.yaml"));
-  EXPECT_NO_THROW(io::parsePhysicsYaml(good, "physics.yaml"));
+  EXPECT_NO_THROW(sim::parsePhysicsYaml(good, "physics.yaml"));
   const auto error = [&](const std::string& text) {
     try {
-      io::parsePhysicsYaml(text, "physics.yaml");
+      sim::parsePhysicsYaml(text, "physics.yaml");
     } catch (const InvalidInput& e) {
       return std::string(e.what());
     }
@@ -148,10 +148,10 @@ TEST(PhysicsFile, ErrorsNameFileAndKey) {
 // The camera YAML and the ViSP XML file describe the same camera; writing and reading a
 // ViSP XML file returns it unchanged; camera errors name file and key.
 TEST(CameraFiles, YamlAndVispXmlAgree) {
-  const CameraIntrinsics yaml = io::loadCamera(configPath("cameras/tip_fisheye_170.yaml"));
-  const CameraIntrinsics via_xml = io::loadCamera(configPath("cameras/tip_fisheye_170_visp.yaml"));
-  const CameraIntrinsics xml = io::loadCamera(configPath("cameras/tip_fisheye_170.xml"));
-  for (const CameraIntrinsics* c : {&via_xml, &xml}) {
+  const KannalaBrandtCamera yaml = visp::loadCamera(configPath("cameras/tip_fisheye_170.yaml"));
+  const KannalaBrandtCamera via_xml = visp::loadCamera(configPath("cameras/tip_fisheye_170_visp.yaml"));
+  const KannalaBrandtCamera xml = visp::loadCamera(configPath("cameras/tip_fisheye_170.xml"));
+  for (const KannalaBrandtCamera* c : {&via_xml, &xml}) {
     EXPECT_EQ(c->width, yaml.width);
     EXPECT_EQ(c->height, yaml.height);
     EXPECT_DOUBLE_EQ(c->px, yaml.px);
@@ -161,14 +161,14 @@ TEST(CameraFiles, YamlAndVispXmlAgree) {
     for (int k = 0; k < 5; ++k) EXPECT_DOUBLE_EQ(c->kb_coefficients[k], yaml.kb_coefficients[k]);
   }
   const std::string tmp = (std::filesystem::temp_directory_path() / ("vine_cam_" + std::to_string(::getpid()) + ".xml")).string();
-  io::writeCameraXml(yaml, tmp);
-  const CameraIntrinsics back = io::loadCameraXml(tmp, yaml.name);
+  visp::writeCameraXml(yaml, tmp);
+  const KannalaBrandtCamera back = visp::loadCameraXml(tmp, yaml.name);
   std::filesystem::remove(tmp);
   EXPECT_DOUBLE_EQ(back.px, yaml.px);
   EXPECT_DOUBLE_EQ(back.kb_coefficients[1], yaml.kb_coefficients[1]);
   const auto error = [](const std::string& text) {
     try {
-      io::parseCameraYaml(text, "cam.yaml", ".");
+      visp::parseCameraYaml(text, "cam.yaml", ".");
     } catch (const InvalidInput& e) {
       return std::string(e.what());
     }

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "vine/demand.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/simulator.hpp"
 
 namespace vine::sim::testing {
@@ -17,7 +17,7 @@ inline std::string configPath(const std::string& relative) {
 }
 
 inline Scenario shippedScenario(const std::string& name) {
-  return io::loadScenarioYaml(configPath("scenarios/" + name));
+  return sim::loadScenarioYaml(configPath("scenarios/" + name));
 }
 
 /// A scenario with no scene, no noise, gravity off: a black world in which to place lights.

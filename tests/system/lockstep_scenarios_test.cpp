@@ -28,7 +28,7 @@
 #include <iostream>
 
 #include "vine/bus/typed_channel.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/kinematics.hpp"
 #include "vine/nodes/lockstep_system.hpp"
@@ -79,7 +79,7 @@ double obstacleClearance(const sim::Scenario& scenario, const std::vector<Eigen:
 
 ScenarioRun runScenario(const std::string& name, const bus::LossOptions& loss = {}) {
   ScenarioRun run;
-  run.scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/" + name + ".yaml");
+  run.scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/" + name + ".yaml");
   LockstepOptions options;
   options.servo = io::loadServoYaml(VINE_SOURCE_DIR "/config/servo.yaml", run.scenario.robot);
   options.record = false;
@@ -254,7 +254,7 @@ Reachability sampleReachability(const sim::Scenario& scenario) {
 // Fig. 20's scene is a real detour: growing straight runs into the box, yet both the
 // waypoint and the light can be reached with the tube clear of it.
 TEST(Fig20Geometry, TheBoxBlocksTheStraightPathButTheWaypointAndTheLightAreReachableClearOfIt) {
-  const sim::Scenario scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig20_obstacle_waypoint.yaml");
+  const sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig20_obstacle_waypoint.yaml");
   const Reachability r = sampleReachability(scenario);
   std::cout << "fig20 geometry: straight clearance " << r.straight_clearance_m << " m; best clearance reaching";
   for (std::size_t t = 0; t < r.best_clearance_m.size(); ++t) std::cout << " " << scenario.targets[t].name << " " << r.best_clearance_m[t] << " m";

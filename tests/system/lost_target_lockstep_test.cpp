@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "vine/bus/typed_channel.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 #include "vine/nodes/recorded_run.hpp"
@@ -15,7 +15,7 @@ namespace {
 const std::string kSource = VINE_SOURCE_DIR;
 
 TEST(LockstepLostTarget, ServoHoldsWhileTheTargetIsHiddenAndReachesItAfterwards) {
-  const sim::Scenario scenario = io::loadScenarioYaml(kSource + "/config/scenarios/target_lost_reacquired.yaml");
+  const sim::Scenario scenario = sim::loadScenarioYaml(kSource + "/config/scenarios/target_lost_reacquired.yaml");
   ASSERT_EQ(scenario.targets.size(), 1u);
   ASSERT_EQ(scenario.targets[0].hidden_intervals.size(), 1u);
   const sim::TimeInterval hidden = scenario.targets[0].hidden_intervals[0];

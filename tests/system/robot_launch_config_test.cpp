@@ -9,7 +9,7 @@
 
 #include "launcher.hpp"
 #include "vine/app/node_configs.hpp"
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/feature_tracker.hpp"
@@ -60,7 +60,7 @@ TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
   EXPECT_EQ(source.kind, nodes::SourceSpec::Kind::kV4l2);
   EXPECT_EQ(source.path, "/dev/vine-camera");
   EXPECT_NO_THROW(nodes::parseTrackerKind(option(tracker, "--tracker")));
-  const sim::CameraIntrinsics camera = io::loadCameraYaml(option(tracker, "--camera"));
+  const KannalaBrandtCamera camera = visp::loadCameraYaml(option(tracker, "--camera"));
   EXPECT_EQ(camera.width, 640u);
   EXPECT_EQ(camera.height, 480u);
 

@@ -9,13 +9,16 @@
 
 namespace vine::visp {
 
-vpCameraParameters toVispCamera(const servo::KannalaBrandtIntrinsics& intrinsics) {
-  intrinsics.validate();
+vpCameraParameters kannalaBrandtParameters(const KannalaBrandtCamera& c) {
   vpCameraParameters camera;
   camera.initProjWithKannalaBrandtDistortion(
-      intrinsics.px, intrinsics.py, intrinsics.u0, intrinsics.v0,
-      std::vector<double>(intrinsics.k.begin(), intrinsics.k.end()));
+      c.px, c.py, c.u0, c.v0, std::vector<double>(c.kb_coefficients.begin(), c.kb_coefficients.end()));
   return camera;
+}
+
+vpCameraParameters toVispCamera(const KannalaBrandtCamera& camera) {
+  camera.validate();
+  return kannalaBrandtParameters(camera);
 }
 
 Eigen::Vector2d normalizedFromPixel(const vpCameraParameters& camera,

@@ -11,7 +11,8 @@
 #include <stdexcept>
 
 #include "vine/demand.hpp"
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/camera.hpp"
+#include "vine/visp/fisheye_camera.hpp"
 
 namespace vine::camcal {
 namespace {
@@ -98,13 +99,13 @@ BoardSize parseBoardSize(const std::string& text, const std::string& option) {
   return board;
 }
 
-OpenCvFisheye toOpenCv(const sim::CameraIntrinsics& c) {
+OpenCvFisheye toOpenCv(const KannalaBrandtCamera& c) {
   return {cv::Matx33d(c.px, 0, c.u0, 0, c.py, c.v0, 0, 0, 1),
           cv::Vec4d(c.kb_coefficients[0], c.kb_coefficients[1], c.kb_coefficients[2], c.kb_coefficients[3])};
 }
 
-sim::CameraIntrinsics fromOpenCv(const OpenCvFisheye& f, const sim::CameraIntrinsics& like) {
-  sim::CameraIntrinsics c = like;
+KannalaBrandtCamera fromOpenCv(const OpenCvFisheye& f, const KannalaBrandtCamera& like) {
+  KannalaBrandtCamera c = like;
   c.px = f.K(0, 0);
   c.py = f.K(1, 1);
   c.u0 = f.K(0, 2);
@@ -138,7 +139,7 @@ int CalibrationResult::viewsUsed() const {
 int CalibrationResult::viewsRejected() const { return static_cast<int>(views.size()) - viewsUsed(); }
 
 CalibrationResult calibrateFisheye(const std::vector<View>& views, const BoardSize& board, double square_m,
-                                   const sim::CameraIntrinsics& like, const CalibrationOptions& options) {
+                                   const KannalaBrandtCamera& like, const CalibrationOptions& options) {
   if (static_cast<int>(views.size()) < options.min_views) {
     throw InvalidInput("too few views: the board was found in " + std::to_string(views.size()) + " image(s), need at least " +
                        std::to_string(options.min_views));
@@ -175,9 +176,9 @@ CalibrationResult calibrateFisheye(const std::vector<View>& views, const BoardSi
 }
 
 cv::Mat coveragePicture(const CalibrationResult& result, const std::vector<View>& views) {
-  const sim::CameraIntrinsics& c = result.camera;
+  const KannalaBrandtCamera& c = result.camera;
   cv::Mat picture(static_cast<int>(c.height), static_cast<int>(c.width), CV_8UC3, cv::Scalar(40, 40, 40));
-  const sim::FisheyeCamera camera(c);
+  const visp::FisheyeCamera camera(c);
   const double half_fov_deg = 0.5 * c.fov_deg;
   for (double angle_deg : {30.0, 60.0, 80.0, half_fov_deg}) {
     std::vector<cv::Point> ring;
@@ -214,7 +215,7 @@ cv::Mat coveragePicture(const CalibrationResult& result, const std::vector<View>
 }
 
 double maxCornerAngleDeg(const CalibrationResult& result, const std::vector<View>& views) {
-  const vpCameraParameters camera = sim::toVisp(result.camera);
+  const vpCameraParameters camera = vine::visp::kannalaBrandtParameters(result.camera);
   double largest = 0.0;
   for (std::size_t i = 0; i < views.size(); ++i) {
     if (!result.views[i].used) continue;
@@ -227,12 +228,12 @@ double maxCornerAngleDeg(const CalibrationResult& result, const std::vector<View
   return largest;
 }
 
-cv::Matx33d undistortedPinhole(const sim::CameraIntrinsics& c, double hfov_deg) {
+cv::Matx33d undistortedPinhole(const KannalaBrandtCamera& c, double hfov_deg) {
   const double f = 0.5 * c.width / std::tan(0.5 * hfov_deg * kDeg);
   return cv::Matx33d(f, 0, 0.5 * (c.width - 1.0), 0, f, 0.5 * (c.height - 1.0), 0, 0, 1);
 }
 
-cv::Mat undistortView(const cv::Mat& image, const sim::CameraIntrinsics& c, double hfov_deg) {
+cv::Mat undistortView(const cv::Mat& image, const KannalaBrandtCamera& c, double hfov_deg) {
   const OpenCvFisheye f = toOpenCv(c);
   cv::Mat map1, map2, out;
   cv::fisheye::initUndistortRectifyMap(f.K, f.D, cv::Matx33d::eye(), undistortedPinhole(c, hfov_deg), image.size(),
@@ -241,7 +242,7 @@ cv::Mat undistortView(const cv::Mat& image, const sim::CameraIntrinsics& c, doub
   return out;
 }
 
-double straightnessRmsPx(const View& view, const BoardSize& board, double square_m, const sim::CameraIntrinsics& c,
+double straightnessRmsPx(const View& view, const BoardSize& board, double square_m, const KannalaBrandtCamera& c,
                          double hfov_deg) {
   const OpenCvFisheye f = toOpenCv(c);
   std::vector<cv::Point2d> undistorted;

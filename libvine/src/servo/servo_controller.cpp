@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "vine/demand.hpp"
 
@@ -26,8 +27,12 @@ const ServoOptions& validated(const ServoOptions& options, const RobotParameters
   return options;
 }
 
-const KannalaBrandtIntrinsics& validated(const KannalaBrandtIntrinsics& camera) {
-  camera.validate();
+const KannalaBrandtCamera& validated(const KannalaBrandtCamera& camera) {
+  try {
+    camera.validate();
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("camera.") + e.what());  // "camera.px: must be ..."
+  }
   return camera;
 }
 
@@ -66,7 +71,7 @@ const char* servoStateName(ServoState state) {
 }
 
 ServoController::ServoController(const ServoOptions& options, const RobotParameters& robot,
-                                 const KannalaBrandtIntrinsics& camera)
+                                 const KannalaBrandtCamera& camera)
     : options_(validated(options, robot)),
       model_(robot),
       camera_(validated(camera)),

@@ -38,7 +38,7 @@ void ServoNodeOptions::validate(const RobotParameters& robot) const {
 }
 
 ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& robot,
-                     const servo::KannalaBrandtIntrinsics& camera, bus::MessageBus& bus)
+                     const KannalaBrandtCamera& camera, bus::MessageBus& bus)
     : options_(options),
       controller_(options.servo, robot, camera),
       bus_(bus),

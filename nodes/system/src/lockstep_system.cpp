@@ -6,7 +6,6 @@
 #include <chrono>
 
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/servo_node.hpp"
 #include "vine/nodes/sim_node.hpp"
@@ -49,7 +48,7 @@ bool RunSummary::allReached() const {
 struct LockstepSystem::Nodes {
   Nodes(const sim::Scenario& scenario, const LockstepOptions& o)
       : bus(delivered, o.loss),
-        camera(io::servoIntrinsics(scenario.camera)),
+        camera(scenario.camera),
         sim(SimNodeOptions{}, scenario, bus),
         valve_backend(bus),
         valves(valveOptions(scenario), bus, valve_backend),
@@ -62,7 +61,7 @@ struct LockstepSystem::Nodes {
         }) {}
   bus::InMemoryBus delivered;
   bus::LossyBus bus;  // every node publishes through it (a pass-through without loss)
-  servo::KannalaBrandtIntrinsics camera;
+  KannalaBrandtCamera camera;
   SimNode sim;
   SimValveBackend valve_backend;
   ValveController valves;

@@ -189,7 +189,7 @@ ServoLog readServoLog(const std::string& path) {
 }
 
 ReplayResult replayServo(const ServoLog& log, const ServoNodeOptions& options, const RobotParameters& robot,
-                         const servo::KannalaBrandtIntrinsics& camera) {
+                         const KannalaBrandtCamera& camera) {
   const auto wall_start = std::chrono::steady_clock::now();
   ReplayResult result;
   bus::InMemoryBus bus;

@@ -31,7 +31,7 @@
 #include "vine/kinematics.hpp"
 #include "vine/robot_parameters.hpp"
 #include "vine/servo/damped_error.hpp"
-#include "vine/servo/fisheye_camera.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/servo/gains.hpp"
 #include "vine/servo/image_jacobian.hpp"
 #include "vine/servo/jacobian_calibration.hpp"
@@ -180,7 +180,7 @@ class ServoController {
  public:
   /// Validates everything (vine::InvalidInput names the field).
   ServoController(const ServoOptions& options, const RobotParameters& robot,
-                  const KannalaBrandtIntrinsics& camera);
+                  const KannalaBrandtCamera& camera);
 
   /// False when the queue is full.
   bool addWaypoint(const Waypoint& waypoint);
@@ -233,7 +233,7 @@ class ServoController {
 
   ServoOptions options_;
   KinematicsModel model_;
-  KannalaBrandtIntrinsics camera_;
+  KannalaBrandtCamera camera_;
   Eigen::Vector2d s_desired_;
   Eigen::Vector2d uv_desired_px_;
   ServoLaw law_;

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/fisheye_camera.hpp"
 
 namespace vine::sim {
 
@@ -39,17 +39,17 @@ struct Chessboard {
 class ChessboardRenderer {
  public:
   /// `samples` per pixel side for pixels that straddle an edge (>= 1).
-  ChessboardRenderer(const FisheyeCamera& camera, int samples);
+  ChessboardRenderer(const visp::FisheyeCamera& camera, int samples);
 
   /// Grey 8-bit image (width * height, row-major) of `board` at pose (R_CameraBoard,
   /// p_CameraBoard_Camera); `grey` is resized once and reused.
   void render(const Chessboard& board, const Eigen::Matrix3d& R_CameraBoard,
               const Eigen::Vector3d& p_CameraBoard_Camera, std::vector<std::uint8_t>& grey) const;
 
-  const FisheyeCamera& camera() const { return camera_; }
+  const visp::FisheyeCamera& camera() const { return camera_; }
 
  private:
-  FisheyeCamera camera_;
+  visp::FisheyeCamera camera_;
   int samples_;
   std::vector<Eigen::Vector3d> corner_rays_;  // (width + 1) x (height + 1), row-major
   std::vector<std::uint8_t> corner_valid_;

@@ -19,7 +19,7 @@
 #include <memory>
 #include <vector>
 
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/fisheye_camera.hpp"
 #include "vine/sim/random.hpp"
 #include "vine/sim/scenario.hpp"
 
@@ -82,7 +82,7 @@ class Renderer {
   static constexpr int kTileSize = 16;
   static constexpr int kTilePixels = kTileSize * kTileSize;
 
-  Renderer(const FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
+  Renderer(const visp::FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
            std::uint64_t noise_table_seed);
   ~Renderer();
   Renderer(const Renderer&) = delete;
@@ -97,7 +97,7 @@ class Renderer {
   /// (lights are not surfaces); infinity if none. Same intersection code as render().
   double castRay(const Eigen::Vector3d& origin_Base, const Eigen::Vector3d& direction_Base);
 
-  const FisheyeCamera& camera() const { return camera_; }
+  const visp::FisheyeCamera& camera() const { return camera_; }
   const RenderScene& scene() const { return scene_; }
   /// Hides (or shows again) scenario target `index` from the next render() and castRay().
   void setTargetHidden(std::size_t index, bool hidden);
@@ -107,7 +107,7 @@ class Renderer {
   struct Impl;  // tile data, per-frame geometry and kernels (renderer.cpp)
 
  private:
-  FisheyeCamera camera_;
+  visp::FisheyeCamera camera_;
   RenderScene scene_;
   std::unique_ptr<Impl> impl_;
 };

@@ -2,7 +2,7 @@
 // What the simulator simulates (issue 5): the true robot and its physics, the tip camera, the
 // scene, the targets and the operator's script. Plain structs with in-class defaults and
 // validate() methods that throw vine::InvalidInput naming the YAML key ("growth.rate_per_s:
-// must be >= 0"); vine/io/scenario_yaml.hpp loads them and adds the file and line.
+// must be >= 0"); vine/sim/scenario_yaml.hpp loads them and adds the file and line.
 //
 // Frames (DESIGN.md sec. 2):
 //   World  - z up, gravity (0, 0, -9.81) m/s^2; the scene (planes, boxes, ...) is given here.
@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/kinematics.hpp"  // Pressures
 #include "vine/robot_parameters.hpp"
 
@@ -85,27 +86,6 @@ struct RobotPhysics {
   SolverParameters solver;
 
   void validate() const;  // keys as in the physics file ("pneumatics.spam.dead_volume_l")
-};
-
-// ------------------------------------------------------------------------------------------
-// The tip camera (camera file, config/cameras/*.yaml or a ViSP XML file).
-
-/// A Kannala-Brandt fisheye exactly as vpCameraParameters (ViSP 3.5) models it:
-/// theta = atan(r) of the normalised point, r_d = theta + k1 theta^3 + k2 theta^5 +
-/// k3 theta^7 + k4 theta^9, u = u0 + px x r_d / r, v = v0 + py y r_d / r. ViSP stores five
-/// coefficients and uses the first four.
-struct CameraIntrinsics {
-  std::string name = "tip_fisheye";
-  unsigned width = 640;
-  unsigned height = 480;
-  double px = 213.07, py = 213.07;  // [pixel]: 85 deg at 320 px from the centre
-  double u0 = 319.5, v0 = 239.5;  // principal point; pixel centres are at integer (u, v)
-  std::array<double, 5> kb_coefficients{0.01, -0.002, 0.0, 0.0, 0.0};
-  double fov_deg = 170.0;         // full field of view: rays beyond half of it are black
-  double rate_hz = 30.0;
-  double exposure = 1.0;          // radiance 1 -> 255 DN at exposure 1
-
-  void validate() const;
 };
 
 // ------------------------------------------------------------------------------------------
@@ -283,7 +263,7 @@ struct Scenario {
   std::string physics_path;
   RobotPhysics physics;
   std::string camera_path;
-  CameraIntrinsics camera;
+  KannalaBrandtCamera camera;  // the tip camera (its own file: YAML or ViSP XML)
   BasePose base_pose;
   double duration_s = 10.0;
   std::uint64_t seed = 1;

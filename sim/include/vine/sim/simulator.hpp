@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "vine/sim/discrete_backbone.hpp"
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/fisheye_camera.hpp"
 #include "vine/sim/pneumatics.hpp"
 #include "vine/sim/random.hpp"
 #include "vine/sim/renderer.hpp"
@@ -152,7 +152,7 @@ class Simulator {
   TargetTruth targetTruth(std::size_t index);
 
   const Scenario& scenario() const { return scenario_; }
-  const FisheyeCamera& camera() const { return renderer_.camera(); }
+  const visp::FisheyeCamera& camera() const { return renderer_.camera(); }
   const DiscreteBackbone& backbone() const { return backbone_; }
   Renderer& renderer() { return renderer_; }
 

@@ -2,20 +2,23 @@
 // The tip camera in ViSP: vpCameraParameters with the Kannala-Brandt model (a 170 degree
 // fisheye), and tracked pixels turned into the servo's feature in undistorted normalised
 // coordinates through vpFeatureBuilder / vpPixelMeterConversion (Eq. 38 holds there, not in
-// fisheye pixels). libvine's vine::servo::normalizedFromPixel implements the same model for
-// the servo's own use; tests/servo cross-checks the two.
+// fisheye pixels). libvine's vine::normalizedFromPixel implements the same model for the
+// servo's own use; tests/servo cross-checks the two. This is the one conversion from Vine's
+// camera model (vine::KannalaBrandtCamera) to ViSP's.
 #include <visp3/core/vpCameraParameters.h>
 
 #include <Eigen/Core>
 #include <cstdint>
 
-#include "vine/servo/fisheye_camera.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/servo/servo_controller.hpp"
 
 namespace vine::visp {
 
-/// Validates (vine::InvalidInput naming the field) and converts.
-vpCameraParameters toVispCamera(const servo::KannalaBrandtIntrinsics& intrinsics);
+/// Validates (vine::InvalidInput naming the field) and converts (all five coefficients).
+vpCameraParameters toVispCamera(const KannalaBrandtCamera& camera);
+/// The same conversion without validation (for writing a file of any camera).
+vpCameraParameters kannalaBrandtParameters(const KannalaBrandtCamera& camera);
 
 /// vpFeatureBuilder::create(vpFeaturePoint, cam, vpImagePoint): pixel -> (x, y).
 Eigen::Vector2d normalizedFromPixel(const vpCameraParameters& camera,

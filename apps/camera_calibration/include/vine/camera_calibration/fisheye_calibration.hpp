@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "vine/sim/scenario.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 
 namespace vine::camcal {
 
@@ -30,9 +30,9 @@ struct OpenCvFisheye {
   cv::Matx33d K;  // [fx 0 cx; 0 fy cy; 0 0 1]
   cv::Vec4d D;    // k1..k4
 };
-OpenCvFisheye toOpenCv(const sim::CameraIntrinsics& camera);
+OpenCvFisheye toOpenCv(const KannalaBrandtCamera& camera);
 /// `like`'s name, size, field of view, rate and exposure with the intrinsics of `fisheye`.
-sim::CameraIntrinsics fromOpenCv(const OpenCvFisheye& fisheye, const sim::CameraIntrinsics& like);
+KannalaBrandtCamera fromOpenCv(const OpenCvFisheye& fisheye, const KannalaBrandtCamera& like);
 
 /// The board's inner corners in its own frame (z = 0), row by row, as OpenCV orders them.
 std::vector<cv::Point3d> boardPoints(const BoardSize& board, double square_m);
@@ -61,7 +61,7 @@ struct ViewResult {
 };
 
 struct CalibrationResult {
-  sim::CameraIntrinsics camera;
+  KannalaBrandtCamera camera;
   double rms_px = 0.0;  // over every corner of the used views
   std::vector<ViewResult> views;  // in the order given
   int rounds = 0;
@@ -74,7 +74,7 @@ struct CalibrationResult {
 /// would remain. `like` gives name, size, field of view. Throws vine::InvalidInput when
 /// fewer than options.min_views views are given, std::runtime_error if OpenCV fails.
 CalibrationResult calibrateFisheye(const std::vector<View>& views, const BoardSize& board, double square_m,
-                                   const sim::CameraIntrinsics& like, const CalibrationOptions& options);
+                                   const KannalaBrandtCamera& like, const CalibrationOptions& options);
 
 /// Where corners were seen: the image area, circles at 30, 60 and 80 degrees off axis
 /// (through the calibrated model) and the field's edge, corners of used views in green and
@@ -86,13 +86,13 @@ double maxCornerAngleDeg(const CalibrationResult& result, const std::vector<View
 
 /// A perspective (pinhole) view of a fisheye image through the calibrated model, `hfov_deg`
 /// across the width, same size: straight edges must come out straight.
-cv::Mat undistortView(const cv::Mat& image, const sim::CameraIntrinsics& camera, double hfov_deg);
+cv::Mat undistortView(const cv::Mat& image, const KannalaBrandtCamera& camera, double hfov_deg);
 /// The pinhole matrix undistortView uses.
-cv::Matx33d undistortedPinhole(const sim::CameraIntrinsics& camera, double hfov_deg);
+cv::Matx33d undistortedPinhole(const KannalaBrandtCamera& camera, double hfov_deg);
 
 /// RMS distance (px) of a view's corners, undistorted into undistortView's pinhole image, from
 /// the best homography of the board: near 0 when the model removes the distortion.
 double straightnessRmsPx(const View& view, const BoardSize& board, double square_m,
-                         const sim::CameraIntrinsics& camera, double hfov_deg);
+                         const KannalaBrandtCamera& camera, double hfov_deg);
 
 }  // namespace vine::camcal

@@ -37,7 +37,7 @@ struct ServoNodeOptions {
 class ServoNode {
  public:
   ServoNode(const ServoNodeOptions& options, const RobotParameters& robot,
-            const servo::KannalaBrandtIntrinsics& camera, bus::MessageBus& bus);
+            const KannalaBrandtCamera& camera, bus::MessageBus& bus);
   void step(std::int64_t now_us);
   /// Operator commands from the scenario driver or a keyboard (hold, resume, next, recalibrate).
   void command(servo::OperatorCommand c) { pending_command_ = c; }

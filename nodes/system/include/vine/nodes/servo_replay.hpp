@@ -55,7 +55,7 @@ struct ReplayResult {
 };
 
 ReplayResult replayServo(const ServoLog& log, const ServoNodeOptions& options, const RobotParameters& robot,
-                         const servo::KannalaBrandtIntrinsics& camera);
+                         const KannalaBrandtCamera& camera);
 
 struct Divergence {
   std::int64_t utime = 0;

@@ -1,5 +1,4 @@
 #pragma once
-#include "vine/servo/fisheye_camera.hpp"
 // Tip-camera files: a strict YAML format (config/cameras/*.yaml) and ViSP's XML camera files
 // (vpXmlParserCamera, Kannala-Brandt model). Errors name the file, the line and the key:
 // "config/cameras/x.yaml:4: px: must be finite and > 0".
@@ -8,32 +7,31 @@
 // ViSP's k1..k5, the fifth unused), and optional name, fov_deg (170), rate_hz (30),
 // exposure (1). Instead of px..kb_coefficients a YAML file may name a ViSP XML file:
 // visp_xml (relative to the YAML file) and visp_camera_name.
+// They fill vine::KannalaBrandtCamera, the one camera model (libvine); they live in the ViSP
+// adapter library because the YAML may name a ViSP XML file.
 #include <string>
 
-#include "vine/sim/scenario.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 
-namespace vine::io {
-
-/// The same camera as the servo's Eigen model holds it (k1..k4 of the Kannala-Brandt five).
-servo::KannalaBrandtIntrinsics servoIntrinsics(const sim::CameraIntrinsics& camera);
+namespace vine::visp {
 
 /// Throws vine::InvalidInput (file:line: key: problem).
-sim::CameraIntrinsics loadCameraYaml(const std::string& path);
+KannalaBrandtCamera loadCameraYaml(const std::string& path);
 /// `source_name` stands in for the file name in messages; `base_dir` resolves visp_xml.
-sim::CameraIntrinsics parseCameraYaml(const std::string& text, const std::string& source_name,
+KannalaBrandtCamera parseCameraYaml(const std::string& text, const std::string& source_name,
                                       const std::string& base_dir);
 
 /// Camera `camera_name` with a ProjWithKannalaBrandtDistortion model from a ViSP XML file
 /// (image size from the file; fov_deg, rate_hz, exposure keep their defaults).
-sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& camera_name);
+KannalaBrandtCamera loadCameraXml(const std::string& path, const std::string& camera_name);
 /// Writes (replaces) `path` as a ViSP XML file holding `camera` (vpXmlParserCamera::save).
-void writeCameraXml(const sim::CameraIntrinsics& camera, const std::string& path);
+void writeCameraXml(const KannalaBrandtCamera& camera, const std::string& path);
 
 /// The camera YAML text of `camera` (every key, numbers with round-trip precision), after
 /// `comment` (each line prefixed with "# "); loadCameraYaml reads it back exactly.
-std::string formatCameraYaml(const sim::CameraIntrinsics& camera, const std::string& comment);
+std::string formatCameraYaml(const KannalaBrandtCamera& camera, const std::string& comment);
 
 /// loadCameraXml(path, first camera name in the file) for ".xml", else loadCameraYaml.
-sim::CameraIntrinsics loadCamera(const std::string& path);
+KannalaBrandtCamera loadCamera(const std::string& path);
 
-}  // namespace vine::io
+}  // namespace vine::visp

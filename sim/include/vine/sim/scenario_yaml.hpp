@@ -8,13 +8,14 @@
 // controller's model), truth (the true robot; both in the fixed robot-file schema), physics
 // and camera (YAML or ViSP XML). The keys are documented in docs/simulator.md.
 //
-// This loader lives in vine::io and links vine::sim for the scenario structs (vine::io thus
-// sits above vine::sim; vine::sim reads no files).
+// This loader is its own target (vine::scenario_yaml) beside the simulator: it links vine::sim
+// for the structs, vine::io for the strict YAML reader and the robot file, and vine::visp for
+// the camera file; vine::sim itself reads no files.
 #include <string>
 
 #include "vine/sim/scenario.hpp"
 
-namespace vine::io {
+namespace vine::sim {
 
 /// Throws vine::InvalidInput (file:line: key: problem), including for the files it names.
 sim::Scenario loadScenarioYaml(const std::string& path);
@@ -26,4 +27,4 @@ sim::Scenario parseScenarioYaml(const std::string& text, const std::string& sour
 sim::RobotPhysics loadPhysicsYaml(const std::string& path);
 sim::RobotPhysics parsePhysicsYaml(const std::string& text, const std::string& source_name);
 
-}  // namespace vine::io
+}  // namespace vine::sim

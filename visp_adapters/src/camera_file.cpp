@@ -1,4 +1,4 @@
-#include "vine/io/camera_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 
 #include <visp3/core/vpXmlParserCamera.h>
 
@@ -10,9 +10,14 @@
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/strict_yaml.hpp"
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/camera.hpp"
 
-namespace vine::io {
+namespace vine::visp {
+
+using io::StrictYamlMap;
+using io::YamlDocument;
+using io::formatNumber;
+using io::readTextFile;
 namespace {
 
 unsigned imageSize(StrictYamlMap& top, const std::string& key) {
@@ -21,9 +26,9 @@ unsigned imageSize(StrictYamlMap& top, const std::string& key) {
   return static_cast<unsigned>(v);
 }
 
-sim::CameraIntrinsics readCamera(YamlDocument& document, const std::string& base_dir) {
+KannalaBrandtCamera readCamera(YamlDocument& document, const std::string& base_dir) {
   StrictYamlMap top = StrictYamlMap::root(document);
-  sim::CameraIntrinsics camera;
+  KannalaBrandtCamera camera;
   if (top.has("visp_xml")) {
     const std::string xml = top.string("visp_xml");
     const std::string name = top.string("visp_camera_name");
@@ -54,9 +59,9 @@ sim::CameraIntrinsics readCamera(YamlDocument& document, const std::string& base
 
 }  // namespace
 
-sim::CameraIntrinsics parseCameraYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
+KannalaBrandtCamera parseCameraYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
   YamlDocument document = YamlDocument::parse(text, source);
-  const sim::CameraIntrinsics camera = readCamera(document, base_dir);
+  const KannalaBrandtCamera camera = readCamera(document, base_dir);
   try {
     camera.validate();
   } catch (const InvalidInput& e) {
@@ -65,11 +70,11 @@ sim::CameraIntrinsics parseCameraYaml(const std::string& text, const std::string
   return camera;
 }
 
-sim::CameraIntrinsics loadCameraYaml(const std::string& path) {
+KannalaBrandtCamera loadCameraYaml(const std::string& path) {
   return parseCameraYaml(readTextFile(path), path, std::filesystem::path(path).parent_path().string());
 }
 
-sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& camera_name) {
+KannalaBrandtCamera loadCameraXml(const std::string& path, const std::string& camera_name) {
   readTextFile(path);  // names the file if it cannot be read
   vpXmlParserCamera parser;
   vpCameraParameters visp;
@@ -77,7 +82,7 @@ sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& 
       vpXmlParserCamera::SEQUENCE_OK) {
     throw InvalidInput(path + ": no camera '" + camera_name + "' with a ProjWithKannalaBrandtDistortion model");
   }
-  sim::CameraIntrinsics camera;
+  KannalaBrandtCamera camera;
   camera.name = camera_name;
   camera.width = parser.getWidth();
   camera.height = parser.getHeight();
@@ -95,15 +100,15 @@ sim::CameraIntrinsics loadCameraXml(const std::string& path, const std::string& 
   return camera;
 }
 
-void writeCameraXml(const sim::CameraIntrinsics& camera, const std::string& path) {
+void writeCameraXml(const KannalaBrandtCamera& camera, const std::string& path) {
   std::filesystem::remove(path);  // vpXmlParserCamera::save adds to an existing file
   vpXmlParserCamera parser;
-  if (parser.save(sim::toVisp(camera), path, camera.name, camera.width, camera.height) != vpXmlParserCamera::SEQUENCE_OK) {
+  if (parser.save(kannalaBrandtParameters(camera), path, camera.name, camera.width, camera.height) != vpXmlParserCamera::SEQUENCE_OK) {
     throw InvalidInput(path + ": cannot write the ViSP camera file");
   }
 }
 
-sim::CameraIntrinsics loadCamera(const std::string& path) {
+KannalaBrandtCamera loadCamera(const std::string& path) {
   if (std::filesystem::path(path).extension() != ".xml") return loadCameraYaml(path);
   const std::string text = readTextFile(path);
   std::smatch match;
@@ -113,7 +118,7 @@ sim::CameraIntrinsics loadCamera(const std::string& path) {
   return loadCameraXml(path, match[1].str());
 }
 
-std::string formatCameraYaml(const sim::CameraIntrinsics& c, const std::string& comment) {
+std::string formatCameraYaml(const KannalaBrandtCamera& c, const std::string& comment) {
   std::string text;
   std::size_t start = 0;
   while (start < comment.size()) {
@@ -137,14 +142,4 @@ std::string formatCameraYaml(const sim::CameraIntrinsics& c, const std::string& 
   return text;
 }
 
-servo::KannalaBrandtIntrinsics servoIntrinsics(const sim::CameraIntrinsics& camera) {
-  servo::KannalaBrandtIntrinsics k;
-  k.px = camera.px;
-  k.py = camera.py;
-  k.u0 = camera.u0;
-  k.v0 = camera.v0;
-  for (int i = 0; i < 4; ++i) k.k[i] = camera.kb_coefficients[i];
-  return k;
-}
-
-}  // namespace vine::io
+}  // namespace vine::visp

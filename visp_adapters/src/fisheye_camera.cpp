@@ -1,4 +1,4 @@
-#include "vine/sim/fisheye_camera.hpp"
+#include "vine/visp/fisheye_camera.hpp"
 
 #include <visp3/core/vpMeterPixelConversion.h>
 #include <visp3/core/vpPixelMeterConversion.h>
@@ -6,18 +6,13 @@
 #include <cmath>
 #include <vector>
 
-namespace vine::sim {
+#include "vine/visp/camera.hpp"
 
-vpCameraParameters toVisp(const CameraIntrinsics& intrinsics) {
-  vpCameraParameters camera;
-  const std::vector<double> coefficients(intrinsics.kb_coefficients.begin(), intrinsics.kb_coefficients.end());
-  camera.initProjWithKannalaBrandtDistortion(intrinsics.px, intrinsics.py, intrinsics.u0, intrinsics.v0, coefficients);
-  return camera;
-}
+namespace vine::visp {
 
-FisheyeCamera::FisheyeCamera(const CameraIntrinsics& intrinsics)
+FisheyeCamera::FisheyeCamera(const KannalaBrandtCamera& intrinsics)
     : intrinsics_(intrinsics),
-      visp_((intrinsics.validate(), toVisp(intrinsics))),
+      visp_(toVispCamera(intrinsics)),
       half_fov_rad_(0.5 * intrinsics.fov_deg * 3.14159265358979323846 / 180.0),
       cos_half_fov_(std::cos(half_fov_rad_)) {}
 
@@ -41,4 +36,4 @@ bool FisheyeCamera::unproject(double u, double v, Eigen::Vector3d& ray_Camera) c
   return true;
 }
 
-}  // namespace vine::sim
+}  // namespace vine::visp

@@ -1,5 +1,5 @@
 #pragma once
-// The tip camera's model: a Kannala-Brandt fisheye exactly as ViSP's vpCameraParameters
+// The tip camera (vine::KannalaBrandtCamera) through ViSP: a Kannala-Brandt fisheye exactly as ViSP's vpCameraParameters
 // (ProjWithKannalaBrandtDistortion) models it, so that the simulator, the tracker and the
 // servo agree to the last bit on where a point appears. Projection goes through
 // vpMeterPixelConversion and unprojection through vpPixelMeterConversion; the renderer
@@ -7,19 +7,17 @@
 #include <Eigen/Core>
 #include <visp3/core/vpCameraParameters.h>
 
-#include "vine/sim/scenario.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 
-namespace vine::sim {
-
-/// vpCameraParameters with the Kannala-Brandt model of `intrinsics`.
-vpCameraParameters toVisp(const CameraIntrinsics& intrinsics);
+namespace vine::visp {
 
 class FisheyeCamera {
  public:
-  /// Validates `intrinsics` (throws vine::InvalidInput naming the key).
-  explicit FisheyeCamera(const CameraIntrinsics& intrinsics);
+  /// Validates `intrinsics` (throws vine::InvalidInput naming the key); ViSP's parameters
+  /// from vine::visp::toVispCamera.
+  explicit FisheyeCamera(const KannalaBrandtCamera& intrinsics);
 
-  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+  const KannalaBrandtCamera& intrinsics() const { return intrinsics_; }
   const vpCameraParameters& visp() const { return visp_; }
   double halfFovRad() const { return half_fov_rad_; }
 
@@ -33,10 +31,10 @@ class FisheyeCamera {
   bool unproject(double u, double v, Eigen::Vector3d& ray_Camera) const;
 
  private:
-  CameraIntrinsics intrinsics_;
+  KannalaBrandtCamera intrinsics_;
   vpCameraParameters visp_;
   double half_fov_rad_;
   double cos_half_fov_;
 };
 
-}  // namespace vine::sim
+}  // namespace vine::visp

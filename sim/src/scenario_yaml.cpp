@@ -1,15 +1,19 @@
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 
 #include <cmath>
 #include <filesystem>
 
 #include "vine/demand.hpp"
-#include "vine/io/camera_yaml.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/strict_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
 
-namespace vine::io {
+namespace vine::sim {
+
+using namespace vine::io;  // the strict YAML reader and the robot file
+using visp::loadCamera;
+
 namespace {
 
 using sim::Rgb;
@@ -294,7 +298,7 @@ sim::Scenario readScenario(YamlDocument& document, const std::string& base_dir) 
   s.robot = loadReferenced<RobotParameters>(top, "robot", base_dir, s.robot_path, loadRobotYaml);
   s.truth = loadReferenced<RobotParameters>(top, "truth", base_dir, s.truth_path, loadRobotYaml);
   s.physics = loadReferenced<sim::RobotPhysics>(top, "physics", base_dir, s.physics_path, loadPhysicsYaml);
-  s.camera = loadReferenced<sim::CameraIntrinsics>(top, "camera", base_dir, s.camera_path, loadCamera);
+  s.camera = loadReferenced<KannalaBrandtCamera>(top, "camera", base_dir, s.camera_path, loadCamera);
   s.duration_s = top.number("duration_s");
   const std::int64_t seed = top.integer("seed");
   if (seed < 0) top.fail(top.node()["seed"], "seed: must be >= 0");
@@ -341,4 +345,4 @@ sim::Scenario loadScenarioYaml(const std::string& path) {
   return parseScenarioYaml(readTextFile(path), path, std::filesystem::path(path).parent_path().string());
 }
 
-}  // namespace vine::io
+}  // namespace vine::sim
