@@ -42,6 +42,11 @@ if(VINE_BUILD_APPS)
   add_subdirectory(firmware/valve_board)
   add_subdirectory(nodes)
   add_subdirectory(experiments)
+  add_subdirectory(runtime)
+  add_subdirectory(launcher)
+  add_subdirectory(plot)
+  add_subdirectory(camera_calibration)
+  add_subdirectory(tools)
   add_subdirectory(apps)
 endif()
 
@@ -74,7 +79,7 @@ install(FILES ${PROJECT_BINARY_DIR}/vineConfig.cmake ${PROJECT_BINARY_DIR}/vineC
 # ---- install: the tools, their configs and the Python side ----
 # PREFIX/bin: vine, vine-launch and the processes (they find each other side by side);
 # PREFIX/share/vine/config: the configs the tools look for beside their install (io/data_path.hpp);
-# PREFIX/lib/vine/python: vine_tools and the generated vine_lcm (apps/vine/python_tools.hpp).
+# PREFIX/lib/vine/python: vine_tools and the generated vine_lcm (plot/include/vine/plot/python_tools.hpp).
 if(VINE_BUILD_APPS)
   set(vine_tools vine_cli vine_launch process_valves process_imu process_sim process_tracker process_servo)
   # LCM's shared library lives in the .venv (not on the loader's path): name its folder in the

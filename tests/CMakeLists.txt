@@ -17,6 +17,34 @@ target_compile_definitions(vine_unit_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SO
 gtest_discover_tests(vine_unit_tests DISCOVERY_TIMEOUT 60)
 
 if(VINE_BUILD_APPS)
+  # A GoogleTest executable with the tests' own includes and VINE_SOURCE_DIR; PROCESSES: the
+  # process binaries it starts (built first; VINE_BIN_DIR is their folder); NO_DISCOVER: the
+  # caller adds the ctest entries (e.g. under xvfb-run).
+  function(vine_test name)
+    cmake_parse_arguments(ARG "SERIAL;NO_DISCOVER" "" "SOURCES;LIBS;PROCESSES;PROPERTIES" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main vine_warnings)
+    if(ARG_PROCESSES)
+      list(GET ARG_PROCESSES 0 first_process)
+      target_compile_definitions(${name} PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                 VINE_BIN_DIR="$<TARGET_FILE_DIR:${first_process}>")
+      add_dependencies(${name} ${ARG_PROCESSES})
+    else()
+      target_compile_definitions(${name} PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    endif()
+    if(ARG_SERIAL)
+      list(APPEND ARG_PROPERTIES RUN_SERIAL TRUE)
+    endif()
+    if(ARG_NO_DISCOVER)
+      return()
+    elseif(ARG_PROPERTIES)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    endif()
+  endfunction()
+
   # A test executable that runs the `vine` tool as a user would (VINE_CLI, VINE_SOURCE_DIR).
   function(vine_cli_test name)
     cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
@@ -56,7 +84,7 @@ if(VINE_BUILD_APPS)
   target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(vine_camera_calibrate_tests PRIVATE VINE_CAMERA_VIEWS="${camera_views}")
 
-  add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp)
+  add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp camera/chessboard_views_test.cpp)
   target_link_libraries(vine_camera_tests PRIVATE vine::camera_calibration vine::io opencv_calib3d GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_camera_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_camera_tests DISCOVERY_TIMEOUT 60)
@@ -65,24 +93,15 @@ if(VINE_BUILD_APPS)
     SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
     LIBS vine::nodes)
 
-  add_executable(vine_node_tests nodes/valve_controller_test.cpp nodes/authenticated_valves_test.cpp nodes/imu_node_test.cpp
+  vine_test(vine_node_tests SOURCES nodes/valve_controller_test.cpp nodes/authenticated_valves_test.cpp nodes/imu_node_test.cpp
     nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/recovery_test.cpp nodes/node_rigs.cpp
-    support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp)
-  target_include_directories(vine_node_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_node_tests PRIVATE vine::system vine_servo_test_support GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_node_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(vine_node_tests DISCOVERY_TIMEOUT 60)
+    support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
+    LIBS vine::system vine_servo_test_support)
 
   # The valve board's link: codec, budget, firmware logic, line rate, a stalled reader
   # (real time and vine-valves processes on pseudo-terminals: RUN_SERIAL).
-  add_executable(vine_serial_link_tests nodes/serial_link_test.cpp support/fake_pneumatics.cpp
-    support/pseudo_terminal.cpp)
-  target_include_directories(vine_serial_link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_serial_link_tests PRIVATE vine::nodes vine_test_support GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_serial_link_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_valves>")
-  add_dependencies(vine_serial_link_tests process_valves)
-  gtest_discover_tests(vine_serial_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+  vine_test(vine_serial_link_tests SERIAL SOURCES nodes/serial_link_test.cpp support/fake_pneumatics.cpp
+    support/pseudo_terminal.cpp LIBS vine::nodes vine_test_support PROCESSES process_valves)
 
   # The V4L2 source and `vine camera check` (vivid where the kernel has it), frame sizes.
   vine_cli_test(vine_camera_device_tests SOURCES cli/camera_check_test.cpp
@@ -91,14 +110,8 @@ if(VINE_BUILD_APPS)
   add_dependencies(vine_camera_device_tests process_tracker)
 
   # The serial tracker source (tracker hardware on RS-232) on a pseudo-terminal.
-  add_executable(vine_serial_tracker_tests nodes/serial_feature_test.cpp support/pseudo_terminal.cpp)
-  target_include_directories(vine_serial_tracker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_serial_tracker_tests PRIVATE vine::tracker_node vine::visp vine::io vine_test_support
-                        GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_serial_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_tracker>")
-  add_dependencies(vine_serial_tracker_tests process_tracker)
-  gtest_discover_tests(vine_serial_tracker_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+  vine_test(vine_serial_tracker_tests SERIAL SOURCES nodes/serial_feature_test.cpp support/pseudo_terminal.cpp
+    LIBS vine::tracker_node vine::visp vine::io vine_test_support PROCESSES process_tracker)
 
   # The robot's launch file and configs load and validate with the processes' own loaders.
   add_executable(vine_robot_config_tests system/robot_launch_config_test.cpp)
@@ -117,44 +130,30 @@ if(VINE_BUILD_APPS)
     set_tests_properties(valve_board_firmware_avr PROPERTIES PASS_REGULAR_EXPRESSION "Program: +[0-9]+ bytes")
   endif()
 
+  # A system test in Python: .venv's python tests/system/SCRIPT BUILD_DIR SOURCE_DIR [ARGS...].
+  function(vine_python_test name script)
+    cmake_parse_arguments(ARG "" "" "ARGS;PROPERTIES" ${ARGN})
+    add_test(NAME ${name}
+      COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/${script}
+              ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${ARG_ARGS})
+    set_tests_properties(${name} PROPERTIES ${ARG_PROPERTIES})
+  endfunction()
+
   # Processes over udpm inside a private network namespace the test makes (needs root).
-  add_test(NAME valves_process_udpm
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/valves_process_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(valves_process_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-  add_test(NAME demo_lockstep_grow_to_light
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_lockstep_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(demo_lockstep_grow_to_light PROPERTIES TIMEOUT 600)
-  add_test(NAME demo_processes_udpm
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(demo_processes_udpm PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
-  add_test(NAME demo_processes_servo_killed
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/demo_processes_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} --kill vine-servo)
+  vine_python_test(valves_process_udpm valves_process_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  vine_python_test(demo_lockstep_grow_to_light demo_lockstep_test.py PROPERTIES TIMEOUT 600)
+  vine_python_test(demo_processes_udpm demo_processes_test.py PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   # DISABLED: fails today (3 of 3 runs on the loaded 2-core machine, load 17-29): the restarted
   # servo resumes its calibration and growth resumes once it is aligned, but the light is missed
   # (closest 0.072 m against a 0.05 m reach radius); see issue 14's closing note. Enable it with
   # the fix.
-  set_tests_properties(demo_processes_servo_killed PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE DISABLED TRUE)
-  add_test(NAME tracker_servo_processes_udpm
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/tracker_servo_process_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(tracker_servo_processes_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  vine_python_test(demo_processes_servo_killed demo_processes_test.py ARGS --kill vine-servo
+    PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE DISABLED TRUE)
+  vine_python_test(tracker_servo_processes_udpm tracker_servo_process_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
-  add_test(NAME operator_commands_udpm
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/operator_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(operator_commands_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-  add_test(NAME bus_security_udpm
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/security_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(bus_security_udpm PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-  add_test(NAME launcher_restart_and_log
-    COMMAND ${PROJECT_SOURCE_DIR}/.venv/bin/python ${CMAKE_CURRENT_SOURCE_DIR}/system/launcher_test.py
-            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(launcher_restart_and_log PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  vine_python_test(operator_commands_udpm operator_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  vine_python_test(bus_security_udpm security_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  vine_python_test(launcher_restart_and_log launcher_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   add_subdirectory(python)  # vine_tools (Python), lcm-spy, MCAP export, Foxglove bridge
 
   add_executable(vine_process_loop_tests nodes/process_loop_test.cpp)
@@ -167,13 +166,8 @@ if(VINE_BUILD_APPS)
   gtest_discover_tests(vine_servo_operator_tests DISCOVERY_TIMEOUT 60)
 
   # Trackers, frame sources and the tracker node, on simulator-rendered frames.
-  add_executable(vine_tracker_tests nodes/tracker_node_test.cpp nodes/feature_tracker_test.cpp
-    nodes/frame_source_test.cpp)
-  target_include_directories(vine_tracker_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_tracker_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
-                        GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_tracker_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(vine_tracker_tests DISCOVERY_TIMEOUT 60)
+  vine_test(vine_tracker_tests SOURCES nodes/tracker_node_test.cpp nodes/feature_tracker_test.cpp
+    nodes/frame_source_test.cpp LIBS vine::tracker_node vine::sim vine::io vine_test_support)
 
   # The paper's closed-loop scenarios on the lockstep system: one ctest entry per scenario
   # (run them in parallel: ctest -j).
@@ -184,23 +178,12 @@ if(VINE_BUILD_APPS)
 
   # The eye-in-hand servo with its own tracker on simulator-rendered video; the vine-servo and
   # vine-tracker processes on file sources (memq://).
-  add_executable(vine_eye_in_hand_tests nodes/eye_in_hand_test.cpp)
-  target_include_directories(vine_eye_in_hand_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_eye_in_hand_tests PRIVATE vine::eye_in_hand vine::sim vine::io vine::visp
-                        vine_test_support GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_eye_in_hand_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_servo>")
-  add_dependencies(vine_eye_in_hand_tests process_servo process_tracker)
-  gtest_discover_tests(vine_eye_in_hand_tests DISCOVERY_TIMEOUT 60)
+  vine_test(vine_eye_in_hand_tests SOURCES nodes/eye_in_hand_test.cpp
+    LIBS vine::eye_in_hand vine::sim vine::io vine::visp vine_test_support PROCESSES process_servo process_tracker)
 
   # The ViSP display under a virtual X server (xvfb-run, Debian's xvfb package).
-  add_executable(vine_display_tests nodes/display_test.cpp)
-  target_include_directories(vine_display_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(vine_display_tests PRIVATE vine::tracker_node vine::sim vine::io vine_test_support
-                        GTest::gtest_main vine_warnings)
-  target_compile_definitions(vine_display_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                             VINE_BIN_DIR="$<TARGET_FILE_DIR:process_tracker>")
-  add_dependencies(vine_display_tests process_tracker)
+  vine_test(vine_display_tests NO_DISCOVER SOURCES nodes/display_test.cpp
+    LIBS vine::tracker_node vine::sim vine::io vine_test_support PROCESSES process_tracker)
   find_program(XVFB_RUN xvfb-run)
   if(XVFB_RUN)
     add_test(NAME display_under_xvfb COMMAND ${XVFB_RUN} -a $<TARGET_FILE:vine_display_tests>)
@@ -216,6 +199,9 @@ if(VINE_BUILD_APPS)
   target_link_libraries(vine_lockstep_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_lockstep_tests DISCOVERY_TIMEOUT 60)
+
+  # The work of the `vine` commands as library functions (tools/).
+  vine_test(vine_tools_tests SOURCES tools/report_test.cpp LIBS vine::tools vine_test_support)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)

@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include "support/finite_difference.hpp"
 #include "support/test_helpers.hpp"
 #include "vine/kinematics.hpp"
 
@@ -19,11 +20,9 @@ Eigen::Vector3d rotationDifference(const Eigen::Matrix3d& R_plus, const Eigen::M
   return delta.angle() * delta.axis();
 }
 
-// Central differences, O(h^2); where q - h would leave the domain (a pressure at 0), the
-// one-sided second-order formula (4 d(h) - d(2h)) / 2h, with d(h) = q(h) "minus" q(0).
+// Central differences, one-sided where q - h would leave the domain (a pressure at 0).
 PhysicalJacobian finiteDifferenceJacobian(const KinematicsModel& model, double alpha,
                                           const Pressures& p) {
-  PhysicalJacobian J;
   const Eigen::Vector4d q(alpha, p[0], p[1], p[2]);
   auto pose = [&](const Eigen::Vector4d& at) { return model.tipPose(at[0], at.tail<3>()); };
   auto difference = [](const TipPose& a, const TipPose& b) {
@@ -31,20 +30,12 @@ PhysicalJacobian finiteDifferenceJacobian(const KinematicsModel& model, double a
     d << a.p_BaseTip_Base - b.p_BaseTip_Base, rotationDifference(a.R_BaseTip, b.R_BaseTip);
     return d;
   };
+  Eigen::Vector4d step;
   for (int k = 0; k < 4; ++k) {
     // Near p = 0 the response is steepest (Eq. 52): a smaller step there.
-    const double h = k == 0 ? 1e-5 : (q[k] < 1e-2 ? 1e-7 : 1e-4);
-    Eigen::Vector4d step = Eigen::Vector4d::Zero();
-    step[k] = h;
-    if (q[k] - h >= (k == 0 ? 1e-3 : 0.0)) {
-      J.col(k) = difference(pose(q + step), pose(q - step)) / (2 * h);
-    } else {
-      const TipPose at_q = pose(q);
-      J.col(k) = (4 * difference(pose(q + step), at_q) - difference(pose(q + 2 * step), at_q)) /
-                 (2 * h);
-    }
+    step[k] = k == 0 ? 1e-5 : (q[k] < 1e-2 ? 1e-7 : 1e-4);
   }
-  return J;
+  return testing::finiteDifferenceJacobian(pose, q, step, Eigen::Vector4d(1e-3, 0.0, 0.0, 0.0), difference);
 }
 
 // The check itself: every column within `relative_tolerance` of the finite difference.

@@ -4,10 +4,11 @@
 #include <filesystem>
 #include <iostream>
 
-#include "launcher.hpp"
-#include "real_time_watch.hpp"
 #include "vine/app/process_loop.hpp"
+#include "vine/app/process_main.hpp"
 #include "vine/demand.hpp"
+#include "vine/launcher/launcher.hpp"
+#include "vine/launcher/real_time_watch.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"vine-launch: start processes from config/launch/*.yaml, restart by policy, log with lcm-logger"};
@@ -25,8 +26,7 @@ int main(int argc, char** argv) {
   cli.add_option("--enable", enable, "Start these processes of the file although it says enabled: false (e.g. foxglove)")
       ->delimiter(',');
   cli.add_option("--duration", duration_s, "Stop after this many seconds (default: the file's, 0 = until a signal)");
-  try {
-    cli.parse(argc, argv);
+  return vine::app::runMain("vine-launch", cli, argc, argv, [&] {
     vine::launcher::LaunchConfig config = vine::launcher::loadLaunchConfig(config_path);
     if (!run_name.empty()) config.run_name = run_name;
     if (!log_directory.empty()) config.log_directory = log_directory;
@@ -57,16 +57,5 @@ int main(int argc, char** argv) {
                   << " health windows (lowest real-time factor " << r.min_real_time_factor << ")" << std::endl;
       }
     }
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return cli.exit(e);
-    std::cerr << "vine-launch: error: " << e.what() << std::endl;
-    return 2;
-  } catch (const vine::InvalidInput& e) {
-    std::cerr << "vine-launch: error: " << e.what() << std::endl;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "vine-launch: failed: " << e.what() << std::endl;
-    return 1;
-  }
+  });
 }

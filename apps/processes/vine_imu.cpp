@@ -6,6 +6,7 @@
 #include "vine/app/node_configs.hpp"
 #include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
+#include "vine/app/process_main.hpp"
 #include "vine/demand.hpp"
 
 int main(int argc, char** argv) {
@@ -15,8 +16,7 @@ int main(int argc, char** argv) {
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   std::string key_file;
   cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
-  try {
-    cli.parse(argc, argv);
+  return vine::app::runMain("vine-imu", cli, argc, argv, [&] {
     const vine::app::ImuProcessConfig config = vine::app::loadImuConfig(config_path);
     std::cout << "# vine-imu effective config (" << config_path << ")\n" << vine::app::effectiveYaml(config)
               << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
@@ -41,16 +41,5 @@ int main(int argc, char** argv) {
     const auto stats = vine::app::runLoop(bus, loop, [&](std::int64_t now) { node.step(now); });
     std::cout << "vine-imu: stopped after " << stats.ticks << " ticks, " << node.published()
               << " samples, " << source->errors() << " errors" << std::endl;
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return cli.exit(e);
-    std::cerr << "vine-imu: error: " << e.what() << std::endl;
-    return 2;
-  } catch (const vine::InvalidInput& e) {
-    std::cerr << "vine-imu: error: " << e.what() << std::endl;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "vine-imu: failed: " << e.what() << std::endl;
-    return 1;
-  }
+  });
 }

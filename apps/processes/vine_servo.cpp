@@ -4,7 +4,7 @@
 #include <memory>
 #include <sstream>
 
-#include "process_main.hpp"
+#include "vine/app/process_main.hpp"
 #include "tracking_cli.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/io/csv.hpp"

@@ -1,6 +1,6 @@
 // vine-sim: the simulator as a process (valve outputs and growth commands in; camera,
 // sensor pressures, raw IMU, growth state and ground truth out), in real time.
-#include "process_main.hpp"
+#include "vine/app/process_main.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/nodes/sim_node.hpp"

@@ -2,7 +2,7 @@
 // (VINE_CAMERA, a V4L2 camera, a video file or an image sequence) -> VINE_FEATURE.
 #include <cstdio>
 
-#include "process_main.hpp"
+#include "vine/app/process_main.hpp"
 #include "tracking_cli.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/nodes/camera_display.hpp"

@@ -6,6 +6,7 @@
 #include "vine/app/node_configs.hpp"
 #include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
+#include "vine/app/process_main.hpp"
 #include "vine/app/systemd_notify.hpp"
 #include "vine/demand.hpp"
 #include "vine/nodes/serial_valve_backend.hpp"
@@ -31,8 +32,7 @@ int main(int argc, char** argv) {
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   std::string key_file;
   cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
-  try {
-    cli.parse(argc, argv);
+  return vine::app::runMain("vine-valves", cli, argc, argv, [&] {
     const vine::app::ValvesProcessConfig config = vine::app::loadValvesConfig(config_path);
     std::cout << "# vine-valves effective config (" << config_path << ")\n" << vine::app::effectiveYaml(config)
               << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
@@ -83,16 +83,5 @@ int main(int argc, char** argv) {
       std::cout << "vine-valves: valve link: " << c.frames_sent << " frames sent, " << c.frames_missed << " missed, "
                 << c.frames_received << " received, " << c.frames_bad << " bad, " << c.stalls << " stalls" << std::endl;
     }
-    return 0;
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return cli.exit(e);
-    std::cerr << "vine-valves: error: " << e.what() << std::endl;
-    return 2;
-  } catch (const vine::InvalidInput& e) {
-    std::cerr << "vine-valves: error: " << e.what() << std::endl;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "vine-valves: failed: " << e.what() << std::endl;
-    return 1;
-  }
+  });
 }

@@ -9,6 +9,7 @@
 
 #include "calibrate_report.hpp"
 #include "cli_support.hpp"
+#include "vine/angles.hpp"
 #include "vine/calibration.hpp"
 #include "vine/curvature_fit.hpp"
 #include "vine/demand.hpp"
@@ -19,7 +20,6 @@
 namespace vine::cli {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const std::vector<std::string> kSampleColumns = {"alpha", "p1_kpa", "p2_kpa", "p3_kpa",
                                                  "x_m",   "y_m",    "z_m"};
 const std::vector<std::string> kCurvatureColumns = {"pressure_kpa", "curvature_per_m"};
@@ -52,25 +52,6 @@ auto namingFile(const std::string& path, Fn fn) -> decltype(fn()) {
   } catch (const InvalidInput& e) {
     throw InvalidInput(path + ": " + e.what());
   }
-}
-
-std::vector<double> parseNumberList(const std::string& text, const std::string& option,
-                                    std::size_t count) {
-  std::vector<std::string_view> fields;
-  io::splitCsvLine(text, fields);
-  if (count > 0 && fields.size() != count) {
-    throw InvalidInput(option + ": expected " + std::to_string(count) +
-                       " comma-separated numbers, got '" + text + "'");
-  }
-  std::vector<double> values;
-  for (std::string_view f : fields) {
-    const std::optional<double> v = io::parseNumber(f);
-    if (!v || !std::isfinite(*v)) {
-      throw InvalidInput(option + ": '" + std::string(f) + "' is not a finite number");
-    }
-    values.push_back(*v);
-  }
-  return values;
 }
 
 void requirePng(const std::string& path, const std::string& option) {
@@ -378,10 +359,12 @@ struct SynthesizeOptions {
 RigidTransform syntheticTransform(const SynthesizeOptions& o) {
   RigidTransform t;
   if (o.base_frame) return t;
-  const std::vector<double> w = parseNumberList(o.rotation_vector_deg, "--tracker-rotation-vector-deg", 3);
+  const std::vector<double> w = parseNumberList(o.rotation_vector_deg, "--tracker-rotation-vector-deg", {"x", "y", "z"},
+                                                "a rotation vector X,Y,Z in degrees");
   const Eigen::Vector3d w_rad = Eigen::Vector3d(w[0], w[1], w[2]) * kPi / 180.0;
   if (w_rad.norm() > 0.0) t.R_TrackerBase = Eigen::AngleAxisd(w_rad.norm(), w_rad.normalized()).toRotationMatrix();
-  const std::vector<double> p = parseNumberList(o.translation_m, "--tracker-translation-m", 3);
+  const std::vector<double> p = parseNumberList(o.translation_m, "--tracker-translation-m", {"x", "y", "z"},
+                                                "a translation X,Y,Z in metres");
   t.p_TrackerBase_Tracker = Eigen::Vector3d(p[0], p[1], p[2]);
   return t;
 }
@@ -446,7 +429,7 @@ nlohmann::json truthJson(const RobotParameters& truth, const SynthesizeOptions& 
 void runSynthesize(const SynthesizeOptions& o) {
   const RobotParameters truth = io::loadRobotYaml(o.robot_path);
   const RigidTransform t = syntheticTransform(o);
-  const std::vector<double> growth_pressures = parseNumberList(o.growth_pressures_kpa, "--growth-pressures-kpa", 0);
+  const std::vector<double> growth_pressures = parseNumberList(o.growth_pressures_kpa, "--growth-pressures-kpa");
   const SyntheticData data = synthesizeTipSamples(truth, t, o.data);
   const std::string growth = growthCsv(truth, o, growth_pressures);
   createFolder(o.output_dir, "--output-dir");

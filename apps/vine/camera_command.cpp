@@ -5,7 +5,6 @@
 #include <visp3/gui/vpDisplayX.h>
 #include <visp3/sensor/vpV4l2Grabber.h>
 
-#include <Eigen/Geometry>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -13,10 +12,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
-#include <random>
 #include <regex>
 
 #include "cli_support.hpp"
+#include "vine/camera_calibration/chessboard_views.hpp"
 #include "vine/camera_calibration/fisheye_calibration.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/camera_yaml.hpp"
@@ -28,7 +27,6 @@ namespace vine::cli {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kCoverageSlackDeg = 15.0;  // warn when corners stop this far inside the field's edge
 
 struct Frame {
@@ -227,51 +225,6 @@ struct SynthesizeOptions {
   unsigned seed = 1;
 };
 
-struct BoardPose {
-  Eigen::Matrix3d R_CameraBoard;
-  Eigen::Vector3d p_CameraBoard_Camera;
-};
-
-/// Whether the whole board (its margin included, edges sampled) lies in the image, 4 px in.
-bool boardInImage(const sim::FisheyeCamera& camera, const sim::Chessboard& board, const BoardPose& pose) {
-  const std::vector<Eigen::Vector3d> outline = board.outline_Board();
-  for (std::size_t c = 0; c < outline.size(); ++c) {
-    for (int s = 0; s < 16; ++s) {
-      const Eigen::Vector3d p_Board = outline[c] + (outline[(c + 1) % 4] - outline[c]) * (s / 16.0);
-      Eigen::Vector2d uv;
-      if (!camera.project(pose.R_CameraBoard * p_Board + pose.p_CameraBoard_Camera, uv)) return false;
-      if (uv.x() < 4 || uv.y() < 4 || uv.x() > camera.intrinsics().width - 5.0 || uv.y() > camera.intrinsics().height - 5.0) return false;
-    }
-  }
-  return true;
-}
-
-/// View i of n: the board's centre spread over the field (equal area, golden-angle
-/// azimuths), facing the camera within 40 degrees, turned in its plane, at 0.6-1.1 board
-/// widths; pulled toward the axis until the whole board is in the image.
-BoardPose boardPose(int i, int n, const SynthesizeOptions& o, const sim::FisheyeCamera& camera, const sim::Chessboard& board,
-                    std::mt19937& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const double width_m = (board.inner_cols + 1) * board.square_m;
-  double off_axis = o.max_angle_deg * kDeg * std::sqrt((i + 0.5) / n);
-  const double azimuth = i * 2.399963229728653;
-  const Eigen::Vector3d centre_Board((board.inner_cols - 1) * 0.5 * board.square_m, (board.inner_rows - 1) * 0.5 * board.square_m, 0);
-  for (int attempt = 0; attempt < 200; ++attempt, off_axis *= 0.97) {
-    const Eigen::Vector3d d(std::sin(off_axis) * std::cos(azimuth), std::sin(off_axis) * std::sin(azimuth), std::cos(off_axis));
-    const Eigen::Vector3d tilt_axis = d.unitOrthogonal();
-    const Eigen::Matrix3d R_tilt(Eigen::AngleAxisd((unit(rng) - 0.5) * 80.0 * kDeg,
-                                                   Eigen::AngleAxisd(unit(rng) * 2 * M_PI, d) * tilt_axis));
-    // Board z along the line of sight (its printed side toward the camera), turned in plane.
-    const Eigen::Matrix3d R_facing = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d).toRotationMatrix();
-    const Eigen::Matrix3d R_CameraBoard =
-        R_tilt * R_facing * Eigen::AngleAxisd((unit(rng) - 0.5) * 60.0 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    const double distance_m = width_m * (0.6 + 0.5 * unit(rng));
-    const BoardPose pose{R_CameraBoard, distance_m * d - R_CameraBoard * centre_Board};
-    if (boardInImage(camera, board, pose)) return pose;
-  }
-  throw InvalidInput("--board/--square-m: no pose keeps the whole board in the image");
-}
-
 void runSynthesize(const SynthesizeOptions& o) {
   const camcal::BoardSize size = camcal::parseBoardSize(o.board, "--board");
   if (!(o.square_m > 0.0 && std::isfinite(o.square_m))) throw InvalidInput("--square-m: must be finite and > 0");
@@ -287,17 +240,14 @@ void runSynthesize(const SynthesizeOptions& o) {
   const sim::FisheyeCamera camera(io::loadCamera(o.camera));
   const sim::ChessboardRenderer renderer(camera, o.samples);
   fs::create_directories(o.out);
-  std::mt19937 rng(o.seed);
-  std::normal_distribution<double> noise(0.0, o.noise_dn);
+  sim::RandomStream pose_rng(o.seed), noise_rng(o.seed, sim::StreamId::kCamera);
   std::vector<std::uint8_t> grey;
   nlohmann::json written = nlohmann::json::array();
   for (int i = 0; i < o.views; ++i) {
-    const BoardPose pose = boardPose(i, o.views, o, camera, board, rng);
+    const camcal::BoardPose pose = camcal::chessboardViewPose(i, o.views, o.max_angle_deg, camera, board, pose_rng);
     renderer.render(board, pose.R_CameraBoard, pose.p_CameraBoard_Camera, grey);
     cv::Mat image(static_cast<int>(camera.intrinsics().height), static_cast<int>(camera.intrinsics().width), CV_8UC1, grey.data());
-    if (o.noise_dn > 0.0) {
-      for (std::uint8_t& p : grey) p = static_cast<std::uint8_t>(std::clamp(std::lround(p + noise(rng)), 0L, 255L));
-    }
+    if (o.noise_dn > 0.0) camcal::addPixelNoise(grey, o.noise_dn, noise_rng);
     char name[32];
     std::snprintf(name, sizeof name, "view_%03d.png", i);
     const std::string path = (fs::path(o.out) / name).string();

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -10,18 +11,27 @@
 
 namespace vine::cli {
 
+// `names` empty: any count of unnamed numbers.
 std::vector<double> parseNumberList(const std::string& text, const std::string& option,
                                     const std::vector<std::string>& names, const std::string& expected) {
   std::vector<std::string_view> fields;
   io::splitCsvLine(text, fields);
-  if (fields.size() != names.size()) throw InvalidInput(option + ": expected " + expected + ", got '" + text + "'");
+  if (names.empty() ? text.empty() : fields.size() != names.size()) {
+    throw InvalidInput(option + ": expected " + expected + ", got '" + text + "'");
+  }
   std::vector<double> values;
-  for (std::size_t i = 0; i < names.size(); ++i) {
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const std::string field = (names.empty() ? "" : names[i] + " ") + "'" + std::string(fields[i]) + "'";
     const std::optional<double> value = io::parseNumber(fields[i]);
-    if (!value) throw InvalidInput(option + ": " + names[i] + " '" + std::string(fields[i]) + "' is not a number");
+    if (!value) throw InvalidInput(option + ": " + field + " is not a number");
+    if (!std::isfinite(*value)) throw InvalidInput(option + ": " + field + " is not a finite number");
     values.push_back(*value);
   }
   return values;
+}
+
+std::vector<double> parseNumberList(const std::string& text, const std::string& option) {
+  return parseNumberList(text, option, {}, "comma-separated numbers");
 }
 
 Pressures parsePressureList(const std::string& text, const std::string& option) {
@@ -43,27 +53,6 @@ nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix) {
 
 nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
 
-ProgressBar::ProgressBar(std::uint64_t total, bool enabled)
-    : total_(total), enabled_(enabled && total > 0) {}
-
-void ProgressBar::update(std::uint64_t done, const std::string& note) {
-  if (!enabled_) return;
-  const int percent = static_cast<int>(100 * done / total_);
-  if (percent == last_percent_ && note == last_note_) return;
-  const std::size_t erase = last_note_.size() > note.size() ? last_note_.size() - note.size() : 0;
-  last_percent_ = percent;
-  last_note_ = note;
-  const int filled = percent / 4;
-  std::fprintf(stderr, "\r[%.*s%*s] %3d%%%s%s%*s", filled, "#########################", 25 - filled, "", percent,
-               note.empty() ? "" : "  ", note.c_str(), static_cast<int>(erase), "");
-  std::fflush(stderr);
-}
-
-void ProgressBar::finish() {
-  if (enabled_) std::fprintf(stderr, "\n");
-}
-
-bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
 
 void reportLogDefect(const std::string& command, const std::string& path, const std::optional<bus::LogDefect>& defect,
                      std::int64_t events_before, bool accept) {

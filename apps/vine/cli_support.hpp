@@ -8,6 +8,7 @@
 
 #include "vine/bus/lcm_log.hpp"
 #include "vine/kinematics.hpp"
+#include "vine/tools/progress_bar.hpp"
 
 namespace vine::cli {
 
@@ -16,10 +17,17 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;    // the run itself failed (e.g. calibration diverged)
 inline constexpr int kExitBadInput = 2;   // bad input: a message names the file/line/key
 
-/// Comma-separated numbers, one per name; throws vine::InvalidInput naming `option` and the
-/// field ("--pixel: v 'x' is not a number") or `expected` ("expected two pixels U,V").
+/// The tool's one comma-list parser: finite numbers, one per name (any count of them when
+/// `names` is empty); throws vine::InvalidInput
+/// naming `option` and the field ("--pixel: v 'x' is not a number", "--pixel: u 'nan' is not a
+/// finite number") or `expected` ("--pixel: expected a pixel U,V, got '1'"). NaN and infinities
+/// are rejected everywhere: no option means anything by them, and a NaN must never reach a
+/// message or a model.
 std::vector<double> parseNumberList(const std::string& text, const std::string& option,
                                     const std::vector<std::string>& names, const std::string& expected);
+
+/// The same for a list of any length (at least one number), e.g. "--growth-pressures-kpa 1,2,3".
+std::vector<double> parseNumberList(const std::string& text, const std::string& option);
 
 /// "P1,P2,P3" in kPa; throws vine::InvalidInput naming `option`.
 Pressures parsePressureList(const std::string& text, const std::string& option);
@@ -30,22 +38,8 @@ void printJson(const nlohmann::json& object);
 nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix);  // rows of columns
 nlohmann::json vectorJson(const Eigen::Vector3d& vector);
 
-/// Progress on stderr ("\r[#####     ] 52%"), only when stderr is a terminal unless forced;
-/// `note` (e.g. the time left) follows the percentage and redraws the line when it changes.
-class ProgressBar {
- public:
-  ProgressBar(std::uint64_t total, bool enabled);
-  void update(std::uint64_t done, const std::string& note = "");
-  void finish();
-
- private:
-  std::uint64_t total_;
-  bool enabled_;
-  int last_percent_ = -1;
-  std::string last_note_;
-};
-
-bool stderrIsTerminal();
+using tools::ProgressBar;
+using tools::stderrIsTerminal;
 
 /// Thrown by a command whose run completed but whose result is a failure (exit status 1,
 /// the command has printed why).

@@ -11,7 +11,7 @@
 
 #include "cli_support.hpp"
 #include "demo_monitor.hpp"
-#include "launcher.hpp"
+#include "vine/launcher/launcher.hpp"
 #include "run_plots.hpp"
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "real_time_watch.hpp"
+#include "vine/launcher/real_time_watch.hpp"
 #include "vine/bus/message_bus.hpp"
 
 namespace vine::cli {

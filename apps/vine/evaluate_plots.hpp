@@ -1,5 +1,5 @@
 #pragma once
-// The plots of `vine evaluate` (on the project's plot library, apps/plot):
+// The plots of `vine evaluate` (on the project's plot library, plot/):
 //   success_vs_factors.png  the share of runs with every target reached, per bin of each
 //                           drawn factor that varies in the sweep (run counts on the bars)
 //   failures_by_cause.png   failed runs per named cause

@@ -8,7 +8,7 @@
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
-#include "workspace_output.hpp"
+#include "vine/tools/workspace_output.hpp"
 
 namespace vine::cli {
 namespace {
@@ -148,7 +148,7 @@ void addJacobian(CLI::App& parent) {
 }
 
 void addWorkspace(CLI::App& parent) {
-  auto o = std::make_shared<WorkspaceCommandOptions>();
+  auto o = std::make_shared<tools::WorkspaceCommandOptions>();
   CLI::App* ws = parent.add_subcommand(
       "workspace", "Workspace of Eq. 32 (Fig. 8): random samples to CSV or PLY, optional PNG");
   ws->add_option("--robot", o->robot_path, "Robot YAML file")->required();
@@ -164,7 +164,7 @@ void addWorkspace(CLI::App& parent) {
   o->progress = stderrIsTerminal();
   ws->callback([o, ws] {
     o->sweep.fixed_alpha = ws->count("--alpha") > 0;
-    runWorkspaceCommand(*o);
+    tools::runWorkspaceCommand(*o);
   });
 }
 

@@ -10,7 +10,7 @@
 //   camera_view.png   a camera frame from the log (else a blank canvas of the camera's size)
 //                     with the feature track (image_feature_t pixels)
 // Each figure's data is written beside it (NAME.json) and drawn by vine_tools.figures into
-// NAME.png and NAME.pdf (apps/plot/figure.hpp); camera_view is a picture (OpenCV, PNG only).
+// NAME.png and NAME.pdf (plot/include/vine/plot/figure.hpp); camera_view is a picture (OpenCV, PNG only).
 // A plot whose data is absent is not written.
 #include <cstdint>
 #include <string>

@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/robot_yaml.hpp"
@@ -23,7 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
 // What each run records in its vine.lcmlog: the truth, the features and the calibration, to
 // look into a run afterwards; its plots and summary.json are made from the whole recording.
 // (VINE_SERVO_STATUS at the lockstep servo's 1 kHz alone is about 8 MB a run: left out.)
@@ -132,7 +132,7 @@ std::string fileLine(const std::string& path, bool last) {
 }
 
 double angleDifferenceDeg(double a_rad, double b_rad) {
-  return std::remainder(a_rad - b_rad, 2.0 * 3.14159265358979323846) * kDegPerRad;
+  return std::remainder(a_rad - b_rad, 2.0 * kPi) * kDegPerRad;
 }
 
 std::vector<TargetResult> targetFactors(const sim::Scenario& s) {

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vine/angles.hpp"
 #include "vine/servo/image_jacobian.hpp"
 #include "vine/workspace.hpp"
 
 namespace vine::experiments {
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // Pressure columns of each kind at q.
 std::array<Eigen::MatrixXd, kJacobianKinds> jacobiansAt(const KinematicsModel& model, double alpha, const Pressures& p) {
@@ -58,7 +57,7 @@ ColumnComparison compareColumns(const Eigen::MatrixXd& J, const Eigen::MatrixXd&
   for (int i = 0; i < kNumSpams; ++i) {
     const double n = J.col(i).norm(), n0 = J0.col(i).norm();
     c.ratio[i] = n / n0;
-    c.angle_deg[i] = std::acos(std::clamp(J.col(i).dot(J0.col(i)) / (n * n0), -1.0, 1.0)) * kRadToDeg;
+    c.angle_deg[i] = std::acos(std::clamp(J.col(i).dot(J0.col(i)) / (n * n0), -1.0, 1.0)) * kDegPerRad;
     norm_sum += n;
     norm0_sum += n0;
     angle_sum += c.angle_deg[i];

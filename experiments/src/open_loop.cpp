@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/kinematics.hpp"
 #include "vine/sim/scenario_operator.hpp"
@@ -11,7 +12,6 @@
 
 namespace vine::experiments {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 }
 
 BackboneBend backboneBend(const sim::DiscreteBackbone& backbone) {

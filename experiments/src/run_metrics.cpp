@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vine/angles.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/experiments/closed_loop.hpp"
 
@@ -12,9 +13,7 @@ namespace {
 namespace ch = bus::channels;
 using Status = vine_lcm::servo_status_t;
 
-constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
-
-double wrappedRad(double angle_rad) { return std::remainder(angle_rad, 2.0 * 3.14159265358979323846); }
+double wrappedRad(double angle_rad) { return std::remainder(angle_rad, 2.0 * kPi); }
 
 struct Accumulator {
   explicit Accumulator(const sim::Scenario& s) : scenario(s) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/number_text.hpp"
 #include "vine/sim/random.hpp"
@@ -13,8 +14,6 @@
 
 namespace vine::experiments {
 namespace {
-
-constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
 
 void require(bool ok, const std::string& field, const std::string& problem) {
   if (!ok) throw InvalidInput("generator." + field + ": " + problem);

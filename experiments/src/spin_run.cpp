@@ -3,15 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vine/angles.hpp"
 #include "vine/kinematics.hpp"
 #include "vine/servo/spin_estimator.hpp"
 #include "vine/sim/simulator.hpp"
 
 namespace vine::experiments {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 
 // The bend: one sPAM after another leads as the direction turns (p_i >= 0), ramping in
 // over the first period so the run starts straight.
@@ -83,18 +81,18 @@ SpinRun runSpinExperiment(const sim::Scenario& scenario, const SpinRunOptions& o
       const servo::SpinEstimate& e50 = eq50.update(m.gravity_Camera_mps2, R_BaseTip);
       const servo::SpinEstimate& ema = aided.update(m.gravity_Camera_mps2, R_BaseTip);
       const sim::GroundTruth& g = sim.groundTruth();
-      const double bend_deg = std::acos(std::clamp(g.tip.R_BaseTip(2, 2), -1.0, 1.0)) / kDeg;
+      const double bend_deg = std::acos(std::clamp(g.tip.R_BaseTip(2, 2), -1.0, 1.0)) / kRadPerDeg;
       run.trace.t_s.push_back(t_m);
-      run.trace.true_beta_deg.push_back(g.beta_rad / kDeg);
-      run.trace.eq50_deg.push_back(e50.beta_rad / kDeg);
-      run.trace.model_aided_deg.push_back(ema.beta_rad / kDeg);
+      run.trace.true_beta_deg.push_back(g.beta_rad / kRadPerDeg);
+      run.trace.eq50_deg.push_back(e50.beta_rad / kRadPerDeg);
+      run.trace.model_aided_deg.push_back(ema.beta_rad / kRadPerDeg);
       run.trace.bend_deg.push_back(bend_deg);
       const bool observable = e50.observable && ema.observable;
       run.trace.observable.push_back(observable);
       run.max_bend_deg = std::max(run.max_bend_deg, bend_deg);
       if (!observable) continue;
-      accumulate(run.eq50, std::remainder(e50.beta_rad - g.beta_rad, 2 * kPi) / kDeg);
-      accumulate(run.model_aided, std::remainder(ema.beta_rad - g.beta_rad, 2 * kPi) / kDeg);
+      accumulate(run.eq50, std::remainder(e50.beta_rad - g.beta_rad, 2 * kPi) / kRadPerDeg);
+      accumulate(run.model_aided, std::remainder(ema.beta_rad - g.beta_rad, 2 * kPi) / kRadPerDeg);
       ++run.samples;
     }
   }

@@ -12,6 +12,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/number_text.hpp"
 #include "vine/reduced_equilibrium.hpp"
@@ -19,7 +20,6 @@
 namespace vine {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kMedianNormOfUnitGaussian = 1.5382;  // median of |n|, n ~ N(0, I_3)
 
 // ---- The internal parameter vector (one Ceres block of 18) ----

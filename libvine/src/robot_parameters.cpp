@@ -4,13 +4,12 @@
 #include <cstdio>
 #include <string>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/number_text.hpp"
 
 namespace vine {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void requirePositive(double value, const std::string& key) {
   if (!std::isfinite(value) || value <= 0.0) {

@@ -1,5 +1,5 @@
 """The one plotting module: draws a figure's data file (FIGURE.json, written by the C++ side,
-apps/plot/figure.hpp) into FIGURE.png and FIGURE.pdf with matplotlib.
+plot/include/vine/plot/figure.hpp) into FIGURE.png and FIGURE.pdf with matplotlib.
 
     python -m vine_tools.figures FIGURE.json [MORE.json ...]
 

@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 
 // The tile kernels get AVX-512 and AVX2 clones picked at load time (GCC function
@@ -98,7 +99,7 @@ Bound sphereBound(const Eigen::Vector3d& center, double radius) {
 
 Bound coneBound(const Eigen::Vector3d& direction, double angle_rad) {
   Bound b;
-  b.always = angle_rad >= 0.5 * 3.14159265358979;
+  b.always = angle_rad >= 0.5 * kPi;
   b.direction = direction;
   b.cos_angle = std::cos(angle_rad);
   b.sin_angle = std::sin(angle_rad);

@@ -4,12 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 
 namespace vine::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void fail(const std::string& key, const std::string& message) {
   throw InvalidInput(key + ": " + message);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "vine/angles.hpp"
+
 namespace vine::sim {
 
 std::vector<SweepSegment> sweepSchedule(const SweepSpec& sweep) {
@@ -24,7 +26,7 @@ PressureSetpoints openLoopSetpoints(const OpenLoopSpec& open_loop, const std::ve
   double wave = 0.0;
   for (const SweepSegment& segment : schedule) {
     if (t_s >= segment.start_s && t_s < segment.end_s) {
-      wave = std::sin(2.0 * 3.14159265358979323846 * segment.frequency_hz * (t_s - segment.start_s));
+      wave = std::sin(2.0 * kPi * segment.frequency_hz * (t_s - segment.start_s));
       break;
     }
   }

@@ -4,13 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/sim/backbone_load.hpp"
 
 namespace vine::sim {
 namespace {
-
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 const Scenario& validated(const Scenario& scenario) {
   scenario.validate();
@@ -23,14 +22,14 @@ Eigen::Matrix3d rotationAboutZ(double angle_rad) {
 
 /// beta(t) from a script: piecewise linear, held before the first and after the last key.
 double scriptedBetaRad(const std::vector<SpinKeyframe>& script, double t_s) {
-  if (t_s <= script.front().t_s) return script.front().beta_deg * kDegToRad;
+  if (t_s <= script.front().t_s) return script.front().beta_deg * kRadPerDeg;
   for (std::size_t i = 1; i < script.size(); ++i) {
     if (t_s <= script[i].t_s) {
       const double w = (t_s - script[i - 1].t_s) / (script[i].t_s - script[i - 1].t_s);
-      return ((1.0 - w) * script[i - 1].beta_deg + w * script[i].beta_deg) * kDegToRad;
+      return ((1.0 - w) * script[i - 1].beta_deg + w * script[i].beta_deg) * kRadPerDeg;
     }
   }
-  return script.back().beta_deg * kDegToRad;
+  return script.back().beta_deg * kRadPerDeg;
 }
 
 void requireFinite(double value, const std::string& name) {
@@ -59,7 +58,7 @@ Simulator::Simulator(const Scenario& scenario)
       renderer_(FisheyeCamera(scenario.camera), makeRenderScene(scenario.scene, scenario.targets, scenario.base_pose),
                 scenario.noise, RandomStream(scenario.seed, StreamId::kCamera).nextU64()),
       alpha_(scenario.growth.initial_alpha),
-      beta_rad_(scenario.spin.initial_deg * kDegToRad),
+      beta_rad_(scenario.spin.initial_deg * kRadPerDeg),
       pressure_noise_(scenario.seed, StreamId::kPressureSensors),
       imu_noise_(scenario.seed, StreamId::kImuNoise),
       camera_noise_(scenario.seed, StreamId::kCamera),
@@ -153,9 +152,9 @@ void Simulator::updateSpin(double dt_s, bool growing) {
     return;
   }
   if (!growing) return;  // the camera spins as the robot everts
-  beta_rad_ += spin.rate_deg_per_s * kDegToRad * dt_s;
+  beta_rad_ += spin.rate_deg_per_s * kRadPerDeg * dt_s;
   if (spin.random_walk_deg_per_sqrt_s > 0.0) {
-    beta_rad_ += spin.random_walk_deg_per_sqrt_s * kDegToRad * std::sqrt(dt_s) * spin_noise_.normal();
+    beta_rad_ += spin.random_walk_deg_per_sqrt_s * kRadPerDeg * std::sqrt(dt_s) * spin_noise_.normal();
   }
 }
 
@@ -261,7 +260,7 @@ TargetTruth Simulator::targetTruth(std::size_t index) {
   t.distance_from_tip_m = (target.position_m - truth_.tip.p_BaseTip_Base).norm();
   const double distance = offset_Base.norm();
   const Eigen::Vector3d& c = t.p_CameraTarget_Camera;
-  t.off_axis_deg = std::atan2(std::hypot(c.x(), c.y()), c.z()) / kDegToRad;
+  t.off_axis_deg = std::atan2(std::hypot(c.x(), c.y()), c.z()) / kRadPerDeg;
   if (t.p_CameraTarget_Camera.z() > 0.0) {
     t.normalised_xy = t.p_CameraTarget_Camera.head<2>() / t.p_CameraTarget_Camera.z();
   }

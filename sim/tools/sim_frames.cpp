@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/scenario_yaml.hpp"
 #include "vine/sim/scenario_operator.hpp"
@@ -69,7 +70,7 @@ int run(int argc, char** argv) {
     cv::imwrite(prefix + name, image);
     const vine::sim::GroundTruth& truth = sim.groundTruth();
     std::cout << prefix << name << ": t " << t << " s, alpha " << truth.alpha << ", beta "
-              << truth.beta_rad * 180.0 / 3.141592653589793 << " deg, tip [" << truth.tip.p_BaseTip_Base.transpose()
+              << truth.beta_rad * 180.0 / vine::kPi << " deg, tip [" << truth.tip.p_BaseTip_Base.transpose()
               << "] m";
     if (op.designatedTarget() >= 0) {
       const vine::sim::TargetTruth target = sim.targetTruth(static_cast<std::size_t>(op.designatedTarget()));

@@ -49,6 +49,11 @@ TEST(CliOp, BadInputNamesTheOption) {
   expectBadInput(vine("op designate --lcm-url memq://"), "exactly one of --pixel");
   expectBadInput(vine("op designate --pixel 1 --lcm-url memq://"), "--pixel: expected a pixel U,V");
   expectBadInput(vine("op designate --pixel 1,2 --target-id 3 --lcm-url memq://"), "excludes");
+  // Non-finite numbers are bad input in every comma list (nothing is sent: the option is parsed
+  // before the bus opens; tests/system/operator_test.py counts the messages on a real bus).
+  expectBadInput(vine("op designate --pixel nan,1 --lcm-url memq://"), "--pixel: u 'nan' is not a finite number");
+  expectBadInput(vine("op designate --pixel 1,inf --lcm-url memq://"), "--pixel: v 'inf' is not a finite number");
+  expectBadInput(vine("op manual --heading-rate 0.1,-nan --lcm-url memq://"), "--heading-rate: y '-nan' is not a finite number");
   expectBadInput(vine("op manual --lcm-url memq://"), "exactly one of --heading-rate");
   expectBadInput(vine("op manual --heading-rate 0.1 --lcm-url memq://"), "--heading-rate: expected a heading rate X,Y");
   expectBadInput(vine("op manual --heading-rate 0.1,0 --duration -2 --lcm-url memq://"), "--duration must be >= 0");

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "support/run_command.hpp"
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/experiments/scenario_generator.hpp"
 #include "vine/io/csv.hpp"
@@ -19,7 +20,6 @@ namespace vine::experiments {
 namespace {
 
 const std::string kBase = std::string(VINE_SOURCE_DIR) + "/config/scenarios/fig19_grow_to_light.yaml";
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr int kScenarios = 24;
 
 const sim::Scenario& base() {
@@ -59,7 +59,7 @@ TEST(ScenarioGenerator, DrawsWithinTheStatedRanges) {
     EXPECT_NEAR(truth.backbone.equilibrium_length_m / model.backbone.equilibrium_length_m, 1.0, 0.02 + 1e-12);
     for (int s = 0; s < kNumSpams; ++s) {
       EXPECT_NEAR(truth.spams[s].stiffness_per_kpa_n_per_m / model.spams[s].stiffness_per_kpa_n_per_m, 1.0, 0.2 + 1e-12);
-      EXPECT_NEAR((truth.spams[s].angle_rad - model.spams[s].angle_rad) / kDeg, 0.0, 8.0 + 1e-9);
+      EXPECT_NEAR((truth.spams[s].angle_rad - model.spams[s].angle_rad) / kRadPerDeg, 0.0, 8.0 + 1e-9);
       EXPECT_NEAR(truth.spams[s].equilibrium_length_m / model.spams[s].equilibrium_length_m, 1.0, 0.02 + 1e-12);
     }
     const sim::Scenario& s = g.scenario;

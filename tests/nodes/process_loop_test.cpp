@@ -1,4 +1,4 @@
-// The process loop (apps/common/process_loop.hpp): periodic steps at the rate, a step at once
+// The process loop (runtime/include/vine/app/process_loop.hpp): periodic steps at the rate, a step at once
 // when an input arrives (input_ready), health on VINE_HEALTH with step rate and lateness; the
 // lateness histogram's statistics. In-memory bus.
 #include <gtest/gtest.h>

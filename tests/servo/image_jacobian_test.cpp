@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "support/finite_difference.hpp"
 #include "support/test_helpers.hpp"
 #include "vine/demand.hpp"
 #include "vine/servo/fisheye_camera.hpp"
@@ -38,21 +39,11 @@ Eigen::Vector2d observe(const KinematicsModel& model, double alpha, const Pressu
 // Central differences in each pressure (one-sided second order at p = 0).
 ImageJacobian finiteDifferenceImageJacobian(const KinematicsModel& model, double alpha,
                                             const Pressures& p, const Scene& scene) {
-  ImageJacobian J;
-  for (int i = 0; i < 3; ++i) {
-    const double h = p[i] < 1e-2 ? 1e-7 : 1e-5;
-    const Pressures step = h * Pressures::Unit(i);
-    if (p[i] >= h) {
-      J.col(i) = (observe(model, alpha, p + step, scene) - observe(model, alpha, p - step, scene)) /
-                 (2 * h);
-    } else {
-      const Eigen::Vector2d s0 = observe(model, alpha, p, scene);
-      J.col(i) = (4 * (observe(model, alpha, p + step, scene) - s0) -
-                  (observe(model, alpha, p + 2 * step, scene) - s0)) /
-                 (2 * h);
-    }
-  }
-  return J;
+  Pressures step;
+  for (int i = 0; i < 3; ++i) step[i] = p[i] < 1e-2 ? 1e-7 : 1e-5;
+  return testing::finiteDifferenceJacobian([&](const Pressures& at) { return observe(model, alpha, at, scene); }, p,
+                                           step, Pressures::Zero().eval(),
+                                           [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).eval(); });
 }
 
 ImageJacobianPoint pointFor(const KinematicsModel& model, double alpha, const Pressures& p,

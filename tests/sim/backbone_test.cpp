@@ -5,7 +5,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
+#include "support/finite_difference.hpp"
 #include "support/test_helpers.hpp"
 #include "vine/kinematics.hpp"
 #include "vine/sim/discrete_backbone.hpp"
@@ -60,14 +62,13 @@ TEST(DiscreteBackbone, WithoutGravityEqualsLibvineKinematics) {
 /// Central differences of E against the analytic gradient, relative to the gradient's size.
 ::testing::AssertionResult gradientMatchesEnergy(DiscreteBackbone& b, const Eigen::VectorXd& X,
                                                  const Eigen::VectorXd& gradient, double tolerance) {
-  Eigen::VectorXd numeric(X.size()), scratch;
-  for (int c = 0; c < X.size(); ++c) {
-    const double h = 1e-6;
-    Eigen::VectorXd plus = X, minus = X;
-    plus[c] += h;
-    minus[c] -= h;
-    numeric[c] = (b.energyAndGradient(plus, scratch) - b.energyAndGradient(minus, scratch)) / (2 * h);
-  }
+  Eigen::VectorXd scratch;
+  const Eigen::VectorXd numeric =
+      testing::finiteDifferenceJacobian([&](const Eigen::VectorXd& at) { return b.energyAndGradient(at, scratch); }, X,
+                                        Eigen::VectorXd::Constant(X.size(), 1e-6).eval(),
+                                        Eigen::VectorXd::Constant(X.size(), -std::numeric_limits<double>::infinity()).eval(),
+                                        [](double plus, double minus) { return Eigen::VectorXd::Constant(1, plus - minus); })
+          .transpose();
   const double error = (numeric - gradient).cwiseAbs().maxCoeff() / gradient.cwiseAbs().maxCoeff();
   if (error <= tolerance) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "relative gradient error " << error << " > " << tolerance;

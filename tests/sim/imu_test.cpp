@@ -7,11 +7,10 @@
 
 #include "sim_test_support.hpp"
 #include "support/test_helpers.hpp"
+#include "vine/angles.hpp"
 
 namespace vine::sim {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 Scenario imuScenario() {
   Scenario s = testing::shippedScenario("fig19_grow_to_light.yaml");
@@ -60,7 +59,7 @@ TEST(Imu, SpinTurnsGravityInTheImagePlaneByMinusBeta) {
     Simulator sim(s);
     const Eigen::Vector3d g = sim.latestImu().gravity_Camera_mps2;
     const double turn = std::remainder(std::atan2(g.y(), g.x()) - std::atan2(g0.y(), g0.x()), 2 * M_PI);
-    EXPECT_NEAR(turn / kDeg, -beta_deg, 1e-9);
+    EXPECT_NEAR(turn / kRadPerDeg, -beta_deg, 1e-9);
     EXPECT_NEAR(g.z(), g0.z(), 1e-12);
   }
 }

@@ -8,6 +8,7 @@
 
 #include "sim_test_support.hpp"
 #include "support/test_helpers.hpp"
+#include "vine/angles.hpp"
 #include "vine/sim/renderer.hpp"
 
 namespace vine::sim {
@@ -17,8 +18,6 @@ using testing::centroid;
 using testing::darkScenario;
 using testing::dimLight;
 using testing::pixel;
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 /// The camera pose of a straight, fully grown robot (no gravity) and the point `distance`
 /// along the ray at (off_axis, azimuth) in the camera frame, in Base.
@@ -32,7 +31,7 @@ StraightCamera straightCamera(const Simulator& sim) {
 }
 
 Eigen::Vector3d direction_Camera(double off_axis_deg, double azimuth_deg) {
-  const double t = off_axis_deg * kDeg, a = azimuth_deg * kDeg;
+  const double t = off_axis_deg * kRadPerDeg, a = azimuth_deg * kRadPerDeg;
   return Eigen::Vector3d(std::sin(t) * std::cos(a), std::sin(t) * std::sin(a), std::cos(t));
 }
 
@@ -151,7 +150,7 @@ TEST(Render, SpinTurnsTheImageAboutThePrincipalPoint) {
     s.targets = {dimLight(p_Base)};
     Simulator sim(s);
     const Eigen::Vector2d uv = sim.targetTruth(0).pixel_uv - Eigen::Vector2d(s.camera.u0, s.camera.v0);
-    EXPECT_NEAR(std::atan2(uv.y(), uv.x()) / kDeg, -beta_deg, 1e-6);
+    EXPECT_NEAR(std::atan2(uv.y(), uv.x()) / kRadPerDeg, -beta_deg, 1e-6);
     CameraFrame frame;
     sim.renderFrame(frame);
     EXPECT_LT((centroid(frame, sim.targetTruth(0).pixel_uv, 7.0) - sim.targetTruth(0).pixel_uv).norm(), 0.1);

@@ -8,6 +8,7 @@
 
 #include "sim_test_support.hpp"
 #include "support/test_helpers.hpp"
+#include "vine/angles.hpp"
 #include "vine/kinematics.hpp"
 #include "vine/sim/scenario_operator.hpp"
 
@@ -15,8 +16,6 @@ namespace vine::sim {
 namespace {
 
 using testing::shippedScenario;
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // Growth: alpha rises at the commanded rate only while the main tube is within
 // [6.9, 20.7] kPa, stops at alpha_max, and never shrinks.
@@ -61,16 +60,16 @@ TEST(Simulator, CameraSpinDriftsOnlyWhileGrowing) {
   EXPECT_EQ(sim.groundTruth().beta_rad, 0.0);
   sim.setGrowthRate(0.02);
   sim.step(2.0);
-  EXPECT_NEAR(sim.groundTruth().beta_rad / kDeg, 4.0, 1e-9);
+  EXPECT_NEAR(sim.groundTruth().beta_rad / kRadPerDeg, 4.0, 1e-9);
   s.spin.random_walk_deg_per_sqrt_s = 1.0;
   Simulator walking(s);
   walking.setGrowthRate(0.02);
   walking.step(2.0);
-  EXPECT_GT(std::abs(walking.groundTruth().beta_rad / kDeg - 4.0), 1e-3);
+  EXPECT_GT(std::abs(walking.groundTruth().beta_rad / kRadPerDeg - 4.0), 1e-3);
   s.spin.script = {{0.0, 0.0}, {1.0, 30.0}, {2.0, -10.0}};
   Simulator scripted(s);
   scripted.step(1.5);
-  EXPECT_NEAR(scripted.groundTruth().beta_rad / kDeg, 10.0, 1e-9);
+  EXPECT_NEAR(scripted.groundTruth().beta_rad / kRadPerDeg, 10.0, 1e-9);
 }
 
 // Fig. 15: grown open loop at constant pressure (gravity off) the robot keeps its curvature
@@ -102,7 +101,7 @@ TEST(Simulator, FifteenDegreeStepSettlesWithinTwoSeconds) {
   const Scenario s = shippedScenario("fig17_step_15deg.yaml");
   const Eigen::Vector3d optical_axis_0 = Simulator(s).groundTruth().R_BaseCamera.col(2);
   const auto turn_deg = [&](const GroundTruth& g) {
-    return std::acos(std::clamp(g.R_BaseCamera.col(2).dot(optical_axis_0), -1.0, 1.0)) / kDeg;
+    return std::acos(std::clamp(g.R_BaseCamera.col(2).dot(optical_axis_0), -1.0, 1.0)) / kRadPerDeg;
   };
   // The pressure on sPAM 3 that turns the tip 15 degrees at steady state (bisection).
   DiscreteBackbone statics(s.truth, s.physics, s.effects.spam_saturation);
@@ -115,7 +114,7 @@ TEST(Simulator, FifteenDegreeStepSettlesWithinTwoSeconds) {
   for (int k = 0; k < 40; ++k) {
     const double mid = 0.5 * (lo + hi);
     statics.solve(1.0, Pressures(0.0, 0.0, mid), load);
-    (std::acos(statics.tipPose().R_BaseTip.col(2).dot(axis_0)) / kDeg < 15.0 ? lo : hi) = mid;
+    (std::acos(statics.tipPose().R_BaseTip.col(2).dot(axis_0)) / kRadPerDeg < 15.0 ? lo : hi) = mid;
   }
   const double p15 = lo;
   for (bool full_valve : {false, true}) {

@@ -114,6 +114,7 @@ def inner(build_dir, source_dir):
         assert "--rate must be >= 0" in op("grow", "--rate", "-1", expect=2)
         assert "exactly one of --pixel" in op("designate", expect=2)
         assert "--pixel: v 'x' is not a number" in op("designate", "--pixel", "3,x", expect=2)
+        assert "--pixel: u 'nan' is not a finite number" in op("designate", "--pixel", "nan,1", expect=2)
         pump(0.3)
         assert n == sum(len(v) for k, v in got.items() if k in ("growth", "designation", "operator")), "bad input sent"
         print(f"ok: vent acted {1000 * (first.utime * 1e-6 - vented_at):.1f} ms after the command; grow, stop, "

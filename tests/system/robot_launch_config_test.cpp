@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "launcher.hpp"
+#include "vine/launcher/launcher.hpp"
 #include "vine/app/node_configs.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/io/robot_yaml.hpp"

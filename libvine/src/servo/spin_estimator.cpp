@@ -2,12 +2,11 @@
 
 #include <cmath>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 
 namespace vine::servo {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double wrapAngle(double angle_rad) {
   const double wrapped = std::remainder(angle_rad, 2.0 * kPi);

@@ -1,4 +1,4 @@
-#include "real_time_watch.hpp"
+#include "vine/launcher/real_time_watch.hpp"
 
 #include <algorithm>
 #include <iostream>

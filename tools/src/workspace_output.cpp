@@ -1,16 +1,16 @@
-#include "workspace_output.hpp"
+#include "vine/tools/workspace_output.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 
-#include "cli_support.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/plot/figure.hpp"
+#include "vine/tools/progress_bar.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 bool endsWith(const std::string& s, const std::string& suffix) {
@@ -158,4 +158,4 @@ void runWorkspaceCommand(const WorkspaceCommandOptions& o) {
   writer.commit();
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -1,4 +1,4 @@
-#include "report_figures.hpp"
+#include "vine/tools/report_figures.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "vine/plot/figure.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 constexpr std::size_t kMaxScatterPoints = 8000;
@@ -177,4 +177,4 @@ void writeSpinFigure(const experiments::SpinRun& run, const std::string& path) {
   figure.save(path);
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -1,5 +1,5 @@
 #pragma once
-// The PNG figures of `vine report`, one per experiment, drawn with apps/plot.
+// The PNG figures of `vine report`, one per experiment, drawn with vine::plot (plot/).
 #include <string>
 #include <vector>
 
@@ -10,7 +10,7 @@
 #include "vine/experiments/spin_run.hpp"
 #include "vine/kinematics.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 /// Fig. 12: tip positions (side view) coloured by the direction (Eq. 49) and magnitude
 /// (Eq. 48) errors of each Jacobian.
@@ -47,4 +47,4 @@ void writeCalibrationFigure(const experiments::ModelAccuracy& m, const std::stri
 /// Spin: true beta, Eq. 50 and the model-aided estimate; the bend angle.
 void writeSpinFigure(const experiments::SpinRun& run, const std::string& path);
 
-}  // namespace vine::cli
+}  // namespace vine::tools

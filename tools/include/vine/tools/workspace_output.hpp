@@ -4,7 +4,7 @@
 
 #include "vine/workspace.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 struct WorkspaceCommandOptions {
   std::string robot_path;
@@ -20,4 +20,4 @@ void runWorkspaceCommand(const WorkspaceCommandOptions& options);
 /// is not at a fixed alpha, and the workspace with growth) from at most 400000 samples each.
 void writeWorkspaceFigure(const KinematicsModel& model, const WorkspaceSweepOptions& sweep, const std::string& png_path);
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -1,4 +1,4 @@
-#include "launcher.hpp"
+#include "vine/launcher/launcher.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
