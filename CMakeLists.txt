@@ -43,6 +43,7 @@ if(VINE_BUILD_APPS)
   add_subdirectory(nodes)
   add_subdirectory(experiments)
   add_subdirectory(apps)
+  add_subdirectory(fuzz)
 endif()
 
 if(VINE_BUILD_TESTS)

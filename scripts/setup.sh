@@ -7,6 +7,7 @@
 #   Into .venv/ from PyPI, pinned in python/requirements.txt: LCM 1.5.3 (Debian's LCM is
 #   1.3.1 from 2016: not used), numpy, pandas, matplotlib, mcap, foxglove-sdk, websockets;
 #   then the repository's own Python package python/vine_tools (editable).
+# Options: --sanitizers also installs clang and libFuzzer (scripts/fuzz.sh, scripts/sanitize.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -14,6 +15,12 @@ packages=(build-essential cmake ninja-build pkg-config python3 python3-venv
   libvisp-dev libceres-dev libopencv-dev libeigen3-dev libgtest-dev libgmock-dev
   libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsodium-dev xvfb iproute2
   openjdk-17-jdk-headless)
+for option in "$@"; do
+  case $option in
+    --sanitizers) packages+=(clang-14 libclang-rt-14-dev) ;;
+    *) echo "setup.sh: unknown option $option (known: --sanitizers)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

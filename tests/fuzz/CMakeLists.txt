@@ -1,0 +1,25 @@
+# The fuzz targets replayed on their seeds (fuzz/seeds.txt) in the ordinary build: each
+# target builds, and every seed, kept crash input and shipped config passes the target's
+# checks. Fuzzing itself is scripts/fuzz.sh (docs/fuzzing.md).
+set(vine_fuzz_seed_dir ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+file(GLOB vine_fuzz_logs ${PROJECT_SOURCE_DIR}/data/logs/*.lcmlog)
+add_test(NAME fuzz_seeds_generate COMMAND vine_fuzz_seeds ${vine_fuzz_seed_dir} ${vine_fuzz_logs})
+set_tests_properties(fuzz_seeds_generate PROPERTIES FIXTURES_SETUP fuzz_seeds)
+
+file(STRINGS ${PROJECT_SOURCE_DIR}/fuzz/seeds.txt vine_fuzz_seed_lines REGEX "^[a-z]")
+foreach(line IN LISTS vine_fuzz_seed_lines)
+  string(REPLACE " " ";" fields "${line}")
+  list(POP_FRONT fields target)
+  set(inputs)
+  foreach(path IN LISTS fields)
+    list(APPEND inputs ${PROJECT_SOURCE_DIR}/${path})
+  endforeach()
+  if(EXISTS ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target})
+    list(APPEND inputs ${PROJECT_SOURCE_DIR}/fuzz/corpus/${target})
+  endif()
+  if(NOT target MATCHES "^config_")
+    list(APPEND inputs ${vine_fuzz_seed_dir}/${target})
+  endif()
+  add_test(NAME fuzz_seeds_${target} COMMAND fuzz_${target} ${inputs})
+  set_tests_properties(fuzz_seeds_${target} PROPERTIES FIXTURES_REQUIRED fuzz_seeds TIMEOUT 120)
+endforeach()
