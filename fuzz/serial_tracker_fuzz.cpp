@@ -16,7 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (report->valid && !(report->u_px >= -0.5 && report->u_px <= kWidth - 0.5 && report->v_px >= -0.5 &&
                          report->v_px <= kHeight - 0.5))
     __builtin_trap();
-  const auto again = vine::nodes::parseSerialTrackerLine(vine::nodes::serialTrackerLine(*report), kWidth, kHeight);
+  std::string written = vine::nodes::serialTrackerLine(*report);
+  written.erase(written.size() - 2);  // the node parses lines without their "\r\n" (SerialLine)
+  const auto again = vine::nodes::parseSerialTrackerLine(written, kWidth, kHeight);
   if (!again || again->sequence != report->sequence || again->valid != report->valid) __builtin_trap();
   return 0;
 }

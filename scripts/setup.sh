@@ -17,7 +17,7 @@ packages=(build-essential cmake ninja-build pkg-config python3 python3-venv
   openjdk-17-jdk-headless)
 for option in "$@"; do
   case $option in
-    --sanitizers) packages+=(clang-14 libclang-rt-14-dev) ;;
+    --sanitizers) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;  # libomp: ViSP builds with OpenMP
     *) echo "setup.sh: unknown option $option (known: --sanitizers)" >&2; exit 2 ;;
   esac
 done

@@ -169,7 +169,10 @@ LaunchConfig loadLaunchConfig(const std::string& path) {
     spec.name = entry.string("name");
     const YAML::Node command = entry.child("command");
     if (!command.IsSequence() || command.size() == 0) entry.fail(command, entry.qualified("command") + ": must be a non-empty list");
-    for (const auto& arg : command) spec.command.push_back(arg.as<std::string>());
+    for (std::size_t i = 0; i < command.size(); ++i) {  // scalars only (a map here once escaped as a yaml-cpp error)
+      if (!command[i].IsScalar()) entry.fail(command[i], entry.qualified("command") + "[" + std::to_string(i) + "]: must be a string");
+      spec.command.push_back(command[i].Scalar());
+    }
     if (entry.has("restart")) spec.restart = parsePolicy(entry, entry.string("restart"));
     entry.read("max_restarts", spec.max_restarts);
     entry.read("restart_delay_s", spec.restart_delay_s);

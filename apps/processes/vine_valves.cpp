@@ -18,7 +18,7 @@ std::string watchdogStatus(const vine::nodes::ValveControllerState& s) {
   static const char* const kNames[] = {"ok", "holding", "vented", "emergency"};
   std::string status = kNames[static_cast<int>(s.watchdog)];
   if (s.faults != 0) status += " faults " + std::to_string(s.faults);
-  if (s.faults & vine::nodes::kFaultLinkStalled) status += " (valve link stalled)";
+  if (s.faults & vine_lcm::pressure_state_t::FAULT_LINK_STALLED) status += " (valve link stalled)";
   return status;
 }
 

@@ -30,6 +30,18 @@ bool readInt32(const std::uint8_t* data, std::size_t size, std::size_t offset, s
   return true;
 }
 
+// An LCM string at `offset` (after the fingerprint): int32 length, counting the terminating
+// NUL, then the bytes. Plausible if 1 <= length <= the bytes left; `next` is where the
+// field after it starts. (LCM's generated decode checks only length <= bytes left, then
+// computes length - 1: a length of 0 or below is a std::length_error, INT32_MIN undefined
+// behaviour; the fuzzer found it, fuzz/corpus/bus_messages/.)
+bool plausibleString(const std::uint8_t* data, std::size_t size, std::size_t offset, std::size_t& next) {
+  std::int32_t length = 0;
+  if (!readInt32(data, size, offset, length) || length < 1) return false;
+  next = offset + 4 + static_cast<std::size_t>(length);
+  return next + 8 <= size;
+}
+
 }  // namespace
 
 bool isWellFormed(const vine_lcm::pressure_command_t& m) {
@@ -122,6 +134,19 @@ bool declaredLengthsPlausible<vine_lcm::waypoint_list_t>(const std::uint8_t* dat
   std::int32_t count = 0;  // after utime, sequence (8 + 8)
   return readInt32(data, size, 16, count) && count >= 0 &&
          count <= vine_lcm::waypoint_list_t::MAX_COUNT;
+}
+
+template <>
+bool declaredLengthsPlausible<vine_lcm::jacobian_calibration_t>(const std::uint8_t* data, std::size_t size) {
+  std::size_t next = 0;  // status after utime, ok (8 + 1)
+  return plausibleString(data, size, 9, next);
+}
+
+template <>
+bool declaredLengthsPlausible<vine_lcm::process_health_t>(const std::uint8_t* data, std::size_t size) {
+  std::size_t after_process = 0, after_status = 0;  // process after utime (8); status after pid and two counts
+  return plausibleString(data, size, 8, after_process) &&
+         plausibleString(data, size, after_process + 4 + 8 + 8, after_status);
 }
 
 }  // namespace vine::bus

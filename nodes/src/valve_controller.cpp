@@ -160,10 +160,10 @@ void ValveController::step(std::int64_t now_us) {
   backend_.poll(now_us);
   state_.reading = backend_.latestReading();
   state_.faults &= ~(pressure_state_t::FAULT_SENSOR_STALE | pressure_state_t::FAULT_OVERPRESSURE |
-                     kFaultLinkStalled);
+                     pressure_state_t::FAULT_LINK_STALLED);
   const bool stale = !state_.reading ||
                      (now_us - state_.reading->utime) * 1e-3 > options_.sensor_timeout_ms;
-  if (backend_.linkStalled()) state_.faults |= kFaultLinkStalled;
+  if (backend_.linkStalled()) state_.faults |= pressure_state_t::FAULT_LINK_STALLED;
   if (stale || backend_.linkStalled()) {
     if (stale) state_.faults |= pressure_state_t::FAULT_SENSOR_STALE;
     state_.drive = ValveDrive{{-1.0, -1.0, -1.0}, 0.0};  // blind: vent sPAMs, main tube closed

@@ -288,6 +288,15 @@ MessageKind servoStatusKind() {
           {}};
 }
 
+// Declared lengths of a string field that LCM's decode does not check (found by the fuzzer:
+// INT32_MIN crashed every subscriber, fuzz/corpus/bus_messages/): 0 and below, past the end.
+std::vector<Garbage> hostileStringLengths(const Bytes& good, std::size_t offset, const std::string& field) {
+  std::vector<Garbage> out;
+  for (std::int32_t n : {std::numeric_limits<std::int32_t>::min(), -1, 0, std::numeric_limits<std::int32_t>::max(), 1000})
+    out.push_back({"declared " + field + " length " + std::to_string(n), withInt32(good, offset, n)});
+  return out;
+}
+
 MessageKind jacobianCalibrationKind() {
   vine_lcm::jacobian_calibration_t m{};
   m.status = "ok";
@@ -297,14 +306,17 @@ MessageKind jacobianCalibrationKind() {
             addAll(f, c.spam_pressure_kpa);
             return f;
           }),
-          {}};
+          hostileStringLengths(encoded(m), 9, "status")};  // after utime, ok
 }
 
 MessageKind healthKind() {
   vine_lcm::process_health_t m{};
   m.process = "vine-test";
   m.status = "ok";
-  return {"process_health_t", encoded(m), {}, {}};
+  MessageKind kind{"process_health_t", encoded(m), {}, hostileStringLengths(encoded(m), 8, "process")};
+  // status: after utime, process ("vine-test": 4 + 10 bytes), pid, two counts.
+  for (Garbage& g : hostileStringLengths(kind.good, 8 + 14 + 4 + 8 + 8, "status")) kind.hostile.push_back(g);
+  return kind;
 }
 
 MessageKind simTruthKind() {

@@ -48,6 +48,11 @@ TEST(SerialTrackerLine, RoundTripsAndRejectsWhatIsNotAReport) {
   EXPECT_TRUE(parseSerialTrackerLine(lost.substr(0, lost.size() - 2), 640, 480));                // lost: u, v ignored
   const std::string nan_line = "$VTRK,3,nan,4,1,1.00*" + checksumHex("VTRK,3,nan,4,1,1.00");
   EXPECT_FALSE(parseSerialTrackerLine(nan_line, 640, 480));
+  // Line noise: NUL bytes in a field are not the number 0, however the checksum came out
+  // (found by fuzz/serial_tracker_fuzz.cpp); a sequence beyond 2^53 is not a whole number.
+  const std::string noisy_body = std::string("VTRK,3,\0\0,4,\0,1.00", 18);
+  EXPECT_FALSE(parseSerialTrackerLine("$" + noisy_body + "*" + checksumHex(noisy_body), 640, 480));
+  EXPECT_FALSE(parseSerialTrackerLine("$VTRK,1e300,2,3,1,1.00*" + checksumHex("VTRK,1e300,2,3,1,1.00"), 640, 480));
 }
 
 TEST(SerialFeatureNode, PublishesTheDevicesReportsAsFeatures) {

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "launcher.hpp"
 #include "vine/app/node_configs.hpp"
+#include "vine/demand.hpp"
 #include "vine/io/camera_yaml.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
@@ -76,6 +78,23 @@ TEST(RobotLaunch, TheValvesAndImuBringUpUsesTheRobotsHardwareConfigs) {
   const launcher::LaunchConfig c = launcher::loadLaunchConfig("config/launch/valves_imu.yaml");
   EXPECT_EQ(app::loadValvesConfig(option(process(c, "valves"), "--config")).backend, "serial");
   EXPECT_EQ(app::loadImuConfig(option(process(c, "imu"), "--config")).backend, "bno055");
+}
+
+// A command element that is not a string (the fuzzer made one a map: yaml-cpp's bad
+// conversion escaped without the file, line or key) is an error naming all three.
+TEST(LaunchConfig, ACommandElementThatIsNotAStringNamesFileLineAndKey) {
+  const std::string path = (std::filesystem::temp_directory_path() / "vine_launch_map_in_command.yaml").string();
+  std::ofstream(path) << "processes:\n  - name: sim\n    command: [vine-sim, {scenario: x}]\n";
+  try {
+    launcher::loadLaunchConfig(path);
+    FAIL() << "loaded a command with a map in it";
+  } catch (const InvalidInput& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(":3"), std::string::npos) << what;
+    EXPECT_NE(what.find("processes[0].command[1]: must be a string"), std::string::npos) << what;
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace

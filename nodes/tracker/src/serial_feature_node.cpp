@@ -11,10 +11,12 @@ namespace {
 
 constexpr const char* kPrefix = "$VTRK,";
 
+// The whole field is the number: strtod must end at the field's end, not at an embedded
+// NUL (line noise "\0\0..." would otherwise read as 0; found by fuzz/serial_tracker_fuzz.cpp).
 bool parseNumber(const std::string& field, double& out) {
   char* end = nullptr;
   out = std::strtod(field.c_str(), &end);
-  return !field.empty() && *end == '\0' && std::isfinite(out);
+  return !field.empty() && end == field.c_str() + field.size() && std::isfinite(out);
 }
 
 std::vector<std::string> splitFields(const std::string& body) {
@@ -47,7 +49,10 @@ std::optional<SerialTrackerReport> parseSerialTrackerLine(const std::string& lin
     if (!parseNumber(f[static_cast<std::size_t>(k) + 1], values[k])) return std::nullopt;
   }
   SerialTrackerReport r;
-  if (values[0] != std::floor(values[0]) || (values[3] != 0.0 && values[3] != 1.0)) return std::nullopt;
+  // The sequence: a whole number a double holds exactly (so the cast below is defined).
+  constexpr double kLargestExactInteger = 9007199254740992.0;  // 2^53
+  if (values[0] != std::floor(values[0]) || std::abs(values[0]) > kLargestExactInteger) return std::nullopt;
+  if (values[3] != 0.0 && values[3] != 1.0) return std::nullopt;
   if (values[4] < 0.0 || values[4] > 1.0) return std::nullopt;
   r.sequence = static_cast<std::int64_t>(values[0]);
   r.u_px = values[1];

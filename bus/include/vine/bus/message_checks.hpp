@@ -46,9 +46,10 @@ bool isWellFormed(const vine_lcm::jacobian_calibration_t& m);
 bool isWellFormed(const vine_lcm::process_health_t& m);
 bool isWellFormed(const vine_lcm::sim_truth_t& m);
 
-/// Before decoding a type with a variable-length array: is the declared length within the
-/// documented maximum and the bytes present? (LCM's generated decode allocates the declared
-/// length before checking it.) Fixed-size types always pass.
+/// Before decoding a type with a variable-length array or a string: is the declared length
+/// within the documented maximum and the bytes present? (LCM's generated decode allocates
+/// the declared length of an array before checking it, and takes a string's length minus
+/// one without checking it is positive.) Fixed-size types always pass.
 template <typename T>
 bool declaredLengthsPlausible(const std::uint8_t*, std::size_t) {
   return true;
@@ -57,5 +58,9 @@ template <>
 bool declaredLengthsPlausible<vine_lcm::camera_image_t>(const std::uint8_t* data, std::size_t size);
 template <>
 bool declaredLengthsPlausible<vine_lcm::waypoint_list_t>(const std::uint8_t* data, std::size_t size);
+template <>
+bool declaredLengthsPlausible<vine_lcm::jacobian_calibration_t>(const std::uint8_t* data, std::size_t size);
+template <>
+bool declaredLengthsPlausible<vine_lcm::process_health_t>(const std::uint8_t* data, std::size_t size);
 
 }  // namespace vine::bus

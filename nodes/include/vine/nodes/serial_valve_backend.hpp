@@ -13,7 +13,7 @@
 // A link that cannot hang: a frame is written with a deadline (SerialPort::writeWithin); a
 // frame that did not go out in time, or a driver queue more than two frames behind, is a
 // missed frame, and no frame written for stall_after_ms makes linkStalled() true (the valve
-// controller reports kFaultLinkStalled and vents; the board's own 100 ms watchdog vents on
+// controller reports pressure_state_t::FAULT_LINK_STALLED and vents; the board's own 100 ms watchdog vents on
 // its side). A frame cut short is followed by a lone delimiter so the board resynchronises.
 #include <chrono>
 #include <memory>

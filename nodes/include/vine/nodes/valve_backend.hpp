@@ -30,7 +30,7 @@ class ValveBackend {
   /// Readings dropped as malformed (bad checksum, bad numbers, wrong type on the bus).
   virtual std::int64_t droppedReadings() const = 0;
   /// The link to the valves stopped taking output (a serial board whose reader stopped):
-  /// the controller reports kFaultLinkStalled and vents.
+  /// the controller reports pressure_state_t::FAULT_LINK_STALLED and vents.
   virtual bool linkStalled() const { return false; }
 };
 

@@ -26,11 +26,6 @@
 
 namespace vine::nodes {
 
-/// pressure_state_t.faults bit: the valve link takes no output (ValveBackend::linkStalled);
-/// the sPAMs vent. (Next to pressure_state_t's FAULT_* constants in spirit; kept here so the
-/// LCM types, which every node includes, did not change.)
-inline constexpr std::int32_t kFaultLinkStalled = 16;
-
 struct PiGains {
   double kp_per_kpa = 0.4;     // valve drive per kPa of error
   double ki_per_kpa_s = 0.8;   // valve drive per kPa*s of integrated error
