@@ -48,6 +48,7 @@ if(VINE_BUILD_APPS)
   add_subdirectory(camera_calibration)
   add_subdirectory(tools)
   add_subdirectory(apps)
+  add_subdirectory(fuzz)
 endif()
 
 if(VINE_BUILD_TESTS)
