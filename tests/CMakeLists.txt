@@ -41,7 +41,7 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_demo_cli_tests SOURCES cli/demo_cli_test.cpp)
   vine_cli_test(vine_replay_cli_tests SOURCES cli/replay_cli_test.cpp LIBS vine::bus nlohmann_json::nlohmann_json)
   vine_cli_test(vine_report_cli_tests SOURCES cli/report_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
-  vine_cli_test(vine_evaluate_cli_tests SOURCES cli/evaluate_cli_test.cpp LIBS vine::io nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_evaluate_cli_tests SOURCES cli/evaluate_cli_test.cpp LIBS vine::io vine::scenario_yaml nlohmann_json::nlohmann_json)
   vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
   # The chessboard views the camera calibration tests share, rendered once per ctest run
   # (the tests render them themselves when run outside ctest).
@@ -51,13 +51,13 @@ if(VINE_BUILD_APPS)
             --board 9x6 --square-m 0.03 --views 20 --seed 3 --out ${camera_views})
   set_tests_properties(camera_views_synthesize PROPERTIES FIXTURES_SETUP camera_views)
   vine_cli_test(vine_camera_calibrate_tests SOURCES cli/camera_calibrate_test.cpp
-    LIBS vine::io vine::visp opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json
+    LIBS vine::io vine::visp vine::sim opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json
     PROPERTIES FIXTURES_REQUIRED camera_views)
   target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(vine_camera_calibrate_tests PRIVATE VINE_CAMERA_VIEWS="${camera_views}")
 
   add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp)
-  target_link_libraries(vine_camera_tests PRIVATE vine::camera_calibration vine::io opencv_calib3d GTest::gtest_main vine_warnings)
+  target_link_libraries(vine_camera_tests PRIVATE vine::camera_calibration vine::sim vine::io opencv_calib3d GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_camera_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_camera_tests DISCOVERY_TIMEOUT 60)
 
