@@ -210,6 +210,9 @@ if(VINE_BUILD_APPS)
     COMMAND ${CMAKE_COMMAND} -DCLOSURES=${PROJECT_BINARY_DIR}/link_closures.txt
             -DTARGETS=process_valves,process_imu -P ${CMAKE_CURRENT_SOURCE_DIR}/check_process_links.cmake)
 
+  # Figures drawn together in one Python process (plot::DrawingBatch).
+  vine_test(vine_plot_tests SOURCES plot/drawing_batch_test.cpp LIBS vine::plot)
+
   # The work of the `vine` commands as library functions (tools/).
   vine_test(vine_tools_tests SOURCES tools/report_test.cpp LIBS vine::tools vine_test_support)
 

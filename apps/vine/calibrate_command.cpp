@@ -9,6 +9,7 @@
 
 #include "calibrate_report.hpp"
 #include "cli_support.hpp"
+#include "vine/plot/figure.hpp"
 #include "vine/angles.hpp"
 #include "vine/calibration.hpp"
 #include "vine/curvature_fit.hpp"
@@ -184,8 +185,10 @@ void writeCalibrationReport(const std::string& dir, const CalibrationResult& r,
                             const std::vector<TipSample>& samples, const nlohmann::json& json) {
   createFolder(dir, "--report");
   const std::filesystem::path folder(dir);
+  plot::DrawingBatch batch;  // both figures in one Python process
   writeTipFigure(r, samples, (folder / "tips.png").string());
   writeErrorHistogram(r, (folder / "errors.png").string());
+  batch.draw();
   io::writeTextFileAtomically((folder / "calibration.json").string(), json.dump(2) + "\n");
 }
 

@@ -129,8 +129,11 @@ std::string reachHistograms(const std::vector<experiments::RunResult>& results, 
 
 std::vector<std::string> writeEvaluatePlots(const std::vector<experiments::RunResult>& results, const std::string& dir) {
   if (results.empty()) return {};
-  return {successVsFactors(results, dir), failuresByCause(experiments::sweepTotals(results), dir),
-          reachHistograms(results, dir)};
+  plot::DrawingBatch batch;  // the three figures in one Python process
+  std::vector<std::string> written{successVsFactors(results, dir), failuresByCause(experiments::sweepTotals(results), dir),
+                                   reachHistograms(results, dir)};
+  batch.draw();
+  return written;
 }
 
 }  // namespace vine::cli

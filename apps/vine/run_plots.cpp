@@ -140,6 +140,7 @@ void RunPlots::markRun(plot::Panel& panel, const std::string& calibration_label)
 }
 
 std::vector<std::string> RunPlots::write(const std::string& dir) const {
+  plot::DrawingBatch batch;  // every figure of the run in one Python process
   std::vector<std::string> written;
   if (!angular_.t.empty()) {
     plot::Figure angular(1, 1, 900, 400);
@@ -186,6 +187,7 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
     written.push_back(dir + "/tip_path.png");
   }
   if (!track_px_.empty() || !frame_.empty()) written.push_back(writeCameraView(dir));
+  batch.draw();
   return written;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,6 +13,18 @@
 
 namespace vine::plot {
 namespace {
+
+thread_local DrawingBatch* current_batch = nullptr;
+
+// FIGURE.json files -> their PNG and PDF, all in one run of python/vine_tools/figures.py.
+void drawFigures(const std::vector<std::string>& json_paths) {
+  if (json_paths.empty()) return;
+  const int status = runPythonModule("vine_tools.figures", json_paths);
+  if (status == 0) return;
+  std::string names;
+  for (const std::string& path : json_paths) names += (names.empty() ? "" : ", ") + path.substr(0, path.size() - 5) + ".png";
+  throw InvalidInput(names + ": drawing failed (vine_tools.figures exit " + std::to_string(status) + ")");
+}
 
 // Okabe-Ito (colour-blind safe), then the reference grey (kGrey).
 const char* const kPalette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00",
@@ -238,9 +252,34 @@ void Figure::save(const std::string& png_path) const {
   }
   text += "]}\n";
   io::writeTextFileAtomically(stem + ".json", text);
-  const int status = runPythonModule("vine_tools.figures", {stem + ".json"});
-  if (status != 0) throw InvalidInput(png_path + ": drawing failed (vine_tools.figures exit " + std::to_string(status) + ")");
+  if (DrawingBatch* batch = DrawingBatch::current()) {
+    batch->queued_json_.push_back(stem + ".json");
+    return;
+  }
+  drawFigures({stem + ".json"});
 }
+
+DrawingBatch::DrawingBatch() : enclosing_(current_batch), uncaught_at_open_(std::uncaught_exceptions()) {
+  current_batch = this;
+}
+
+DrawingBatch::~DrawingBatch() {
+  current_batch = enclosing_;
+  if (std::uncaught_exceptions() > uncaught_at_open_) return;
+  try {
+    draw();
+  } catch (const std::exception& error) {
+    std::cerr << error.what() << std::endl;
+  }
+}
+
+void DrawingBatch::draw() {
+  std::vector<std::string> queued;
+  queued.swap(queued_json_);
+  drawFigures(queued);
+}
+
+DrawingBatch* DrawingBatch::current() { return current_batch; }
 
 cv::Scalar colormap(double fraction) {
   static const cv::Mat lookup = [] {

@@ -498,6 +498,7 @@ ReportFiles writeReport(const ReportOptions& o) {
   io::loadServoYaml(o.servo_config_path, check.robot);
   io::loadRobotYaml(o.config_dir + "/robots/robot_2m.yaml");
   prepareOutDir(o.out_dir);
+  plot::DrawingBatch batch;  // every figure of the report in one Python process
   Report r(o, sections);
   std::uint64_t units = 0;
   for (const std::string& s : sections) units += unitsOf(s);
@@ -511,6 +512,7 @@ ReportFiles writeReport(const ReportOptions& o) {
   for (const std::string& s : kSections) {  // the page's order
     if (r.selected(s)) run.at(s)();
   }
+  batch.draw();
   r.finish(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return {o.out_dir + "/report.md", o.out_dir + "/report.json"};
 }

@@ -107,6 +107,31 @@ class Figure {
   std::deque<Slot> panels_;
 };
 
+/// Draws the figures saved while it lives with one Python process instead of one per figure
+/// (matplotlib's start-up, most of a small figure's cost, is paid once). While a batch is open
+/// on this thread, Figure::save writes STEM.json and queues it; draw() draws the queue. A
+/// command opens one around all the figures it writes; without a batch save() draws at once.
+/// Batches nest: an inner one queues into its own list.
+class DrawingBatch {
+ public:
+  DrawingBatch();
+  /// Draws what is still queued, unless an exception is unwinding (then nothing is drawn:
+  /// the command failed). A failure here is reported on stderr (a destructor must not throw).
+  ~DrawingBatch();
+  DrawingBatch(const DrawingBatch&) = delete;
+  DrawingBatch& operator=(const DrawingBatch&) = delete;
+  /// Draws every queued figure; throws vine::InvalidInput naming them if drawing fails.
+  void draw();
+  /// The batch open on this thread (nullptr if none).
+  static DrawingBatch* current();
+
+ private:
+  friend class Figure;
+  std::vector<std::string> queued_json_;
+  DrawingBatch* enclosing_ = nullptr;
+  int uncaught_at_open_ = 0;
+};
+
 /// A colour from the viridis map for a value in [0, 1] (BGR).
 cv::Scalar colormap(double fraction);
 
