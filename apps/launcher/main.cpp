@@ -7,6 +7,7 @@
 #include "vine/app/process_loop.hpp"
 #include "vine/app/process_main.hpp"
 #include "vine/demand.hpp"
+#include "vine/io/csv.hpp"
 #include "vine/launcher/launcher.hpp"
 #include "vine/launcher/real_time_watch.hpp"
 
@@ -56,6 +57,14 @@ int main(int argc, char** argv) {
         std::cout << "  " << name << ": behind real time in " << r.windows_behind << " of " << r.windows
                   << " health windows (lowest real-time factor " << r.min_real_time_factor << ")" << std::endl;
       }
+    }
+    // The run's record beside its log: restarts and real time per process (as vine demo's).
+    if (!result.run_directory.empty()) {
+      const nlohmann::json summary = {{"processes", vine::launcher::processesJson(result)},
+                                      {"real_time", vine::launcher::realTimeJson(real_time)},
+                                      {"log", result.log_path}};
+      vine::io::writeTextFileAtomically(result.run_directory + "/summary.json", summary.dump(2) + "\n");
+      std::cout << "vine-launch: wrote " << result.run_directory << "/summary.json" << std::endl;
     }
   });
 }

@@ -133,23 +133,6 @@ void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
                writeScenarioPlots(system.recorded(), o.out_dir, scenario));
 }
 
-nlohmann::json realTimeJson(const launcher::RealTimeWatch& watch) {
-  nlohmann::json processes = nlohmann::json::object();
-  for (const auto& [name, r] : watch.perProcess()) {
-    processes[name] = {{"health_windows", r.windows}, {"windows_behind", r.windows_behind},
-                       {"min_real_time_factor", r.min_real_time_factor}, {"overruns", r.overruns_total}};
-  }
-  return {{"behind", watch.anyBehind()}, {"threshold", app::kBehindRealTimeFactor}, {"processes", processes}};
-}
-
-nlohmann::json processesJson(const launcher::LaunchResult& result) {
-  nlohmann::json processes = nlohmann::json::object();
-  for (const launcher::ProcessRecord& p : result.processes) {
-    processes[p.spec.name] = {{"restarts", p.restarts}, {"last_exit_status", p.last_exit_status}};
-  }
-  return processes;
-}
-
 void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   io::loadServoYaml(o.servo_config_path, scenario.robot);  // bad input before anything starts
   launcher::LaunchConfig config = launcher::loadLaunchConfig(o.launch_path);
@@ -193,8 +176,8 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
     if (summary.messages_per_channel.count(channel) == 0) summary.messages_per_channel[channel] = count;
   }
   summary.wall_s = monitor.elapsedS();
-  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs},
-                         {"real_time", realTimeJson(monitor.realTime())}, {"bus_key", config.key_file},
+  nlohmann::json json = {{"processes", launcher::processesJson(result)}, {"process_logs", process_logs},
+                         {"real_time", launcher::realTimeJson(monitor.realTime())}, {"bus_key", config.key_file},
                          {"loop", loopJson(messages, scenario)}};
   writeSummary(o, summary, json, writeScenarioPlots(messages, o.out_dir, scenario));
 }

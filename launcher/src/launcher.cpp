@@ -281,4 +281,12 @@ LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable
   return result;
 }
 
+nlohmann::json processesJson(const LaunchResult& result) {
+  nlohmann::json processes = nlohmann::json::object();
+  for (const ProcessRecord& p : result.processes) {
+    processes[p.spec.name] = {{"restarts", p.restarts}, {"last_exit_status", p.last_exit_status}};
+  }
+  return processes;
+}
+
 }  // namespace vine::launcher

@@ -32,4 +32,13 @@ void RealTimeWatch::onHealth(const vine_lcm::process_health_t& m) {
             << m.overruns << " overruns in the last window, lateness max " << m.lateness_max_us << " us" << std::endl;
 }
 
+nlohmann::json realTimeJson(const RealTimeWatch& watch) {
+  nlohmann::json processes = nlohmann::json::object();
+  for (const auto& [name, r] : watch.perProcess()) {
+    processes[name] = {{"health_windows", r.windows}, {"windows_behind", r.windows_behind},
+                       {"min_real_time_factor", r.min_real_time_factor}, {"overruns", r.overruns_total}};
+  }
+  return {{"behind", watch.anyBehind()}, {"threshold", app::kBehindRealTimeFactor}, {"processes", processes}};
+}
+
 }  // namespace vine::launcher

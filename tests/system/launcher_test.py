@@ -70,6 +70,13 @@ processes:
             channels[event.channel] = channels.get(event.channel, 0) + 1
         assert channels.get("VINE_PRESSURE_STATE", 0) > 300, channels
         assert ends_on_whole_event(log_path), "the log ends inside an event"
+        # The run's summary beside the log: restarts by process and real time from VINE_HEALTH.
+        import json
+        summary = json.load(open(os.path.join(tmp, "runs", "t", "summary.json")))
+        assert summary["processes"]["crasher"] == {"restarts": 2, "last_exit_status": 3}, summary
+        assert summary["processes"]["valves"]["restarts"] == 1, summary
+        valves_health = summary["real_time"]["processes"].get("vine-valves", {})
+        assert valves_health.get("health_windows", 0) >= 2, summary
         print("ok:", out.strip().splitlines()[-3:], channels)
 
 

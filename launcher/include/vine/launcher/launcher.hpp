@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,9 @@ struct LaunchResult {
   std::string log_path;
   std::vector<ProcessRecord> processes;
 };
+
+/// Per process {"restarts", "last_exit_status"}, as summary.json records them.
+nlohmann::json processesJson(const LaunchResult& result);
 
 /// Runs until duration_s elapses, a signal arrives, `poll` returns false, or every process
 /// has exited for good. `executable_dir` is where vine-launch lives (to find sibling tools).

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "vine/bus/message_bus.hpp"
@@ -38,5 +39,9 @@ class RealTimeWatch {
   std::map<std::string, std::chrono::steady_clock::time_point> last_warning_;
   bus::Subscription<vine_lcm::process_health_t> health_;
 };
+
+/// What summary.json records of real time: {"behind", "threshold", "processes": {name:
+/// {"health_windows", "windows_behind", "min_real_time_factor", "overruns"}}}.
+nlohmann::json realTimeJson(const RealTimeWatch& watch);
 
 }  // namespace vine::launcher
