@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "vine/experiments/spin_run.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/kinematics.hpp"
 
@@ -146,10 +146,10 @@ int main(int argc, char** argv) {
   std::size_t start = 0;
   while (start < scenarios.size()) {
     const std::size_t end = std::min(scenarios.find(',', start), scenarios.size());
-    if (end > start) runs.push_back(vine::io::loadScenarioYaml(dir + scenarios.substr(start, end - start) + ".yaml"));
+    if (end > start) runs.push_back(vine::sim::loadScenarioYaml(dir + scenarios.substr(start, end - start) + ".yaml"));
     start = end + 1;
   }
-  const vine::sim::Scenario fig19 = vine::io::loadScenarioYaml(dir + "fig19_grow_to_light.yaml");
+  const vine::sim::Scenario fig19 = vine::sim::loadScenarioYaml(dir + "fig19_grow_to_light.yaml");
   for (int k = 0; k < random_runs; ++k) runs.push_back(randomized(fig19, seed + k));
 
   vine::nodes::LockstepOptions base;

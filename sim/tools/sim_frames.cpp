@@ -15,8 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/scenario_operator.hpp"
 #include "vine/sim/simulator.hpp"
 
@@ -35,7 +36,7 @@ int run(int argc, char** argv) {
     std::cerr << "usage: vine_sim_frames SCENARIO.yaml OUT_PREFIX [--at T1,T2,...] [--pressures P1,P2,P3]\n";
     return 2;
   }
-  const vine::sim::Scenario scenario = vine::io::loadScenarioYaml(argv[1]);
+  const vine::sim::Scenario scenario = vine::sim::loadScenarioYaml(argv[1]);
   const std::string prefix = argv[2];
   std::vector<double> times{0.0, scenario.duration_s};
   std::vector<double> pressures;
@@ -69,7 +70,7 @@ int run(int argc, char** argv) {
     cv::imwrite(prefix + name, image);
     const vine::sim::GroundTruth& truth = sim.groundTruth();
     std::cout << prefix << name << ": t " << t << " s, alpha " << truth.alpha << ", beta "
-              << truth.beta_rad * 180.0 / 3.141592653589793 << " deg, tip [" << truth.tip.p_BaseTip_Base.transpose()
+              << truth.beta_rad * 180.0 / vine::kPi << " deg, tip [" << truth.tip.p_BaseTip_Base.transpose()
               << "] m";
     if (op.designatedTarget() >= 0) {
       const vine::sim::TargetTruth target = sim.targetTruth(static_cast<std::size_t>(op.designatedTarget()));

@@ -20,9 +20,9 @@
 
 #include "node_rigs.hpp"
 #include "support/camera_frames.hpp"
-#include "vine/io/camera_yaml.hpp"
 #include "vine/bus/message_checks.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/visp/camera_file.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/sim_node.hpp"
 #include "vine/nodes/tracker_node.hpp"
@@ -280,6 +280,15 @@ MessageKind operatorCommandKind() {
   return kind;
 }
 
+// Declared lengths of a string field that LCM's decode does not check (found by the fuzzer:
+// INT32_MIN crashed every subscriber, fuzz/corpus/bus_messages/): 0 and below, past the end.
+std::vector<Garbage> hostileStringLengths(const Bytes& good, std::size_t offset, const std::string& field) {
+  std::vector<Garbage> out;
+  for (std::int32_t n : {std::numeric_limits<std::int32_t>::min(), -1, 0, std::numeric_limits<std::int32_t>::max(), 1000})
+    out.push_back({"declared " + field + " length " + std::to_string(n), withInt32(good, offset, n)});
+  return out;
+}
+
 MessageKind servoStatusKind() {
   vine_lcm::servo_status_t m{};
   return {"servo_status_t", encoded(m), nonFinite(m, [](auto& s) {
@@ -289,7 +298,7 @@ MessageKind servoStatusKind() {
             addAll(f, s.commanded_spam_pressure_kpa);
             return f;
           }),
-          {}};
+          hostileStringLengths(encoded(m), 205, "calibration_status")};  // after the fixed-size fields
 }
 
 // Every state the servo publishes is well-formed, STATE_SEARCHING (the last) included: a check
@@ -316,14 +325,17 @@ MessageKind jacobianCalibrationKind() {
             addAll(f, c.spam_pressure_kpa);
             return f;
           }),
-          {}};
+          hostileStringLengths(encoded(m), 9, "status")};  // after utime, ok
 }
 
 MessageKind healthKind() {
   vine_lcm::process_health_t m{};
   m.process = "vine-test";
   m.status = "ok";
-  return {"process_health_t", encoded(m), {}, {}};
+  MessageKind kind{"process_health_t", encoded(m), {}, hostileStringLengths(encoded(m), 8, "process")};
+  // status: after utime, process ("vine-test": 4 + 10 bytes), pid, two counts.
+  for (Garbage& g : hostileStringLengths(kind.good, 8 + 14 + 4 + 8 + 8, "status")) kind.hostile.push_back(g);
+  return kind;
 }
 
 MessageKind simTruthKind() {
@@ -551,7 +563,7 @@ class ServoUnderTest final : public NodeUnderTest {
 // The simulator of Fig. 19 without frames: valve outputs fill sPAM 1, a growth command.
 class SimUnderTest final : public NodeUnderTest {
  public:
-  SimUnderTest() : node_(options(), io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig19_grow_to_light.yaml"), bus_) {
+  SimUnderTest() : node_(options(), sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig19_grow_to_light.yaml"), bus_) {
     bus_.freezeSubscriptions();
   }
   static nodes::SimNodeOptions options() {

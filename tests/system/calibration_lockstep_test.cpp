@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "vine/bus/typed_channel.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 #include "vine/sim/simulator.hpp"
@@ -32,7 +32,7 @@ namespace {
 constexpr double kRadToDeg = 180.0 / M_PI;
 
 sim::Scenario shipped(const std::string& name) {
-  return io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/" + name + ".yaml");
+  return sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/" + name + ".yaml");
 }
 
 LockstepOptions shippedOptions(const sim::Scenario& scenario) {
