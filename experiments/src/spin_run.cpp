@@ -124,8 +124,8 @@ ClosedLoopSpinRun runClosedLoopSpin(const sim::Scenario& scenario, nodes::Lockst
     const std::int64_t since_start_us = now_us - options.start_utime;
     if (!has_status || since_start_us % kFrameUs != 0) return;
     t_all.push_back(since_start_us * 1e-6);
-    true_all.push_back(system.simulator().groundTruth().beta_rad / kDeg);
-    estimate_all.push_back(last_status.beta_rad / kDeg);
+    true_all.push_back(system.simulator().groundTruth().beta_rad * kDegPerRad);
+    estimate_all.push_back(last_status.beta_rad * kDegPerRad);
   });
   for (std::size_t k = 0; k < t_all.size(); ++k) {
     if (t_all[k] < run.summary.calibration_s) continue;  // the scenario phase only
