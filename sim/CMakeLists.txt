@@ -2,6 +2,7 @@
 # lockstep library: no clock, no LCM, no files. On libvine, Eigen and ViSP's camera model.
 add_library(vine_sim
   src/chessboard_view.cpp
+  src/contact.cpp
   src/discrete_backbone.cpp
   src/fisheye_camera.cpp
   src/pneumatics.cpp

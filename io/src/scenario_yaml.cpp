@@ -285,6 +285,17 @@ void readEffects(StrictYamlMap e, sim::Effects& effects) {
   e.rejectUnknownKeys();
 }
 
+// Contact (issue 17, sim/contact_options.hpp): every key optional, defaults in the struct.
+void readContact(StrictYamlMap c, sim::ContactOptions& contact) {
+  c.read("enabled", contact.enabled);
+  c.read("stiffness_n_per_m", contact.stiffness_n_per_m);
+  c.read("friction", contact.friction);
+  c.read("slip_m", contact.slip_m);
+  c.read("tunnel_wall_m", contact.tunnel_wall_m);
+  c.read("samples_per_segment", contact.samples_per_segment);
+  c.rejectUnknownKeys();
+}
+
 sim::Scenario readScenario(YamlDocument& document, const std::string& base_dir) {
   sim::Scenario s;
   s.source = document.source;
@@ -310,6 +321,7 @@ sim::Scenario readScenario(YamlDocument& document, const std::string& base_dir) 
   if (top.has("noise")) readNoise(top.map("noise"), s.noise);
   if (top.has("effects")) readEffects(top.map("effects"), s.effects);
   if (top.has("open_loop")) readOpenLoop(top.map("open_loop"), s.open_loop);
+  if (top.has("contact")) readContact(top.map("contact"), s.contact);
   readVector(top, "initial_spam_pressures_kpa", s.initial_spam_pressures_kpa);
   if (top.has("imu_mount_rpy_deg")) s.R_CameraImu = sim::rotationFromRpyDeg(vectorOf<3>(top, "imu_mount_rpy_deg"));
   if (top.has("physics_step_us")) s.physics_step_us = top.integer("physics_step_us");

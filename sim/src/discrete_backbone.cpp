@@ -143,6 +143,7 @@ double DiscreteBackbone::totalEnergy(const Eigen::VectorXd& X, Eigen::VectorXd* 
     if (gradient) gradient->segment<3>(3 * j) = g;
   }
   if (gradient && gravityActive()) addGravityGradient(X, p_work_, R_work_, *gradient);
+  if (contact_) energy += contactEnergy(X, p_work_, R_work_, gradient);
   return energy;
 }
 
@@ -153,7 +154,7 @@ double DiscreteBackbone::energyAndGradient(const Eigen::VectorXd& X, Eigen::Vect
 }
 
 bool DiscreteBackbone::unchangedSinceLastSolve(double alpha, const Pressures& p, const BackboneLoad& load) const {
-  return report_.converged && alpha == alpha_ && p == pressures_kpa_ && load.gravity_Base_mps2 == load_.gravity_Base_mps2 &&
+  return report_.converged && !(contact_ && contact_->stateChanged()) && alpha == alpha_ && p == pressures_kpa_ && load.gravity_Base_mps2 == load_.gravity_Base_mps2 &&
          load.backbone_kg_per_m == load_.backbone_kg_per_m && load.tip_kg == load_.tip_kg;
 }
 
@@ -172,9 +173,12 @@ const ShapeSolveReport& DiscreteBackbone::solve(double alpha, const Pressures& p
     for (int j = 0; j < segments_; ++j) x_.segment<3>(3 * j) = Eigen::Vector3d(rest_length_, 0.0, 0.0);
   } else if (alpha != previous_alpha) {
     x_ *= alpha / previous_alpha;  // growth invariance (Eqs. 25-26) as the warm start
+    if (contact_) contact_->followGrowth(previous_alpha, alpha);  // tip eversion
   }
   report_ = ShapeSolveReport{};
-  if (gravityActive() || always_general_) {
+  if (contact_) {
+    solveWithContact();
+  } else if (gravityActive() || always_general_) {
     solveGeneral();
   } else {
     solveUniform();
@@ -244,6 +248,7 @@ void DiscreteBackbone::refreshHessian() {
       }
     }
   }
+  if (contact_) addContactHessian();
   factor_.compute(hessian_);
   if (factor_.info() != Eigen::Success || factor_.vectorD().minCoeff() <= 0.0) {
     // Not positive definite (e.g. a heavy tip above the base): the elastic part alone is.
@@ -256,6 +261,7 @@ void DiscreteBackbone::refreshHessian() {
       segmentElastic(x_.segment<3>(3 * j), nullptr, &block);
       hessian_.block<3, 3>(3 * j, 3 * j) = block;
     }
+    if (contact_) addContactHessian();  // positive semi-definite: the sum stays definite
     factor_.compute(hessian_);
   }
   factor_valid_ = true;
@@ -282,6 +288,7 @@ void DiscreteBackbone::solveGeneral() {
     const double gradient_norm = gradient_.cwiseAbs().maxCoeff();
     report_.gradient_norm = gradient_norm;
     if (gradient_norm <= solver_.gradient_tolerance) break;
+    if (contact_ && touching_ != touching_at_refresh_) factor_valid_ = false;  // contacts came or went
     if (!factor_valid_) refreshHessian();
     direction_ = factor_.solve(gradient_);
     direction_ = -direction_;
@@ -306,6 +313,122 @@ void DiscreteBackbone::solveGeneral() {
   }
   report_.gradient_norm = gradient_.cwiseAbs().maxCoeff();
   report_.converged = report_.gradient_norm <= solver_.gradient_tolerance;
+}
+
+// ---- contact (contact.hpp) ----------------------------------------------------------------
+
+void DiscreteBackbone::setContact(const BackboneContact& contact) {
+  VINE_DEMAND(contact.sampleCount() > 0 && contact.sampleSegment(contact.sampleCount() - 1) == segments_ - 1);
+  contact_ = contact;
+  const std::size_t samples = static_cast<std::size_t>(contact.sampleCount());
+  sample_q_.assign(samples, Eigen::Vector3d::Zero());
+  sample_force_.assign(samples, Eigen::Vector3d::Zero());
+  touching_.assign(samples, 0);
+  touching_at_refresh_.assign(samples, 0);
+  sample_jacobian_.setZero(3, 3 * segments_);
+  segment_twist_.assign(segments_, Eigen::Matrix<double, 6, 3>::Zero());
+  report_.converged = false;  // the next solve feels the scene
+}
+
+Eigen::Vector3d DiscreteBackbone::samplePosition(const Eigen::VectorXd& X, const std::vector<Eigen::Vector3d>& p,
+                                                 const std::vector<Eigen::Matrix3d>& R, int s) const {
+  const int j = contact_->sampleSegment(s);
+  const double t = contact_->sampleFraction(s);
+  if (t == 1.0) return p[j + 1];
+  const Eigen::Vector3d x_sub = t * X.segment<3>(3 * j);  // a sub-arc
+  return p[j] + R[j] * tipPositionFromArcCoordinates(x_sub);
+}
+
+double DiscreteBackbone::contactEnergy(const Eigen::VectorXd& X, const std::vector<Eigen::Vector3d>& p,
+                                       const std::vector<Eigen::Matrix3d>& R, Eigen::VectorXd* gradient) {
+  const int samples = contact_->sampleCount();
+  double energy = 0.0;
+  int last_touching = -1;
+  for (int s = 0; s < samples; ++s) {
+    sample_q_[s] = samplePosition(X, p, R, s);
+    energy += contact_->sampleEnergy(s, sample_q_[s], &sample_force_[s], nullptr);
+    touching_[s] = sample_force_[s].squaredNorm() > 0.0;
+    if (touching_[s]) last_touching = s;
+  }
+  if (!gradient || last_touching < 0) return energy;
+  // Backward pass. Before segment j, (F, M) sum the sample forces beyond node j + 1 and their
+  // moments about it; perturbing x_j moves those rigidly with the end frame, (v, w) =
+  // D_x_tipTwist(x_j) dx_j in frame j, and a sample at fraction t of segment j by
+  // R_j t D_x_tipPosition(t x_j) dx_j. dE/dx = -(work of the forces) per unit dx.
+  Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
+  int s = last_touching;
+  for (int j = contact_->sampleSegment(last_touching); j >= 0; --j) {
+    const Eigen::Vector3d x = X.segment<3>(3 * j);
+    if (force.squaredNorm() > 0.0) {
+      Eigen::Matrix<double, 6, 1> wrench_end;
+      wrench_end << R[j].transpose() * force, R[j].transpose() * moment;
+      gradient->segment<3>(3 * j) -= D_x_tipTwist(x).transpose() * wrench_end;
+    }
+    moment += (p[j + 1] - p[j]).cross(force);  // now about node j
+    for (; s >= 0 && contact_->sampleSegment(s) == j; --s) {
+      if (!touching_[s]) continue;
+      const double t = contact_->sampleFraction(s);
+      const Eigen::Matrix3d D_x_position = t * D_x_tipTwist(Eigen::Vector3d(t * x)).topRows<3>();
+      gradient->segment<3>(3 * j) -= D_x_position.transpose() * (R[j].transpose() * sample_force_[s]);
+      force += sample_force_[s];
+      moment += (sample_q_[s] - p[j]).cross(sample_force_[s]);
+    }
+  }
+  return energy;
+}
+
+void DiscreteBackbone::addContactHessian() {
+  // H += J_s^T K_s J_s over the touching samples, J_s = d q_s / dX (3 x 3N, zero beyond the
+  // sample's segment): R_i (Dv_i - [q_s - p_{i+1}]x_i Dw_i) for i before it, R_j t Dv(t x_j)
+  // for its own segment j (in Base: [a]x R = R [R^T a]x).
+  forwardPass(x_, 0, p_node_, R_node_);
+  contactEnergy(x_, p_node_, R_node_, nullptr);
+  touching_at_refresh_ = touching_;
+  for (int j = 0; j < segments_; ++j) segment_twist_[j] = D_x_tipTwist(x_.segment<3>(3 * j));
+  Eigen::Matrix3d stiffness;
+  for (int s = 0; s < contact_->sampleCount(); ++s) {
+    contact_->sampleEnergy(s, sample_q_[s], nullptr, &stiffness);
+    if (stiffness.squaredNorm() == 0.0) continue;
+    const int j = contact_->sampleSegment(s);
+    const double t = contact_->sampleFraction(s);
+    for (int i = 0; i < j; ++i) {
+      const Eigen::Vector3d lever = sample_q_[s] - p_node_[i + 1];
+      Eigen::Matrix3d lever_cross;
+      lever_cross << 0, -lever.z(), lever.y(), lever.z(), 0, -lever.x(), -lever.y(), lever.x(), 0;
+      sample_jacobian_.block<3, 3>(0, 3 * i) =
+          R_node_[i] * segment_twist_[i].topRows<3>() - lever_cross * R_node_[i] * segment_twist_[i].bottomRows<3>();
+    }
+    sample_jacobian_.block<3, 3>(0, 3 * j) = t * R_node_[j] * D_x_tipTwist(Eigen::Vector3d(t * x_.segment<3>(3 * j))).topRows<3>();
+    const int n = 3 * (j + 1);
+    const Eigen::MatrixXd& J = sample_jacobian_;
+    hessian_.topLeftCorner(n, n).noalias() += J.leftCols(n).transpose() * (stiffness * J.leftCols(n));
+  }
+}
+
+void DiscreteBackbone::solveWithContact() {
+  // A sample that comes into contact feels friction from the next solve on (its anchor and
+  // normal force come from this one): solve again at once, a few times at most.
+  for (int pass = 0; pass < 3; ++pass) {
+    const int iterations = report_.iterations;
+    report_.iterations = 0;
+    solveGeneral();
+    report_.iterations += iterations;
+    forwardPass(x_, 0, p_node_, R_node_);
+    for (int s = 0; s < contact_->sampleCount(); ++s) sample_q_[s] = samplePosition(x_, p_node_, R_node_, s);
+    if (!contact_->update(sample_q_, alpha_, robot_.backbone.equilibrium_length_m)) break;
+  }
+}
+
+double DiscreteBackbone::storedEnergy() {
+  forwardPass(x_, 0, p_work_, R_work_);
+  double energy = gravityPotential(p_work_);
+  for (int j = 0; j < segments_; ++j) energy += segmentElastic(x_.segment<3>(3 * j), nullptr, nullptr);
+  if (contact_) {
+    for (int s = 0; s < contact_->sampleCount(); ++s) {
+      energy += contact_->samplePenaltyEnergy(s, samplePosition(x_, p_work_, R_work_, s));
+    }
+  }
+  return energy;
 }
 
 TipPose DiscreteBackbone::tipPose() const {

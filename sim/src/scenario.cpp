@@ -247,6 +247,7 @@ void Scenario::validate() const {
   scene.validate();
   noise.validate();
   validateOpenLoop(open_loop, truth);
+  contact.validate();
   for (int i = 0; i < kNumSpams; ++i) {
     const double p = initial_spam_pressures_kpa[i];
     if (!std::isfinite(p) || p < 0.0 || p > truth.limits.max_pressure_kpa) {

@@ -74,6 +74,12 @@ Simulator::Simulator(const Scenario& scenario)
   pneumatics_.setPressures({p0[0], p0[1], p0[2], scenario_.growth.main_tube_kpa});
   pneumatics_.setSetpoints({p0[0], p0[1], p0[2], scenario_.growth.main_tube_kpa});
   stiffness_pressure_kpa_ = p0;
+  if (scenario_.contact.enabled) {
+    const BackboneContact contact(scenario_.contact, scenario_.scene, scenario_.base_pose,
+                                  0.5 * scenario_.truth.backbone.diameter_m, scenario_.physics.segments);
+    backbone_.setContact(contact);
+    truth_.contacts.reserve(static_cast<std::size_t>(contact.sampleCount()));
+  }
   truth_.p_BaseNode_Base.resize(static_cast<std::size_t>(scenario_.physics.segments) + 1);
   solveShape();
   readPressureSensors();
@@ -233,6 +239,7 @@ void Simulator::updateTruth() {
   truth_.stiffness_pressure_kpa = stiffness_pressure_kpa_;
   truth_.gravity_Camera_mps2 = gravity_Camera_mps2();
   truth_.shape = backbone_.report();
+  if (const BackboneContact* contact = backbone_.contact()) truth_.contacts = contact->contacts();
 }
 
 bool Simulator::hiddenNow(const TargetSpec& target) const {

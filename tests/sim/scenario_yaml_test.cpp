@@ -106,6 +106,27 @@ TEST_F(BadScenario, OtherValuesAreCheckedWithTheirKeys) {
   expectError(std::regex_replace(base(), std::regex("seed: 17"), "seed: 1.5"), "seed", "integer");
 }
 
+// The contact block (issue 17): read when present, each key validated with file, line and key.
+TEST_F(BadScenario, ContactKeysAreChecked) {
+  const std::string file = write(base() + "contact: {enabled: true, friction: 0.2, stiffness_n_per_m: 3000, slip_m: 0.001,\n"
+                                          "          tunnel_wall_m: 0.002, samples_per_segment: 3}\n");
+  const Scenario s = io::loadScenarioYaml(file);
+  EXPECT_TRUE(s.contact.enabled);
+  EXPECT_EQ(s.contact.friction, 0.2);
+  EXPECT_EQ(s.contact.stiffness_n_per_m, 3000.0);
+  EXPECT_EQ(s.contact.slip_m, 0.001);
+  EXPECT_EQ(s.contact.tunnel_wall_m, 0.002);
+  EXPECT_EQ(s.contact.samples_per_segment, 3);
+  EXPECT_FALSE(io::loadScenarioYaml(configPath("scenarios/fig17_step_15deg.yaml")).contact.enabled);  // off by default
+  expectError(base() + "contact: {enabled: true, friction: -0.1}\n", "contact.friction", ">= 0");
+  expectError(base() + "contact: {enabled: true, stiffness_n_per_m: 0}\n", "contact.stiffness_n_per_m", "> 0");
+  expectError(base() + "contact: {slip_m: 0.5}\n", "contact.slip_m", "(0, 0.01]");
+  expectError(base() + "contact: {tunnel_wall_m: .nan}\n", "contact.tunnel_wall_m", "finite");
+  expectError(base() + "contact: {samples_per_segment: 0}\n", "contact.samples_per_segment", "1..8");
+  expectError(base() + "contact: {enabled: true, stifness_n_per_m: 10}\n", "contact.stifness_n_per_m", "unknown key");
+  expectError(base() + "contact: {enabled: maybe}\n", "contact.enabled", "");
+}
+
 TEST_F(BadScenario, HiddenIntervalsAreChecked) {
   const auto with = [](const std::string& intervals) {
     return std::regex_replace(base(), std::regex("switch_at_s: 1.0"), "switch_at_s: 1.0, hidden_intervals: " + intervals);

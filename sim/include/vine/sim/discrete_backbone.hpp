@@ -43,9 +43,11 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "vine/kinematics.hpp"
+#include "vine/sim/contact.hpp"
 #include "vine/sim/scenario.hpp"
 
 namespace vine::sim {
@@ -77,6 +79,14 @@ class DiscreteBackbone {
 
   /// Forces the general N-segment Newton even without gravity (tests of the solver).
   void setAlwaysGeneral(bool always_general) { always_general_ = always_general; }
+
+  /// Contact with the scene (contact.hpp): its penalty and friction join the potential, the
+  /// solve always takes the general Newton, and growth moves its state with the material.
+  void setContact(const BackboneContact& contact);
+  const BackboneContact* contact() const { return contact_ ? &*contact_ : nullptr; }
+  /// Elastic + gravity + contact penalty energy of the current shape [J] (friction, which
+  /// dissipates, excluded).
+  double storedEnergy();
 
   int segments() const { return segments_; }
   /// x_j stacked: (l_1, u_1, v_1, l_2, ...).
@@ -115,6 +125,14 @@ class DiscreteBackbone {
   void refreshHessian();
   void lineSearch(double slope);
   bool unchangedSinceLastSolve(double alpha, const Pressures& pressures_kpa, const BackboneLoad& load) const;
+  // Contact (contact.hpp): sample positions, their forces' generalised gradient (a backward
+  // pass like gravity's), and the Gauss-Newton Hessian J^T K J of each touching sample.
+  Eigen::Vector3d samplePosition(const Eigen::VectorXd& X, const std::vector<Eigen::Vector3d>& p,
+                                 const std::vector<Eigen::Matrix3d>& R, int s) const;
+  double contactEnergy(const Eigen::VectorXd& X, const std::vector<Eigen::Vector3d>& p,
+                       const std::vector<Eigen::Matrix3d>& R, Eigen::VectorXd* gradient);
+  void addContactHessian();
+  void solveWithContact();
 
   RobotParameters robot_;
   int segments_;
@@ -140,6 +158,12 @@ class DiscreteBackbone {
   std::vector<Eigen::Vector3d> p_node_, p_work_;
   std::vector<Eigen::Matrix3d> R_node_, R_work_;
   ShapeSolveReport report_;
+
+  std::optional<BackboneContact> contact_;
+  std::vector<Eigen::Vector3d> sample_q_, sample_force_;
+  std::vector<char> touching_, touching_at_refresh_;  // samples with contact forces
+  Eigen::MatrixXd sample_jacobian_;                    // 3 x 3N
+  std::vector<Eigen::Matrix<double, 6, 3>> segment_twist_;
 };
 
 }  // namespace vine::sim

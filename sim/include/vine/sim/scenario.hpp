@@ -20,6 +20,7 @@
 
 #include "vine/kinematics.hpp"  // Pressures
 #include "vine/robot_parameters.hpp"
+#include "vine/sim/contact_options.hpp"
 
 namespace vine::sim {
 
@@ -109,7 +110,7 @@ struct CameraIntrinsics {
 };
 
 // ------------------------------------------------------------------------------------------
-// The scene (no contact in this issue: obstacles are only seen).
+// The scene: seen by the camera, and felt by the tube when contact.enabled (contact.hpp).
 
 /// A plane through point_world_m with normal normal_world; a rectangle when half_size_m is
 /// finite, measured along axis_world (in the plane) and normal x axis. Checker texture when
@@ -294,6 +295,7 @@ struct Scenario {
   NoiseOptions noise;
   Effects effects;
   OpenLoopSpec open_loop;
+  ContactOptions contact;      // the `contact:` block (contact_options.hpp)
   Pressures initial_spam_pressures_kpa = Pressures::Zero();  // chambers at t = 0
   std::int64_t physics_step_us = 1000;  // lockstep tick (pneumatics, growth, spin, sensors)
   std::int64_t shape_period_us = 5000;  // shape solves (a multiple of the tick): 200 Hz, far

@@ -12,7 +12,8 @@
 //   3. camera spin beta: drifts while growing (rate + random walk) or follows a script;
 //   4. sPAM hysteresis (play operator) when enabled;
 //   5. the shape, every shape_period_us (200 Hz): DiscreteBackbone::solve (warm-started
-//      Newton) under gravity and tip mass;
+//      Newton) under gravity and tip mass, and contact with the scene when enabled
+//      (contact.hpp);
 //   6. sensors: pressure readings every tick; an IMU sample on the imu_rate_hz grid.
 // Camera frames are rendered on request (renderFrame), of the state at nowUs().
 #include <Eigen/Core>
@@ -99,6 +100,7 @@ struct GroundTruth {
   double main_tube_pressure_kpa = 0.0;
   Eigen::Vector3d gravity_Camera_mps2 = Eigen::Vector3d::Zero();  // noiseless
   ShapeSolveReport shape;
+  std::vector<ContactPoint> contacts;  // samples touching the scene (contact.enabled)
 };
 
 /// Where a target appears to the tip camera, now.
