@@ -100,5 +100,59 @@ void BM_SimMinuteWithVideo(benchmark::State& state) {
 }
 BENCHMARK(BM_SimMinuteWithVideo)->Unit(benchmark::kSecond)->Iterations(1);
 
+// Contact (issue 17): Fig. 18's robot grown into its tunnel and pushed against the wall by a
+// bend, so that samples touch throughout; argument 0 runs the same with contact off (the
+// baseline of the ratio, measured in the same run).
+Scenario tunnelContactScenario(bool contact) {
+  Scenario scenario = scenarioFile("fig18_tunnel_to_light.yaml");
+  scenario.truth.limits.alpha_max = 0.9;
+  scenario.growth.initial_alpha = 0.6;  // the tip 5 cm inside the tunnel
+  scenario.contact.enabled = contact;
+  return scenario;
+}
+
+void setTunnelSetpoints(Simulator& sim, double t) {
+  sim.setPressureSetpoints({Pressures(3.0 + 2.0 * std::sin(t), 2.0 + 2.0 * std::cos(0.7 * t), 1.0), 13.8});
+}
+
+// One physics tick (1 ms) with contact on (1) or off (0): pneumatics, growth, the shape with
+// the tunnel's penalty and friction, sensors. Grows from 25 to 38 cm, then holds.
+void BM_SimPhysicsTickTunnel(benchmark::State& state) {
+  Simulator sim(tunnelContactScenario(state.range(0) != 0));
+  sim.setGrowthRate(0.01);
+  double t = 0.0, touching = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    setTunnelSetpoints(sim, t);
+    sim.step(1e-3);
+    touching += static_cast<double>(sim.groundTruth().contacts.size());
+    benchmark::DoNotOptimize(sim.groundTruth().tip.p_BaseTip_Base);
+  }
+  state.counters["samples_touching"] = touching / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SimPhysicsTickTunnel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// Ten simulated seconds of the same with the 640x480 camera at 30 Hz (300 frames): the
+// real-time factor (simulated / wall time) must stay above 1 with contact on.
+void BM_SimTenSecondsTunnelWithVideo(benchmark::State& state) {
+  const Scenario scenario = tunnelContactScenario(state.range(0) != 0);
+  double simulated_s = 0.0;
+  for (auto _ : state) {
+    Simulator sim(scenario);
+    sim.setGrowthRate(0.01);
+    CameraFrame frame;
+    for (int k = 1; k <= 300; ++k) {
+      setTunnelSetpoints(sim, k / 30.0);
+      sim.step(1.0 / 30.0);
+      sim.renderFrame(frame);
+    }
+    simulated_s += 10.0;
+    benchmark::DoNotOptimize(frame.bgr.data());
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimTenSecondsTunnelWithVideo)->Arg(0)->Arg(1)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
 }  // namespace
 }  // namespace vine::sim
