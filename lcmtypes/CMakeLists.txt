@@ -18,6 +18,7 @@ set(vine_lcm_files
   process_health_t.lcm
   sensor_pressures_t.lcm
   servo_status_t.lcm
+  sim_body_t.lcm
   sim_truth_t.lcm
   valve_output_t.lcm
   waypoint_list_t.lcm

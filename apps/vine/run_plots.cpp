@@ -55,6 +55,8 @@ void RunPlots::add(std::int64_t utime, const std::string& channel, const std::ui
     }
   } else if (channel == ch::kSimTruth) {
     if (auto s = bus::decodeChecked<vine_lcm::sim_truth_t>(data, size, counters_)) addTruth(t, *s);
+  } else if (channel == ch::kSimBody) {
+    if (auto b = bus::decodeChecked<vine_lcm::sim_body_t>(data, size, counters_)) addBody(t, *b);
   } else if (channel == ch::kFeature) {
     if (auto f = bus::decodeChecked<vine_lcm::image_feature_t>(data, size, counters_); f && f->valid) {
       track_px_.emplace_back(f->pixel_uv[0], f->pixel_uv[1]);
@@ -90,6 +92,36 @@ void RunPlots::addTruth(double t, const vine_lcm::sim_truth_t& s) {
   }
   tip_x_.add(s.tip_position_m[2], s.tip_position_m[0]);  // (base z, base x)
   tip_y_.add(s.tip_position_m[2], s.tip_position_m[1]);
+}
+
+void RunPlots::addBody(double t, const vine_lcm::sim_body_t& b) {
+  if (bodies_.empty() || t >= bodies_.back().t_s + 1.0) bodies_.emplace_back();  // else the latest replaces it
+  Body& body = bodies_.back();
+  if (body.nodes_Base.empty()) body.t_s = t;
+  body.nodes_Base.clear();
+  body.contacts_Base.clear();
+  for (int k = 0; k < b.node_count; ++k) body.nodes_Base.push_back({b.node_position_m[k][0], b.node_position_m[k][1], b.node_position_m[k][2]});
+  for (int k = 0; k < b.contact_count; ++k) body.contacts_Base.push_back({b.contact_point_m[k][0], b.contact_point_m[k][1], b.contact_point_m[k][2]});
+}
+
+void RunPlots::drawBodies(plot::Panel& panel, int lateral_axis) const {
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    std::vector<double> z, lateral;
+    for (const auto& p : bodies_[k].nodes_Base) {
+      z.push_back(p[2]);
+      lateral.push_back(p[lateral_axis]);
+    }
+    const bool last = k + 1 == bodies_.size();
+    const std::string label = last ? "body at the end" : (k == 0 ? "body, every second" : "");
+    panel.line(z, lateral, {label, last ? 1 : plot::kGrey, false, last ? 2.0 : 0.6});
+  }
+  if (bodies_.empty() || bodies_.back().contacts_Base.empty()) return;
+  std::vector<double> z, lateral;
+  for (const auto& p : bodies_.back().contacts_Base) {
+    z.push_back(p[2]);
+    lateral.push_back(p[lateral_axis]);
+  }
+  panel.points(z, lateral, "contact at the end", 5, 5.0, "x");
 }
 
 void RunPlots::addFrame(const vine_lcm::camera_image_t& image) {
@@ -180,8 +212,12 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
   if (!tip_x_.t.empty()) {
     plot::Figure figure(1, 2, 560, 460);
     figure.title("True tip path (simulator)");
-    figure.panel(0, 0, "top view", "base z [m]", "base x [m]", {}, {}, true).line(tip_x_.t, tip_x_.v, {"", 0});
-    figure.panel(0, 1, "side view", "base z [m]", "base y [m]", {}, {}, true).line(tip_y_.t, tip_y_.v, {"", 2});
+    plot::Panel& top = figure.panel(0, 0, "top view", "base z [m]", "base x [m]", {}, {}, true);
+    drawBodies(top, 0);
+    top.line(tip_x_.t, tip_x_.v, {bodies_.empty() ? "" : "tip", 0});
+    plot::Panel& side = figure.panel(0, 1, "side view", "base z [m]", "base y [m]", {}, {}, true);
+    drawBodies(side, 1);
+    side.line(tip_y_.t, tip_y_.v, {bodies_.empty() ? "" : "tip", 2});
     figure.save(dir + "/tip_path.png");
     written.push_back(dir + "/tip_path.png");
   }

@@ -6,12 +6,15 @@
 //                     passed each target marked (closest approach in sim_truth_t)
 //   pressures.png     sPAM set-points and measured pressures (pressure_state_t)
 //   beta.png          the servo's beta per estimator, and the true beta (sim_truth_t)
-//   tip_path.png      the true tip path, two projections (sim_truth_t)
+//   tip_path.png      the true tip path, two projections (sim_truth_t), with the body's shape
+//                     (sim_body_t) every second of the run and at its end, and the points
+//                     where the tube touches the scene at the end
 //   camera_view.png   a camera frame from the log (else a blank canvas of the camera's size)
 //                     with the feature track (image_feature_t pixels)
 // Each figure's data is written beside it (NAME.json) and drawn by vine_tools.figures into
 // NAME.png and NAME.pdf (apps/plot/figure.hpp); camera_view is a picture (OpenCV, PNG only).
 // A plot whose data is absent is not written.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,6 +49,8 @@ class RunPlots {
  private:
   void addStatus(double t, const vine_lcm::servo_status_t& s);
   void addTruth(double t, const vine_lcm::sim_truth_t& s);
+  void addBody(double t, const vine_lcm::sim_body_t& b);
+  void drawBodies(plot::Panel& panel, int lateral_axis) const;  // 0: base x, 1: base y
   void addFrame(const vine_lcm::camera_image_t& image);
   std::string writeCameraView(const std::string& dir) const;
   void markRun(plot::Panel& panel, const std::string& calibration_label) const;  // calibration shaded, targets passed marked
@@ -63,6 +68,11 @@ class RunPlots {
   };
   std::vector<Approach> approaches_;  // closest approach to each target in turn (sim_truth_t)
   Series tip_x_, tip_y_;  // against base z
+  struct Body {
+    double t_s;
+    std::vector<std::array<double, 3>> nodes_Base, contacts_Base;
+  };
+  std::vector<Body> bodies_;  // one a second (the last replaced until the next second), p_Base
   std::vector<cv::Point2d> track_px_;
   cv::Mat frame_;
   int camera_width_px_, camera_height_px_;

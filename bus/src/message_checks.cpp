@@ -109,6 +109,23 @@ bool isWellFormed(const vine_lcm::sim_truth_t& m) {
          allFinite({m.alpha, m.beta_rad, m.target_off_axis_deg, m.target_distance_m});
 }
 
+bool isWellFormed(const vine_lcm::sim_body_t& m) {
+  if (m.node_count < 0 || m.node_count > vine_lcm::sim_body_t::MAX_NODES || m.contact_count < 0 ||
+      m.contact_count > vine_lcm::sim_body_t::MAX_CONTACTS || m.contacts_omitted < 0) {
+    return false;
+  }
+  for (int k = 0; k < m.node_count; ++k) {
+    if (!allFinite(m.node_position_m[k])) return false;
+  }
+  for (int k = 0; k < m.contact_count; ++k) {
+    if (!allFinite(m.contact_point_m[k]) || !allFinite(m.contact_normal_force_n[k]) ||
+        !allFinite(m.contact_friction_force_n[k]) || !std::isfinite(m.contact_arc_length_m[k])) {
+      return false;
+    }
+  }
+  return allFinite({m.alpha, m.max_penetration_m});
+}
+
 template <>
 bool declaredLengthsPlausible<vine_lcm::camera_image_t>(const std::uint8_t* data, std::size_t size) {
   std::int32_t data_size = 0;  // after utime, sequence (8 + 8), width, height (4 + 4), channels (1)

@@ -319,6 +319,30 @@ MessageKind simTruthKind() {
           {}};
 }
 
+MessageKind simBodyKind() {
+  vine_lcm::sim_body_t m{};
+  m.alpha = 0.5;
+  m.node_count = 2;
+  m.contact_count = 1;
+  std::vector<Garbage> invalid = nonFinite(m, [](auto& b) {
+    std::vector<double*> f{&b.alpha, &b.max_penetration_m, &b.contact_arc_length_m[0]};
+    addAll(f, b.node_position_m[1]);
+    addAll(f, b.contact_point_m[0]);
+    addAll(f, b.contact_normal_force_n[0]);
+    addAll(f, b.contact_friction_force_n[0]);
+    return f;
+  });
+  for (const std::int32_t count : {-1, vine_lcm::sim_body_t::MAX_NODES + 1}) {
+    vine_lcm::sim_body_t bad = m;
+    bad.node_count = count;
+    invalid.push_back({"node_count " + std::to_string(count), encoded(bad)});
+  }
+  vine_lcm::sim_body_t bad = m;
+  bad.contact_count = vine_lcm::sim_body_t::MAX_CONTACTS + 1;
+  invalid.push_back({"contact_count too large", encoded(bad)});
+  return {"sim_body_t", encoded(m), invalid, {}};
+}
+
 /// The message kind of each channel (docs/channels.md); nullopt for an unknown name.
 std::optional<MessageKind> kindOf(const std::string& channel) {
   namespace ch = bus::channels;
@@ -332,7 +356,7 @@ std::optional<MessageKind> kindOf(const std::string& channel) {
       {ch::kManual, manualKind},                   {ch::kServoStatus, servoStatusKind},
       {ch::kJacobianCalibration, jacobianCalibrationKind}, {ch::kHealth, healthKind},
       {ch::kSimTruth, simTruthKind},               {ch::kSimImuRaw, imuKind},
-      {ch::kOperator, operatorCommandKind}};
+      {ch::kOperator, operatorCommandKind},        {ch::kSimBody, simBodyKind}};
   const auto it = kinds.find(channel);
   if (it == kinds.end()) return std::nullopt;
   return it->second();

@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <optional>
 
 #include "vine/bus/typed_channel.hpp"
 #include "vine/io/scenario_yaml.hpp"
@@ -50,6 +51,11 @@ struct ScenarioRun {
   RunSummary summary;
   std::vector<StatusSample> samples;
   double min_obstacle_clearance_m = std::numeric_limits<double>::infinity();
+  // Contact (scenarios with contact.enabled): deepest sample, ticks with a sample touching,
+  // and how far the middle of the body moved sideways (base x, y) while touching.
+  double max_penetration_m = 0.0;
+  std::int64_t ticks = 0, touching_ticks = 0;
+  double mid_body_sideways_m = 0.0;
 };
 
 // Distance from p (World) to an oriented box.
@@ -99,13 +105,28 @@ ScenarioRun runScenario(const std::string& name, const bus::LossOptions& loss = 
                                truth->target_off_axis_deg, truth->target_index});
       });
   std::int64_t ticks = 0;
+  std::optional<Eigen::Vector2d> mid_body_first_touch;
   run.summary = system.run([&](std::int64_t) {
+    const sim::GroundTruth& truth_now = system.simulator().groundTruth();
+    ++run.ticks;
+    if (!truth_now.contacts.empty()) {
+      ++run.touching_ticks;
+      for (const sim::ContactPoint& c : truth_now.contacts) run.max_penetration_m = std::max(run.max_penetration_m, c.penetration_m);
+      const Eigen::Vector2d mid = truth_now.p_BaseNode_Base[truth_now.p_BaseNode_Base.size() / 2].head<2>();
+      if (!mid_body_first_touch) mid_body_first_touch = mid;
+      run.mid_body_sideways_m = std::max(run.mid_body_sideways_m, (mid - *mid_body_first_touch).norm());
+    }
     if (++ticks % 33 == 0 && !run.scenario.scene.boxes.empty()) {
       run.min_obstacle_clearance_m =
           std::min(run.min_obstacle_clearance_m, obstacleClearance(run.scenario, system.simulator().groundTruth().p_BaseNode_Base));
     }
   });
   std::cout << name << ": calibration " << run.summary.calibration_s << " s, wall " << run.summary.wall_s << " s\n";
+  if (run.scenario.contact.enabled) {
+    std::cout << "  contact: touching " << 100.0 * run.touching_ticks / std::max<std::int64_t>(run.ticks, 1)
+              << " % of ticks, deepest " << run.max_penetration_m * 1e3 << " mm, mid-body moved sideways "
+              << run.mid_body_sideways_m * 1e3 << " mm while touching\n";
+  }
   for (const TargetOutcome& t : run.summary.targets) {
     std::cout << "  " << t.name << ": reached " << t.reached << " at " << t.time_s << " s, closest "
               << t.closest_approach_m << " m\n";
@@ -264,6 +285,57 @@ TEST(Fig20Geometry, TheBoxBlocksTheStraightPathButTheWaypointAndTheLightAreReach
   ASSERT_EQ(r.best_clearance_m.size(), 2u);
   EXPECT_GT(r.best_clearance_m[0], 0.01);
   EXPECT_GT(r.best_clearance_m[1], 0.01);
+}
+
+// ---- the paper's runs with contact (issue 17, sim/contact.hpp) ----------------------------
+
+constexpr double kContactPenetrationToleranceM = 5e-4;  // as tests/sim/contact_test.cpp
+
+// Fig. 18 as the paper ran it: steered into the tunnel (a marker just inside its mouth), the
+// light designated once inside, grown through the tunnel with the body bearing on its wall,
+// and on to the light beyond the exit.
+TEST(LockstepContactScenario, Fig18GrowsThroughTheTunnelConstrainedThenReachesTheLight) {
+  const ScenarioRun run = runScenario("fig18_tunnel_contact");
+  expectReachedInOrder(run.summary, 2);
+  EXPECT_GT(run.touching_ticks, 0);
+  EXPECT_LT(run.max_penetration_m, kContactPenetrationToleranceM);
+}
+
+// Fig. 20 with the box right across the straight path and the light behind it: by the
+// waypoint, then the light, the tube bearing on the box (no contact-free path exists: the
+// geometry test below).
+TEST(LockstepContactScenario, Fig20PassesTheObstacleByTheWaypointBearingOnIt) {
+  const ScenarioRun run = runScenario("fig20_obstacle_contact");
+  expectReachedInOrder(run.summary, 2);
+  EXPECT_GT(run.touching_ticks, 0);
+  EXPECT_LT(run.max_penetration_m, kContactPenetrationToleranceM);
+}
+
+// On the true robot's constant-curvature kinematics, sampled as for Fig20Geometry above.
+TEST(Fig20ContactGeometry, NoConstantCurvatureBodyReachesTheLightClearOfTheBox) {
+  const sim::Scenario scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig20_obstacle_contact.yaml");
+  const Reachability r = sampleReachability(scenario);
+  std::cout << "fig20 contact geometry: straight clearance " << r.straight_clearance_m << " m; best clearance reaching";
+  for (std::size_t t = 0; t < r.best_clearance_m.size(); ++t) std::cout << " " << scenario.targets[t].name << " " << r.best_clearance_m[t] << " m";
+  std::cout << "\n";
+  EXPECT_LT(r.straight_clearance_m, 0.0);
+  ASSERT_EQ(r.best_clearance_m.size(), 2u);
+  // The light cannot be reached clear of the box: the body must bear on it. (Nor, by 2.6 mm,
+  // can the waypoint: the tube grazes the box's corner on the way, printed above.)
+  EXPECT_LT(r.best_clearance_m[1], 0.0);
+}
+
+// Sec. VI: the tube rests on a table while the servo steers the tip to the light; the whole
+// body moves (slides on the table) when it bends. DISABLED: it does not today (seed 19): the
+// start-up calibration refuses (kWeakActuator): resting on the table with friction 0.3, the
+// body sticks and an sPAM's calibration stroke hardly moves the image. Enable it with a fix
+// (a calibration that tolerates a resting body, or strokes large enough to break it loose).
+TEST(LockstepContactScenario, DISABLED_RestingOnATableTheTipIsSteeredToTheLight) {
+  const ScenarioRun run = runScenario("resting_on_table_to_light");
+  expectReachedInOrder(run.summary, 1);
+  EXPECT_GT(run.touching_ticks, run.ticks / 2);
+  EXPECT_GT(run.mid_body_sideways_m, 0.01);
+  EXPECT_LT(run.max_penetration_m, kContactPenetrationToleranceM);
 }
 
 }  // namespace

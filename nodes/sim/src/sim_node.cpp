@@ -1,6 +1,7 @@
 #include "vine/nodes/sim_node.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace vine::nodes {
 
@@ -14,6 +15,7 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
       growth_state_(options.growth_state_rate_hz),
       truth_(options.truth_rate_hz),
       designation_(options.designation_rate_hz),
+      body_(options.body_rate_hz),
       valves_(bus, bus::channels::kValveOutput,
               [this](const vine_lcm::valve_output_t& m) {
                 sim::ValveOutputs out;
@@ -84,6 +86,7 @@ void SimNode::step(std::int64_t now_us) {
   }
   if (options_.publish_frames && frames_.due(now_us)) publishFrame(now_us);
   if (truth_.due(now_us)) publishTruth(now_us);
+  if (body_.due(now_us)) publishBody(now_us);
 }
 
 void SimNode::publishDesignation(std::int64_t now_us) {
@@ -177,6 +180,35 @@ void SimNode::publishTruth(std::int64_t now_us) {
     m.target_in_field = target.in_field;
   }
   bus::publish(bus_, bus::channels::kSimTruth, m);
+}
+
+void SimNode::publishBody(std::int64_t now_us) {
+  const sim::GroundTruth& t = simulator_.groundTruth();
+  vine_lcm::sim_body_t m{};
+  m.utime = now_us;
+  m.alpha = t.alpha;
+  // Subsampled evenly (base and tip kept) when the backbone has more nodes than fit.
+  const int nodes = static_cast<int>(t.p_BaseNode_Base.size());
+  m.node_count = std::min(nodes, static_cast<int>(vine_lcm::sim_body_t::MAX_NODES));
+  for (int k = 0; k < m.node_count; ++k) {
+    const int from = m.node_count == nodes ? k : static_cast<int>(std::lround(k * (nodes - 1.0) / (m.node_count - 1.0)));
+    for (int i = 0; i < 3; ++i) m.node_position_m[k][i] = t.p_BaseNode_Base[from][i];
+  }
+  const int contacts = static_cast<int>(t.contacts.size());
+  m.contact_count = std::min(contacts, static_cast<int>(vine_lcm::sim_body_t::MAX_CONTACTS));
+  m.contacts_omitted = contacts - m.contact_count;
+  for (int k = 0; k < contacts; ++k) {
+    const sim::ContactPoint& c = t.contacts[k];
+    m.max_penetration_m = std::max(m.max_penetration_m, c.penetration_m);
+    if (k >= m.contact_count) continue;
+    m.contact_arc_length_m[k] = c.arc_length_m;
+    for (int i = 0; i < 3; ++i) {
+      m.contact_point_m[k][i] = c.p_BaseContact_Base[i];
+      m.contact_normal_force_n[k][i] = c.normal_force_Base_n[i];
+      m.contact_friction_force_n[k][i] = c.friction_force_Base_n[i];
+    }
+  }
+  bus::publish(bus_, bus::channels::kSimBody, m);
 }
 
 }  // namespace vine::nodes

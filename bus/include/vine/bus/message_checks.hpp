@@ -21,6 +21,7 @@
 #include "vine_lcm/process_health_t.hpp"
 #include "vine_lcm/sensor_pressures_t.hpp"
 #include "vine_lcm/servo_status_t.hpp"
+#include "vine_lcm/sim_body_t.hpp"
 #include "vine_lcm/sim_truth_t.hpp"
 #include "vine_lcm/valve_output_t.hpp"
 #include "vine_lcm/waypoint_list_t.hpp"
@@ -45,6 +46,7 @@ bool isWellFormed(const vine_lcm::servo_status_t& m);
 bool isWellFormed(const vine_lcm::jacobian_calibration_t& m);
 bool isWellFormed(const vine_lcm::process_health_t& m);
 bool isWellFormed(const vine_lcm::sim_truth_t& m);
+bool isWellFormed(const vine_lcm::sim_body_t& m);
 
 /// Before decoding a type with a variable-length array: is the declared length within the
 /// documented maximum and the bytes present? (LCM's generated decode allocates the declared

@@ -101,12 +101,13 @@ inline constexpr const char* kJacobianCalibration = "VINE_JACOBIAN_CALIBRATION";
 inline constexpr const char* kHealth = "VINE_HEALTH";
 inline constexpr const char* kSimTruth = "VINE_SIM_TRUTH";
 inline constexpr const char* kSimImuRaw = "VINE_SIM_IMU_RAW";
+inline constexpr const char* kSimBody = "VINE_SIM_BODY";
 /// Every name above (tests iterate over it so that no channel is forgotten).
-inline constexpr std::array<const char*, 19> kAll = {
+inline constexpr std::array<const char*, 20> kAll = {
     kPressureCommand, kPressureState, kValveOutput, kSensorPressures, kGrowthCommand, kGrowthState,
     kImu,             kFeature,       kCamera,      kDesignation,     kWaypoints,     kEmergencyVent,
     kManual,          kServoStatus,   kJacobianCalibration, kHealth,  kSimTruth,      kSimImuRaw,
-    kOperator};
+    kOperator,        kSimBody};
 }  // namespace channels
 
 }  // namespace vine::bus

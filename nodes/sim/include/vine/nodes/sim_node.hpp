@@ -29,6 +29,7 @@ struct SimNodeOptions {
   double frame_rate_hz = 30.0;
   double growth_state_rate_hz = 100.0;
   double truth_rate_hz = 30.0;
+  double body_rate_hz = 10.0;  // VINE_SIM_BODY: backbone nodes and contacts (sim_body_t)
   double designation_rate_hz = 1.0;  // the current designation again (same sequence): late starters get it
   bool publish_frames = true;
   bool grey_frames = false;  // one byte per pixel: a third of the bandwidth (multicast)
@@ -64,6 +65,7 @@ class SimNode {
   void publishImu();
   void publishFrame(std::int64_t now_us);
   void publishTruth(std::int64_t now_us);
+  void publishBody(std::int64_t now_us);
   void publishDesignation(std::int64_t now_us);
   void onGrowthCommand(const vine_lcm::growth_command_t& m);
   void onServoStatus(const vine_lcm::servo_status_t& m);
@@ -74,7 +76,7 @@ class SimNode {
   sim::Simulator simulator_;
   sim::ScenarioOperator operator_;
   bus::MessageBus& bus_;
-  RateSchedule frames_, growth_state_, truth_, designation_;
+  RateSchedule frames_, growth_state_, truth_, designation_, body_;
   std::uint64_t last_imu_sequence_ = 0;
   std::int64_t sensor_sequence_ = 0, frame_sequence_ = 0;
   std::int64_t last_designated_ = -2;
