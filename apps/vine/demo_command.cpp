@@ -11,7 +11,7 @@
 
 #include "cli_support.hpp"
 #include "demo_monitor.hpp"
-#include "launcher.hpp"
+#include "vine/launcher/launcher.hpp"
 #include "run_plots.hpp"
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"
@@ -19,7 +19,7 @@
 #include "vine/demand.hpp"
 #include "vine/experiments/run_metrics.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/scenario_yaml.hpp"
+#include "vine/sim/scenario_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 #include "vine/nodes/recorded_run.hpp"
@@ -133,23 +133,6 @@ void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
                writeScenarioPlots(system.recorded(), o.out_dir, scenario));
 }
 
-nlohmann::json realTimeJson(const launcher::RealTimeWatch& watch) {
-  nlohmann::json processes = nlohmann::json::object();
-  for (const auto& [name, r] : watch.perProcess()) {
-    processes[name] = {{"health_windows", r.windows}, {"windows_behind", r.windows_behind},
-                       {"min_real_time_factor", r.min_real_time_factor}, {"overruns", r.overruns_total}};
-  }
-  return {{"behind", watch.anyBehind()}, {"threshold", app::kBehindRealTimeFactor}, {"processes", processes}};
-}
-
-nlohmann::json processesJson(const launcher::LaunchResult& result) {
-  nlohmann::json processes = nlohmann::json::object();
-  for (const launcher::ProcessRecord& p : result.processes) {
-    processes[p.spec.name] = {{"restarts", p.restarts}, {"last_exit_status", p.last_exit_status}};
-  }
-  return processes;
-}
-
 void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   io::loadServoYaml(o.servo_config_path, scenario.robot);  // bad input before anything starts
   launcher::LaunchConfig config = launcher::loadLaunchConfig(o.launch_path);
@@ -193,8 +176,8 @@ void runProcessDemo(const DemoOptions& o, const sim::Scenario& scenario) {
     if (summary.messages_per_channel.count(channel) == 0) summary.messages_per_channel[channel] = count;
   }
   summary.wall_s = monitor.elapsedS();
-  nlohmann::json json = {{"processes", processesJson(result)}, {"process_logs", process_logs},
-                         {"real_time", realTimeJson(monitor.realTime())}, {"bus_key", config.key_file},
+  nlohmann::json json = {{"processes", launcher::processesJson(result)}, {"process_logs", process_logs},
+                         {"real_time", launcher::realTimeJson(monitor.realTime())}, {"bus_key", config.key_file},
                          {"loop", loopJson(messages, scenario)}};
   writeSummary(o, summary, json, writeScenarioPlots(messages, o.out_dir, scenario));
 }
@@ -203,7 +186,7 @@ void runDemo(const DemoOptions& o) {
   if (!o.lockstep && !o.loss.lossless()) {
     throw InvalidInput("--loss, --delay-fraction: only with --lockstep (the processes' bus is LCM's own)");
   }
-  const sim::Scenario scenario = io::loadScenarioYaml(o.scenario_path);
+  const sim::Scenario scenario = sim::loadScenarioYaml(o.scenario_path);
   if (o.lockstep) {
     runLockstepDemo(o, scenario);
   } else {
