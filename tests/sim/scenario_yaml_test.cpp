@@ -110,14 +110,14 @@ TEST_F(BadScenario, OtherValuesAreCheckedWithTheirKeys) {
 TEST_F(BadScenario, ContactKeysAreChecked) {
   const std::string file = write(base() + "contact: {enabled: true, friction: 0.2, stiffness_n_per_m: 3000, slip_m: 0.001,\n"
                                           "          tunnel_wall_m: 0.002, samples_per_segment: 3}\n");
-  const Scenario s = io::loadScenarioYaml(file);
+  const Scenario s = sim::loadScenarioYaml(file);
   EXPECT_TRUE(s.contact.enabled);
   EXPECT_EQ(s.contact.friction, 0.2);
   EXPECT_EQ(s.contact.stiffness_n_per_m, 3000.0);
   EXPECT_EQ(s.contact.slip_m, 0.001);
   EXPECT_EQ(s.contact.tunnel_wall_m, 0.002);
   EXPECT_EQ(s.contact.samples_per_segment, 3);
-  EXPECT_FALSE(io::loadScenarioYaml(configPath("scenarios/fig17_step_15deg.yaml")).contact.enabled);  // off by default
+  EXPECT_FALSE(sim::loadScenarioYaml(configPath("scenarios/fig17_step_15deg.yaml")).contact.enabled);  // off by default
   expectError(base() + "contact: {enabled: true, friction: -0.1}\n", "contact.friction", ">= 0");
   expectError(base() + "contact: {enabled: true, stiffness_n_per_m: 0}\n", "contact.stiffness_n_per_m", "> 0");
   expectError(base() + "contact: {slip_m: 0.5}\n", "contact.slip_m", "(0, 0.01]");

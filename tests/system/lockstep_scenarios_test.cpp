@@ -313,7 +313,7 @@ TEST(LockstepContactScenario, Fig20PassesTheObstacleByTheWaypointBearingOnIt) {
 
 // On the true robot's constant-curvature kinematics, sampled as for Fig20Geometry above.
 TEST(Fig20ContactGeometry, NoConstantCurvatureBodyReachesTheLightClearOfTheBox) {
-  const sim::Scenario scenario = io::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig20_obstacle_contact.yaml");
+  const sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig20_obstacle_contact.yaml");
   const Reachability r = sampleReachability(scenario);
   std::cout << "fig20 contact geometry: straight clearance " << r.straight_clearance_m << " m; best clearance reaching";
   for (std::size_t t = 0; t < r.best_clearance_m.size(); ++t) std::cout << " " << scenario.targets[t].name << " " << r.best_clearance_m[t] << " m";
