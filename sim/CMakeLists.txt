@@ -3,6 +3,7 @@
 # (vine::visp converts the one camera model, vine::KannalaBrandtCamera).
 add_library(vine_sim
   src/chessboard_view.cpp
+  src/contact.cpp
   src/discrete_backbone.cpp
   src/pneumatics.cpp
   src/random.cpp

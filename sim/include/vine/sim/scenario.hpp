@@ -21,6 +21,7 @@
 #include "vine/kannala_brandt_camera.hpp"
 #include "vine/kinematics.hpp"  // Pressures
 #include "vine/robot_parameters.hpp"
+#include "vine/sim/contact_options.hpp"
 
 namespace vine::sim {
 
@@ -90,7 +91,7 @@ struct RobotPhysics {
 };
 
 // ------------------------------------------------------------------------------------------
-// The scene (no contact in this issue: obstacles are only seen).
+// The scene: seen by the camera, and felt by the tube when contact.enabled (contact.hpp).
 
 /// A plane through point_world_m with normal normal_world; a rectangle when half_size_m is
 /// finite, measured along axis_world (in the plane) and normal x axis. Checker texture when
@@ -275,6 +276,7 @@ struct Scenario {
   NoiseOptions noise;
   Effects effects;
   OpenLoopSpec open_loop;
+  ContactOptions contact;      // the `contact:` block (contact_options.hpp)
   Pressures initial_spam_pressures_kpa = Pressures::Zero();  // chambers at t = 0
   std::int64_t physics_step_us = 1000;  // lockstep tick (pneumatics, growth, spin, sensors)
   std::int64_t shape_period_us = 5000;  // shape solves (a multiple of the tick): 200 Hz, far
