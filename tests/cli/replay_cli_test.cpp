@@ -72,7 +72,7 @@ TEST(ReplayCli, EveryDataLogReproducesItsRecordedCommands) {
   ASSERT_GE(logs.size(), 3u);
   for (const std::string& log : logs) {
     SCOPED_TRACE(log);
-    EXPECT_LT(std::filesystem::file_size(log), 2'500'000u);
+    EXPECT_LT(std::filesystem::file_size(log), 3'000'000u);  // the repository's budget (data/logs/README.md)
     const CommandResult r = vine("replay " + log + " --compare");
     ASSERT_EQ(r.exit_status, 0) << r.err;
     const nlohmann::json j = nlohmann::json::parse(r.out);
