@@ -101,7 +101,7 @@ TEST(MessageChecks, ServoStatusAndCalibrationFieldsAreChecked) {
   s.designations_received = 2;
   s.state = 6;  // STATE_MANUAL: known
   EXPECT_TRUE(isWellFormed(s));
-  s.state = 9;
+  s.state = 10;  // past STATE_SEARCHING (9): unknown
   EXPECT_FALSE(isWellFormed(s));
   vine_lcm::jacobian_calibration_t c{};
   EXPECT_TRUE(isWellFormed(c));

@@ -50,11 +50,13 @@ class LogTest(unittest.TestCase):
                 table = log.table(channel)
                 self.assertEqual(len(table), len(expected), channel)
                 for column in expected.columns:
-                    if pd.api.types.is_numeric_dtype(expected[column]):
+                    if pd.api.types.is_numeric_dtype(table[column]):
                         got = table[column].astype(float).to_numpy()
                         want = expected[column].astype(float).to_numpy()
-                    else:   # strings (jacobian_calibration_t.status)
-                        got, want = table[column].astype(str).tolist(), expected[column].astype(str).tolist()
+                    else:   # strings (jacobian_calibration_t.status, servo_status_t.calibration_status);
+                        # the CSV reader makes an empty string NaN
+                        got = table[column].astype(str).tolist()
+                        want = expected[column].fillna("").astype(str).tolist()
                     np.testing.assert_array_equal(got, want, err_msg=f"{channel}.{column}")
 
     def test_time_column_starts_at_the_first_event(self):
