@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "synthetic_frames.hpp"
@@ -101,6 +102,40 @@ TEST(TemplateTracker, ADifferentPatchIsALossNotATrack) {
   cv::Mat patch = view(cv::Rect(280, 220, 40, 40));
   cv::flip(patch.clone(), patch, -1);
   EXPECT_FALSE(tracker->track(image));
+}
+
+// A marker the robot grows toward swells in the image: here to twice its size in 50 frames
+// while it drifts 0.4 px per frame. A translation warp on the first reference loses it (the
+// residual passes max_residual_grey, at about 1.3 times the size); taking the reference again
+// once the residual passes update_residual_grey keeps it, near its centre.
+TEST(TemplateTracker, FollowsAMarkerThatSwellsAsTheRobotApproaches) {
+  for (const bool update : {true, false}) {
+    FeatureTrackerOptions o;
+    o.kind = TrackerKind::kTemplate;
+    if (!update) o.templ.update_residual_grey = o.templ.max_residual_grey;
+    std::unique_ptr<FeatureTracker> tracker = makeFeatureTracker(o);
+    vpImage<unsigned char> image;
+    const Eigen::Vector2d start(300.2, 240.7), step(0.4, -0.2);
+    tracker->designate(Designation{start, 40});
+    int tracked_frames = 0;
+    double worst_px = 0.0;
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::Vector2d truth = start + k * step;
+      frames().render(truth, image, true, std::pow(2.0, k / 49.0));
+      const std::optional<TrackedPoint> p = tracker->track(image);
+      if (!p) break;
+      ++tracked_frames;
+      worst_px = std::max(worst_px, (p->uv_px - truth).norm());
+    }
+    std::cout << (update ? "with" : "without") << " reference updates: tracked " << tracked_frames
+              << " of 50 frames, worst error " << worst_px << " px\n";
+    if (update) {
+      EXPECT_EQ(tracked_frames, 50);
+      EXPECT_LT(worst_px, 2.0);
+    } else {
+      EXPECT_LT(tracked_frames, 50);
+    }
+  }
 }
 
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {

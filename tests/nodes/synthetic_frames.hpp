@@ -33,15 +33,18 @@ class SyntheticFrames {
   int width() const { return background_.cols; }
   int height() const { return background_.rows; }
 
-  /// The frame with the marker centred at uv (sub-pixel), or none when `with_marker` is false.
-  void render(const Eigen::Vector2d& uv, vpImage<unsigned char>& out, bool with_marker = true) const {
+  /// The frame with the marker centred at uv (sub-pixel), `scale` times its size, or none
+  /// when `with_marker` is false.
+  void render(const Eigen::Vector2d& uv, vpImage<unsigned char>& out, bool with_marker = true,
+              double scale = 1.0) const {
     out.resize(static_cast<unsigned>(height()), static_cast<unsigned>(width()));
     cv::Mat dst(height(), width(), CV_8UC1, out.bitmap);
     background_.copyTo(dst);
     if (!with_marker) return;
     // Marker pixel (x, y) has its centre at (x, y); the marker's centre (half - 0.5) goes to uv.
     const double half = 0.5 * kMarkerPx - 0.5;
-    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, uv.x() - half, 0, 1, uv.y() - half);
+    const cv::Mat shift =
+        (cv::Mat_<double>(2, 3) << scale, 0, uv.x() - scale * half, 0, scale, uv.y() - scale * half);
     cv::Mat warped, mask;
     cv::warpAffine(marker_, warped, shift, dst.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
     cv::warpAffine(cv::Mat(marker_.size(), CV_8UC1, cv::Scalar(255)), mask, shift, dst.size(), cv::INTER_LINEAR,

@@ -58,6 +58,9 @@ void KltOptions::validate() const {
 
 void TemplateOptions::validate() const {
   if (!(max_residual_grey > 0.0)) throw InvalidInput("template.max_residual_grey: must be > 0");
+  if (!(update_residual_grey > 0.0 && update_residual_grey <= max_residual_grey)) {
+    throw InvalidInput("template.update_residual_grey: must be in (0, template.max_residual_grey]");
+  }
   if (max_iterations < 1) throw InvalidInput("template.max_iterations: must be >= 1");
   if (pyramid_levels < 1 || pyramid_levels > 5) throw InvalidInput("template.pyramid_levels: must be in [1, 5]");
 }

@@ -195,7 +195,12 @@ std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>
                     CV_32F);
   last_residual_ = cv::norm(reference_f_, tracked_f_, cv::NORM_L2) / box_px_;  // RMS over box_px^2 pixels
   if (!(last_residual_ <= options_.templ.max_residual_grey)) return std::nullopt;
-  return TrackedPoint{uv, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
+  const TrackedPoint tracked{uv, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
+  if (last_residual_ > options_.templ.update_residual_grey) {
+    ++reference_updates_;
+    if (!start(image, Designation{uv, box_px_})) return std::nullopt;
+  }
+  return tracked;
 }
 
 }  // namespace vine::nodes

@@ -74,6 +74,8 @@ class TemplateTracker final : public PatchTracker {
   TrackerKind kind() const override { return TrackerKind::kTemplate; }
   /// RMS grey residual of the last tracked frame.
   double lastResidual() const { return last_residual_; }
+  /// Times the reference was taken again since construction (update_residual_grey).
+  int referenceUpdates() const { return reference_updates_; }
 
  private:
   bool start(const vpImage<unsigned char>& image, const Designation& at) override;
@@ -85,6 +87,7 @@ class TemplateTracker final : public PatchTracker {
   int box_px_ = 0;
   cv::Mat reference_f_, tracked_f_;
   double last_residual_ = 0.0;
+  int reference_updates_ = 0;
 };
 
 }  // namespace vine::nodes

@@ -9,6 +9,9 @@
 //   template  vpTemplateTrackerSSDInverseCompositional with a translation warp on the
 //             designated box. Lost when the RMS grey residual between the reference patch
 //             and the tracked one exceeds max_residual_grey, or the box leaves the image.
+//             The reference is taken again where the target is tracked once the residual
+//             passes update_residual_grey: a target the robot grows toward swells in the
+//             image, which a translation warp cannot follow.
 //
 // A designation (pixel and box) comes from a click, an LCM designation_t or the config.
 // KLT and template keep the designated patch and, once lost, re-acquire by normalised
@@ -51,7 +54,8 @@ struct KltOptions {
 };
 
 struct TemplateOptions {
-  double max_residual_grey = 30.0;  // RMS of reference - tracked patch [grey levels]
+  double max_residual_grey = 30.0;  // RMS of reference - tracked patch [grey levels]: above, lost
+  double update_residual_grey = 15.0;  // above (and tracked): the reference is taken again there
   int max_iterations = 30;
   int pyramid_levels = 2;
   void validate() const;
