@@ -39,6 +39,17 @@ struct LinearPlant {
   Eigen::Vector2d drift_per_s = Eigen::Vector2d::Zero();
   bool visible = true;
   double play_kpa = 0.0;  // hysteresis: full width of the play (as the simulator's)
+  // A body that sticks (static friction on what it rests on): below stuck_below_kpa, sPAM
+  // stuck_spam's pressure moves the feature stuck_fraction as much as above it.
+  int stuck_spam = -1;
+  double stuck_below_kpa = 0.0, stuck_fraction = 1.0;
+  Eigen::Vector2d feature(const ImageJacobian& J_now, Pressures acting) const {
+    if (stuck_spam >= 0) {
+      double& p = acting[stuck_spam];
+      p = p <= stuck_below_kpa ? stuck_fraction * p : stuck_fraction * stuck_below_kpa + (p - stuck_below_kpa);
+    }
+    return s0 + J_now * acting;
+  }
   // J becomes J * gain_after once the calibrator has settled this many levels (-1: never).
   int change_after_levels = -1;
   double gain_after = 1.0;
@@ -74,7 +85,7 @@ CalibrationRun calibrate(LinearPlant plant, const CalibrationOptions& options = 
     const double t_s = 1e-6 * now;
     const bool changed = plant.change_after_levels >= 0 && run.calibrator.levelIndex() >= plant.change_after_levels;
     const ImageJacobian J = changed ? (plant.gain_after * plant.J).eval() : plant.J;
-    TimedFeature frame{now, plant.s0 + J * acting + plant.drift_per_s * t_s +
+    TimedFeature frame{now, plant.feature(J, acting) + plant.drift_per_s * t_s +
                                 plant.noise * Eigen::Vector2d(normal(rng), normal(rng))};
     const Pressures& setpoint = run.calibrator.step(now, plant.visible ? &frame : nullptr);
     run.max_setpoint = std::max(run.max_setpoint, setpoint.maxCoeff());
@@ -262,6 +273,25 @@ TEST(JacobianCalibration, RefusesUpAndReturnStrokesThatDisagree) {
   EXPECT_NE(sentenceOf(run).find("up and return strokes differ by"), std::string::npos) << sentenceOf(run);
   plant.drift_per_s.setZero();
   EXPECT_EQ(calibrate(plant).calibrator.phase(), CalibrationPhase::kDone);
+}
+
+// A body resting on a table: sPAM 2 moves the feature at 15 % for the first 1.5 kPa, then
+// fully (it broke loose). The first strokes (0.5 to 1.0 kPa) read a column 15 % of the others,
+// below min_column_ratio: that stroke grows and every stroke is measured again, past the
+// sticking, and the column is right. (Before: refused as a weak actuator.)
+TEST(JacobianCalibration, GrowsTheStrokeOfAColumnWeakenedBySticking) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.35);
+  plant.stuck_spam = 1;
+  plant.stuck_below_kpa = 1.5;
+  plant.stuck_fraction = 0.15;
+  const CalibrationRun run = calibrate(plant);
+  ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+  const CalibrationDiagnostics& d = run.calibrator.diagnostics();
+  EXPECT_GE(d.tries[1], 3);
+  EXPECT_GE(d.stroke_kpa[1], 1.5);
+  EXPECT_DOUBLE_EQ(d.stroke_kpa[0], CalibrationOptions{}.delta_kpa);
+  EXPECT_LT(worstColumnError(run.calibrator.result().D_p_s, plant.J), 0.1);
 }
 
 TEST(JacobianCalibration, RefusesADeadPlant) {

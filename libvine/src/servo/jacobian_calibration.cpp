@@ -515,6 +515,28 @@ bool JacobianCalibrator::checkColumns(const ImageJacobian& J) {
   return true;
 }
 
+// A column far weaker than the strongest, at a stroke that can still grow: a stuck body (static
+// friction on what it rests on) or a play answer larger strokes. The weak sPAMs' strokes grow
+// (by the shortfall, at most max_stroke_growth) and every stroke is measured again from a dip
+// back to straight (true). A dead sPAM grows to its largest stroke and is refused there.
+bool JacobianCalibrator::restartWithWeakColumnsGrown(std::int64_t now_us, const ImageJacobian& J) {
+  const double strongest = J.colwise().norm().maxCoeff();
+  bool grown = false;
+  for (int i = 0; i < kNumSpams; ++i) {
+    const double column = J.col(i).norm();
+    const double largest_kpa = 0.5 * plan_.max_level_kpa[i];
+    if (column >= options_.min_column_ratio * strongest || stroke_kpa_[i] >= largest_kpa * (1.0 - 1e-9)) continue;
+    const double factor = kStrokeGrowthMargin * options_.min_column_ratio * strongest / std::max(column, 1e-12);
+    stroke_kpa_[i] = std::min(stroke_kpa_[i] * std::min(options_.max_stroke_growth, factor), largest_kpa);
+    ++diagnostics_.tries[i];
+    grown = true;
+  }
+  if (!grown) return false;
+  diagnostics_.stroke_kpa = stroke_kpa_;
+  beginLevel(now_us, Level{LevelKind::kDip, 0, 0});
+  return true;
+}
+
 // Eqs. 45-47 over all strokes, then the refusal checks.
 void JacobianCalibrator::finish(std::int64_t now_us) {
   const int R = options_.strokes_per_spam;
@@ -524,6 +546,7 @@ void JacobianCalibrator::finish(std::int64_t now_us) {
     J.col(i) /= 2.0 * R * stroke_kpa_[i];  // sum dq ds / sum dq^2
   }
   const double noise = residual_dof_ > 0 ? std::sqrt(residual_sum_squares_ / residual_dof_) : 0.0;
+  if (restartWithWeakColumnsGrown(now_us, J)) return;
   if (!checkColumns(J) || !checkPreloads()) return;
   for (int i = 0; i < kNumSpams; ++i) {
     if (!checkConsistency(i, J, noise)) return;

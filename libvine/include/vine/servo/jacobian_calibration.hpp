@@ -25,7 +25,10 @@
 // pair, d_i grows (by at most max_stroke_growth per try, through a dip back to 0) while the
 // measured up-stroke |s(B) - s(A)| is below min_response_to_noise x sigma (or min_response),
 // or while the pre-load moved the feature by less than min_preload_response of a stroke
-// (the pre-load is inside the play). No level exceeds the largest the pressure limit and
+// (the pre-load is inside the play). Once every column is measured, a column below
+// min_column_ratio x the strongest whose stroke can still grow grows likewise, and all the
+// strokes are measured again (a body resting on a table sticks for small strokes and answers
+// larger ones: Sec. VI's contact). No level exceeds the largest the pressure limit and
 // max_bend_deg (the model's bend at this length) allow (StrokePlan); at that limit it refuses.
 //
 // Each level waits min_settle_wait_s, then fits s(t) = s_level + s_dot (t - t_mean) to the
@@ -228,6 +231,7 @@ class JacobianCalibrator {
   Eigen::Vector2d returnStroke(int spam, int repetition) const;
   bool checkConsistency(int spam, const ImageJacobian& J, double noise);
   bool checkColumns(const ImageJacobian& J);
+  bool restartWithWeakColumnsGrown(std::int64_t now_us, const ImageJacobian& J);
   bool checkPreloads();
   const char* strokeLimitName(int spam) const;
   void fail(CalibrationFailure failure, int spam = -1);
