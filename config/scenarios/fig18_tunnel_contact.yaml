@@ -1,9 +1,12 @@
-# Fig. 18 with contact (issue 17), as the paper ran it: the operator designates a marker just
-# inside a tunnel's mouth, so the servo steers the tip into the tunnel; once the tip is
-# inside (within 3 cm of the marker) the light is designated, and the robot grows through
+# Fig. 18 with contact (issue 17), as the paper ran it: the operator designates the tunnel's
+# entrance (a point of the scene: the tracker follows the mouth's own appearance, nothing is
+# drawn there), so the servo steers the tip into the tunnel; once the tip is inside (within
+# 3 cm of a point 2 cm inside the mouth) the light is designated, and the robot grows through
 # the tunnel with its body constrained by the wall (3.5 cm inner radius: 11 mm of play for
 # the 48 mm tube) and on to the light, 17 cm beyond the exit and 5 cm to the right. The
 # tunnel is short (12 cm from 14 cm) so that the 42 cm robot has room to bend after it.
+# (Until issue 17's last round the entrance was a marker ball hung on the tunnel's axis; the
+# tip grew into the ball, which then covered the light: no real robot could pass it.)
 name: fig18_tunnel_contact
 robot: ../robot.yaml                   # the controller's model
 truth: ../robots/truth_42cm.yaml       # the robot as it really is
@@ -15,8 +18,7 @@ base_pose: {position_m: [0.0, 0.0, 0.25], rpy_deg: [-90, 0, -90]}   # base z = w
 growth: {initial_alpha: 0.15, rate_per_s: 0.035, start_s: 1.0, main_tube_kpa: 13.8}
 spin: {initial_deg: 0.0}
 targets:                               # Base frame
-  - {name: tunnel_inside, kind: marker, position_m: [0.0, 0.0, 0.18], reach_radius_m: 0.03, radius_m: 0.012,
-     rgb: [0.95, 0.5, 0.1], switch_when_reached: true}
+  - {name: tunnel_entrance, kind: point, position_m: [0.0, 0.0, 0.16], reach_radius_m: 0.03, switch_when_reached: true}
   - {name: light, kind: light, position_m: [0.05, 0.0, 0.43], reach_radius_m: 0.05, intensity: 30.0}
 scene:                            # World frame (z up); the robot grows along world +x
   ambient: 0.45

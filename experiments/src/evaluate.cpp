@@ -141,7 +141,7 @@ std::vector<TargetResult> targetFactors(const sim::Scenario& s) {
   std::vector<TargetResult> targets;
   for (const sim::TargetSpec& t : s.targets) {
     TargetResult r;
-    r.kind = t.kind == sim::TargetKind::kLight ? "light" : "marker";
+    r.kind = t.kind == sim::TargetKind::kLight ? "light" : t.kind == sim::TargetKind::kMarker ? "marker" : "point";
     r.off_axis_start_deg = offAxisDeg(start, t.position_m);
     r.distance_start_m = (t.position_m - start.p_BaseTip_Base).norm();
     r.hidden = !t.hidden_intervals.empty();

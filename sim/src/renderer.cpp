@@ -640,12 +640,15 @@ RenderScene makeRenderScene(const SceneSpec& spec, const std::vector<TargetSpec>
   }
   for (const MarkerSpec& s : spec.markers) scene.spheres.push_back({pointToBase(s.position_m), s.radius_m, s.rgb});
   for (const TargetSpec& t : targets) {  // targets are given in the base frame
+    using Kind = RenderScene::TargetPrimitive::Kind;
     if (t.kind == TargetKind::kLight) {
-      scene.targets.push_back({true, scene.lights.size()});
+      scene.targets.push_back({Kind::kLight, scene.lights.size()});
       scene.lights.push_back({t.position_m, t.light.radius_m, t.light.intensity, t.light.rgb});
-    } else {
-      scene.targets.push_back({false, scene.spheres.size()});
+    } else if (t.kind == TargetKind::kMarker) {
+      scene.targets.push_back({Kind::kSphere, scene.spheres.size()});
       scene.spheres.push_back({t.position_m, t.marker.radius_m, t.marker.rgb});
+    } else {
+      scene.targets.push_back({Kind::kNone, 0});
     }
   }
   return scene;
@@ -721,11 +724,9 @@ std::size_t Renderer::validPixelCount() const {
 void Renderer::setTargetHidden(std::size_t index, bool hidden) {
   VINE_DEMAND(index < scene_.targets.size());
   const RenderScene::TargetPrimitive& t = scene_.targets[index];
-  if (t.light) {
-    scene_.lights[t.index].hidden = hidden;
-  } else {
-    scene_.spheres[t.index].hidden = hidden;
-  }
+  using Kind = RenderScene::TargetPrimitive::Kind;
+  if (t.kind == Kind::kLight) scene_.lights[t.index].hidden = hidden;
+  if (t.kind == Kind::kSphere) scene_.spheres[t.index].hidden = hidden;
 }
 
 }  // namespace vine::sim

@@ -86,6 +86,9 @@ void validateTarget(const TargetSpec& t, const std::string& key) {
   }
   if (t.kind == TargetKind::kLight) validateLight(t.light, key, "position_m");
   if (t.kind == TargetKind::kMarker) validateMarker(t.marker, key, "position_m");
+  if (t.kind == TargetKind::kPoint && !t.hidden_intervals.empty()) {
+    fail(key + ".hidden_intervals", "a point of the scene cannot be hidden (use a marker or a light)");
+  }
 }
 
 void validateSpin(const SpinModel& s) {

@@ -188,8 +188,10 @@ void readTarget(YamlDocument& document, StrictYamlMap& r, sim::TargetSpec& t) {
     t.kind = sim::TargetKind::kLight;
   } else if (kind == "marker") {
     t.kind = sim::TargetKind::kMarker;
+  } else if (kind == "point") {
+    t.kind = sim::TargetKind::kPoint;
   } else {
-    r.fail(r.node()["kind"], r.qualified("kind") + ": must be 'light' or 'marker' (got '" + kind + "')");
+    r.fail(r.node()["kind"], r.qualified("kind") + ": must be 'light', 'marker' or 'point' (got '" + kind + "')");
   }
   t.position_m = vectorOf<3>(r, "position_m");
   r.read("reach_radius_m", t.reach_radius_m);
@@ -210,7 +212,7 @@ void readTarget(YamlDocument& document, StrictYamlMap& r, sim::TargetSpec& t) {
     r.read("radius_m", t.light.radius_m);
     r.read("intensity", t.light.intensity);
     readRgb(r, "rgb", t.light.rgb);
-  } else {
+  } else if (t.kind == sim::TargetKind::kMarker) {
     t.marker.position_m = t.position_m;
     r.read("radius_m", t.marker.radius_m);
     readRgb(r, "rgb", t.marker.rgb);

@@ -100,7 +100,7 @@ TEST_F(BadScenario, NegativeDurationIsNamed) {
 
 TEST_F(BadScenario, OtherValuesAreCheckedWithTheirKeys) {
   expectError(std::regex_replace(base(), std::regex("kind: light, position_m: \\[0.0, 0.0"), "kind: lamp, position_m: [0.0, 0.0"),
-              "targets[0].kind", "'light' or 'marker'");
+              "targets[0].kind", "'light', 'marker' or 'point'");
   expectError(std::regex_replace(base(), std::regex("initial_alpha: 1.0"), "initial_alpha: 1.5"), "growth.initial_alpha", "alpha_max");
   expectError(std::regex_replace(base(), std::regex("checker_m: 0.25"), "checker_m: -0.25"), "scene.planes[0].checker_m", ">= 0");
   expectError(std::regex_replace(base(), std::regex("seed: 17"), "seed: 1.5"), "seed", "integer");
@@ -125,6 +125,20 @@ TEST_F(BadScenario, ContactKeysAreChecked) {
   expectError(base() + "contact: {samples_per_segment: 0}\n", "contact.samples_per_segment", "1..8");
   expectError(base() + "contact: {enabled: true, stifness_n_per_m: 10}\n", "contact.stifness_n_per_m", "unknown key");
   expectError(base() + "contact: {enabled: maybe}\n", "contact.enabled", "");
+}
+
+// A point of the scene (Fig. 18's tunnel entrance): nothing of its own is drawn, so it has no
+// appearance keys and cannot be hidden.
+TEST_F(BadScenario, APointTargetHasNoAppearanceAndCannotBeHidden) {
+  const auto with = [](const std::string& keys) {
+    return std::regex_replace(base(), std::regex("kind: light, position_m: \\[0.0, 0.0, 1.9200\\]"),
+                              "kind: point, position_m: [0.0, 0.0, 1.9200]" + keys);
+  };
+  const Scenario s = sim::loadScenarioYaml(write(with("")));
+  EXPECT_EQ(s.targets[0].kind, sim::TargetKind::kPoint);
+  EXPECT_EQ(s.targets[1].kind, sim::TargetKind::kLight);
+  expectError(with(", radius_m: 0.01"), "targets[0].radius_m", "unknown key");
+  expectError(with(", hidden_intervals: [{from_s: 1.0, to_s: 2.0}]"), "targets[0].hidden_intervals", "cannot be hidden");
 }
 
 TEST_F(BadScenario, HiddenIntervalsAreChecked) {

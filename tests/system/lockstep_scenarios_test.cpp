@@ -302,13 +302,13 @@ TEST(Fig20Geometry, TheBoxBlocksTheStraightPathButTheWaypointAndTheLightAreReach
 
 constexpr double kContactPenetrationToleranceM = 5e-4;  // as tests/sim/contact_test.cpp
 
-// Fig. 18 as the paper ran it: steered into the tunnel (a marker just inside its mouth), the
-// light designated once inside, grown through the tunnel with the body bearing on its wall,
-// and on to the light beyond the exit.
-// DISABLED after merging issue 12's servo (adaptive calibration, gains Kp* 6 Kd* 0.2, search):
-// on branch `contact` with the former servo it reached both targets on 5 of 5 seeds; on the
-// merged tree it misses both (tunnel marker closest 3.7 cm, light 0.29 m). Not yet understood.
-TEST(LockstepContactScenario, DISABLED_Fig18GrowsThroughTheTunnelConstrainedThenReachesTheLight) {
+// Fig. 18 as the paper ran it: steered into the tunnel (its entrance designated: a point of
+// the scene, followed by its appearance), the light designated once inside, grown through the
+// tunnel with the body bearing on its wall, and on to the light beyond the exit. (Seeds 1-5
+// and 18: both targets reached, the light at 23.07 s, closest 1.77-1.86 cm; docs/simulator.md.
+// With the former marker ball on the tunnel's axis the tip grew into the ball, which covered
+// the light; and the template tracker lost the ball as it swelled in the image.)
+TEST(LockstepContactScenario, Fig18GrowsThroughTheTunnelConstrainedThenReachesTheLight) {
   const ScenarioRun run = runScenario("fig18_tunnel_contact");
   expectReachedInOrder(run.summary, 2);
   EXPECT_GT(run.touching_ticks, 0);

@@ -31,12 +31,13 @@ ImuNodeOptions imuOptions(const sim::Scenario& scenario) {
   return o;
 }
 
-// Sec. IV-B: a dot tracker on a light, the marker tracker on a coloured marker.
+// Sec. IV-B: a dot tracker on a light, the marker tracker on a coloured marker or a point of the
+// scene (a tunnel's mouth).
 TrackerNodeOptions trackerOptions(const sim::Scenario& scenario, const LockstepOptions& o) {
   TrackerNodeOptions t;
   for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
     t.kind_per_target[static_cast<int>(i)] =
-        scenario.targets[i].kind == sim::TargetKind::kMarker ? o.marker_tracker : TrackerKind::kDot;
+        scenario.targets[i].kind == sim::TargetKind::kLight ? TrackerKind::kDot : o.marker_tracker;
   }
   return t;
 }

@@ -58,8 +58,8 @@ struct RenderScene {
   };
   /// Which primitive shows scenario target i: lights[index] or spheres[index].
   struct TargetPrimitive {
-    bool light;
-    std::size_t index;
+    enum class Kind { kLight, kSphere, kNone } kind;  // kNone: a point of the scene (nothing drawn)
+    std::size_t index;  // into lights or spheres
   };
   std::vector<Plane> planes;
   std::vector<Box> boxes;

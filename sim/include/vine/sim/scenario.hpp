@@ -162,7 +162,11 @@ struct SceneSpec {
 // ------------------------------------------------------------------------------------------
 // Targets and the operator's script.
 
-enum class TargetKind { kLight, kMarker };
+/// kLight: a light (dot tracker); kMarker: a coloured textured ball (template tracker);
+/// kPoint: a point of the scene itself with nothing of its own drawn there (a tunnel's mouth,
+/// a doorway), followed by its appearance (template tracker), as the paper's Fig. 18 designates
+/// the tunnel's entrance. A point cannot be hidden.
+enum class TargetKind { kLight, kMarker, kPoint };
 enum class SwitchRule { kNone, kAtTime, kWhenReached };
 
 /// A time interval [from_s, to_s) of scenario time.
