@@ -35,6 +35,7 @@ struct DemoOptions {
   bool lockstep = false;
   double max_calibration_s = 90.0;
   std::vector<std::string> log_channels;  // lockstep: empty records every channel
+  bool log_images = false;                // lockstep: VINE_CAMERA too (about 0.9 MB a frame)
   double servo_rate_hz = 1000.0;          // lockstep: every tick
   bus::LossOptions loss;                  // lockstep: a lossy bus between the nodes
 };
@@ -129,6 +130,7 @@ void runLockstepDemo(const DemoOptions& o, const sim::Scenario& scenario) {
   options.max_calibration_s = o.max_calibration_s;
   options.servo_period_us = lockstepServoPeriodUs(o.servo_rate_hz, options.tick_us);
   options.loss = o.loss;
+  options.record_images = o.log_images;
   std::filesystem::create_directories(o.out_dir);
   nodes::LockstepSystem system(scenario, options);
   const nodes::RunSummary summary = system.run();
@@ -217,6 +219,8 @@ void addDemoCommands(CLI::App& app) {
       ->capture_default_str();
   demo->add_option("--log-channels", o->log_channels, "--lockstep: record only these channels in vine.lcmlog (comma-separated)")
       ->delimiter(',');
+  demo->add_flag("--log-images", o->log_images, "--lockstep: record the camera frames in vine.lcmlog too (about 0.9 MB "
+                                                "a frame, 27 MB a second; for looking at what the tracker saw)");
   demo->add_option("--loss", o->loss.drop_fraction, "--lockstep: drop this fraction of the messages on every channel "
                                                     "(a seeded stream per channel; bus/lossy_bus.hpp)")
       ->capture_default_str()->check(CLI::Range(0.0, 0.999));
