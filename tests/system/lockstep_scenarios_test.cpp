@@ -339,11 +339,26 @@ TEST(Fig20ContactGeometry, NoConstantCurvatureBodyReachesTheLightClearOfTheBox) 
   EXPECT_LT(r.best_clearance_m[1], 0.0);
 }
 
-// Sec. VI: the tube rests on a table while the servo steers the tip to the light; the whole
-// body moves (slides on the table) when it bends. DISABLED: it does not today (seed 19): the
-// start-up calibration refuses (kWeakActuator): resting on the table with friction 0.3, the
-// body sticks and an sPAM's calibration stroke hardly moves the image. Enable it with a fix
-// (a calibration that tolerates a resting body, or strokes large enough to break it loose).
+// Sec. VI: the tube grows onto a table (beyond the length it calibrated at, in free space) and
+// rests on it while the servo steers the tip to the light; the whole body moves (slides on
+// the table) when it bends.
+TEST(LockstepContactScenario, GrowingOntoATableTheTipIsSteeredToTheLight) {
+  const ScenarioRun run = runScenario("growing_onto_table_to_light");
+  expectReachedInOrder(run.summary, 1);
+  std::cout << "growing onto a table: touching " << run.touching_ticks << " of " << run.ticks << " ticks, mid-body moved "
+            << run.mid_body_sideways_m << " m sideways, deepest " << run.max_penetration_m << " m\n";
+  EXPECT_GT(run.touching_ticks, 2000);  // resting for more than 2 s of the 1 kHz ticks (seed 19: 6.5 s)
+  EXPECT_GT(run.mid_body_sideways_m, 0.01);
+  EXPECT_LT(run.max_penetration_m, kContactPenetrationToleranceM);
+}
+
+// The same with the table under the whole body from the start. DISABLED: the start-up
+// calibration refuses it (seeds 19, 1, 2): sPAM 1 (at 90 deg, base y = down) bends the body
+// into the table, so its column is 16 % of the strongest (calibration.min_column_ratio 25 %) at
+// its largest stroke (the bend limit); with the ratio lowered to 10 % its repeated strokes
+// differ by 140 % of its response (stick-slip on the table). The weak column is physics, not a
+// dead sPAM, but the calibration cannot tell them apart from the image. Calibrate in free space
+// (the test above), or a calibration that models a one-sided constraint.
 TEST(LockstepContactScenario, DISABLED_RestingOnATableTheTipIsSteeredToTheLight) {
   const ScenarioRun run = runScenario("resting_on_table_to_light");
   expectReachedInOrder(run.summary, 1);
