@@ -92,6 +92,8 @@ ServoRig::ServoRig(const nodes::ServoNodeOptions& options, const servo::testing:
       bus, bus::channels::kPressureCommand, [this](const vine_lcm::pressure_command_t& c) { commands.push_back(c); });
   growth_sub = std::make_unique<bus::Subscription<vine_lcm::growth_command_t>>(
       bus, bus::channels::kGrowthCommand, [this](const vine_lcm::growth_command_t& g) {
+        ++growth_datagrams;
+        if (!growth_words.isNew(g)) return;  // a repeat of the servo's last word
         growth_commands.push_back(g);  // obeyed as the simulator's node does (growth_command_t)
         if (g.kind == vine_lcm::growth_command_t::KIND_HOLD) {
           growth_held = true;

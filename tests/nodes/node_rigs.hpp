@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "servo_plant.hpp"
+#include "vine/bus/growth_words.hpp"
 #include "support/fake_pneumatics.hpp"
 #include "vine/bus/message_bus.hpp"
 #include "vine/bus/typed_channel.hpp"
@@ -119,7 +120,9 @@ class ServoRig {
   std::int64_t sequence = 0, growth_sequence = 0;
   std::map<int, Eigen::Vector3d> targets;
   std::vector<vine_lcm::pressure_command_t> commands;
-  std::vector<vine_lcm::growth_command_t> growth_commands;
+  std::vector<vine_lcm::growth_command_t> growth_commands;  // applied (repeats of a word once)
+  int growth_datagrams = 0;                                 // received, repeats included
+  bus::GrowthWordFilter growth_words;
   std::vector<vine_lcm::servo_status_t> statuses;
   std::unique_ptr<bus::Subscription<vine_lcm::pressure_command_t>> command_sub;
   std::unique_ptr<bus::Subscription<vine_lcm::growth_command_t>> growth_sub;

@@ -208,6 +208,24 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
   expectWithinLimits(rig);
 }
 
+// A release lost on the bus (UDP under load) held growth for the rest of a Fig. 19 run with 20 %
+// loss (seed 7: light missed by 0.22 m). The servo repeats its latest hold or release, with
+// its sequence, every 0.5 s; the rig (as the simulator) applies each word once.
+TEST(ServoNode, RepeatsItsLatestGrowthWordEveryHalfSecond) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.6;
+  ServoRig rig(ServoRig::defaultOptions(), plant);
+  rig.designate(0, servo::testing::directionOffAxis(8.0 * kDeg, 0.5));
+  ASSERT_TRUE(rig.calibrate());
+  ASSERT_EQ(rig.growth_commands.back().kind, Growth::KIND_RELEASE);
+  const int words = static_cast<int>(rig.growth_commands.size());
+  const int datagrams = rig.growth_datagrams;
+  rig.frames(60);  // 2 s at 30 Hz
+  EXPECT_EQ(static_cast<int>(rig.growth_commands.size()), words);  // no new word ...
+  EXPECT_NEAR(rig.growth_datagrams - datagrams, 4, 1);             // ... but the release again, every 0.5 s
+  EXPECT_FALSE(rig.growth_held);
+}
+
 // Aligned (steady) on a target 8 degrees off the axis while the operator grows the robot,
 // then the target jumps and the servo swings after it; mid-swing the tracker loses it.
 void loseMidSwing(ServoRig& rig) {

@@ -50,5 +50,41 @@ TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
   EXPECT_NEAR(node.simulator().growthState().alpha, 0.5 + 0.04 * 1.0, 0.002);
 }
 
+// The servo repeats its hold and release words (bus/growth_words.hpp): the simulator applies
+// each once, so a repeated hold does not undo the operator's newer rate, and a restarted
+// servo's words (its sequence from 1 again) are obeyed.
+TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
+  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
+  RecordingBus bus;
+  nodes::SimNodeOptions options;
+  options.publish_frames = false;
+  nodes::SimNode node(options, scenario, bus);
+  std::int64_t now = 1'000'000;
+  const auto send = [&](std::int64_t sequence, std::int8_t kind, double rate_per_s = 0.0) {
+    vine_lcm::growth_command_t g{};
+    g.utime = now;
+    g.sequence = sequence;
+    g.kind = kind;
+    g.rate_per_s = rate_per_s;
+    bus::publish(bus, bus::channels::kGrowthCommand, g);
+    node.step(now += 1000);
+    bus.dispatch(0);
+  };
+  using G = vine_lcm::growth_command_t;
+  send(1, G::KIND_HOLD);
+  EXPECT_TRUE(node.growthHeld());
+  send(50, G::KIND_RATE, 0.03);  // the operator grows the robot anyway: the hold is lifted
+  EXPECT_FALSE(node.growthHeld());
+  send(1, G::KIND_HOLD);  // the servo's repeat of its hold: not applied again
+  EXPECT_FALSE(node.growthHeld());
+  send(2, G::KIND_HOLD);  // a new hold (the next calibration attempt)
+  EXPECT_TRUE(node.growthHeld());
+  send(3, G::KIND_RELEASE);
+  send(3, G::KIND_RELEASE);
+  EXPECT_FALSE(node.growthHeld());
+  send(1, G::KIND_HOLD);  // a restarted servo's first word
+  EXPECT_TRUE(node.growthHeld());
+}
+
 }  // namespace
 }  // namespace vine::testing

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "vine/bus/growth_words.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/jacobian_calibration_file.hpp"
 
@@ -158,6 +159,7 @@ void ServoNode::step(std::int64_t now_us) {
   publishCalibration(now_us);
   holdGrowthWhileCalibrating(now_us);
   stopGrowthOnLoss(now_us);
+  repeatGrowthWord(now_us);
 }
 
 void ServoNode::publishGrowth(std::int64_t now_us, std::int8_t kind, double rate_per_s) {
@@ -167,6 +169,18 @@ void ServoNode::publishGrowth(std::int64_t now_us, std::int8_t kind, double rate
   g.kind = kind;
   g.rate_per_s = rate_per_s;
   bus::publish(bus_, bus::channels::kGrowthCommand, g);
+  const bool word = kind == vine_lcm::growth_command_t::KIND_HOLD || kind == vine_lcm::growth_command_t::KIND_RELEASE;
+  growth_word_ = word ? std::optional(g) : std::nullopt;  // a stop of its own supersedes the word
+  growth_word_sent_us_ = now_us;
+}
+
+// The latest hold or release again, with its sequence, every bus::kGrowthWordRepeatUs: a lost
+// release would otherwise hold growth for the rest of the run (bus/growth_words.hpp).
+void ServoNode::repeatGrowthWord(std::int64_t now_us) {
+  if (!growth_word_ || now_us - growth_word_sent_us_ < bus::kGrowthWordRepeatUs) return;
+  growth_word_->utime = now_us;
+  bus::publish(bus_, bus::channels::kGrowthCommand, *growth_word_);
+  growth_word_sent_us_ = now_us;
 }
 
 // Sec. IV-D: the strokes assume a robot of one length. The servo holds growth from the first

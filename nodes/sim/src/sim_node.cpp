@@ -28,6 +28,7 @@ SimNode::SimNode(const SimNodeOptions& options, const sim::Scenario& scenario, b
       servo_status_(bus, bus::channels::kServoStatus, [this](const vine_lcm::servo_status_t& m) { onServoStatus(m); }) {}
 
 void SimNode::onGrowthCommand(const vine_lcm::growth_command_t& m) {
+  if (!growth_words_.isNew(m)) return;
   if (m.kind == vine_lcm::growth_command_t::KIND_HOLD) {
     growth_held_ = true;
     return;

@@ -69,6 +69,7 @@ class ServoNode {
   void publishGrowth(std::int64_t now_us, std::int8_t kind, double rate_per_s);
   void holdGrowthWhileCalibrating(std::int64_t now_us);
   void stopGrowthOnLoss(std::int64_t now_us);
+  void repeatGrowthWord(std::int64_t now_us);
   void addWaypoint(const vine_lcm::designation_t& d);
 
   ServoNodeOptions options_;
@@ -87,6 +88,8 @@ class ServoNode {
   bool feature_pending_ = false;
   bool target_was_lost_ = false;
   std::int64_t growth_stop_sequence_ = 0;
+  std::optional<vine_lcm::growth_command_t> growth_word_;  // the latest hold or release (repeated)
+  std::int64_t growth_word_sent_us_ = 0;
   bool resumed_calibration_ = false;
   std::optional<std::int64_t> persisted_utime_;  // of the calibration on disk
   bool search_holds_growth_ = false;

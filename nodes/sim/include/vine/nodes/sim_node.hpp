@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 
+#include "vine/bus/growth_words.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/nodes/rate_schedule.hpp"
 #include "vine/sim/scenario_operator.hpp"
@@ -93,6 +94,7 @@ class SimNode {
   bool valve_output_received_ = false;           // since the last step
   std::int64_t last_valve_output_us_ = -1;
   bool board_watchdog_tripped_ = false;
+  bus::GrowthWordFilter growth_words_;            // the servo repeats its words: each applied once
   bool growth_held_ = false;                     // a KIND_HOLD from the servo, not yet released
   bool hold_scenario_ = false;
   std::vector<sim::ImuSample> imu_buffer_;
