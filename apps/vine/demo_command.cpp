@@ -108,7 +108,10 @@ nlohmann::json loopJson(const std::vector<nodes::RecordedMessage>& messages, con
 
 std::vector<std::string> writeScenarioPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
                                             const sim::Scenario& scenario) {
-  return writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height));
+  std::vector<Eigen::Vector3d> targets_Base;
+  for (const sim::TargetSpec& t : scenario.targets) targets_Base.push_back(t.position_m);  // as the report's figures
+  return writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height),
+                       std::move(targets_Base));
 }
 
 void writeSummary(const DemoOptions& o, const nodes::RunSummary& summary, nlohmann::json json,

@@ -8,8 +8,8 @@
 namespace vine::cli {
 namespace {
 
-const cv::Scalar kBar(200, 120, 40), kFail(40, 60, 200), kText(0, 0, 0);
 constexpr int kBins = 6;
+constexpr int kBarColour = 0, kFailColour = 1;  // palette: blue, vermillion
 
 struct Histogram {
   double lo = 0.0, width = 1.0;
@@ -27,8 +27,31 @@ Histogram histogram(const std::vector<double>& values, int bins) {
   return h;
 }
 
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// A factor's axis label with its unit, from the unit suffix of its name (scenarioFactors():
+/// spam1_angle_offset_deg -> "spam1 angle offset [deg]").
+std::string factorAxisLabel(const std::string& name) {
+  static const std::vector<std::pair<std::string, std::string>> kUnits = {
+      {"_deg_per_sqrt_s", "[deg/sqrt(s)]"}, {"_deg_per_s", "[deg/s]"}, {"_per_s", "[1/s]"}, {"_deg", "[deg]"},
+      {"_m", "[m]"}, {"_s", "[s]"}, {"_ratio", "ratio, true robot / model [-]"}};
+  auto words = [](std::string s) {
+    std::replace(s.begin(), s.end(), '_', ' ');
+    return s;
+  };
+  for (const auto& [suffix, unit] : kUnits) {
+    if (endsWith(name, suffix)) return words(name.substr(0, name.size() - suffix.size())) + " " + unit;
+  }
+  if (name == "targets" || name == "lights" || name == "hidden_targets") return "number of " + words(name);
+  if (name == "start_alpha") return "start alpha (length / equilibrium length) [-]";
+  return words(name) + " [0 off, 1 on]";  // the simulated effects (gravity, tip_mass ...)
+}
+
 void histogramPanel(plot::Figure& figure, int col, const std::string& title, const std::string& x_label,
-                    const std::vector<double>& values, double marker_x) {
+                    const std::string& what, const std::vector<double>& values, double marker_x,
+                    const std::string& marker_label) {
   const Histogram h = histogram(values, 12);
   plot::Range x, y;
   x.include(h.lo);
@@ -36,11 +59,14 @@ void histogramPanel(plot::Figure& figure, int col, const std::string& title, con
   if (std::isfinite(marker_x)) x.include(marker_x);
   y.include(0.0);
   for (int c : h.counts) y.include(c * 1.1 + 1.0);
-  plot::Panel panel = figure.panel(0, col, title, x_label, "count", x, y);
+  plot::Panel panel = figure.panel(0, col, title, x_label, "number of " + what, x, y);
+  std::vector<double> left, height;
   for (std::size_t b = 0; b < h.counts.size(); ++b) {
-    panel.bar(h.lo + h.width * b + 0.05 * h.width, h.lo + h.width * (b + 0.95), h.counts[b], kBar);
+    left.push_back(h.lo + h.width * b + 0.05 * h.width);
+    height.push_back(h.counts[b]);
   }
-  if (std::isfinite(marker_x)) panel.line({marker_x, marker_x}, {0.0, y.max}, kFail, 1);
+  panel.bars(left, height, 0.9 * h.width, "", kBarColour);
+  if (std::isfinite(marker_x)) panel.vline(marker_x, marker_label, kFailColour);
 }
 
 /// Success share per bin of one factor (bins of equal width over the values seen).
@@ -54,16 +80,22 @@ void factorPanel(plot::Figure& figure, int row, int col, const std::string& name
     const int b = std::min(kBins - 1, static_cast<int>((r.factors[factor].second - h.lo) / h.width));
     successes[b] += r.success();
   }
-  plot::Range x, y{0.0, 1.15};
+  plot::Range x, y{0.0, 115.0};
   x.include(h.lo);
   x.include(h.lo + h.width * kBins);
-  plot::Panel panel = figure.panel(row, col, name, name, "success", x, y);
+  const std::string label = factorAxisLabel(name);
+  std::string title = label.substr(0, label.find_first_of(",["));  // the label without its unit
+  while (!title.empty() && title.back() == ' ') title.pop_back();
+  plot::Panel panel = figure.panel(row, col, title, label, "successful runs [%]", x, y);
+  std::vector<double> left, share;
   for (int b = 0; b < kBins; ++b) {
     if (h.counts[b] == 0) continue;
     const double x0 = h.lo + h.width * b;
-    panel.bar(x0 + 0.05 * h.width, x0 + 0.95 * h.width, static_cast<double>(successes[b]) / h.counts[b], kBar);
-    panel.text(x0 + 0.2 * h.width, 1.07, std::to_string(h.counts[b]), kText);
+    left.push_back(x0 + 0.05 * h.width);
+    share.push_back(100.0 * successes[b] / h.counts[b]);
+    panel.note(x0 + 0.2 * h.width, 106.0, std::to_string(h.counts[b]));
   }
+  panel.bars(left, share, 0.9 * h.width, "", kBarColour);
 }
 
 std::string successVsFactors(const std::vector<experiments::RunResult>& results, const std::string& dir) {
@@ -77,6 +109,7 @@ std::string successVsFactors(const std::vector<experiments::RunResult>& results,
   if (varying.empty()) varying.push_back(0);
   const int cols = 4, rows = static_cast<int>((varying.size() + cols - 1) / cols);
   plot::Figure figure(rows, cols, 420, 300);
+  figure.title("Successful runs against each factor that varied (number above a bar: runs in its bin)");
   for (std::size_t i = 0; i < varying.size(); ++i) {
     factorPanel(figure, static_cast<int>(i) / cols, static_cast<int>(i) % cols, results.front().factors[varying[i]].first,
                 results, varying[i]);
@@ -88,20 +121,22 @@ std::string successVsFactors(const std::vector<experiments::RunResult>& results,
 
 std::string failuresByCause(const experiments::SweepTotals& totals, const std::string& dir) {
   const int causes = static_cast<int>(totals.failures_by_cause.size());
-  plot::Figure figure(1, 1, 1100, 160 + 22 * causes);
-  plot::Range x{0.0, static_cast<double>(std::max(1, causes))}, y{0.0, 1.0};
+  plot::Figure figure(1, 1, 1100, 260 + 22 * causes);
+  plot::Range x{0.0, static_cast<double>(std::max(1, causes)) + 1.0}, y{0.0, 1.0};
   for (const auto& [cause, ids] : totals.failures_by_cause) y.include(ids.size() * 1.15 + 1.0);
   plot::Panel panel = figure.panel(0, 0, "failed runs by cause (" + std::to_string(totals.runs - totals.successes) + " of " +
-                                             std::to_string(totals.runs) + ")", "cause", "runs", x, y);
+                                             std::to_string(totals.runs) + ")", "cause (numbered as in the legend)",
+                                   "number of runs", x, y);
+  std::vector<std::pair<double, std::string>> ticks;
   int i = 0;
   for (const auto& [cause, ids] : totals.failures_by_cause) {
-    panel.bar(i + 0.1, i + 0.9, static_cast<double>(ids.size()), kFail);
-    panel.text(i + 0.4, static_cast<double>(ids.size()) + 0.3, std::to_string(i + 1), kText);
-    panel.text(x.min + 0.02 * x.max, y.max * (0.95 - 0.8 * i / std::max(1, causes)),
-               std::to_string(i + 1) + ": " + cause + " (" + std::to_string(ids.size()) + ")", kText);
-    ++i;
+    ++i;  // each cause its bar and its legend entry, numbered as its tick
+    panel.bars({i - 0.4}, {static_cast<double>(ids.size())}, 0.8,
+               std::to_string(i) + ": " + cause + " (" + std::to_string(ids.size()) + ")", kFailColour);
+    ticks.push_back({static_cast<double>(i), std::to_string(i)});
   }
-  if (causes == 0) panel.text(0.4, 0.5, "no failures", kText);
+  panel.xTicks(ticks);
+  if (causes == 0) panel.note(0.4, 0.5, "no failures");
   const std::string path = dir + "/failures_by_cause.png";
   figure.save(path);
   return path;
@@ -116,10 +151,11 @@ std::string reachHistograms(const std::vector<experiments::RunResult>& results, 
     }
   }
   plot::Figure figure(1, 2, 640, 420);
+  figure.title("Targets of the sweep's runs");
   histogramPanel(figure, 0, "time to reach (" + std::to_string(times.size()) + " targets reached)",
-                 "scenario time [s]", times, std::nan(""));
-  histogramPanel(figure, 1, "closest approach (" + std::to_string(closest_cm.size()) + " targets; red: 5 cm reach)",
-                 "tip to target [cm]", closest_cm, 5.0);
+                 "scenario time [s]", "targets", times, std::nan(""), "");
+  histogramPanel(figure, 1, "closest approach (" + std::to_string(closest_cm.size()) + " targets)",
+                 "tip to target [cm]", "targets", closest_cm, 5.0, "reach radius (5 cm)");
   const std::string path = dir + "/reach_histograms.png";
   figure.save(path);
   return path;

@@ -5,10 +5,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 
 #include "vine/plot/figure.hpp"
+#include "vine/tools/report_figures.hpp"
 
 namespace vine::cli {
 namespace {
@@ -76,11 +78,11 @@ void RunPlots::addStatus(double t, const vine_lcm::servo_status_t& s) {
   last_calibrating_ = calibrating;
   angular_.add(t, calibrating ? NAN : s.angular_error_deg);
   pixel_.add(t, calibrating ? NAN : s.pixel_error_px);
-  if (s.beta_estimator >= 1 && s.beta_estimator <= 3) beta_[s.beta_estimator].add(t, s.beta_rad);
+  if (s.beta_estimator >= 1 && s.beta_estimator <= 3) beta_[s.beta_estimator].add(t, s.beta_rad * kDegPerRad);
 }
 
 void RunPlots::addTruth(double t, const vine_lcm::sim_truth_t& s) {
-  beta_truth_.add(t, s.beta_rad);
+  beta_truth_.add(t, s.beta_rad * kDegPerRad);  // degrees, as the report's spin figure
   if (s.target_index >= 0 && std::isfinite(s.target_distance_m)) {
     if (approaches_.empty() || approaches_.back().target_index != s.target_index) {
       approaches_.push_back({s.target_index, t, s.target_distance_m, false});
@@ -104,7 +106,7 @@ void RunPlots::addBody(double t, const vine_lcm::sim_body_t& b) {
   for (int k = 0; k < b.contact_count; ++k) body.contacts_Base.push_back({b.contact_point_m[k][0], b.contact_point_m[k][1], b.contact_point_m[k][2]});
 }
 
-void RunPlots::drawBodies(plot::Panel& panel, int lateral_axis) const {
+void RunPlots::drawScene(plot::Panel& panel, int lateral_axis, const std::vector<Eigen::Vector3d>& near_targets_Base) const {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     std::vector<double> z, lateral;
     for (const auto& p : bodies_[k].nodes_Base) {
@@ -114,6 +116,11 @@ void RunPlots::drawBodies(plot::Panel& panel, int lateral_axis) const {
     const bool last = k + 1 == bodies_.size();
     const std::string label = last ? "body at the end" : (k == 0 ? "body, every second" : "");
     panel.line(z, lateral, {label, last ? 1 : plot::kGrey, false, last ? 2.0 : 0.6});
+  }
+  if (!near_targets_Base.empty()) {
+    std::vector<double> z, lateral;
+    for (const auto& q : near_targets_Base) z.push_back(q[2]), lateral.push_back(q[lateral_axis]);
+    panel.points(z, lateral, "targets", 1, 9.0, "x");  // as in the report's closed-loop figures
   }
   if (bodies_.empty() || bodies_.back().contacts_Base.empty()) return;
   std::vector<double> z, lateral;
@@ -191,7 +198,7 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
   if (!setpoint_[0].t.empty()) {
     plot::Figure figure(1, 1, 900, 420);
     plot::Panel& panel = figure.panel(0, 0, "sPAM pressures", "time [s]", "pressure [kPa]");
-    markRun(panel, "Jacobian calibration");
+    markRun(panel, "calibrating (Jacobian strokes)");
     for (int i = 0; i < 3; ++i) {
       const std::string spam = "sPAM " + std::to_string(i + 1);
       panel.line(setpoint_[i].t, setpoint_[i].v, {spam + " set-point", kSpamColour[i], true, 1.2});
@@ -202,8 +209,8 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
   }
   if (anyData(beta_, 4) || !beta_truth_.t.empty()) {
     plot::Figure figure(1, 1, 900, 420);
-    plot::Panel& panel = figure.panel(0, 0, "Camera spin about the optical axis (beta)", "time [s]", "beta [rad]");
-    markRun(panel, "Jacobian calibration");
+    plot::Panel& panel = figure.panel(0, 0, "Camera spin about the optical axis (beta)", "time [s]", "beta [deg]");
+    markRun(panel, "calibrating (Jacobian strokes)");
     if (!beta_[1].t.empty()) panel.line(beta_[1].t, beta_[1].v, {"servo, Eq. 50", 0});
     if (!beta_[2].t.empty()) panel.line(beta_[2].t, beta_[2].v, {"servo, model-aided", 1});
     if (!beta_[3].t.empty()) panel.line(beta_[3].t, beta_[3].v, {"servo, bend-checked", 3});
@@ -212,14 +219,18 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
     written.push_back(dir + "/beta.png");
   }
   if (!tip_x_.t.empty()) {
+    std::vector<Eigen::Vector3d> path_Base;
+    for (std::size_t k = 0; k < tip_x_.t.size(); ++k) path_Base.emplace_back(tip_x_.v[k], tip_y_.v[k], tip_x_.t[k]);
+    std::string far;
+    const std::vector<Eigen::Vector3d> near = tools::targetsInView(path_Base, targets_Base_, far);
     plot::Figure figure(1, 2, 560, 460);
-    figure.title("True tip path (simulator)");
+    figure.title("True tip path (simulator)" + (far.empty() ? "" : "; beyond the view: " + far));
     plot::Panel& top = figure.panel(0, 0, "top view", "base z [m]", "base x [m]", {}, {}, true);
-    drawBodies(top, 0);
-    top.line(tip_x_.t, tip_x_.v, {bodies_.empty() ? "" : "tip", 0});
+    drawScene(top, 0, near);
+    top.line(tip_x_.t, tip_x_.v, {"tip", 0}).points({tip_x_.t.front()}, {tip_x_.v.front()}, "start", 7, 6.0);
     plot::Panel& side = figure.panel(0, 1, "side view", "base z [m]", "base y [m]", {}, {}, true);
-    drawBodies(side, 1);
-    side.line(tip_y_.t, tip_y_.v, {bodies_.empty() ? "" : "tip", 2});
+    drawScene(side, 1, near);
+    side.line(tip_y_.t, tip_y_.v, {"tip", 2}).points({tip_y_.t.front()}, {tip_y_.v.front()}, "start", 7, 6.0);
     figure.save(dir + "/tip_path.png");
     written.push_back(dir + "/tip_path.png");
   }
@@ -229,8 +240,10 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
 }
 
 std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
-                                       int camera_width_px, int camera_height_px) {
+                                       int camera_width_px, int camera_height_px,
+                                       std::vector<Eigen::Vector3d> targets_Base) {
   RunPlots plots(camera_width_px, camera_height_px);
+  plots.setTargets(std::move(targets_Base));
   for (const nodes::RecordedMessage& m : messages) plots.add(m.utime, m.channel, m.bytes.data(), m.bytes.size());
   return plots.write(dir);
 }

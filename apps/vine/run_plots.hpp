@@ -6,7 +6,8 @@
 //                     passed each target marked (closest approach in sim_truth_t)
 //   pressures.png     sPAM set-points and measured pressures (pressure_state_t)
 //   beta.png          the servo's beta per estimator, and the true beta (sim_truth_t)
-//   tip_path.png      the true tip path, two projections (sim_truth_t), with the body's shape
+//   tip_path.png      the true tip path, two projections (sim_truth_t), the targets when known
+//                     (setTargets: `vine demo` has the scenario, a log has not), the body's shape
 //                     (sim_body_t) every second of the run and at its end, and the points
 //                     where the tube touches the scene at the end
 //   camera_view.png   a camera frame from the log (else a blank canvas of the camera's size)
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include "vine/bus/typed_channel.hpp"
@@ -42,6 +44,8 @@ class RunPlots {
   void add(std::int64_t utime, const std::string& channel, const std::uint8_t* data, std::size_t size);
   /// Whether add() needs this channel's data (camera frames: only until one is kept).
   bool wants(const std::string& channel) const;
+  /// The scenario's target positions (p_BaseTarget_Base), drawn in tip_path.png.
+  void setTargets(std::vector<Eigen::Vector3d> targets_Base) { targets_Base_ = std::move(targets_Base); }
   /// Writes the plots into `dir` (which must exist); returns the files written.
   std::vector<std::string> write(const std::string& dir) const;
   std::int64_t dropped() const { return counters_.dropped(); }
@@ -50,7 +54,8 @@ class RunPlots {
   void addStatus(double t, const vine_lcm::servo_status_t& s);
   void addTruth(double t, const vine_lcm::sim_truth_t& s);
   void addBody(double t, const vine_lcm::sim_body_t& b);
-  void drawBodies(plot::Panel& panel, int lateral_axis) const;  // 0: base x, 1: base y
+  // Bodies, targets near the path and contacts; lateral_axis 0: base x, 1: base y.
+  void drawScene(plot::Panel& panel, int lateral_axis, const std::vector<Eigen::Vector3d>& near_targets_Base) const;
   void addFrame(const vine_lcm::camera_image_t& image);
   std::string writeCameraView(const std::string& dir) const;
   void markRun(plot::Panel& panel, const std::string& calibration_label) const;  // calibration shaded, targets passed marked
@@ -72,14 +77,16 @@ class RunPlots {
     double t_s;
     std::vector<std::array<double, 3>> nodes_Base, contacts_Base;
   };
+  std::vector<Eigen::Vector3d> targets_Base_;
   std::vector<Body> bodies_;  // one a second (the last replaced until the next second), p_Base
   std::vector<cv::Point2d> track_px_;
   cv::Mat frame_;
   int camera_width_px_, camera_height_px_;
 };
 
-/// Every message of a lockstep record through RunPlots.
+/// Every message of a lockstep record through RunPlots (with the scenario's targets).
 std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
-                                       int camera_width_px, int camera_height_px);
+                                       int camera_width_px, int camera_height_px,
+                                       std::vector<Eigen::Vector3d> targets_Base = {});
 
 }  // namespace vine::cli

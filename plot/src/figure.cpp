@@ -154,6 +154,11 @@ Panel& Panel::logY() {
   return *this;
 }
 
+Panel& Panel::xTicks(const std::vector<std::pair<double, std::string>>& ticks) {
+  state_->x_ticks = ticks;
+  return *this;
+}
+
 Panel::Series& Panel::scatterGroup(double size_pt) {
   std::vector<Series>& all = state_->series;
   if (all.empty() || all.back().kind != "scatter" || all.back().size != size_pt) {
@@ -215,10 +220,13 @@ std::string Panel::json(int row, int col) const {
     j["vmin"] = s.vmin, j["vmax"] = s.vmax, j["text"] = s.text;
     series.push_back(j);
   }
+  nlohmann::json ticks = nlohmann::json::array();
+  for (const auto& [position, label] : state_->x_ticks) ticks.push_back({position, label});
   const nlohmann::json panel = {{"row", row}, {"col", col}, {"title", state_->title}, {"x_label", state_->x_label},
                                 {"y_label", state_->y_label}, {"x_range", rangeJson(state_->x)},
                                 {"y_range", rangeJson(state_->y)}, {"equal_aspect", state_->equal_aspect},
-                                {"log_x", state_->log_x}, {"log_y", state_->log_y}, {"series", series}};
+                                {"log_x", state_->log_x}, {"log_y", state_->log_y}, {"x_ticks", ticks},
+                                {"series", series}};
   return panel.dump();
 }
 

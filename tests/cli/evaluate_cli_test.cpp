@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "support/figure_check.hpp"
 #include "support/run_command.hpp"
 #include "vine/sim/scenario_yaml.hpp"
 
@@ -64,6 +65,10 @@ TEST(CliEvaluate, SweepRecordsEveryRunAndNamesTheCauseOfEachFailure) {
                            "runs/b_impossible/run.json"}) {
     EXPECT_TRUE(testing::fileExists(out + "/" + file)) << file;
   }
+  // The plots have titles that fit and units on their axes (a failure's cause in the legend).
+  const CommandResult figures = testing::checkFigures(
+      kSource, {out + "/success_vs_factors.png", out + "/failures_by_cause.png", out + "/reach_histograms.png"});
+  EXPECT_EQ(figures.exit_status, 0) << figures.out << figures.err;
   const std::vector<std::string> csv = lines(testing::readFile(out + "/results.csv"));
   ASSERT_EQ(csv.size(), 3u);
   const std::vector<std::string> header = fields(csv[0]);

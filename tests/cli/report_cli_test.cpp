@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/figure_check.hpp"
 #include "support/run_command.hpp"
 
 namespace vine {
@@ -62,10 +63,15 @@ void checkPage(const std::string& dir, const nlohmann::json& json) {
   }
   EXPECT_EQ(md.find("Bode"), std::string::npos);  // not selected
   ASSERT_EQ(json["figures"].size(), 4u);
+  std::vector<std::string> pngs;
   for (const auto& figure : json["figures"]) {
     EXPECT_TRUE(fileExists(dir + "/" + figure.get<std::string>())) << figure;
     EXPECT_NE(md.find("(" + figure.get<std::string>() + ")"), std::string::npos) << figure;
+    pngs.push_back(dir + "/" + figure.get<std::string>());
   }
+  // Every figure has a title that fits and units on its axes.
+  const CommandResult check = testing::checkFigures(kSource, pngs);
+  EXPECT_EQ(check.exit_status, 0) << check.out << check.err;
 }
 
 TEST(ReportCli, QuickReportMeetsThePapersClaims) {

@@ -2,7 +2,9 @@
 """The one plotting path as a user meets it: `vine plot LOG --out DIR` writes each figure's
 data (NAME.json) and vine_tools.figures draws NAME.png and NAME.pdf from it; the error plots
 shade the calibration period (no error drawn through it) and mark where the tip passed the
-target; series carry legend labels, not colours named in titles; a bad data file is refused.
+target; series carry legend labels, not colours named in titles; every figure has a title
+that fits and units on its axes (vine_tools.figures --check, which finds a missing unit, a
+missing title and a title too wide for its panel); a bad data file is refused.
 Usage: figures_test.py BUILD SOURCE"""
 import json
 import os
@@ -11,9 +13,13 @@ import sys
 import tempfile
 import unittest
 
+sys.path.insert(0, os.path.join(os.path.abspath(sys.argv[2]), "python"))
+from vine_tools import figures  # noqa: E402
+
 BUILD, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 VINE = os.path.join(BUILD, "bin", "vine")
 LOG = os.path.join(SOURCE, "data", "logs", "fig19_grow_to_light.lcmlog")
+PYTHON = os.path.join(SOURCE, ".venv", "bin", "python")
 COLOUR_WORDS = ("blue", "green", "red", "purple", "black", "grey", "dark", "light")
 
 
@@ -75,6 +81,45 @@ class FiguresTest(unittest.TestCase):
         labels = [s["label"] for s in self.spec("pressures")["panels"][0]["series"] if s["kind"] == "line"]
         self.assertEqual(len(labels), 6)
         self.assertIn("sPAM 1 measured", labels)
+
+    def test_every_figure_has_a_title_that_fits_and_units(self):
+        paths = [os.path.join(self.tmp.name, n + ".json")
+                 for n in ("angular_error", "pixel_error", "pressures", "beta", "tip_path")]
+        r = subprocess.run([PYTHON, "-m", "vine_tools.figures", "--check", *paths], capture_output=True, text=True,
+                           timeout=120, env=dict(os.environ, PYTHONPATH=os.path.join(SOURCE, "python")))
+        self.assertEqual((r.returncode, r.stdout), (0, ""), r.stderr)
+        self.assertEqual(self.spec("beta")["panels"][0]["y_label"], "beta [deg]")   # as the report's spin figure
+
+    def test_the_check_finds_what_a_reader_would_miss(self):
+        spec = self.spec("angular_error")
+        self.assertEqual(figures.problems(spec), [])
+        panel = spec["panels"][0]
+        panel["y_label"], panel["title"] = "angular error", ""
+        found = figures.problems(spec)
+        self.assertIn("no title (figure or every panel)", found)
+        self.assertTrue(any("y axis 'angular error' has no unit" in p for p in found), found)
+        panel["x_ticks"], panel["x_label"] = [[1, "a"]], "cause"   # a categorical axis needs no unit
+        panel["y_label"] = "number of runs"                      # a count needs none either
+        self.assertEqual(figures.problems(spec), ["no title (figure or every panel)"])
+
+    def test_a_long_title_is_set_smaller_then_wrapped_to_fit_its_panel(self):
+        spec = self.spec("tip_path")
+        spec["panels"][0]["title"] = "a panel title far too long for half of this figure " * 3
+        path = os.path.join(self.tmp.name, "long_title.json")
+        with open(path, "w") as f:
+            json.dump(spec, f)
+        self.assertEqual(figures.check(path), [])
+        figure, drawn = figures._figure_of(spec)
+        self.assertIn("\n", drawn[0].title.get_text())
+        drawn[0].title.set_text(spec["panels"][0]["title"])   # as drawn without fitting: found
+        self.assertEqual(len(figures._overflowing_titles(figure, drawn)), 1)
+        figures.plt.close(figure)
+
+    def test_a_colour_bar_shows_values_beyond_its_range(self):
+        values = figures._values([0.5, 1.5, None])
+        self.assertEqual(figures._extend(values, 0.0, 1.0), "max")
+        self.assertEqual(figures._extend(values, 0.6, 2.0), "min")
+        self.assertEqual(figures._extend(values, 0.0, 2.0), "neither")
 
     def test_a_bad_data_file_is_refused(self):
         bad = os.path.join(self.tmp.name, "bad.json")

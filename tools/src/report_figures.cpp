@@ -43,9 +43,9 @@ void writeJacobianFigure(const experiments::JacobianConsistency& c, const std::s
   figure.title("Fig. 12: Jacobian consistency over the workspace (side view of the tip positions)");
   const char* names[] = {"image J_s", "physical angular", "physical linear"};
   for (int k = 0; k < experiments::kJacobianKinds; ++k) {
-    colouredSideView(figure, k, 0, std::string(names[k]) + ": direction error (Eq. 49)", "direction error [deg]", c, 60.0,
+    colouredSideView(figure, k, 0, std::string(names[k]) + ": direction error (Eq. 49)", "direction error [deg]", c, 90.0,
                      directionError, k);
-    colouredSideView(figure, k, 1, std::string(names[k]) + ": magnitude (Eq. 48)", "mean|J| / mean|J0|", c, 1.0,
+    colouredSideView(figure, k, 1, std::string(names[k]) + ": magnitude (Eq. 48)", "mean|J| / mean|J0| [-]", c, 1.0,
                      magnitudeRatio, k);
   }
   figure.save(path);
@@ -94,8 +94,9 @@ void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, cons
 void writeBodeFigure(const std::vector<BodeCurve>& curves, const std::string& path) {
   plot::Figure figure(2, 1, 900, 400);
   figure.title("Fig. 16: frequency response of the bend to sPAM pressure");
-  plot::Panel& mag = figure.panel(0, 0, "magnitude ratio", "frequency [Hz]", "magnitude ratio");
-  plot::Panel& phase = figure.panel(1, 0, "phase lag", "frequency [Hz]", "phase lag [deg]");
+  plot::Panel& mag = figure.panel(0, 0, "curvature amplitude (half peak-to-peak) over the static one", "frequency [Hz]",
+                                  "magnitude ratio [-]");
+  plot::Panel& phase = figure.panel(1, 0, "phase lag of the curvature", "frequency [Hz]", "phase lag [deg]");
   mag.logX().logY();
   phase.logX();
   for (std::size_t i = 0; i < curves.size(); ++i) {
@@ -106,30 +107,65 @@ void writeBodeFigure(const std::vector<BodeCurve>& curves, const std::string& pa
       lag.push_back(p.phase_lag_deg);
     }
     const int colour = static_cast<int>(i % 7);
-    char cutoff[48];
-    std::snprintf(cutoff, sizeof cutoff, "%s cutoff %.3g Hz", curves[i].label.c_str(), curves[i].cutoff_hz);
-    mag.line(f, m, {curves[i].label, colour});
-    mag.points({curves[i].cutoff_hz}, {1.0 / std::sqrt(2.0)}, cutoff, colour, 7.0);
-    phase.line(f, lag, {curves[i].label, colour});
+    char label[64];
+    std::snprintf(label, sizeof label, "%s long: cutoff %.3g Hz", curves[i].label.c_str(), curves[i].cutoff_hz);
+    mag.line(f, m, {label, colour});
+    mag.points({curves[i].cutoff_hz}, {1.0 / std::sqrt(2.0)}, "", colour, 7.0);  // the cutoff, on the -3 dB line
+    phase.line(f, lag, {curves[i].label + " long", colour});
   }
-  mag.hline(1.0 / std::sqrt(2.0), "-3 dB (1/sqrt 2)");
+  mag.hline(1.0 / std::sqrt(2.0), "-3 dB (1/sqrt 2): cutoff (dots)");
+  phase.hline(45.0, "45 deg (a first-order lag's cutoff)");
   figure.save(path);
 }
+
+std::vector<Eigen::Vector3d> targetsInView(const std::vector<Eigen::Vector3d>& path_Base,
+                                           const std::vector<Eigen::Vector3d>& targets_Base, std::string& far) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = -lo;
+  for (const Eigen::Vector3d& p : path_Base) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const double margin_m = std::max(0.1, (hi - lo).norm());
+  std::vector<Eigen::Vector3d> near;
+  for (std::size_t k = 0; k < targets_Base.size(); ++k) {
+    const Eigen::Vector3d& q = targets_Base[k];
+    const double outside_m = (q - q.cwiseMax(lo).cwiseMin(hi)).norm();  // from the path's bounding box
+    if (path_Base.empty() || outside_m <= margin_m) {
+      near.push_back(q);
+      continue;
+    }
+    char text[80];
+    std::snprintf(text, sizeof text, "%starget %zu at base z %.2f m", far.empty() ? "" : ", ", k, q.z());
+    far += text;
+  }
+  return near;
+}
+
+namespace {
+
+/// One view of the tip's path (base z across, base x or y up) with the targets in view.
+void tipPathView(plot::Panel& panel, const std::vector<Eigen::Vector3d>& path_Base,
+                 const std::vector<Eigen::Vector3d>& targets_Base, int lateral_axis, int colour) {
+  std::vector<double> z, lateral, tz, tlateral;
+  for (const Eigen::Vector3d& p : path_Base) z.push_back(p.z()), lateral.push_back(p[lateral_axis]);
+  for (const Eigen::Vector3d& q : targets_Base) tz.push_back(q.z()), tlateral.push_back(q[lateral_axis]);
+  panel.line(z, lateral, {"tip", colour});
+  if (!z.empty()) panel.points({z.front()}, {lateral.front()}, "start", 7, 6.0, "o");
+  if (!tz.empty()) panel.points(tz, tlateral, "targets", 1, 9.0, "x");
+}
+
+}  // namespace
 
 void writeClosedLoopFigure(const experiments::ClosedLoopRun& run, const std::vector<Eigen::Vector3d>& targets_Base,
                            const std::string& title, const std::string& path) {
   const experiments::ClosedLoopTrace& t = run.trace;
-  std::vector<double> p[3], z, x, y;
+  std::vector<double> p[3];
   for (std::size_t k = 0; k < t.t_s.size(); ++k) {
     for (int i = 0; i < 3; ++i) p[i].push_back(t.pressure_kpa[k][i]);
-    z.push_back(t.p_BaseTip_Base[k].z());
-    x.push_back(t.p_BaseTip_Base[k].x());
-    y.push_back(t.p_BaseTip_Base[k].y());
   }
-  plot::Figure figure(3, 1, 900, 340);
+  // Time in the layout of `vine plot` (left), the tip's path in its two views (right).
+  plot::Figure figure(2, 2, 620, 400);
   figure.title(title);
-  plot::Panel& error = figure.panel(0, 0, "true angle between the optical axis and the target (from the end of the start-up calibration)",
-                                    "time [s]", "error [deg]");
+  const std::string time_label = "time since the start-up calibration [s]";
+  plot::Panel& error = figure.panel(0, 0, "true angle between the optical axis and the target", time_label,
+                                    "angular error [deg]");
   std::vector<double> error_deg = t.error_deg;  // no target engaged (none designated yet): a gap, not 0 deg
   for (std::size_t k = 0; k < error_deg.size(); ++k) {
     if (t.designated[k] < 0) error_deg[k] = NAN;
@@ -137,52 +173,60 @@ void writeClosedLoopFigure(const experiments::ClosedLoopRun& run, const std::vec
   error.line(t.t_s, error_deg, {"true angular error", 0});
   const double band = experiments::kSettleFraction * run.step.initial_error_deg;
   error.hline(band, "5 % of the step");
-  error.vline(run.step.step_at_s, "step", 7);
+  error.vline(run.step.step_at_s, "step: last target engaged", 7);
   for (const experiments::TargetPass& pass : experiments::targetPasses(t)) {
     char label[96];
     std::snprintf(label, sizeof label, "tip passed target %d (closest %.1f cm)", pass.target, 100.0 * pass.distance_m);
     error.vline(pass.t_s, label, 3);
   }
-  plot::Panel& pressure = figure.panel(1, 0, "chamber pressures", "time [s]", "pressure [kPa]");
+  plot::Panel& pressure = figure.panel(1, 0, "sPAM pressures (in the chambers)", time_label, "pressure [kPa]");
   for (int i = 0; i < 3; ++i) pressure.line(t.t_s, p[i], {"sPAM " + std::to_string(i + 1), i});
-  std::vector<double> tz, tx, ty;
-  for (const Eigen::Vector3d& q : targets_Base) {
-    tz.push_back(q.z());
-    tx.push_back(q.x());
-    ty.push_back(q.y());
-  }
-  plot::Panel& path_panel = figure.panel(2, 0, "true tip path", "base z [m]", "lateral [m]");
-  path_panel.line(z, x, {"tip base x", 0});
-  path_panel.line(z, y, {"tip base y", 2});
-  if (!tz.empty()) {
-    path_panel.points(tz, tx, "targets: base x", 0, 8.0, "x");
-    path_panel.points(tz, ty, "targets: base y", 2, 8.0, "+");
-  }
+  std::string far;
+  const std::vector<Eigen::Vector3d> near = targetsInView(t.p_BaseTip_Base, targets_Base, far);
+  const std::string beyond = far.empty() ? "" : " (beyond the view: " + far + ")";
+  tipPathView(figure.panel(0, 1, "true tip path, top view" + beyond, "base z [m]", "base x [m]", {}, {}, true),
+              t.p_BaseTip_Base, near, 0, 0);
+  tipPathView(figure.panel(1, 1, "true tip path, side view", "base z [m]", "base y [m]", {}, {}, true),
+              t.p_BaseTip_Base, near, 1, 2);
   figure.save(path);
 }
 
+namespace {
+
+/// The share of the errors at or below each error (an empirical distribution), in cm and %.
+void errorDistribution(plot::Panel& panel, std::vector<double> errors_m, const std::string& name, int colour) {
+  std::sort(errors_m.begin(), errors_m.end());
+  std::vector<double> cm{0.0}, share{0.0};
+  for (std::size_t j = 0; j < errors_m.size(); ++j) {
+    cm.push_back(100.0 * errors_m[j]), share.push_back(100.0 * j / errors_m.size());  // a step at each error
+    cm.push_back(100.0 * errors_m[j]), share.push_back(100.0 * (j + 1) / errors_m.size());
+  }
+  const experiments::ErrorStats stats = experiments::errorStats(errors_m);
+  char label[96];
+  std::snprintf(label, sizeof label, "%s: mean %.1f cm, max %.1f cm", name.c_str(), 100.0 * stats.mean_m,
+                100.0 * stats.max_m);
+  panel.line(cm, share, {label, colour});
+}
+
+}  // namespace
+
 void writeCalibrationFigure(const experiments::ModelAccuracy& m, const std::string& path) {
-  std::vector<double> before = m.before.errors_m, after = m.after.errors_m, left_before, left_after;
-  std::sort(before.begin(), before.end());
-  std::sort(after.begin(), after.end());
-  for (std::size_t j = 0; j < before.size(); ++j) left_before.push_back(j - 0.4);
-  for (std::size_t j = 0; j < after.size(); ++j) left_after.push_back(static_cast<double>(j));
-  for (double& e : before) e *= 100.0;
-  for (double& e : after) e *= 100.0;
   plot::Figure figure(1, 1, 900, 460);
-  plot::Panel& panel = figure.panel(0, 0, "Sec. V-A: tip error per sample, sorted", "sample (sorted by error)", "tip error [cm]");
-  panel.bars(left_before, before, 0.4, "nominal model", plot::kGrey);
-  panel.bars(left_after, after, 0.4, "calibrated model", 0);
+  plot::Panel& panel = figure.panel(0, 0, "Sec. V-A: tip error of the model at the measured triples (Fig. 13)",
+                                    "tip error, model against tracker [cm]", "samples with a smaller error [%]");
+  errorDistribution(panel, m.before.errors_m, "nominal model", plot::kGrey);
+  errorDistribution(panel, m.after.errors_m, "calibrated model", 0);
   figure.save(path);
 }
 
 void writeSpinFigure(const experiments::SpinRun& run, const std::string& path) {
   const experiments::SpinRunTrace& t = run.trace;
   plot::Figure figure(2, 1, 900, 380);
-  plot::Panel& beta = figure.panel(0, 0, "camera spin about the optical axis", "time [s]", "beta [deg]");
-  beta.line(t.t_s, t.eq50_deg, {"Eq. 50", 1});
-  beta.line(t.t_s, t.model_aided_deg, {"model-aided", 0});
-  beta.line(t.t_s, t.true_beta_deg, {"true", 7, true, 1.0});
+  figure.title("Sec. IV-D.2: camera spin estimates on a bending, spinning run");
+  plot::Panel& beta = figure.panel(0, 0, "camera spin about the optical axis (beta)", "time [s]", "beta [deg]");
+  beta.line(t.t_s, t.eq50_deg, {"Eq. 50", 0});  // the colours of `vine plot`'s beta figure
+  beta.line(t.t_s, t.model_aided_deg, {"model-aided", 1});
+  beta.line(t.t_s, t.true_beta_deg, {"true (simulator)", 7, true, 1.0});
   figure.panel(1, 0, "true bend angle of the tip", "time [s]", "bend [deg]").line(t.t_s, t.bend_deg, {"", 2});
   figure.save(path);
 }

@@ -108,7 +108,7 @@ void drawCloud(plot::Figure& figure, int row, const std::string& name,
   }
   figure.panel(row, 0, name + ": 3-D view", "view right [m]", "view up [m]", {}, {}, true)
       .colouredPoints(view_x, view_y, view_z, "tip z [m]", z_min, z_max, 1.5);
-  figure.panel(row, 1, name + ": cross-section |y| < 1% of length", "x [m]", "z [m]", {}, {}, true)
+  figure.panel(row, 1, name + ": cross-section y = 0 (|y| < 1% of length)", "base x [m]", "base z [m]", {}, {}, true)
       .colouredPoints(section_x, section_z, section_z, "tip z [m]", z_min, z_max, 2.5);
 }
 
@@ -133,7 +133,8 @@ void writeWorkspaceFigure(const KinematicsModel& model, const WorkspaceSweepOpti
   surface.alpha = sweep.fixed_alpha ? sweep.alpha : alpha_max;
   volume.fixed_alpha = false;
   plot::Figure figure(2, 2);
-  drawCloud(figure, 0, "steering surface, alpha " + io::formatNumber(surface.alpha),
+  figure.title("Fig. 8: tip workspace of the " + io::formatNumber(length_m) + " m robot (base at the origin)");
+  drawCloud(figure, 0, "steering surface at alpha = " + io::formatNumber(surface.alpha),
             samplePositions(model, surface), length_m);
   drawCloud(figure, 1, "workspace with growth", samplePositions(model, volume), length_m);
   figure.save(png_path);

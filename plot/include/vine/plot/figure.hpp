@@ -13,6 +13,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vine::plot {
@@ -53,6 +54,8 @@ class Panel {
   Panel& note(double x, double y, const std::string& text);          // text at data coordinates
   Panel& logX();
   Panel& logY();
+  /// A categorical x axis: ticks only at these positions, with these labels.
+  Panel& xTicks(const std::vector<std::pair<double, std::string>>& ticks);
 
   // ---- the older drawing calls (BGR colours, pixel sizes), recorded the same way ----
   void scatter(double x, double y, const cv::Scalar& bgr, int radius_px = 1);
@@ -76,6 +79,7 @@ class Panel {
     std::string title, x_label, y_label;
     Range x, y;
     bool equal_aspect = false, log_x = false, log_y = false;
+    std::vector<std::pair<double, std::string>> x_ticks;
     int next_colour = 0;
     std::vector<Series> series;
   };

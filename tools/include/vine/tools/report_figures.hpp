@@ -28,7 +28,8 @@ void writeCurvatureFigure(const std::vector<experiments::GrowthTrial>& trials,
 /// Fig. 15: tip deflection from the straight line against length, measured and predicted.
 void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, const std::string& path);
 
-/// Fig. 16: magnitude and phase lag against frequency for each length.
+/// Fig. 16: magnitude (log-log) and phase lag against frequency for each length, the
+/// cutoffs marked on the -3 dB line.
 struct BodeCurve {
   std::string label;
   std::vector<experiments::BodePoint> points;
@@ -36,12 +37,20 @@ struct BodeCurve {
 };
 void writeBodeFigure(const std::vector<BodeCurve>& curves, const std::string& path);
 
-/// Figs. 17, 19, 20: true angular error (with the 5% band of the step), chamber pressures
-/// and the tip path (base z against base x and y) with the targets.
+/// Figs. 17, 19, 20: true angular error (with the 5% band of the step) and chamber pressures
+/// against time (left), the tip path's top and side views (base z against base x, y; right)
+/// with the targets near it (one far beyond the path, as Fig. 17's lights, is named instead).
+/// The targets near enough to a tip path to draw in its views (within the path's bounding box
+/// grown by its diagonal, at least 0.1 m); the others would shrink the path to a dot (Fig. 17's
+/// lights are 1.5 m away) and are named in `far` ("target 0 at base z 1.92 m, ..."). Also
+/// used by `vine demo`'s tip path.
+std::vector<Eigen::Vector3d> targetsInView(const std::vector<Eigen::Vector3d>& path_Base,
+                                           const std::vector<Eigen::Vector3d>& targets_Base, std::string& far);
+
 void writeClosedLoopFigure(const experiments::ClosedLoopRun& run, const std::vector<Eigen::Vector3d>& targets_Base,
                            const std::string& title, const std::string& path);
 
-/// Sec. V-A: each sample's tip error before and after calibration (sorted).
+/// Sec. V-A: the distribution of the samples' tip errors before and after calibration.
 void writeCalibrationFigure(const experiments::ModelAccuracy& m, const std::string& path);
 
 /// Spin: true beta, Eq. 50 and the model-aided estimate; the bend angle.
