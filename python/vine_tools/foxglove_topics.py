@@ -11,8 +11,19 @@ and, derived from them:
   /tf                    foxglove.FrameTransforms base -> tip (the model's tip pose from the
                          measured pressures and alpha) -> camera (rotated by the servo's
                          beta about the optical axis, Eq. 36)
+                         and, from the simulator (VINE_SIM_BODY), base -> true_tip ->
+                         true_camera: the true tip's position is the backbone's last node;
+                         its optical axis (tip z) is the tangent at that node, estimated
+                         from the last two segments (true_tip_tangent: exact on a circular
+                         arc of equal segments, else off by about half the change of bend
+                         over them); its roll about that axis follows the model's convention
+                         (no twist: the rotation about z x tangent, as libvine's R_BaseTip),
+                         because neither sim_truth_t nor sim_body_t carries the tube's
+                         twist; true_camera is rotated by the simulator's true beta
+                         (sim_truth_t) about the optical axis, as the model's camera
   /vine/shape            foxglove.SceneUpdate in frame base: the model's backbone (line
-                         strip), the simulator's true tip (sphere) and its path so far
+                         strip), the simulator's true tip (sphere) and its path so far, and
+                         the true body (VINE_SIM_BODY's backbone nodes)
 The model's shapes come from a ModelShapes callable (model.py), so the same robot model as
 the C++ side is used (libvine through `vine kinematics fk`).
 """
@@ -33,6 +44,7 @@ FEATURE_TOPIC = "/vine/feature"
 TF_TOPIC = "/tf"
 SHAPE_TOPIC = "/vine/shape"
 BASE_FRAME, TIP_FRAME, CAMERA_FRAME = "base", "tip", "camera"
+TRUE_TIP_FRAME, TRUE_CAMERA_FRAME = "true_tip", "true_camera"
 
 # Colour-blind-safe (Okabe-Ito) for the annotations and the scene.
 _GREEN = Color(r=0.0, g=0.62, b=0.45, a=1.0)
@@ -100,6 +112,51 @@ def quaternion_xyzw(R):
     return tuple(q)
 
 
+def _sub(a, b):
+    return tuple(x - y for x, y in zip(a, b))
+
+
+def _unit(v):
+    n = math.sqrt(sum(x * x for x in v))
+    return tuple(x / n for x in v) if n > 0.0 else None
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
+def true_tip_tangent(nodes):
+    """The backbone's unit tangent at its last node (base frame) from its last two segments:
+    the last chord turned on by half the angle between the last two chords (on a circular arc
+    of equal chords the tangent at the end is exactly that). None for fewer than two nodes."""
+    last = _unit(_sub(nodes[-1], nodes[-2])) if len(nodes) >= 2 else None
+    if last is None or len(nodes) < 3:
+        return last
+    before = _unit(_sub(nodes[-2], nodes[-3]))
+    axis = _unit(_cross(before, last)) if before else None
+    if axis is None:   # straight (or a repeated node): the chord is the tangent
+        return last
+    half = 0.5 * math.atan2(math.sqrt(sum(x * x for x in _cross(before, last))), _dot(before, last))
+    turned = _cross(axis, last)   # axis is perpendicular to last: Rodrigues without its third term
+    return _unit(tuple(c * math.cos(half) + t * math.sin(half) for c, t in zip(last, turned)))
+
+
+def untwisted_quaternion(tangent):
+    """(x, y, z, w) of the rotation taking base z to `tangent` about z x tangent (no twist: the
+    convention of libvine's R_BaseTip, a rotation by theta about (-sin phi, cos phi, 0))."""
+    axis = (-tangent[1], tangent[0], 0.0)
+    sin_theta = math.hypot(axis[0], axis[1])
+    theta = math.atan2(sin_theta, tangent[2])
+    if sin_theta < 1e-12:   # along +z (or -z: a half turn about x)
+        return (0.0, 0.0, 0.0, 1.0) if tangent[2] > 0 else (1.0, 0.0, 0.0, 0.0)
+    k = math.sin(0.5 * theta) / sin_theta
+    return (axis[0] * k, axis[1] * k, 0.0, math.cos(0.5 * theta))
+
+
 class FoxgloveTopics:
     """Turns Vine LCM messages into Foxglove messages on `context`'s sinks (an MCAP writer or
     a WebSocket server). `model` maps (alpha, pressures_kpa) to a shape (model.py), or None:
@@ -119,6 +176,7 @@ class FoxgloveTopics:
         self._shape = SceneUpdateChannel(SHAPE_TOPIC, context=context)
         self._alpha = None
         self._beta_rad = 0.0
+        self._true_beta_rad = 0.0
         self._truth_path = []
         self.counts = {}       # topic -> messages logged
         self.dropped = {}      # LCM channel -> messages that failed decoding
@@ -167,7 +225,10 @@ class FoxgloveTopics:
         elif type_name == "pressure_state_t" and self._model is not None and self._alpha is not None:
             self._log_model(m, log_time_ns)
         elif type_name == "sim_truth_t":
+            self._true_beta_rad = m.beta_rad
             self._log_truth(m, log_time_ns)
+        elif type_name == "sim_body_t":
+            self._log_true_body(m, log_time_ns)
 
     def _log_feature(self, m, log_time_ns):
         circles = [CircleAnnotation(timestamp=timestamp(m.frame_utime), position=Point2(x=m.pixel_uv[0], y=m.pixel_uv[1]),
@@ -187,19 +248,27 @@ class FoxgloveTopics:
         if shape is None:
             return
         stamp = timestamp(m.utime)
-        half = 0.5 * self._beta_rad
+        self._log_tip_and_camera(stamp, (TIP_FRAME, CAMERA_FRAME), shape.tip_m, quaternion_xyzw(shape.R_BaseTip),
+                                 self._beta_rad, log_time_ns)
+        self._log_backbone(stamp, "model_backbone", shape.backbone_m, 0.01, _BLUE, log_time_ns)
+
+    def _log_tip_and_camera(self, stamp, frames, tip_m, tip_xyzw, beta_rad, log_time_ns):
+        """/tf base -> frames[0] (at tip_m, rotated by tip_xyzw) -> frames[1] (beta about z, Eq. 36)."""
+        half = 0.5 * beta_rad
         self._tf.log(FrameTransforms(transforms=[
-            FrameTransform(timestamp=stamp, parent_frame_id=BASE_FRAME, child_frame_id=TIP_FRAME,
-                           translation=Vector3(x=shape.tip_m[0], y=shape.tip_m[1], z=shape.tip_m[2]),
-                           rotation=Quaternion(**dict(zip("xyzw", quaternion_xyzw(shape.R_BaseTip))))),
-            FrameTransform(timestamp=stamp, parent_frame_id=TIP_FRAME, child_frame_id=CAMERA_FRAME,
+            FrameTransform(timestamp=stamp, parent_frame_id=BASE_FRAME, child_frame_id=frames[0],
+                           translation=Vector3(x=tip_m[0], y=tip_m[1], z=tip_m[2]),
+                           rotation=Quaternion(**dict(zip("xyzw", tip_xyzw)))),
+            FrameTransform(timestamp=stamp, parent_frame_id=frames[0], child_frame_id=frames[1],
                            translation=Vector3(x=0.0, y=0.0, z=0.0),
                            rotation=Quaternion(x=0.0, y=0.0, z=math.sin(half), w=math.cos(half)))]),
             log_time=log_time_ns)
         self._count(TF_TOPIC)
-        line = LinePrimitive(type=LinePrimitiveLineType.LineStrip, thickness=0.01, color=_BLUE,
-                             points=[Point3(x=p[0], y=p[1], z=p[2]) for p in shape.backbone_m])
-        self._shape.log(SceneUpdate(entities=[SceneEntity(timestamp=stamp, frame_id=BASE_FRAME, id="model_backbone",
+
+    def _log_backbone(self, stamp, entity_id, points_m, thickness_m, colour, log_time_ns):
+        line = LinePrimitive(type=LinePrimitiveLineType.LineStrip, thickness=thickness_m, color=colour,
+                             points=[Point3(x=p[0], y=p[1], z=p[2]) for p in points_m])
+        self._shape.log(SceneUpdate(entities=[SceneEntity(timestamp=stamp, frame_id=BASE_FRAME, id=entity_id,
                                                           lines=[line])]), log_time=log_time_ns)
         self._count(SHAPE_TOPIC)
 
@@ -216,3 +285,13 @@ class FoxgloveTopics:
         self._shape.log(SceneUpdate(entities=[SceneEntity(timestamp=stamp, frame_id=BASE_FRAME, id="true_tip",
                                                           spheres=[sphere], lines=[path])]), log_time=log_time_ns)
         self._count(SHAPE_TOPIC)
+
+    def _log_true_body(self, m, log_time_ns):
+        nodes = [tuple(p) for p in m.node_position_m[:max(0, min(m.node_count, len(m.node_position_m)))]]
+        tangent = true_tip_tangent(nodes)
+        if tangent is None:
+            return
+        stamp = timestamp(m.utime)
+        self._log_tip_and_camera(stamp, (TRUE_TIP_FRAME, TRUE_CAMERA_FRAME), nodes[-1], untwisted_quaternion(tangent),
+                                 self._true_beta_rad, log_time_ns)
+        self._log_backbone(stamp, "true_body", nodes, 0.008, _ORANGE, log_time_ns)
