@@ -174,7 +174,7 @@ void RunPlots::markRun(plot::Panel& panel, const std::string& calibration_label)
   for (const Approach& a : approaches_) {
     if (!a.passed) continue;
     panel.vline(a.t_s, "tip passed target " + std::to_string(a.target_index) + " (closest " + centimetres(a.distance_m) + ")",
-                7);
+                3);  // the report's colour for it (black is its step)
   }
 }
 
