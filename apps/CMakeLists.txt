@@ -7,6 +7,8 @@ foreach(name valves imu sim tracker servo)
   set_target_properties(process_${name} PROPERTIES OUTPUT_NAME vine-${name})
   target_link_libraries(process_${name} PRIVATE vine::app CLI11::CLI11 vine_warnings)
 endforeach()
+target_link_libraries(process_valves PRIVATE vine::process_config)
+target_link_libraries(process_imu PRIVATE vine::process_config)
 target_link_libraries(process_sim PRIVATE vine::sim_node vine::scenario_yaml)
 target_link_libraries(process_tracker PRIVATE vine::tracker_node vine::visp)
 target_link_libraries(process_servo PRIVATE vine::eye_in_hand vine::visp)
@@ -36,7 +38,7 @@ add_executable(vine_cli
 add_dependencies(vine_cli vine_lcm_field_visitors)
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
 add_dependencies(vine_cli vine_lcm_python)
-target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::plot vine::app vine_launcher vine::system vine::experiments vine::tools vine::camera_calibration visp_sensor visp_gui opencv_videoio
+target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::process_config vine::plot vine::app vine_launcher vine::system vine::experiments vine::tools vine::camera_calibration visp_sensor visp_gui opencv_videoio
                       opencv_imgcodecs opencv_imgproc CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
 

@@ -45,10 +45,10 @@ vine_add_fuzz_target(serial_tracker serial_tracker_fuzz.cpp vine::tracker_node)
 set(VINE_FUZZ_CONFIG_LOADERS robot servo camera_yaml camera_xml scenario physics jacobian_calibration
     valves imu launch csv CACHE INTERNAL "the loaders config_loader_fuzz.cpp knows")
 add_library(vine_fuzz_config_loaders OBJECT config_loader_fuzz.cpp)
-target_link_libraries(vine_fuzz_config_loaders PRIVATE vine_fuzz_support vine::io vine::scenario_yaml vine::visp vine::app vine_launcher vine_warnings)
+target_link_libraries(vine_fuzz_config_loaders PRIVATE vine_fuzz_support vine::io vine::scenario_yaml vine::visp vine::app vine::process_config vine_launcher vine_warnings)
 foreach(loader IN LISTS VINE_FUZZ_CONFIG_LOADERS)
   vine_add_fuzz_target(config_${loader} config_loader_name.cpp DEFINITION VINE_FUZZ_LOADER="${loader}"
-                       vine_fuzz_config_loaders vine::io vine::scenario_yaml vine::visp vine::app vine_launcher)
+                       vine_fuzz_config_loaders vine::io vine::scenario_yaml vine::visp vine::app vine::process_config vine_launcher)
 endforeach()
 
 add_executable(vine_fuzz_seeds seed_corpus.cpp)

@@ -9,7 +9,7 @@
 #include <functional>
 
 #include "fuzz_target.hpp"
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/jacobian_calibration_file.hpp"
@@ -40,8 +40,8 @@ const Loader& selectedLoader() {
       {"scenario", ".yaml", [](const std::string& p) { vine::sim::loadScenarioYaml(p); }},
       {"physics", ".yaml", [](const std::string& p) { vine::sim::loadPhysicsYaml(p); }},
       {"jacobian_calibration", ".yaml", [](const std::string& p) { vine::io::loadJacobianCalibration(p); }},
-      {"valves", ".yaml", [](const std::string& p) { vine::app::loadValvesConfig(p); }},
-      {"imu", ".yaml", [](const std::string& p) { vine::app::loadImuConfig(p); }},
+      {"valves", ".yaml", [](const std::string& p) { vine::io::loadValvesConfig(p); }},
+      {"imu", ".yaml", [](const std::string& p) { vine::io::loadImuConfig(p); }},
       {"launch", ".yaml", [](const std::string& p) { vine::launcher::loadLaunchConfig(p); }},
       {"csv", ".csv", [](const std::string& p) { vine::io::readNumericCsv(p, {"p1_kpa", "p2_kpa", "p3_kpa"}, true); }},
   };

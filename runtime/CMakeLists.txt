@@ -1,7 +1,7 @@
 # vine::app: what every process main shares: the fixed-rate loop, stop signals, the bus a
 # process opens (key, authentication), private network namespaces, systemd notification,
-# the process configs and runProcessMain (parse, run, exit statuses).
-add_library(vine_app src/process_loop.cpp src/node_configs.cpp src/private_netns.cpp
+# runProcessMain (parse, run, exit statuses).
+add_library(vine_app src/process_loop.cpp src/private_netns.cpp
   src/process_bus.cpp src/systemd_notify.cpp)
 add_library(vine::app ALIAS vine_app)
 target_include_directories(vine_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -70,7 +70,7 @@ if(VINE_BUILD_APPS)
   vine_cli_test(vine_replay_cli_tests SOURCES cli/replay_cli_test.cpp LIBS vine::bus nlohmann_json::nlohmann_json)
   vine_cli_test(vine_report_cli_tests SOURCES cli/report_cli_test.cpp LIBS nlohmann_json::nlohmann_json)
   vine_cli_test(vine_evaluate_cli_tests SOURCES cli/evaluate_cli_test.cpp LIBS vine::io vine::scenario_yaml nlohmann_json::nlohmann_json)
-  vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app nlohmann_json::nlohmann_json)
+  vine_cli_test(vine_imu_align_tests SOURCES cli/imu_align_test.cpp LIBS vine::app vine::process_config nlohmann_json::nlohmann_json)
   # The chessboard views the camera calibration tests share, rendered once per ctest run
   # (the tests render them themselves when run outside ctest).
   set(camera_views ${CMAKE_CURRENT_BINARY_DIR}/camera_views)
@@ -113,9 +113,13 @@ if(VINE_BUILD_APPS)
   vine_test(vine_serial_tracker_tests SERIAL SOURCES nodes/serial_feature_test.cpp support/pseudo_terminal.cpp
     LIBS vine::tracker_node vine::visp vine::io vine_test_support PROCESSES process_tracker)
 
+  # The configuration layer: descriptions, structured errors, process configs (io/).
+  vine_test(vine_config_tests SOURCES io/config_files_test.cpp support/run_command.cpp
+    LIBS vine::process_config vine::io)
+
   # The robot's launch file and configs load and validate with the processes' own loaders.
   add_executable(vine_robot_config_tests system/robot_launch_config_test.cpp)
-  target_link_libraries(vine_robot_config_tests PRIVATE vine_launcher vine::app vine::io vine::visp vine::tracker_node
+  target_link_libraries(vine_robot_config_tests PRIVATE vine_launcher vine::app vine::io vine::process_config vine::visp vine::tracker_node
                         GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_robot_config_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_robot_config_tests DISCOVERY_TIMEOUT 60)

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <memory>
 
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 #include "vine/app/process_bus.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/app/process_main.hpp"
@@ -17,8 +17,8 @@ int main(int argc, char** argv) {
   std::string key_file;
   cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
   return vine::app::runMain("vine-imu", cli, argc, argv, [&] {
-    const vine::app::ImuProcessConfig config = vine::app::loadImuConfig(config_path);
-    std::cout << "# vine-imu effective config (" << config_path << ")\n" << vine::app::effectiveYaml(config)
+    const vine::io::ImuProcessConfig config = vine::io::loadImuConfig(config_path);
+    std::cout << "# vine-imu effective config (" << config_path << ")\n" << vine::io::imuYamlText(config)
               << "lcm_url: " << vine::bus::resolveLcmUrl(lcm_url) << std::endl;
     vine::app::ProcessBus process_bus(lcm_url, vine::app::resolveKeyFile(key_file, config.bus.key_file),
                                       config.bus.authentication);

@@ -29,7 +29,7 @@ double reading(const nodes::PressureReading& r, int k) { return k < 3 ? r.spam_k
 // The valve board driven in real time at 500 Hz.
 class BoardSession {
  public:
-  explicit BoardSession(const app::SerialConfig& serial) : backend_(serial.device, serial.baud, 500.0) {}
+  explicit BoardSession(const io::SerialConfig& serial) : backend_(serial.device, serial.baud, 500.0) {}
 
   /// Writes `drive` every 2 ms for up to `seconds`, until `done(reading)` says so.
   bool run(double seconds, const nodes::ValveDrive& drive,

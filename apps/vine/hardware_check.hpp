@@ -6,14 +6,14 @@
 #include <string>
 #include <vector>
 
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 
 namespace vine::cli {
 
 struct HardwareCheckOptions {
-  app::ValvesProcessConfig valves;    // the board's device, baud and limits
+  io::ValvesProcessConfig valves;    // the board's device, baud and limits
   bool check_imu = true;
-  app::ImuProcessConfig imu;
+  io::ImuProcessConfig imu;
   std::string camera_device;          // empty: camera skipped
   double step_kpa = 2.0;              // each fill's pressure step
   double leak_window_s = 2.0;         // valve closed this long to measure decay

@@ -26,9 +26,9 @@ void addHardwareCommands(CLI::App& app) {
   check->add_option("--leak-window-s", o->leak_window_s, "Valve closed this long for the leak test")->capture_default_str()->check(CLI::PositiveNumber);
   check->add_option("--leak-threshold", o->leak_threshold_kpa_per_s, "Largest acceptable decay [kPa/s]")->capture_default_str()->check(CLI::PositiveNumber);
   check->callback([=] {
-    o->valves = app::loadValvesConfig(*valves_config);
+    o->valves = io::loadValvesConfig(*valves_config);
     o->check_imu = !*no_imu;
-    if (o->check_imu) o->imu = app::loadImuConfig(*imu_config);
+    if (o->check_imu) o->imu = io::loadImuConfig(*imu_config);
     const std::vector<CheckItem> items = runHardwareCheck(*o);
     int failures = 0;
     for (const CheckItem& item : items) {

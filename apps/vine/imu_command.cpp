@@ -4,7 +4,7 @@
 #include <regex>
 
 #include "cli_support.hpp"
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
 #include "vine/io/numbers.hpp"
@@ -43,7 +43,7 @@ void runImuAlign(const ImuAlignOptions& o) {
     throw InvalidInput(o.poses_path + ": " + e.what());
   }
   const Eigen::Vector3d rpy_deg = nodes::ImuNodeOptions::rpyDegFrom(alignment.R_AB);
-  app::loadImuConfig(o.imu_config_path);  // the file must be valid before we touch it
+  io::loadImuConfig(o.imu_config_path);  // the file must be valid before we touch it
   const std::string updated = withRotation(io::readTextFile(o.imu_config_path), rpy_deg);
   const std::string output = o.output_path.empty() ? o.imu_config_path : o.output_path;
   io::writeTextFileAtomically(output, updated);

@@ -1,69 +1,38 @@
 #include "vine/io/jacobian_calibration_file.hpp"
 
-#include <vector>
-
-#include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/numbers.hpp"
-#include "vine/io/strict_yaml.hpp"
+#include "vine/io/yaml_archive.hpp"
+
+namespace vine::servo {
+
+// The file's description (schema in jacobian_calibration_file.hpp): every key required but
+// gravity_camera.
+template <typename Archive>
+void describe(Archive& a, JacobianCalibrationRecord& r) {
+  a.field("format", io::Constant{"vine.jacobian_calibration.v1"});
+  a.field("utime_us", r.utime_us);
+  a.field("alpha", r.alpha);
+  a.field("pressures_kpa", r.pressures_kpa);
+  a.field("image_jacobian_per_kpa", io::group([&](auto& jacobian) {
+            jacobian.field("x", r.image_jacobian_x_per_kpa);
+            jacobian.field("y", r.image_jacobian_y_per_kpa);
+          }));
+  a.field("s0", r.s0);
+  a.field("feature_noise", r.feature_noise);
+  a.field("delta_kpa", r.delta_kpa);
+  a.field("strokes_per_spam", r.strokes_per_spam);
+  a.field("gravity_camera", io::flagged(r.gravity_camera, r.has_gravity));
+}
+
+}  // namespace vine::servo
 
 namespace vine::io {
-namespace {
-
-constexpr const char* kFormat = "vine.jacobian_calibration.v1";
-
-template <std::size_t N>
-std::array<double, N> fixedNumbers(StrictYamlMap& map, const std::string& key) {
-  const std::vector<double> values = map.numbers(key, N);
-  std::array<double, N> out{};
-  for (std::size_t i = 0; i < N; ++i) out[i] = values[i];
-  return out;
-}
-
-template <std::size_t N>
-void appendList(std::string& out, const std::array<double, N>& values) {
-  out += '[';
-  for (std::size_t i = 0; i < N; ++i) {
-    if (i) out += ", ";
-    appendNumber(out, values[i]);
-  }
-  out += ']';
-}
-
-servo::JacobianCalibrationRecord readRecord(YamlDocument& document) {
-  StrictYamlMap top = StrictYamlMap::root(document);
-  if (top.string("format") != kFormat) {
-    top.fail(top.node()["format"], std::string("format: must be ") + kFormat);
-  }
-  servo::JacobianCalibrationRecord r;
-  r.utime_us = top.integer("utime_us");
-  r.alpha = top.number("alpha");
-  r.pressures_kpa = fixedNumbers<3>(top, "pressures_kpa");
-  StrictYamlMap jacobian = top.map("image_jacobian_per_kpa");
-  r.image_jacobian_x_per_kpa = fixedNumbers<3>(jacobian, "x");
-  r.image_jacobian_y_per_kpa = fixedNumbers<3>(jacobian, "y");
-  jacobian.rejectUnknownKeys();
-  r.s0 = fixedNumbers<2>(top, "s0");
-  r.feature_noise = top.number("feature_noise");
-  r.delta_kpa = top.number("delta_kpa");
-  r.strokes_per_spam = static_cast<int>(top.integer("strokes_per_spam"));
-  r.has_gravity = top.has("gravity_camera");
-  if (r.has_gravity) r.gravity_camera = fixedNumbers<3>(top, "gravity_camera");
-  top.rejectUnknownKeys();
-  return r;
-}
-
-}  // namespace
 
 servo::JacobianCalibrationRecord parseJacobianCalibration(const std::string& text,
                                                           const std::string& source_name) {
   YamlDocument document = YamlDocument::parse(text, source_name);
-  const servo::JacobianCalibrationRecord record = readRecord(document);
-  try {
-    servo::fromRecord(record);
-  } catch (const InvalidInput& e) {
-    document.rethrowWithLocation(e);
-  }
+  const auto record = readYaml<servo::JacobianCalibrationRecord>(document, Presence::kRequired);
+  document.validateWithLines([&] { servo::fromRecord(record); });
   return record;
 }
 
@@ -75,36 +44,15 @@ servo::CalibratedJacobian loadCalibratedJacobian(const std::string& path) {
   return servo::fromRecord(loadJacobianCalibration(path));
 }
 
-std::string jacobianCalibrationText(const servo::JacobianCalibrationRecord& r) {
-  std::string out = "# Vine start-up image-Jacobian calibration (Eqs. 45-47); see "
-                    "io/include/vine/io/jacobian_calibration_file.hpp\n";
-  out += std::string("format: ") + kFormat + "\nutime_us: " + std::to_string(r.utime_us);
-  out += "\nalpha: ";
-  appendNumber(out, r.alpha);
-  out += "\npressures_kpa: ";
-  appendList(out, r.pressures_kpa);
-  out += "\nimage_jacobian_per_kpa:\n  x: ";
-  appendList(out, r.image_jacobian_x_per_kpa);
-  out += "\n  y: ";
-  appendList(out, r.image_jacobian_y_per_kpa);
-  out += "\ns0: ";
-  appendList(out, r.s0);
-  out += "\nfeature_noise: ";
-  appendNumber(out, r.feature_noise);
-  out += "\ndelta_kpa: ";
-  appendNumber(out, r.delta_kpa);
-  out += "\nstrokes_per_spam: " + std::to_string(r.strokes_per_spam) + "\n";
-  if (r.has_gravity) {
-    out += "gravity_camera: ";
-    appendList(out, r.gravity_camera);
-    out += "\n";
-  }
-  return out;
+std::string jacobianCalibrationYamlText(const servo::JacobianCalibrationRecord& record) {
+  return "# Vine start-up image-Jacobian calibration (Eqs. 45-47); see "
+         "io/include/vine/io/jacobian_calibration_file.hpp\n" +
+         yamlText(record);
 }
 
 void writeJacobianCalibration(const servo::JacobianCalibrationRecord& record,
                               const std::string& path) {
-  writeTextFileAtomically(path, jacobianCalibrationText(record));
+  writeTextFileAtomically(path, jacobianCalibrationYamlText(record));
 }
 
 }  // namespace vine::io

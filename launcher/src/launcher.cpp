@@ -18,19 +18,12 @@
 #include "vine/app/process_loop.hpp"
 #include "vine/bus/lcm_log.hpp"
 #include "vine/demand.hpp"
-#include "vine/io/strict_yaml.hpp"
+#include "vine/io/yaml_archive.hpp"
 
 namespace vine::launcher {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-RestartPolicy parsePolicy(io::StrictYamlMap& map, const std::string& text) {
-  if (text == "never") return RestartPolicy::kNever;
-  if (text == "on-failure") return RestartPolicy::kOnFailure;
-  if (text == "always") return RestartPolicy::kAlways;
-  map.fail(map.node()["restart"], map.qualified("restart") + ": '" + text + "' is not one of never, on-failure, always");
-}
 
 std::string utcStamp() {
   const std::time_t t = std::time(nullptr);
@@ -144,45 +137,52 @@ void prepareKey(const std::string& key_file) {
   }
 }
 
+constexpr io::EnumName<RestartPolicy> kRestartNames[] = {
+    {RestartPolicy::kNever, "never"}, {RestartPolicy::kOnFailure, "on-failure"}, {RestartPolicy::kAlways, "always"}};
+
+void validate(const LaunchConfig& config) {
+  if (config.processes.empty()) throw ConfigError("processes", "must be a non-empty list");
+  for (std::size_t k = 0; k < config.processes.size(); ++k) {
+    if (config.processes[k].command.empty()) {
+      throw ConfigError("processes[" + std::to_string(k) + "].command", "must be a non-empty list");
+    }
+  }
+  if (!(config.stop_timeout_s > 0)) throw ConfigError("stop_timeout_s", "must be > 0");
+  if (!(config.duration_s >= 0)) throw ConfigError("duration_s", "must be >= 0");
+}
+
 }  // namespace
+
+// The launch file's description (config/launch/*.yaml): every key optional
+// but processes and each process's name and command.
+template <typename Archive>
+void describe(Archive& a, ProcessSpec& p) {
+  a.required("name", p.name);
+  a.required("command", p.command);
+  a.optional("restart", io::named(p.restart, kRestartNames));
+  a.optional("max_restarts", p.max_restarts);
+  a.optional("restart_delay_s", p.restart_delay_s);
+  a.optional("enabled", p.enabled);
+}
+
+template <typename Archive>
+void describe(Archive& a, LaunchConfig& c) {
+  a.field("lcm_url", c.lcm_url);
+  a.field("stop_timeout_s", c.stop_timeout_s);
+  a.field("duration_s", c.duration_s);
+  a.field("key_file", c.key_file);
+  a.field("log", io::group([&](auto& log) {
+            log.field("enabled", c.log_enabled);
+            log.field("directory", c.log_directory);
+            log.field("channels", c.log_channels);
+          }));
+  a.required("processes", c.processes);
+}
 
 LaunchConfig loadLaunchConfig(const std::string& path) {
   io::YamlDocument document = io::YamlDocument::load(path);
-  io::StrictYamlMap root = io::StrictYamlMap::root(document);
-  LaunchConfig config;
-  root.read("lcm_url", config.lcm_url);
-  root.read("stop_timeout_s", config.stop_timeout_s);
-  root.read("duration_s", config.duration_s);
-  root.read("key_file", config.key_file);
-  if (root.has("log")) {
-    io::StrictYamlMap log = root.map("log");
-    log.read("enabled", config.log_enabled);
-    log.read("directory", config.log_directory);
-    log.read("channels", config.log_channels);
-    log.rejectUnknownKeys();
-  }
-  const YAML::Node list = root.child("processes");
-  if (!list.IsSequence() || list.size() == 0) root.fail(list, "processes: must be a non-empty list");
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    io::StrictYamlMap entry(document, list[k], "processes[" + std::to_string(k) + "]");
-    ProcessSpec spec;
-    spec.name = entry.string("name");
-    const YAML::Node command = entry.child("command");
-    if (!command.IsSequence() || command.size() == 0) entry.fail(command, entry.qualified("command") + ": must be a non-empty list");
-    for (std::size_t i = 0; i < command.size(); ++i) {  // scalars only (a map here once escaped as a yaml-cpp error)
-      if (!command[i].IsScalar()) entry.fail(command[i], entry.qualified("command") + "[" + std::to_string(i) + "]: must be a string");
-      spec.command.push_back(command[i].Scalar());
-    }
-    if (entry.has("restart")) spec.restart = parsePolicy(entry, entry.string("restart"));
-    entry.read("max_restarts", spec.max_restarts);
-    entry.read("restart_delay_s", spec.restart_delay_s);
-    entry.read("enabled", spec.enabled);
-    entry.rejectUnknownKeys();
-    config.processes.push_back(spec);
-  }
-  root.rejectUnknownKeys();
-  if (!(config.stop_timeout_s > 0)) root.fail(root.node()["stop_timeout_s"], "stop_timeout_s: must be > 0");
-  if (!(config.duration_s >= 0)) root.fail(root.node()["duration_s"], "duration_s: must be >= 0");
+  const auto config = io::readYaml<LaunchConfig>(document, io::Presence::kOptional);
+  document.validateWithLines([&] { validate(config); });
   return config;
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine {
 namespace {
@@ -12,7 +12,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void fail(const std::string& key, const std::string& problem) {
-  throw InvalidInput(key + ": " + problem);
+  throw ConfigError(key, problem);
 }
 
 void requireFinite(double value, const std::string& key) {

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "vine/angles.hpp"
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 #include "vine/number_text.hpp"
 
 namespace vine {
@@ -13,12 +13,12 @@ namespace {
 
 void requirePositive(double value, const std::string& key) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw InvalidInput(key + ": must be finite and > 0 (got " + formatNumber(value) + ")");
+    throw ConfigError(key, "must be finite and > 0 (got " + formatNumber(value) + ")");
   }
 }
 
 void requireFinite(double value, const std::string& key) {
-  if (!std::isfinite(value)) throw InvalidInput(key + ": must be finite");
+  if (!std::isfinite(value)) throw ConfigError(key, "must be finite");
 }
 
 }  // namespace
@@ -41,7 +41,7 @@ void RobotParameters::validate() const {
     requirePositive(spams[i].equilibrium_length_m, prefix + "equilibrium_length_m");
     requirePositive(spams[i].stiffness_per_kpa_n_per_m, prefix + "stiffness_per_kpa_n_per_m");
     if (spams[i].equilibrium_length_m >= backbone.equilibrium_length_m) {
-      throw InvalidInput(prefix + "equilibrium_length_m: must be < backbone.equilibrium_length_m "
+      throw ConfigError(prefix + "equilibrium_length_m", "must be < backbone.equilibrium_length_m "
                          "(an sPAM contracts)");
     }
   }
@@ -49,12 +49,12 @@ void RobotParameters::validate() const {
   requirePositive(limits.main_tube_min_kpa, "limits.main_tube_min_kpa");
   requirePositive(limits.main_tube_max_kpa, "limits.main_tube_max_kpa");
   if (limits.main_tube_max_kpa < limits.main_tube_min_kpa) {
-    throw InvalidInput("limits.main_tube_max_kpa: must be >= limits.main_tube_min_kpa");
+    throw ConfigError("limits.main_tube_max_kpa", "must be >= limits.main_tube_min_kpa");
   }
   requirePositive(limits.alpha_min, "limits.alpha_min");
   requirePositive(limits.alpha_max, "limits.alpha_max");
   if (limits.alpha_max < limits.alpha_min) {
-    throw InvalidInput("limits.alpha_max: must be >= limits.alpha_min");
+    throw ConfigError("limits.alpha_max", "must be >= limits.alpha_min");
   }
 }
 

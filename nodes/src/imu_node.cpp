@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::nodes {
 
@@ -40,9 +40,9 @@ std::optional<ImuReading> SimImuSource::poll(std::int64_t now_us) {
 
 void ImuNodeOptions::validate() const {
   if (!std::isfinite(publish_rate_hz) || publish_rate_hz <= 0.0) {
-    throw InvalidInput("publish_rate_hz: must be finite and > 0");
+    throw ConfigError("publish_rate_hz", "must be finite and > 0");
   }
-  if (!R_CameraImu_rpy_deg.allFinite()) throw InvalidInput("R_CameraImu_rpy_deg: must be finite");
+  if (!R_CameraImu_rpy_deg.allFinite()) throw ConfigError("R_CameraImu_rpy_deg", "must be finite");
 }
 
 Eigen::Matrix3d ImuNodeOptions::R_CameraImu() const {

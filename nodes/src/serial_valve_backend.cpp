@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::nodes {
 namespace {
@@ -37,12 +37,12 @@ SerialLinkBudget valveLinkBudget(int baud, double loop_rate_hz) {
 }
 
 void requireValveLinkFits(int baud, double loop_rate_hz) {
-  if (baud <= 0) throw InvalidInput("serial.baud: must be > 0");
+  if (baud <= 0) throw ConfigError("serial.baud", "must be > 0");
   const SerialLinkBudget b = valveLinkBudget(baud, loop_rate_hz);
   if (b.fits()) return;
   char limit[64];
   std::snprintf(limit, sizeof limit, "%.0f %%", 100.0 * kMaxLinkUtilization);
-  throw InvalidInput("serial.baud: the valve link does not fit: " + b.describe() + "; at most " + limit +
+  throw ConfigError("serial.baud", "the valve link does not fit: " + b.describe() + "; at most " + limit +
                      " of the baud rate each way (8N1): raise serial.baud or lower loop_rate_hz");
 }
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::nodes {
 namespace {
@@ -12,7 +12,7 @@ namespace {
 using vine_lcm::pressure_state_t;
 
 void requirePositive(double value, const std::string& field) {
-  if (!std::isfinite(value) || value <= 0.0) throw InvalidInput(field + ": must be finite and > 0");
+  if (!std::isfinite(value) || value <= 0.0) throw ConfigError(field, "must be finite and > 0");
 }
 
 // Clamps `value` into [low, high]; returns whether it had to.
@@ -28,19 +28,19 @@ bool clampInto(double& value, double low, double high) {
 void ValveControllerOptions::validate() const {
   requirePositive(loop_rate_hz, "loop_rate_hz");
   requirePositive(state_rate_hz, "state_rate_hz");
-  requirePositive(hold_after_ms, "hold_after_ms");
-  requirePositive(vent_after_ms, "vent_after_ms");
-  if (vent_after_ms <= hold_after_ms) throw InvalidInput("vent_after_ms: must be > hold_after_ms");
+  requirePositive(hold_after_ms, "watchdog.hold_after_ms");
+  requirePositive(vent_after_ms, "watchdog.vent_after_ms");
+  if (vent_after_ms <= hold_after_ms) throw ConfigError("watchdog.vent_after_ms", "must be > watchdog.hold_after_ms");
   requirePositive(sensor_timeout_ms, "sensor_timeout_ms");
   requirePositive(overpressure_margin_kpa, "overpressure_margin_kpa");
   requirePositive(spam_gains.kp_per_kpa, "spam_gains.kp_per_kpa");
   requirePositive(main_tube_gains.kp_per_kpa, "main_tube_gains.kp_per_kpa");
-  if (!(spam_gains.ki_per_kpa_s >= 0.0)) throw InvalidInput("spam_gains.ki_per_kpa_s: must be >= 0");
-  if (!(main_tube_gains.ki_per_kpa_s >= 0.0)) throw InvalidInput("main_tube_gains.ki_per_kpa_s: must be >= 0");
+  if (!(spam_gains.ki_per_kpa_s >= 0.0)) throw ConfigError("spam_gains.ki_per_kpa_s", "must be >= 0");
+  if (!(main_tube_gains.ki_per_kpa_s >= 0.0)) throw ConfigError("main_tube_gains.ki_per_kpa_s", "must be >= 0");
   requirePositive(spam_gains.integral_reset_kpa, "spam_gains.integral_reset_kpa");
   requirePositive(main_tube_gains.integral_reset_kpa, "main_tube_gains.integral_reset_kpa");
   if (!(main_tube_safe_kpa >= 0.0) || main_tube_safe_kpa >= limits.main_tube_min_kpa) {
-    throw InvalidInput("main_tube_safe_kpa: must be in [0, limits.main_tube_min_kpa) (no growth)");
+    throw ConfigError("main_tube_safe_kpa", "must be in [0, limits.main_tube_min_kpa) (no growth)");
   }
   RobotParameters robot = RobotParameters::paperDefault();
   robot.limits = limits;

@@ -5,13 +5,13 @@
 #include <string>
 
 #include "vine/angles.hpp"
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::sim {
 namespace {
 
 [[noreturn]] void fail(const std::string& key, const std::string& message) {
-  throw InvalidInput(key + ": " + message);
+  throw ConfigError(key, message);
 }
 
 void requireFinite(double value, const std::string& key) {

@@ -120,7 +120,7 @@ TEST(CameraYaml, FormattedCameraReadsBackExactly) {
   c.name = "calibrated_tip";
   c.fov_deg = 160.0;
   c.rate_hz = 25.0;
-  const std::string text = visp::formatCameraYaml(c, "line one\nline two");
+  const std::string text = visp::cameraYamlText(c, "line one\nline two");
   EXPECT_EQ(text.rfind("# line one\n# line two\n", 0), 0u) << text;
   const KannalaBrandtCamera back = visp::parseCameraYaml(text, "calibrated.yaml", ".");
   EXPECT_EQ(back.name, c.name);

@@ -125,7 +125,7 @@ TEST_F(CameraCalibrate, DropsAViewTakenWithAnotherLens) {
   KannalaBrandtCamera other = visp::loadCameraYaml(kTrueCamera);
   other.px *= 1.06;
   other.kb_coefficients[0] = 0.05;
-  testing::writeFile(dir + "/other.yaml", visp::formatCameraYaml(other, "another lens"));
+  testing::writeFile(dir + "/other.yaml", visp::cameraYamlText(other, "another lens"));
   const std::string other_views = testing::makeTemporaryDirectory("camera_other_views");
   ASSERT_EQ(testing::runCommand(kCli + " camera synthesize --camera " + dir + "/other.yaml" + kBoard +
                                 " --views 1 --max-angle-deg 60 --seed 5 --out " + other_views).exit_status, 0);

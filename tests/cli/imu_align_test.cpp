@@ -8,7 +8,7 @@
 #include <random>
 
 #include "support/run_command.hpp"
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 
 namespace vine {
 namespace {
@@ -42,7 +42,7 @@ TEST(ImuAlign, RecoversAKnownRotationAndUpdatesTheConfig) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_LT(j.at("rms_angle_deg").get<double>(), 0.5);
-  const app::ImuProcessConfig loaded = app::loadImuConfig(dir + "/imu.yaml");
+  const io::ImuProcessConfig loaded = io::loadImuConfig(dir + "/imu.yaml");
   const Eigen::Matrix3d R = loaded.imu.R_CameraImu();
   EXPECT_LT(Eigen::AngleAxisd(R * truth.R_CameraImu().transpose()).angle() * 180 / M_PI, 0.5);
   const std::string text = testing::readFile(dir + "/imu.yaml");

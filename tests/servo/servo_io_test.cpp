@@ -146,12 +146,12 @@ TEST(JacobianCalibrationFile, RoundTripsExactly) {
   EXPECT_EQ(c.D_p_s(1, 2), -0.0866);
   servo::JacobianCalibrationRecord no_gravity = r;
   no_gravity.has_gravity = false;
-  EXPECT_FALSE(parseJacobianCalibration(jacobianCalibrationText(no_gravity), "x").has_gravity);
+  EXPECT_FALSE(parseJacobianCalibration(jacobianCalibrationYamlText(no_gravity), "x").has_gravity);
   std::remove(path.c_str());
 }
 
 TEST(JacobianCalibrationFile, ErrorsNameFileLineAndKey) {
-  std::string text = jacobianCalibrationText(sampleRecord());
+  std::string text = jacobianCalibrationYamlText(sampleRecord());
   auto errorOf = [](const std::string& t) {
     try {
       parseJacobianCalibration(t, "cal.yaml");

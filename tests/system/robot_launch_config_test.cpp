@@ -9,7 +9,7 @@
 #include <fstream>
 
 #include "vine/launcher/launcher.hpp"
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 #include "vine/demand.hpp"
 #include "vine/visp/camera_file.hpp"
 #include "vine/io/robot_yaml.hpp"
@@ -45,7 +45,7 @@ TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
   const launcher::ProcessSpec& valves = process(c, "valves");
   EXPECT_EQ(valves.command[0], "vine-valves");
   EXPECT_EQ(valves.restart, launcher::RestartPolicy::kAlways);
-  const app::ValvesProcessConfig v = app::loadValvesConfig(option(valves, "--config"));
+  const io::ValvesProcessConfig v = io::loadValvesConfig(option(valves, "--config"));
   EXPECT_EQ(v.backend, "serial");
   EXPECT_EQ(v.serial.device, "/dev/vine-valves");
   const nodes::SerialLinkBudget budget = nodes::valveLinkBudget(v.serial.baud, v.controller.loop_rate_hz);
@@ -53,7 +53,7 @@ TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
   EXPECT_LT(budget.worstUtilization(), 0.25) << budget.describe();
   EXPECT_EQ(v.controller.limits.max_pressure_kpa, 13.8);
 
-  const app::ImuProcessConfig imu = app::loadImuConfig(option(process(c, "imu"), "--config"));
+  const io::ImuProcessConfig imu = io::loadImuConfig(option(process(c, "imu"), "--config"));
   EXPECT_EQ(imu.backend, "bno055");
   EXPECT_EQ(imu.serial.device, "/dev/vine-imu");
 
@@ -76,8 +76,8 @@ TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
 TEST(RobotLaunch, TheValvesAndImuBringUpUsesTheRobotsHardwareConfigs) {
   std::filesystem::current_path(kRoot);
   const launcher::LaunchConfig c = launcher::loadLaunchConfig("config/launch/valves_imu.yaml");
-  EXPECT_EQ(app::loadValvesConfig(option(process(c, "valves"), "--config")).backend, "serial");
-  EXPECT_EQ(app::loadImuConfig(option(process(c, "imu"), "--config")).backend, "bno055");
+  EXPECT_EQ(io::loadValvesConfig(option(process(c, "valves"), "--config")).backend, "serial");
+  EXPECT_EQ(io::loadImuConfig(option(process(c, "imu"), "--config")).backend, "bno055");
 }
 
 // A command element that is not a string (the fuzzer made one a map: yaml-cpp's bad

@@ -8,51 +8,90 @@
 
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/numbers.hpp"
-#include "vine/io/strict_yaml.hpp"
+#include "vine/io/yaml_archive.hpp"
 #include "vine/visp/camera.hpp"
 
 namespace vine::visp {
 
+using io::Presence;
 using io::StrictYamlMap;
 using io::YamlDocument;
-using io::formatNumber;
+using io::YamlReader;
 using io::readTextFile;
+
+// Adaptors of the camera file (yaml_archive.hpp): an image size in pixels, and ViSP's four or
+// five Kannala-Brandt coefficients (the fifth unused by ViSP; absent: 0).
+struct ImageSize {
+  unsigned& pixels;
+};
+struct KbCoefficients {
+  std::array<double, 5>& k;
+};
+
+void readScalar(StrictYamlMap& m, const std::string& key, ImageSize v) {
+  const std::int64_t pixels = m.integer(key);
+  if (pixels < 1 || pixels > 65535) m.failAt(key, "must be a whole number of pixels in 1..65535");
+  v.pixels = static_cast<unsigned>(pixels);
+}
+std::string writeScalar(const ImageSize& v) { return std::to_string(v.pixels); }
+
+void readScalar(StrictYamlMap& m, const std::string& key, KbCoefficients v) {
+  const YAML::Node kb = m.node()[key];
+  const std::size_t count = kb && kb.IsSequence() && kb.size() == 4 ? 4 : 5;
+  const std::vector<double> k = m.numbers(key, count);
+  std::copy(k.begin(), k.end(), v.k.begin());
+}
+std::string writeScalar(const KbCoefficients& v) { return io::writeScalar(v.k); }
+
 namespace {
 
-unsigned imageSize(StrictYamlMap& top, const std::string& key) {
-  const std::int64_t v = top.integer(key);
-  if (v < 1 || v > 65535) top.fail(top.node()[key], key + ": must be a whole number of pixels in 1..65535");
-  return static_cast<unsigned>(v);
+// What a camera file adds to the lens (optional, the struct's defaults when absent).
+template <typename Archive>
+void describeViewing(Archive& a, KannalaBrandtCamera& c) {
+  a.optional("fov_deg", c.fov_deg);
+  a.optional("rate_hz", c.rate_hz);
+  a.optional("exposure", c.exposure);
 }
+
+}  // namespace
+}  // namespace vine::visp
+
+namespace vine {
+
+// The camera file's description (config/cameras/*.yaml; the keys in camera_file.hpp).
+template <typename Archive>
+void describe(Archive& a, KannalaBrandtCamera& c) {
+  a.optional("name", c.name);
+  a.required("image_width", visp::ImageSize{c.width});
+  a.required("image_height", visp::ImageSize{c.height});
+  a.required("px", c.px);
+  a.required("py", c.py);
+  a.required("u0", c.u0);
+  a.required("v0", c.v0);
+  a.required("kb_coefficients", visp::KbCoefficients{c.kb_coefficients});
+  visp::describeViewing(a, c);
+}
+
+}  // namespace vine
+
+namespace vine::visp {
+namespace {
 
 KannalaBrandtCamera readCamera(YamlDocument& document, const std::string& base_dir) {
   StrictYamlMap top = StrictYamlMap::root(document);
+  if (!top.has("visp_xml")) return io::readYaml<KannalaBrandtCamera>(document, Presence::kOptional);
+  // The lens from a ViSP XML file; the rest from here.
   KannalaBrandtCamera camera;
-  if (top.has("visp_xml")) {
-    const std::string xml = top.string("visp_xml");
-    const std::string name = top.string("visp_camera_name");
-    try {
-      camera = loadCameraXml((std::filesystem::path(base_dir) / xml).string(), name);
-    } catch (const InvalidInput& e) {
-      top.fail(top.node()["visp_xml"], std::string("visp_xml: ") + e.what());
-    }
-  } else {
-    camera.width = imageSize(top, "image_width");
-    camera.height = imageSize(top, "image_height");
-    camera.px = top.number("px");
-    camera.py = top.number("py");
-    camera.u0 = top.number("u0");
-    camera.v0 = top.number("v0");
-    const YAML::Node kb = top.node()["kb_coefficients"];
-    const std::size_t count = kb && kb.IsSequence() && kb.size() == 4 ? 4 : 5;
-    const std::vector<double> k = top.numbers("kb_coefficients", count);
-    std::copy(k.begin(), k.end(), camera.kb_coefficients.begin());
+  const std::string xml = top.string("visp_xml");
+  const std::string name = top.string("visp_camera_name");
+  try {
+    camera = loadCameraXml((std::filesystem::path(base_dir) / xml).string(), name);
+  } catch (const InvalidInput& e) {
+    top.failAt("visp_xml", e.what());
   }
-  top.read("name", camera.name);
-  top.read("fov_deg", camera.fov_deg);
-  top.read("rate_hz", camera.rate_hz);
-  top.read("exposure", camera.exposure);
+  YamlReader reader(top, Presence::kOptional);
+  reader.optional("name", camera.name);
+  describeViewing(reader, camera);
   top.rejectUnknownKeys();
   return camera;
 }
@@ -62,11 +101,7 @@ KannalaBrandtCamera readCamera(YamlDocument& document, const std::string& base_d
 KannalaBrandtCamera parseCameraYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
   YamlDocument document = YamlDocument::parse(text, source);
   const KannalaBrandtCamera camera = readCamera(document, base_dir);
-  try {
-    camera.validate();
-  } catch (const InvalidInput& e) {
-    document.rethrowWithLocation(e);
-  }
+  document.validateWithLines([&] { camera.validate(); });
   return camera;
 }
 
@@ -118,7 +153,7 @@ KannalaBrandtCamera loadCamera(const std::string& path) {
   return loadCameraXml(path, match[1].str());
 }
 
-std::string formatCameraYaml(const KannalaBrandtCamera& c, const std::string& comment) {
+std::string cameraYamlText(const KannalaBrandtCamera& c, const std::string& comment) {
   std::string text;
   std::size_t start = 0;
   while (start < comment.size()) {
@@ -126,20 +161,7 @@ std::string formatCameraYaml(const KannalaBrandtCamera& c, const std::string& co
     text += "# " + comment.substr(start, end - start) + "\n";
     start = end + 1;
   }
-  const auto number = [&text](const std::string& key, double value) { text += key + ": " + formatNumber(value) + "\n"; };
-  text += "name: " + c.name + "\n";
-  text += "image_width: " + std::to_string(c.width) + "\nimage_height: " + std::to_string(c.height) + "\n";
-  number("px", c.px);
-  number("py", c.py);
-  number("u0", c.u0);
-  number("v0", c.v0);
-  text += "kb_coefficients: [";
-  for (std::size_t i = 0; i < c.kb_coefficients.size(); ++i) text += (i ? ", " : "") + formatNumber(c.kb_coefficients[i]);
-  text += "]\n";
-  number("fov_deg", c.fov_deg);
-  number("rate_hz", c.rate_hz);
-  number("exposure", c.exposure);
-  return text;
+  return text + io::yamlText(c);
 }
 
 }  // namespace vine::visp

@@ -2,16 +2,16 @@
 
 #include <cmath>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 
 void FeatureRateOptions::validate() const {
   if (!std::isfinite(filter_time_constant_s) || filter_time_constant_s < 0.0) {
-    throw InvalidInput("rate.filter_time_constant_s: must be finite and >= 0");
+    throw ConfigError("rate.filter_time_constant_s", "must be finite and >= 0");
   }
   if (!std::isfinite(max_gap_s) || max_gap_s <= 0.0) {
-    throw InvalidInput("rate.max_gap_s: must be finite and > 0");
+    throw ConfigError("rate.max_gap_s", "must be finite and > 0");
   }
 }
 

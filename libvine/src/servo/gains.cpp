@@ -3,26 +3,26 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 
 void GainOptions::validate() const {
   if (!std::isfinite(kp_tuned_per_s) || kp_tuned_per_s <= 0.0) {
-    throw InvalidInput("gains.kp_tuned_per_s: must be finite and > 0");
+    throw ConfigError("gains.kp_tuned_per_s", "must be finite and > 0");
   }
   if (!std::isfinite(kd_tuned) || kd_tuned < 0.0) {
-    throw InvalidInput("gains.kd_tuned: must be finite and >= 0 (damping opposes motion)");
+    throw ConfigError("gains.kd_tuned", "must be finite and >= 0 (damping opposes motion)");
   }
   if (!std::isfinite(conservative_factor) || conservative_factor <= 0.0 ||
       conservative_factor > 1.0) {
-    throw InvalidInput("gains.conservative_factor: must be in (0, 1]");
+    throw ConfigError("gains.conservative_factor", "must be in (0, 1]");
   }
   if (!std::isfinite(max_length_scale) || max_length_scale < 1.0) {
-    throw InvalidInput("gains.max_length_scale: must be finite and >= 1");
+    throw ConfigError("gains.max_length_scale", "must be finite and >= 1");
   }
   if (!std::isfinite(loop_delay_s) || loop_delay_s < 0.0 || loop_delay_s > 1.0) {
-    throw InvalidInput("gains.loop_delay_s: must be in [0, 1] s");
+    throw ConfigError("gains.loop_delay_s", "must be in [0, 1] s");
   }
 }
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 #include "vine/servo/bounded_least_squares.hpp"
 
 namespace vine::servo {
@@ -24,12 +24,12 @@ constexpr int kBendBisections = 40;
 
 void requirePositive(double value, const char* key) {
   if (!std::isfinite(value) || value <= 0.0) {
-    throw InvalidInput(std::string(key) + ": must be finite and > 0");
+    throw ConfigError(key, "must be finite and > 0");
   }
 }
 
 void requireFinite(double value, const std::string& key) {
-  if (!std::isfinite(value)) throw InvalidInput(key + ": must be finite");
+  if (!std::isfinite(value)) throw ConfigError(key, "must be finite");
 }
 
 // sigma_2 / sigma_1 of a 2x3 matrix from the eigenvalues of A A^T.
@@ -96,42 +96,42 @@ double bendRad(const KinematicsModel& model, double alpha, int spam, double pres
 void CalibrationOptions::validate(double max_pressure_kpa) const {
   requirePositive(delta_kpa, "calibration.delta_kpa");
   if (2.0 * delta_kpa > max_pressure_kpa) {
-    throw InvalidInput("calibration.delta_kpa: the stroke top 2 x delta_kpa must be <= the robot's limits.max_pressure_kpa");
+    throw ConfigError("calibration.delta_kpa", "the stroke top 2 x delta_kpa must be <= the robot's limits.max_pressure_kpa");
   }
   if (strokes_per_spam < 1 || strokes_per_spam > kMaxStrokesPerSpam) {
-    throw InvalidInput("calibration.strokes_per_spam: must be in [1, 16]");
+    throw ConfigError("calibration.strokes_per_spam", "must be in [1, 16]");
   }
   requirePositive(min_response_to_noise, "calibration.min_response_to_noise");
   requirePositive(min_response, "calibration.min_response");
   if (!std::isfinite(max_bend_deg) || max_bend_deg <= 0.0 || max_bend_deg > 90.0) {
-    throw InvalidInput("calibration.max_bend_deg: must be in (0, 90]");
+    throw ConfigError("calibration.max_bend_deg", "must be in (0, 90]");
   }
   if (!std::isfinite(max_stroke_growth) || max_stroke_growth <= 1.0) {
-    throw InvalidInput("calibration.max_stroke_growth: must be finite and > 1");
+    throw ConfigError("calibration.max_stroke_growth", "must be finite and > 1");
   }
   if (!std::isfinite(min_preload_response) || min_preload_response < 0.0 || min_preload_response >= 1.0) {
-    throw InvalidInput("calibration.min_preload_response: must be in [0, 1)");
+    throw ConfigError("calibration.min_preload_response", "must be in [0, 1)");
   }
   requirePositive(max_repeat_disagreement, "calibration.max_repeat_disagreement");
   requirePositive(max_up_return_disagreement, "calibration.max_up_return_disagreement");
   if (!std::isfinite(min_settle_wait_s) || min_settle_wait_s < 0.0) {
-    throw InvalidInput("calibration.min_settle_wait_s: must be finite and >= 0");
+    throw ConfigError("calibration.min_settle_wait_s", "must be finite and >= 0");
   }
   requirePositive(settle_speed_per_s, "calibration.settle_speed_per_s");
   if (window_samples < 3 || window_samples > kMaxWindowSamples) {
-    throw InvalidInput("calibration.window_samples: must be in [3, 64]");
+    throw ConfigError("calibration.window_samples", "must be in [3, 64]");
   }
   requirePositive(settle_timeout_s, "calibration.settle_timeout_s");
   requirePositive(target_lost_timeout_s, "calibration.target_lost_timeout_s");
   if (!std::isfinite(min_column_ratio) || min_column_ratio < 0.0 || min_column_ratio > 1.0) {
-    throw InvalidInput("calibration.min_column_ratio: must be in [0, 1]");
+    throw ConfigError("calibration.min_column_ratio", "must be in [0, 1]");
   }
   if (!std::isfinite(min_singular_value_ratio) || min_singular_value_ratio <= 0.0 ||
       min_singular_value_ratio > 1.0) {
-    throw InvalidInput("calibration.min_singular_value_ratio: must be in (0, 1]");
+    throw ConfigError("calibration.min_singular_value_ratio", "must be in (0, 1]");
   }
   if (!std::isfinite(retry_after_growth_alpha) || retry_after_growth_alpha < 0.0) {
-    throw InvalidInput("calibration.retry_after_growth_alpha: must be finite and >= 0 (0: no retry)");
+    throw ConfigError("calibration.retry_after_growth_alpha", "must be finite and >= 0 (0: no retry)");
   }
 }
 
@@ -216,13 +216,13 @@ CalibratedJacobian fromRecord(const JacobianCalibrationRecord& r) {
     c.D_p_s(1, i) = r.image_jacobian_y_per_kpa[i];
   }
   if (numericalRank(c.D_p_s) < 2) {
-    throw InvalidInput("image_jacobian_per_kpa: rank below 2 (degenerate columns)");
+    throw ConfigError("image_jacobian_per_kpa", "rank below 2 (degenerate columns)");
   }
   requirePositive(r.alpha, "alpha");
   c.alpha = r.alpha;
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(r.pressures_kpa[i]) || r.pressures_kpa[i] < 0.0) {
-      throw InvalidInput("pressures_kpa[" + std::to_string(i) + "]: must be finite and >= 0");
+      throw ConfigError("pressures_kpa[" + std::to_string(i) + "]", "must be finite and >= 0");
     }
     c.pressures_kpa[i] = r.pressures_kpa[i];
   }
@@ -231,17 +231,17 @@ CalibratedJacobian fromRecord(const JacobianCalibrationRecord& r) {
   requireFinite(r.s0[1], "s0[1]");
   c.s0 = Eigen::Vector2d(r.s0[0], r.s0[1]);
   if (!std::isfinite(r.feature_noise) || r.feature_noise < 0.0) {
-    throw InvalidInput("feature_noise: must be finite and >= 0");
+    throw ConfigError("feature_noise", "must be finite and >= 0");
   }
   c.feature_noise = r.feature_noise;
   requireFinite(r.delta_kpa, "delta_kpa");
   c.delta_kpa = r.delta_kpa;
-  if (r.strokes_per_spam < 0) throw InvalidInput("strokes_per_spam: must be >= 0");
+  if (r.strokes_per_spam < 0) throw ConfigError("strokes_per_spam", "must be >= 0");
   c.strokes_per_spam = r.strokes_per_spam;
   if (r.has_gravity) {
     const Eigen::Vector3d g(r.gravity_camera[0], r.gravity_camera[1], r.gravity_camera[2]);
     if (!g.allFinite() || !(g.norm() > 0.0)) {
-      throw InvalidInput("gravity_camera: must be finite and non-zero");
+      throw ConfigError("gravity_camera", "must be finite and non-zero");
     }
     c.gravity_Cam = g;
   }

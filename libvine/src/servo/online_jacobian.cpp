@@ -4,14 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 namespace {
 
-void requireIn(double value, double low, double high, bool low_open, const char* what) {
+void requireIn(double value, double low, double high, bool low_open, const char* key, const char* problem) {
   const bool above = low_open ? value > low : value >= low;
-  if (!std::isfinite(value) || !above || value > high) throw InvalidInput(what);
+  if (!std::isfinite(value) || !above || value > high) throw ConfigError(key, problem);
 }
 
 // sigma_2 / sigma_1 of a 2x3 matrix (0 for the zero matrix).
@@ -23,22 +23,22 @@ double singularValueRatio(const ImageJacobian& J) {
 }  // namespace
 
 void OnlineJacobianOptions::validate() const {
-  requireIn(forgetting, 0.0, 1.0, true, "online_jacobian.forgetting: must be in (0, 1]");
+  requireIn(forgetting, 0.0, 1.0, true, "online_jacobian.forgetting", "must be in (0, 1]");
   requireIn(min_excitation_kpa, 0.0, HUGE_VAL, true,
-            "online_jacobian.min_excitation_kpa: must be finite and > 0");
+            "online_jacobian.min_excitation_kpa", "must be finite and > 0");
   requireIn(max_anchor_age_s, 0.0, HUGE_VAL, true,
-            "online_jacobian.max_anchor_age_s: must be finite and > 0");
+            "online_jacobian.max_anchor_age_s", "must be finite and > 0");
   requireIn(max_step_fraction, 0.0, 1.0, true,
-            "online_jacobian.max_step_fraction: must be in (0, 1]");
+            "online_jacobian.max_step_fraction", "must be in (0, 1]");
   requireIn(min_singular_value_ratio, 0.0, 1.0, false,
-            "online_jacobian.min_singular_value_ratio: must be in [0, 1]");
+            "online_jacobian.min_singular_value_ratio", "must be in [0, 1]");
   requireIn(initial_covariance_per_kpa2, 0.0, HUGE_VAL, true,
-            "online_jacobian.initial_covariance_per_kpa2: must be finite and > 0");
+            "online_jacobian.initial_covariance_per_kpa2", "must be finite and > 0");
   requireIn(max_covariance_per_kpa2, initial_covariance_per_kpa2, HUGE_VAL, false,
-            "online_jacobian.max_covariance_per_kpa2: must be finite and >= "
+            "online_jacobian.max_covariance_per_kpa2", "must be finite and >= "
             "initial_covariance_per_kpa2");
   requireIn(alpha_scale, 0.0, HUGE_VAL, true,
-            "online_jacobian.alpha_scale: must be finite and > 0");
+            "online_jacobian.alpha_scale", "must be finite and > 0");
 }
 
 Eigen::Vector2d featureInCalibrationFrame(const Eigen::Vector2d& s, double beta_rad) {

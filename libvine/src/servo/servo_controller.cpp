@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 namespace {
@@ -30,8 +30,8 @@ const ServoOptions& validated(const ServoOptions& options, const RobotParameters
 const KannalaBrandtCamera& validated(const KannalaBrandtCamera& camera) {
   try {
     camera.validate();
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(std::string("camera.") + e.what());  // "camera.px: must be ..."
+  } catch (const ConfigError& e) {
+    throw e.within("camera");  // "camera.px: must be ..."
   }
   return camera;
 }
@@ -40,13 +40,13 @@ const KannalaBrandtCamera& validated(const KannalaBrandtCamera& camera) {
 
 void SearchOptions::validate() const {
   if (!std::isfinite(return_rate_kpa_per_s) || return_rate_kpa_per_s <= 0.0) {
-    throw InvalidInput("search.return_rate_kpa_per_s: must be finite and > 0");
+    throw ConfigError("search.return_rate_kpa_per_s", "must be finite and > 0");
   }
   if (!std::isfinite(steady_rate_per_s) || steady_rate_per_s <= 0.0) {
-    throw InvalidInput("search.steady_rate_per_s: must be finite and > 0");
+    throw ConfigError("search.steady_rate_per_s", "must be finite and > 0");
   }
   if (!std::isfinite(steady_time_s) || steady_time_s < 0.0) {
-    throw InvalidInput("search.steady_time_s: must be finite and >= 0");
+    throw ConfigError("search.steady_time_s", "must be finite and >= 0");
   }
 }
 
@@ -60,13 +60,13 @@ void ServoOptions::validate(const RobotParameters& robot) const {
   waypoints.validate();
   search.validate();
   if (!std::isfinite(target_lost_timeout_s) || target_lost_timeout_s <= 0.0) {
-    throw InvalidInput("target_lost_timeout_s: must be finite and > 0");
+    throw ConfigError("target_lost_timeout_s", "must be finite and > 0");
   }
   if (!std::isfinite(manual_timeout_s) || manual_timeout_s <= 0.0) {
-    throw InvalidInput("manual_timeout_s: must be finite and > 0");
+    throw ConfigError("manual_timeout_s", "must be finite and > 0");
   }
   if (desired_feature_px && !desired_feature_px->allFinite()) {
-    throw InvalidInput("desired_feature_px: must be finite");
+    throw ConfigError("desired_feature_px", "must be finite");
   }
 }
 
@@ -103,7 +103,7 @@ ServoController::ServoController(const ServoOptions& options, const RobotParamet
 bool ServoController::addWaypoint(const Waypoint& waypoint) { return waypoints_.push(waypoint); }
 
 void ServoController::setDesiredFeaturePx(const Eigen::Vector2d& uv_px) {
-  if (!uv_px.allFinite()) throw InvalidInput("desired_feature_px: must be finite");
+  if (!uv_px.allFinite()) throw ConfigError("desired_feature_px", "must be finite");
   uv_desired_px_ = uv_px;
   s_desired_ = normalizedFromPixel(camera_, uv_desired_px_);
   alignment_.reset();

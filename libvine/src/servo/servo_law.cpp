@@ -2,22 +2,22 @@
 
 #include <cmath>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 
 void LawOptions::validate() const {
   if (!std::isfinite(control_period_s) || control_period_s <= 0.0) {
-    throw InvalidInput("law.control_period_s: must be finite and > 0");
+    throw ConfigError("law.control_period_s", "must be finite and > 0");
   }
   if (!std::isfinite(max_step_interval_s) || max_step_interval_s < control_period_s) {
-    throw InvalidInput("law.max_step_interval_s: must be finite and >= law.control_period_s");
+    throw ConfigError("law.max_step_interval_s", "must be finite and >= law.control_period_s");
   }
   if (std::isnan(rate_limit_kpa_per_s) || rate_limit_kpa_per_s <= 0.0) {
-    throw InvalidInput("law.rate_limit_kpa_per_s: must be > 0 (.inf for none)");
+    throw ConfigError("law.rate_limit_kpa_per_s", "must be > 0 (.inf for none)");
   }
   if (!std::isfinite(target_inverse_depth_per_m) || target_inverse_depth_per_m < 0.0) {
-    throw InvalidInput("law.target_inverse_depth_per_m: must be finite and >= 0");
+    throw ConfigError("law.target_inverse_depth_per_m", "must be finite and >= 0");
   }
 }
 

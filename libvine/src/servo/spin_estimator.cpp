@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "vine/angles.hpp"
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 namespace {
@@ -22,20 +22,20 @@ double imagePlaneAngle(const Eigen::Vector3d& g) { return std::atan2(g.y(), g.x(
 void SpinOptions::validate() const {
   if (!std::isfinite(unobservable_cone_rad) || unobservable_cone_rad < 0.0 ||
       unobservable_cone_rad >= 0.5 * kPi) {
-    throw InvalidInput("spin.unobservable_cone_deg: must be in [0, 90)");
+    throw ConfigError("spin.unobservable_cone_deg", "must be in [0, 90)");
   }
   if (!std::isfinite(imu_timeout_s) || imu_timeout_s <= 0.0) {
-    throw InvalidInput("spin.imu_timeout_s: must be finite and > 0");
+    throw ConfigError("spin.imu_timeout_s", "must be finite and > 0");
   }
   if (!std::isfinite(bend_scale_forgetting) || bend_scale_forgetting <= 0.0 ||
       bend_scale_forgetting > 1.0) {
-    throw InvalidInput("spin.bend_scale_forgetting: must be in (0, 1]");
+    throw ConfigError("spin.bend_scale_forgetting", "must be in (0, 1]");
   }
   if (!std::isfinite(max_bend_scale) || max_bend_scale < 1.0) {
-    throw InvalidInput("spin.max_bend_scale: must be finite and >= 1");
+    throw ConfigError("spin.max_bend_scale", "must be finite and >= 1");
   }
   if (!std::isfinite(bend_scale_prior_weight) || bend_scale_prior_weight <= 0.0) {
-    throw InvalidInput("spin.bend_scale_prior_weight: must be finite and > 0");
+    throw ConfigError("spin.bend_scale_prior_weight", "must be finite and > 0");
   }
 }
 

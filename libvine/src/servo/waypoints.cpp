@@ -2,16 +2,16 @@
 
 #include <cmath>
 
-#include "vine/demand.hpp"
+#include "vine/config_error.hpp"
 
 namespace vine::servo {
 
 void WaypointOptions::validate() const {
   if (!std::isfinite(aligned_threshold_rad) || aligned_threshold_rad <= 0.0) {
-    throw InvalidInput("waypoints.aligned_threshold_deg: must be finite and > 0");
+    throw ConfigError("waypoints.aligned_threshold_deg", "must be finite and > 0");
   }
   if (!std::isfinite(aligned_dwell_s) || aligned_dwell_s < 0.0) {
-    throw InvalidInput("waypoints.aligned_dwell_s: must be finite and >= 0");
+    throw ConfigError("waypoints.aligned_dwell_s", "must be finite and >= 0");
   }
 }
 

@@ -29,7 +29,7 @@ servo::JacobianCalibrationRecord loadJacobianCalibration(const std::string& path
 /// Also checks the record (servo::fromRecord), so a loaded file is always usable.
 servo::CalibratedJacobian loadCalibratedJacobian(const std::string& path);
 
-std::string jacobianCalibrationText(const servo::JacobianCalibrationRecord& record);
+std::string jacobianCalibrationYamlText(const servo::JacobianCalibrationRecord& record);
 
 /// Atomic write (temporary file + rename).
 void writeJacobianCalibration(const servo::JacobianCalibrationRecord& record,

@@ -4,6 +4,7 @@
 // (converted to the options' radians), and every error names the file, the line and the key,
 // e.g. "config/servo.yaml:12: gains.kd_tuned: must be finite and >= 0 (...)".
 #include <string>
+#include <vector>
 
 #include "vine/robot_parameters.hpp"
 #include "vine/servo/servo_controller.hpp"
@@ -17,5 +18,8 @@ servo::ServoOptions loadServoYaml(const std::string& path, const RobotParameters
 
 /// Every option as YAML (the start-up echo); parses back to the same options.
 std::string servoYamlText(const servo::ServoOptions& options);
+
+/// Every dotted key of the file ("gains.kd_tuned"), from the same description.
+std::vector<std::string> servoYamlKeys();
 
 }  // namespace vine::io

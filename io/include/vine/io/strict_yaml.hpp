@@ -10,7 +10,27 @@
 #include <string>
 #include <vector>
 
+#include "vine/config_error.hpp"
+
 namespace vine::io {
+
+/// A config file's error, in parts: the file, the line (0: unknown), the dotted key the problem
+/// is about ("" where the problem names its keys itself: missing, unknown) and the problem.
+/// what() is "FILE:LINE: key.path: problem".
+class YamlError : public InvalidInput {
+ public:
+  YamlError(std::string source, int line, std::string key_path, std::string problem);
+  const std::string& source() const { return source_; }
+  int line() const { return line_; }
+  const std::string& keyPath() const { return key_path_; }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  std::string source_;
+  int line_;
+  std::string key_path_;
+  std::string problem_;
+};
 
 /// A parsed file: its root node and, filled as maps are read, the line of every dotted key.
 struct YamlDocument {
@@ -22,8 +42,25 @@ struct YamlDocument {
   static YamlDocument parse(const std::string& text, const std::string& source);
   static YamlDocument load(const std::string& path);
 
-  /// Rethrows a validate() error ("key: problem") with "source:line: " in front.
-  [[noreturn]] void rethrowWithLocation(const std::exception& validation_error) const;
+  /// The line of `key_path`, else of the nearest enclosing key in the file (a default value
+  /// has no line of its own), else 0.
+  int lineOf(std::string key_path) const;
+  /// A validate() error as a YamlError: this file, the line of its key, its key and problem.
+  [[noreturn]] void rethrowWithLocation(const ConfigError& validation_error) const;
+  /// The same for an error not yet structured (its key read up to the first ':'; only
+  /// sim/src/contact.cpp still throws those).
+  [[noreturn]] void rethrowWithLocation(const InvalidInput& validation_error) const;
+  /// Runs `validate` (a config struct's validate()) and rethrows its error with the location.
+  template <typename Validate>
+  void validateWithLines(Validate validate) const {
+    try {
+      validate();
+    } catch (const ConfigError& e) {
+      rethrowWithLocation(e);
+    } catch (const InvalidInput& e) {
+      rethrowWithLocation(e);
+    }
+  }
 };
 
 class StrictYamlMap {
@@ -54,8 +91,13 @@ class StrictYamlMap {
   std::string qualified(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   /// Call after reading every expected key: any other key is an error.
   void rejectUnknownKeys() const;
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const;
+  /// Throws a YamlError at the line of `at` about `key` (of this map; "" for the map itself).
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& problem) const;
+  /// The same at the line of `key` in this map (else of the map).
+  [[noreturn]] void failAt(const std::string& key, const std::string& problem) const;
   const YAML::Node& node() const { return node_; }
+  YamlDocument& document() const { return document_; }
+  const std::string& path() const { return path_; }
 
  private:
   std::vector<std::string> unusedKeys() const;   // keys of this map not read (yet)

@@ -19,12 +19,6 @@ inline constexpr const char* kKeyFileEnvironment = "VINE_KEY_FILE";
 inline constexpr const char* kKeyFileHelp =
     "Bus key file (default: the config's bus.key_file, else $VINE_KEY_FILE; 'none': unauthenticated; docs/security.md)";
 
-/// Key file and freshness window of one process (the `bus:` map of its config).
-struct BusSecurityConfig {
-  std::string key_file;               // "": from the command line or $VINE_KEY_FILE
-  bus::AuthenticationOptions authentication;
-};
-
 /// The key file to use: `command_line` if given, else `config`, else $VINE_KEY_FILE; ""
 /// for none (also when any of them says "none").
 std::string resolveKeyFile(const std::string& command_line, const std::string& config);

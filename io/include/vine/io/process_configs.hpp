@@ -1,17 +1,26 @@
 #pragma once
 // Process configs (config/valves.yaml, config/imu.yaml): strict YAML into the nodes' option
-// structs (in-class defaults for absent keys), validated, and echoed at start-up.
+// structs (in-class defaults for absent keys), validated (errors "FILE:LINE: key: problem"),
+// and echoed at start-up (valvesYamlText, imuYamlText: they read back to the same config).
+// The configuration of the safety processes: on vine::io and vine::nodes only (no ViSP,
+// OpenCV or simulator; tests/check_process_links.cmake).
 #include <string>
 
-#include "vine/app/process_bus.hpp"
+#include "vine/bus/authentication.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/valve_controller.hpp"
 
-namespace vine::app {
+namespace vine::io {
 
 struct SerialConfig {
   std::string device = "/dev/ttyACM0";
   int baud = 115200;
+};
+
+/// Key file and freshness window of one process (the `bus:` map of its config).
+struct BusSecurityConfig {
+  std::string key_file;               // "": from the command line or $VINE_KEY_FILE
+  bus::AuthenticationOptions authentication;
 };
 
 struct ValvesProcessConfig {
@@ -37,10 +46,10 @@ ValvesProcessConfig loadValvesConfig(const std::string& path);
 ImuProcessConfig loadImuConfig(const std::string& path);
 
 /// The effective configuration as YAML (what the process prints at start).
-std::string effectiveYaml(const ValvesProcessConfig& config);
-std::string effectiveYaml(const ImuProcessConfig& config);
+std::string valvesYamlText(const ValvesProcessConfig& config);
+std::string imuYamlText(const ImuProcessConfig& config);
 
 /// `relative` resolved against the folder of `file` (absolute paths unchanged).
 std::string resolveRelativeTo(const std::string& file, const std::string& relative);
 
-}  // namespace vine::app
+}  // namespace vine::io
