@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "nodes/synthetic_frames.hpp"
-#include "vine/nodes/feature_tracker.hpp"
+#include "vine/visp/feature_tracker.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 constexpr int kFrames = 64;
@@ -61,4 +61,4 @@ BENCHMARK(BM_TrackKlt640x480)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackTemplate640x480)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
-}  // namespace vine::nodes
+}  // namespace vine::visp

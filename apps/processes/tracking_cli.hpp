@@ -22,7 +22,7 @@ struct TrackingCli {
   double fps = 0.0;
   int min_grey = 200;
   bool display = false;
-  nodes::V4l2Options v4l2;  // v4l2: sources (size from the camera file)
+  visp::V4l2Options v4l2;  // v4l2: sources (size from the camera file)
 };
 
 inline void addTrackingOptions(CLI::App& cli, TrackingCli& t, const std::string& source_help) {
@@ -54,11 +54,11 @@ inline Eigen::Vector2d parsePixel(const std::string& text) {
 
 inline nodes::TrackerNodeOptions trackerOptions(const TrackingCli& t) {
   nodes::TrackerNodeOptions o;
-  o.tracker.kind = nodes::parseTrackerKind(t.tracker);
+  o.tracker.kind = visp::parseTrackerKind(t.tracker);
   o.tracker.blob.min_grey_level = t.min_grey;
   o.tracker.default_box_px = t.box_px;
   o.target_id = t.target_id;
-  if (!t.designate.empty()) o.designation = nodes::Designation{parsePixel(t.designate), t.box_px};
+  if (!t.designate.empty()) o.designation = visp::Designation{parsePixel(t.designate), t.box_px};
   o.tracker.validate();
   return o;
 }
@@ -68,14 +68,14 @@ inline nodes::TrackerNodeOptions trackerOptions(const TrackingCli& t) {
 inline std::unique_ptr<nodes::TrackerNode> makeTrackerNode(const TrackingCli& t, const vpCameraParameters& camera,
                                                           unsigned image_width, unsigned image_height,
                                                           bus::MessageBus& bus) {
-  nodes::FrameSourceOptions file;
+  visp::FrameSourceOptions file;
   file.fps = t.fps;
   file.expected_width = image_width;
   file.expected_height = image_height;
   file.v4l2 = t.v4l2;
   const nodes::TrackerNodeOptions options = trackerOptions(t);
   return std::make_unique<nodes::TrackerNode>(options, camera, bus,
-                                              nodes::openFrameSource(nodes::parseSourceSpec(t.source), bus, file));
+                                              nodes::openFrameSource(visp::parseSourceSpec(t.source), bus, file));
 }
 
 }  // namespace vine::app

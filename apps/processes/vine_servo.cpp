@@ -93,8 +93,8 @@ int main(int argc, char** argv) {
       node.controller().addWaypoint(w);
       std::cout << "source: " << tracker->source().describe() << ", tracker: " << tracking.tracker << std::endl;
     }
-    std::unique_ptr<vine::nodes::CameraDisplay> display;
-    if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-servo");
+    std::unique_ptr<vine::visp::CameraDisplay> display;
+    if (tracking.display) display = std::make_unique<vine::visp::CameraDisplay>("vine-servo");
     CommandRecord record;
     vine::app::LoopOptions loop;
     loop.rate_hz = rate_hz;
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       if (display && new_frame) {
         display->show(tracker->lastImage(), vine::nodes::servoOverlay(node, &tracker->lastFeature()));
         if (const std::optional<Eigen::Vector2d> click = display->click()) {
-          tracker->designate(vine::nodes::Designation{*click, tracking.box_px}, tracking.target_id);
+          tracker->designate(vine::visp::Designation{*click, tracking.box_px}, tracking.target_id);
         }
         if (!vine::nodes::applyOperatorKey(display->key(), node, now)) vine::app::requestStop();
       }

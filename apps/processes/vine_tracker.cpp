@@ -5,19 +5,19 @@
 #include "vine/app/process_main.hpp"
 #include "tracking_cli.hpp"
 #include "vine/visp/camera_file.hpp"
-#include "vine/nodes/camera_display.hpp"
+#include "vine/visp/camera_display.hpp"
 #include "vine/nodes/serial_feature_node.hpp"
 #include "vine/visp/camera.hpp"
 
 namespace {
 
-vine::nodes::DisplayOverlay trackerOverlay(const vine::nodes::TrackerNode& node) {
+vine::visp::DisplayOverlay trackerOverlay(const vine::nodes::TrackerNode& node) {
   const vine_lcm::image_feature_t& f = node.lastFeature();
-  vine::nodes::DisplayOverlay overlay;
+  vine::visp::DisplayOverlay overlay;
   if (f.valid) overlay.feature_uv_px = Eigen::Vector2d(f.pixel_uv[0], f.pixel_uv[1]);
   overlay.feature_valid = f.valid;
   char line[96];
-  std::snprintf(line, sizeof line, "%s: %s, quality %.2f, target %d", vine::nodes::trackerKindName(node.tracker().kind()),
+  std::snprintf(line, sizeof line, "%s: %s, quality %.2f, target %d", vine::visp::trackerKindName(node.tracker().kind()),
                 f.valid ? "tracking" : "lost", f.quality, f.target_id);
   overlay.lines.emplace_back(line);
   overlay.lines.emplace_back("click: designate, q: quit");
@@ -75,8 +75,8 @@ int main(int argc, char** argv) {
     std::unique_ptr<vine::nodes::TrackerNode> node = vine::app::makeTrackerNode(tracking, vine::visp::toVispCamera(c), c.width, c.height, bus);
     std::cout << "camera: " << camera_path << " px " << c.px << " u0 " << c.u0 << " v0 " << c.v0 << "\nsource: "
               << node->source().describe() << "\ntracker: " << tracking.tracker << std::endl;
-    std::unique_ptr<vine::nodes::CameraDisplay> display;
-    if (tracking.display) display = std::make_unique<vine::nodes::CameraDisplay>("vine-tracker");
+    std::unique_ptr<vine::visp::CameraDisplay> display;
+    if (tracking.display) display = std::make_unique<vine::visp::CameraDisplay>("vine-tracker");
     vine::app::LoopOptions loop;
     loop.rate_hz = rate_hz;
     loop.realtime_priority = realtime_priority;
@@ -87,9 +87,9 @@ int main(int argc, char** argv) {
       if (node->step(now) && display) {
         display->show(node->lastImage(), trackerOverlay(*node));
         if (const std::optional<Eigen::Vector2d> click = display->click()) {
-          node->designate(vine::nodes::Designation{*click, tracking.box_px}, tracking.target_id);
+          node->designate(vine::visp::Designation{*click, tracking.box_px}, tracking.target_id);
         }
-        if (display->key() == vine::nodes::OperatorKey::kQuit) vine::app::requestStop();
+        if (display->key() == vine::visp::OperatorKey::kQuit) vine::app::requestStop();
       }
       if (node->source().finished()) vine::app::requestStop();
     });

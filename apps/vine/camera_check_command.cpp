@@ -17,7 +17,7 @@
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
 #include "vine/visp/camera_file.hpp"
-#include "vine/nodes/v4l2_camera.hpp"
+#include "vine/visp/v4l2_camera.hpp"
 
 namespace vine::cli {
 namespace {
@@ -25,7 +25,7 @@ namespace {
 struct CameraCheckOptions {
   std::string device = "/dev/video0";
   std::string camera;  // camera YAML: size and rate from it
-  nodes::V4l2Options v4l2;
+  visp::V4l2Options v4l2;
   int frames = 90;
   double timeout_s = 2.0;
 };
@@ -43,8 +43,8 @@ int runCameraCheck(CameraCheckOptions o) {
     o.v4l2.height = c.height;
     o.v4l2.fps = c.rate_hz;
   }
-  nodes::V4l2Camera camera(o.device, o.v4l2);
-  const nodes::V4l2Settings& s = camera.settings();
+  visp::V4l2Camera camera(o.device, o.v4l2);
+  const visp::V4l2Settings& s = camera.settings();
   std::printf("device: %s (driver %s, card '%s', input %d '%s')\n", o.device.c_str(), s.driver.c_str(), s.card.c_str(),
               s.input, s.input_name.c_str());
   std::printf("format: %s %ux%u at %.3f fps (requested %s %ux%u at %.3f fps)\n", s.pixel_format.c_str(), s.width,

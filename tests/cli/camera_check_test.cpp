@@ -11,7 +11,7 @@
 #include "support/run_command.hpp"
 #include "vine/bus/message_bus.hpp"
 #include "vine/demand.hpp"
-#include "vine/nodes/frame_source.hpp"
+#include "vine/nodes/lcm_frame_source.hpp"
 
 namespace vine {
 namespace {
@@ -77,13 +77,13 @@ TEST(CameraCheck, ANonV4l2PathIsABadInput) {
 
 TEST(FrameSourceSize, AVideoOfAnotherSizeThanTheCameraFileIsRefused) {
   bus::InMemoryBus bus;
-  nodes::FrameSourceOptions o;
+  visp::FrameSourceOptions o;
   o.expected_width = 640;
   o.expected_height = 480;
-  EXPECT_NO_THROW(nodes::openFrameSource(nodes::parseSourceSpec("video:" + writeVideo("size_ok", 640, 480)), bus, o));
+  EXPECT_NO_THROW(nodes::openFrameSource(visp::parseSourceSpec("video:" + writeVideo("size_ok", 640, 480)), bus, o));
   const std::string small = writeVideo("size_small", 320, 240);
   try {
-    nodes::openFrameSource(nodes::parseSourceSpec("video:" + small), bus, o);
+    nodes::openFrameSource(visp::parseSourceSpec("video:" + small), bus, o);
     FAIL() << "a 320x240 video accepted for a 640x480 camera";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("frames are 320x240, not the camera file's 640x480"), std::string::npos) << e.what();

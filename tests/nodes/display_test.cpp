@@ -8,9 +8,9 @@
 
 #include "support/run_command.hpp"
 #include "synthetic_frames.hpp"
-#include "vine/nodes/camera_display.hpp"
+#include "vine/visp/camera_display.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 TEST(CameraDisplay, OpensAndDrawsTheFeatureAndTheTarget) {
@@ -77,4 +77,4 @@ TEST(TrackerProcess, ShowsItsDisplayOnAFileSource) {
 }
 
 }  // namespace
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -8,9 +8,9 @@
 
 #include "synthetic_frames.hpp"
 #include "vine/demand.hpp"
-#include "vine/nodes/feature_tracker.hpp"
+#include "vine/visp/feature_tracker.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 using testing::frames;
@@ -139,4 +139,4 @@ TEST(FeatureTrackerOptions, BadValuesNameTheField) {
 }
 
 }  // namespace
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -15,6 +15,13 @@
 namespace vine::nodes {
 namespace {
 
+using visp::Designation;
+using visp::FrameSource;
+using visp::FileSourceOptions;
+using visp::FrameSourceOptions;
+using visp::parseSourceSpec;
+using visp::TrackerKind;
+
 using testing::frames;
 
 Eigen::Vector2d markerAt(int k) { return Eigen::Vector2d(200.0 + 2.0 * k, 300.0 - 1.0 * k); }

@@ -12,6 +12,8 @@
 namespace vine::nodes {
 namespace {
 
+using visp::TrackerKind;
+
 vpCameraParameters fisheye() {
   vpCameraParameters camera;
   camera.initProjWithKannalaBrandtDistortion(215.7, 215.7, 320.0, 240.0, {0.0, 0.0, 0.0, 0.0});

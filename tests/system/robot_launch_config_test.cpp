@@ -14,8 +14,8 @@
 #include "vine/visp/camera_file.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
-#include "vine/nodes/feature_tracker.hpp"
-#include "vine/nodes/frame_source.hpp"
+#include "vine/visp/feature_tracker.hpp"
+#include "vine/visp/frame_source.hpp"
 #include "vine/nodes/serial_valve_backend.hpp"
 
 namespace vine {
@@ -58,10 +58,10 @@ TEST(RobotLaunch, LoadsAndEveryProcessConfigValidates) {
   EXPECT_EQ(imu.serial.device, "/dev/vine-imu");
 
   const launcher::ProcessSpec& tracker = process(c, "tracker");
-  const nodes::SourceSpec source = nodes::parseSourceSpec(option(tracker, "--source"));
-  EXPECT_EQ(source.kind, nodes::SourceSpec::Kind::kV4l2);
+  const visp::SourceSpec source = visp::parseSourceSpec(option(tracker, "--source"));
+  EXPECT_EQ(source.kind, visp::SourceSpec::Kind::kV4l2);
   EXPECT_EQ(source.path, "/dev/vine-camera");
-  EXPECT_NO_THROW(nodes::parseTrackerKind(option(tracker, "--tracker")));
+  EXPECT_NO_THROW(visp::parseTrackerKind(option(tracker, "--tracker")));
   const KannalaBrandtCamera camera = visp::loadCameraYaml(option(tracker, "--camera"));
   EXPECT_EQ(camera.width, 640u);
   EXPECT_EQ(camera.height, 480u);

@@ -11,12 +11,12 @@ std::string formatted(const char* format, double a, double b = 0.0, double c = 0
   return text;
 }
 
-Eigen::Vector2d direction(OperatorKey key) {
+Eigen::Vector2d direction(visp::OperatorKey key) {
   switch (key) {
-    case OperatorKey::kUp: return {0.0, -1.0};  // image up = -v
-    case OperatorKey::kDown: return {0.0, 1.0};
-    case OperatorKey::kLeft: return {-1.0, 0.0};
-    case OperatorKey::kRight: return {1.0, 0.0};
+    case visp::OperatorKey::kUp: return {0.0, -1.0};  // image up = -v
+    case visp::OperatorKey::kDown: return {0.0, 1.0};
+    case visp::OperatorKey::kLeft: return {-1.0, 0.0};
+    case visp::OperatorKey::kRight: return {1.0, 0.0};
     default: return {0.0, 0.0};
   }
 }
@@ -30,35 +30,35 @@ bool stepWithOwnTracker(TrackerNode& tracker, ServoNode& servo, std::int64_t now
   return tracked;
 }
 
-bool applyOperatorKey(OperatorKey key, ServoNode& servo, std::int64_t now_us, const OperatorKeyOptions& options) {
+bool applyOperatorKey(visp::OperatorKey key, ServoNode& servo, std::int64_t now_us, const OperatorKeyOptions& options) {
   servo::ServoController& c = servo.controller();
   const bool manual = c.state() == servo::ServoState::kManual;
   switch (key) {
-    case OperatorKey::kNone: break;
-    case OperatorKey::kUp:
-    case OperatorKey::kDown:
-    case OperatorKey::kLeft:
-    case OperatorKey::kRight:
+    case visp::OperatorKey::kNone: break;
+    case visp::OperatorKey::kUp:
+    case visp::OperatorKey::kDown:
+    case visp::OperatorKey::kLeft:
+    case visp::OperatorKey::kRight:
       if (manual) {
         servo.manual(true, options.manual_rate_per_s * direction(key), now_us);
       } else {
         c.setDesiredFeaturePx(c.desiredFeaturePx() + options.nudge_px * direction(key));
       }
       break;
-    case OperatorKey::kPause:
+    case visp::OperatorKey::kPause:
       servo.command(c.state() == servo::ServoState::kHolding ? servo::OperatorCommand::kResume
                                                             : servo::OperatorCommand::kHold);
       break;
-    case OperatorKey::kManual: servo.manual(!manual, Eigen::Vector2d::Zero(), now_us); break;
-    case OperatorKey::kRecalibrate: servo.command(servo::OperatorCommand::kRecalibrate); break;
-    case OperatorKey::kQuit: return false;
+    case visp::OperatorKey::kManual: servo.manual(!manual, Eigen::Vector2d::Zero(), now_us); break;
+    case visp::OperatorKey::kRecalibrate: servo.command(servo::OperatorCommand::kRecalibrate); break;
+    case visp::OperatorKey::kQuit: return false;
   }
   return true;
 }
 
-DisplayOverlay servoOverlay(const ServoNode& servo, const vine_lcm::image_feature_t* feature) {
+visp::DisplayOverlay servoOverlay(const ServoNode& servo, const vine_lcm::image_feature_t* feature) {
   const servo::ServoStatus& s = servo.output().status;
-  DisplayOverlay overlay;
+  visp::DisplayOverlay overlay;
   if (feature && feature->valid) {
     overlay.feature_uv_px = Eigen::Vector2d(feature->pixel_uv[0], feature->pixel_uv[1]);
     overlay.feature_valid = true;

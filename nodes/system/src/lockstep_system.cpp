@@ -36,7 +36,7 @@ TrackerNodeOptions trackerOptions(const sim::Scenario& scenario, const LockstepO
   TrackerNodeOptions t;
   for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
     t.kind_per_target[static_cast<int>(i)] =
-        scenario.targets[i].kind == sim::TargetKind::kMarker ? o.marker_tracker : TrackerKind::kDot;
+        scenario.targets[i].kind == sim::TargetKind::kMarker ? o.marker_tracker : visp::TrackerKind::kDot;
   }
   return t;
 }

@@ -77,7 +77,7 @@ void SerialFeatureNode::publish(const SerialTrackerReport& report, std::int64_t 
   f.frame_utime = frame_utime_us;
   f.sequence = ++sequence_;
   f.target_id = options_.target_id;
-  if (report.valid) setFeaturePoint(camera_, TrackedPoint{Eigen::Vector2d(report.u_px, report.v_px), report.quality}, f);
+  if (report.valid) setFeaturePoint(camera_, visp::TrackedPoint{Eigen::Vector2d(report.u_px, report.v_px), report.quality}, f);
   bus::publish(bus_, bus::channels::kFeature, f);
 }
 

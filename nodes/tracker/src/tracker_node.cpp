@@ -5,6 +5,13 @@
 #include <cmath>
 
 namespace vine::nodes {
+
+using visp::Designation;
+using visp::FeatureTrackerOptions;
+using visp::makeFeatureTracker;
+using visp::TrackedPoint;
+using visp::TrackerKind;
+
 namespace {
 
 FeatureTrackerOptions withKind(FeatureTrackerOptions options, TrackerKind kind) {
@@ -18,12 +25,13 @@ TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParame
     : TrackerNode(options, camera, bus, std::make_unique<LcmFrameSource>(bus)) {}
 
 TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParameters& camera, bus::MessageBus& bus,
-                         std::unique_ptr<FrameSource> source)
+                         std::unique_ptr<visp::FrameSource> source)
     : options_(options),
       camera_(camera),
       bus_(bus),
       tracker_(makeFeatureTracker(withKind(options.tracker, kindFor(options.target_id)))),
       source_(std::move(source)),
+      lcm_source_(dynamic_cast<const LcmFrameSource*>(source_.get())),
       target_id_(options.target_id),
       designations_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { onDesignation(d); }) {
   if (options_.designation) tracker_->designate(*options_.designation);

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "vine/nodes/camera_display.hpp"
+#include "vine/visp/camera_display.hpp"
 #include "vine/nodes/servo_node.hpp"
 #include "vine/nodes/tracker_node.hpp"
 
@@ -22,10 +22,10 @@ struct OperatorKeyOptions {
 };
 
 /// Applies a key to the servo (see camera_display.hpp for the keys); false for quit.
-bool applyOperatorKey(OperatorKey key, ServoNode& servo, std::int64_t now_us, const OperatorKeyOptions& options = {});
+bool applyOperatorKey(visp::OperatorKey key, ServoNode& servo, std::int64_t now_us, const OperatorKeyOptions& options = {});
 
 /// What the display shows: the feature, s*, the state, errors and the pressures (commanded,
 /// and measured when VINE_PRESSURE_STATE has been received).
-DisplayOverlay servoOverlay(const ServoNode& servo, const vine_lcm::image_feature_t* feature);
+visp::DisplayOverlay servoOverlay(const ServoNode& servo, const vine_lcm::image_feature_t* feature);
 
 }  // namespace vine::nodes

@@ -14,7 +14,7 @@
 #include "vine/bus/lossy_bus.hpp"
 #include "vine/bus/message_bus.hpp"
 #include "vine/bus/typed_channel.hpp"
-#include "vine/nodes/feature_tracker.hpp"
+#include "vine/visp/feature_tracker.hpp"
 #include "vine/sim/scenario.hpp"
 #include "vine/sim/scenario_operator.hpp"
 #include "vine/sim/simulator.hpp"
@@ -65,7 +65,7 @@ struct LockstepOptions {
   /// scenario's duration. 0 disables the phase (the servo calibrates inside the scenario).
   double max_calibration_s = 90.0;
   /// The tracker for coloured-marker targets (lights get the dot tracker).
-  TrackerKind marker_tracker = TrackerKind::kTemplate;
+  visp::TrackerKind marker_tracker = visp::TrackerKind::kTemplate;
   /// A lossy bus between every node (bus/lossy_bus.hpp); the log records what was delivered.
   bus::LossOptions loss;
   /// Every feature reaches the servo this long after the tracker published it, as over the

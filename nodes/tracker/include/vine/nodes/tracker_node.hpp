@@ -1,6 +1,6 @@
 #pragma once
 // The tracker process's node: frames from a FrameSource (default: VINE_CAMERA), one
-// FeatureTracker (dot, klt or template: feature_tracker.hpp), the tracked target out on
+// FeatureTracker (dot, klt or template: the ViSP adapter library's vine/visp/feature_tracker.hpp), the tracked target out on
 // VINE_FEATURE in undistorted normalised and pixel coordinates, stamped with the frame's
 // utime, one feature per frame. Loss is reported (valid = false) and the target
 // re-acquired on a later frame. Designations: a pixel designation_t on VINE_DESIGNATION
@@ -16,22 +16,23 @@
 #include <optional>
 
 #include "vine/bus/typed_channel.hpp"
-#include "vine/nodes/feature_tracker.hpp"
-#include "vine/nodes/frame_source.hpp"
+#include "vine/nodes/lcm_frame_source.hpp"
+#include "vine/visp/feature_tracker.hpp"
+#include "vine/visp/frame_source.hpp"
 
 namespace vine::nodes {
 
 struct TrackerNodeOptions {
-  FeatureTrackerOptions tracker;
+  visp::FeatureTrackerOptions tracker;
   int target_id = 0;
-  std::optional<Designation> designation;  // from the config (--designate U,V)
+  std::optional<visp::Designation> designation;  // from the config (--designate U,V)
   /// The tracker for a target id (others: tracker.kind); the start uses target_id's.
-  std::map<int, TrackerKind> kind_per_target;
+  std::map<int, visp::TrackerKind> kind_per_target;
 };
 
 /// The tracked pixel into a feature: pixel, undistorted normalised coordinates through the
 /// camera's Kannala-Brandt model, quality; not valid if the pixel does not unproject.
-void setFeaturePoint(const vpCameraParameters& camera, const TrackedPoint& point, vine_lcm::image_feature_t& feature);
+void setFeaturePoint(const vpCameraParameters& camera, const visp::TrackedPoint& point, vine_lcm::image_feature_t& feature);
 
 class TrackerNode {
  public:
@@ -39,7 +40,7 @@ class TrackerNode {
   TrackerNode(const TrackerNodeOptions& options, const vpCameraParameters& camera, bus::MessageBus& bus);
   /// Frames from `source` (a file or a camera); VINE_DESIGNATION still from `bus`.
   TrackerNode(const TrackerNodeOptions& options, const vpCameraParameters& camera, bus::MessageBus& bus,
-              std::unique_ptr<FrameSource> source);
+              std::unique_ptr<visp::FrameSource> source);
   /// Tracks the newest frame the source has due at now (older LCM frames are skipped).
   /// True when a frame was tracked (and a feature published).
   bool step(std::int64_t now_us);
@@ -47,28 +48,30 @@ class TrackerNode {
   const vine_lcm::image_feature_t& processFrame(const vpImage<unsigned char>& image, std::int64_t frame_utime_us,
                                                 std::int64_t now_us);
   /// Track this pixel (a click) from the next frame on, as target `target_id`.
-  void designate(const Designation& designation, int target_id);
+  void designate(const visp::Designation& designation, int target_id);
 
   /// A frame arrived that step() will track (event-driven processes step at once).
   bool framePending() const { return source_->framePending(); }
-  bus::ChannelCounters cameraCounters() const { return source_->counters(); }
+  /// Malformed or invalid VINE_CAMERA frames (zero for a file or device source).
+  bus::ChannelCounters cameraCounters() const { return lcm_source_ ? lcm_source_->counters() : bus::ChannelCounters{}; }
   bus::ChannelCounters designationCounters() const { return designations_.counters(); }
   std::int64_t published() const { return sequence_; }
-  const FeatureTracker& tracker() const { return *tracker_; }
-  const FrameSource& source() const { return *source_; }
+  const visp::FeatureTracker& tracker() const { return *tracker_; }
+  const visp::FrameSource& source() const { return *source_; }
   /// The last frame tracked and its feature (for a display).
   const vpImage<unsigned char>& lastImage() const { return grey_; }
   const vine_lcm::image_feature_t& lastFeature() const { return feature_; }
 
  private:
   void onDesignation(const vine_lcm::designation_t& d);
-  TrackerKind kindFor(int target_id) const;
+  visp::TrackerKind kindFor(int target_id) const;
 
   TrackerNodeOptions options_;
   vpCameraParameters camera_;
   bus::MessageBus& bus_;
-  std::unique_ptr<FeatureTracker> tracker_;
-  std::unique_ptr<FrameSource> source_;
+  std::unique_ptr<visp::FeatureTracker> tracker_;
+  std::unique_ptr<visp::FrameSource> source_;
+  const LcmFrameSource* lcm_source_;  // source_ when it is the bus's, else nullptr
   vpImage<unsigned char> grey_;
   vine_lcm::image_feature_t feature_{};
   int target_id_ = 0;

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace vine::nodes {
+namespace vine::visp {
 
 struct V4l2Options {
   int input = 0;                      // VIDIOC_S_INPUT index (capture devices: 0 is usual)
@@ -72,4 +72,4 @@ class V4l2Camera {
   bool streaming_ = false;
 };
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -10,9 +10,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "vine/nodes/feature_tracker.hpp"
+#include "vine/visp/feature_tracker.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 
 /// vpImage<unsigned char> as a cv::Mat header (no copy).
 cv::Mat asMat(const vpImage<unsigned char>& image);
@@ -87,4 +87,4 @@ class TemplateTracker final : public PatchTracker {
   double last_residual_ = 0.0;
 };
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -1,11 +1,11 @@
-#include "vine/nodes/feature_tracker.hpp"
+#include "vine/visp/feature_tracker.hpp"
 
 #include <cmath>
 
 #include "patch_trackers.hpp"
 #include "vine/demand.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 /// vpDot2 behind the interface; a designation picks the bright region near it.
@@ -81,4 +81,4 @@ std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& 
   return nullptr;
 }
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -1,8 +1,8 @@
 #pragma once
 // Where camera frames come from, behind one interface, chosen by a source string:
 //
-//   lcm                      VINE_CAMERA (camera_image_t, grey or BGR); the newest frame,
-//                            with its own utime; malformed frames counted and dropped
+//   lcm                      VINE_CAMERA (camera_image_t, grey or BGR): the bus's source,
+//                            vine/nodes/lcm_frame_source.hpp (the tracker node's library)
 //   v4l2:/dev/video0         a V4L2 camera (V4l2Camera: input, pixel format, size and rate
 //                            set and read back; utime = the driver's capture time)
 //   video:FILE               a video file (vpVideoReader, OpenCV underneath)
@@ -22,10 +22,9 @@
 #include <memory>
 #include <string>
 
-#include "vine/bus/typed_channel.hpp"
-#include "vine/nodes/v4l2_camera.hpp"
+#include "vine/visp/v4l2_camera.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 
 struct SourceSpec {
   enum class Kind { kLcm, kV4l2, kVideo, kImages };
@@ -56,34 +55,10 @@ class FrameSource {
   /// Pulled sources (files, cameras) return false and are polled at the process's rate.
   virtual bool framePending() const { return false; }
   virtual std::string describe() const = 0;
-  /// Decoded but malformed or invalid frames (LCM); 0 for other sources.
-  virtual bus::ChannelCounters counters() const { return no_counters_; }
-
- private:
-  bus::ChannelCounters no_counters_;
 };
 
-/// Newest VINE_CAMERA frame since the last next().
-class LcmFrameSource final : public FrameSource {
- public:
-  explicit LcmFrameSource(bus::MessageBus& bus);
-  bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override;
-  std::string describe() const override { return "lcm (VINE_CAMERA)"; }
-  bool framePending() const override { return has_pending_; }
-  bus::ChannelCounters counters() const override { return frames_.counters(); }
+/// Opens a file or device source (checked now: vine::InvalidInput naming the source if
+/// missing or unreadable). The lcm kind is the bus's: vine::nodes::openFrameSource opens it.
+std::unique_ptr<FrameSource> openCaptureSource(const SourceSpec& spec, const FileSourceOptions& options = {});
 
- private:
-  vine_lcm::camera_image_t pending_;  // reused: assignment keeps the data's capacity
-  bool has_pending_ = false;
-  bus::Subscription<vine_lcm::camera_image_t> frames_;
-};
-
-/// Opens the source (files and devices checked now: vine::InvalidInput naming the source
-/// if missing or unreadable). `bus` is used by the lcm source only.
-std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, bus::MessageBus& bus,
-                                             const FileSourceOptions& options = {});
-
-/// camera_image_t (grey or BGR) into a grey ViSP image (reusing `out`'s storage).
-void toGreyImage(const vine_lcm::camera_image_t& frame, vpImage<unsigned char>& out);
-
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -1,10 +1,10 @@
-#include "vine/nodes/blob_tracker.hpp"
+#include "vine/visp/blob_tracker.hpp"
 
 #include <opencv2/imgproc.hpp>
 
 #include "vine/demand.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 
 void BlobTrackerOptions::validate() const {
   if (min_grey_level < 1 || min_grey_level > 255) throw InvalidInput("min_grey_level: must be in [1, 255]");
@@ -78,4 +78,4 @@ std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& 
   return uv;
 }
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

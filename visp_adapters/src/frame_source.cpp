@@ -1,4 +1,4 @@
-#include "vine/nodes/frame_source.hpp"
+#include "vine/visp/frame_source.hpp"
 
 #include <visp3/core/vpException.h>
 #include <visp3/io/vpVideoReader.h>
@@ -9,7 +9,7 @@
 
 #include "vine/demand.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 constexpr const char* kForms = "lcm, v4l2:DEVICE, video:FILE or images:PATTERN";
@@ -135,37 +135,10 @@ SourceSpec parseSourceSpec(const std::string& text) {
   return spec;
 }
 
-void toGreyImage(const vine_lcm::camera_image_t& frame, vpImage<unsigned char>& out) {
-  out.resize(static_cast<unsigned>(frame.height), static_cast<unsigned>(frame.width));
-  const std::size_t n = static_cast<std::size_t>(frame.width) * static_cast<std::size_t>(frame.height);
-  if (frame.channels == 1) {
-    std::copy(frame.data.begin(), frame.data.begin() + static_cast<std::ptrdiff_t>(n), out.bitmap);
-    return;
-  }
-  for (std::size_t k = 0; k < n; ++k) {  // BGR -> grey (ITU-R BT.601 weights)
-    const std::uint8_t* p = &frame.data[3 * k];
-    out.bitmap[k] = static_cast<unsigned char>((29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8);
-  }
-}
-
-LcmFrameSource::LcmFrameSource(bus::MessageBus& bus)
-    : frames_(bus, bus::channels::kCamera, [this](const vine_lcm::camera_image_t& f) {
-        pending_ = f;
-        has_pending_ = true;
-      }) {}
-
-bool LcmFrameSource::next(std::int64_t, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) {
-  if (!has_pending_) return false;
-  has_pending_ = false;
-  toGreyImage(pending_, grey);
-  frame_utime_us = pending_.utime;
-  return true;
-}
-
-std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, bus::MessageBus& bus,
-                                             const FileSourceOptions& options) {
+std::unique_ptr<FrameSource> openCaptureSource(const SourceSpec& spec, const FileSourceOptions& options) {
   switch (spec.kind) {
-    case SourceSpec::Kind::kLcm: return std::make_unique<LcmFrameSource>(bus);
+    case SourceSpec::Kind::kLcm:  // the bus's source: vine::nodes::openFrameSource
+      throw InvalidInput("--source lcm: frames come from the bus, not a file or device");
     case SourceSpec::Kind::kV4l2: return std::make_unique<V4l2FrameSource>(spec.path, options);
     case SourceSpec::Kind::kVideo:
     case SourceSpec::Kind::kImages: return std::make_unique<FileFrameSource>(spec, options);
@@ -174,4 +147,4 @@ std::unique_ptr<FrameSource> openFrameSource(const SourceSpec& spec, bus::Messag
   return nullptr;
 }
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

@@ -19,7 +19,7 @@
 
 class vpDisplay;
 
-namespace vine::nodes {
+namespace vine::visp {
 
 struct DisplayOverlay {
   std::optional<Eigen::Vector2d> feature_uv_px;  // the tracker's estimate
@@ -57,4 +57,4 @@ class CameraDisplay {
   std::string key_;
 };
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

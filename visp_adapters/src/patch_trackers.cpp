@@ -6,7 +6,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-namespace vine::nodes {
+namespace vine::visp {
 
 cv::Mat asMat(const vpImage<unsigned char>& image) {
   return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
@@ -198,4 +198,4 @@ std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>
   return TrackedPoint{uv, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
 }
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

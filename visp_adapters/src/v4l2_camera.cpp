@@ -1,4 +1,4 @@
-#include "vine/nodes/v4l2_camera.hpp"
+#include "vine/visp/v4l2_camera.hpp"
 
 #include <fcntl.h>
 #include <linux/videodev2.h>
@@ -18,7 +18,7 @@
 
 #include "vine/demand.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 int xioctl(int fd, unsigned long request, void* arg) {
@@ -216,4 +216,4 @@ bool V4l2Camera::grab(vpImage<unsigned char>& grey, std::int64_t& capture_utime_
   return ok;
 }
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

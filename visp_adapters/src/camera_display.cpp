@@ -1,4 +1,4 @@
-#include "vine/nodes/camera_display.hpp"
+#include "vine/visp/camera_display.hpp"
 
 #include <visp3/core/vpDisplay.h>
 #include <visp3/core/vpException.h>
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-namespace vine::nodes {
+namespace vine::visp {
 namespace {
 
 vpImagePoint at(const Eigen::Vector2d& uv) { return vpImagePoint(uv.y(), uv.x()); }  // (i = v, j = u)
@@ -75,4 +75,4 @@ void CameraDisplay::capture(vpImage<vpRGBa>& out) {
   if (display_) vpDisplay::getImage(frame_, out);
 }
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

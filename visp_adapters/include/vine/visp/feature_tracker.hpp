@@ -22,9 +22,9 @@
 #include <optional>
 #include <string>
 
-#include "vine/nodes/blob_tracker.hpp"
+#include "vine/visp/blob_tracker.hpp"
 
-namespace vine::nodes {
+namespace vine::visp {
 
 enum class TrackerKind { kDot, kKlt, kTemplate };
 
@@ -89,4 +89,4 @@ class FeatureTracker {
 /// The tracker of options.kind (validated).
 std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& options);
 
-}  // namespace vine::nodes
+}  // namespace vine::visp

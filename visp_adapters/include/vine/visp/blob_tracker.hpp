@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 #include <optional>
 
-namespace vine::nodes {
+namespace vine::visp {
 
 struct BlobTrackerOptions {
   int min_grey_level = 200;       // acquisition threshold (0..255)
@@ -45,4 +45,4 @@ class BlobTracker {
   cv::Mat bright_, labels_, stats_, centroids_;  // acquisition buffers, reused
 };
 
-}  // namespace vine::nodes
+}  // namespace vine::visp
