@@ -21,6 +21,11 @@
 namespace vine::nodes {
 namespace {
 
+using visp::DisplayOverlay;
+using visp::OperatorKey;
+using visp::parseOperatorKey;
+using visp::parseSourceSpec;
+
 constexpr double kRadToDeg = 57.29577951308232;
 constexpr int kFrames = 30;
 constexpr double kFps = 30.0;
