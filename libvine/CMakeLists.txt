@@ -1,11 +1,18 @@
 # libvine: the model (Eigen and Ceres only; no LCM, no ViSP, no clocks, no files).
 add_library(vine
   src/calibration.cpp
+  src/calibration/gauges.cpp
+  src/calibration/identifiability.cpp
+  src/calibration/initialisation.cpp
+  src/calibration/parameters.cpp
+  src/calibration/result.cpp
+  src/calibration/synthetic_data.cpp
   src/curvature_fit.cpp
   src/demand.cpp
   src/kannala_brandt_camera.cpp
   src/kinematics.cpp
   src/number_text.cpp
+  src/random.cpp
   src/robot_parameters.cpp
   src/rotation_alignment.cpp
   src/settling_time.cpp

@@ -6,7 +6,6 @@ add_library(vine_sim
   src/contact.cpp
   src/discrete_backbone.cpp
   src/pneumatics.cpp
-  src/random.cpp
   src/renderer.cpp
   src/scenario.cpp
   src/scenario_operator.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "vine/demand.hpp"
+#include "vine/random.hpp"
 
 namespace vine::bus {
 namespace {
@@ -42,7 +43,7 @@ LossyBus::LossyBus(MessageBus& inner, const LossOptions& options) : inner_(inner
   options_.validate();
 }
 
-double LossyBus::uniform(std::mt19937_64& random) { return static_cast<double>(random() >> 11) * 0x1.0p-53; }
+double LossyBus::uniform(std::mt19937_64& random) { return unitInterval(random()); }
 
 LossyBus::ChannelStream& LossyBus::streamOf(const std::string& channel) {
   auto it = streams_.find(channel);

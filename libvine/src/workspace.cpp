@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <string>
 
 #include "vine/demand.hpp"
 #include "vine/number_text.hpp"
+#include "vine/random.hpp"
 
 namespace vine {
 
@@ -26,17 +26,15 @@ std::uint64_t sweepWorkspace(
     const std::function<void(const std::vector<WorkspaceSample>& chunk)>& on_chunk) {
   const RobotLimits& limits = model.robot().limits;
   options.validate(limits);
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> alpha_dist(limits.alpha_min, limits.alpha_max);
-  std::uniform_real_distribution<double> pressure_dist(0.0, limits.max_pressure_kpa);
+  RandomStream rng(options.seed);  // the same samples on every platform (vine/random.hpp)
   std::vector<WorkspaceSample> chunk(std::min<std::uint64_t>(options.chunk_size, options.samples));
   std::uint64_t produced = 0;
   while (produced < options.samples) {
     const std::size_t n = std::min<std::uint64_t>(chunk.size(), options.samples - produced);
     for (std::size_t k = 0; k < n; ++k) {
       WorkspaceSample& s = chunk[k];
-      s.alpha = options.fixed_alpha ? options.alpha : alpha_dist(rng);
-      for (int i = 0; i < kNumSpams; ++i) s.pressures_kpa[i] = pressure_dist(rng);
+      s.alpha = options.fixed_alpha ? options.alpha : rng.uniform(limits.alpha_min, limits.alpha_max);
+      for (int i = 0; i < kNumSpams; ++i) s.pressures_kpa[i] = rng.uniform(0.0, limits.max_pressure_kpa);
       s.p_BaseTip_Base =
           tipPositionFromArcCoordinates<double>(model.arcCoordinates(s.alpha, s.pressures_kpa));
     }

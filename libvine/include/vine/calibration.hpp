@@ -166,8 +166,10 @@ std::vector<double> tipErrors(const RobotParameters& robot, const RigidTransform
 
 // ---- synthetic data (tests, benchmark, `vine calibrate synthesize`) ----
 
-/// Deterministic across platforms: std::mt19937_64's bits (fixed by the standard) with an own
-/// uniform and Box-Muller normal (the std:: distributions differ between libraries).
+/// Deterministic across platforms: std::mt19937_64's bits (fixed by the standard) with the
+/// project's uniform and Box-Muller (vine/random.hpp; the std:: distributions differ between
+/// libraries). It keeps mt19937_64, not vine::RandomStream, because the shipped synthetic set
+/// (data/calibration/) and the report's model-accuracy samples are drawn from its bits.
 class SyntheticRandom {
  public:
   explicit SyntheticRandom(std::uint64_t seed) : engine_(seed) {}
