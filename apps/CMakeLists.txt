@@ -18,20 +18,16 @@ add_executable(vine_cli
   vine/cli_support.cpp
   vine/kinematics_command.cpp
   vine/calibrate_command.cpp
-  vine/calibrate_report.cpp
-  vine/hardware_check.cpp
   vine/hardware_command.cpp
   vine/imu_command.cpp
   vine/demo_command.cpp
   vine/demo_monitor.cpp
   vine/op_command.cpp
-  vine/run_plots.cpp
   vine/replay_command.cpp
   vine/plot_command.cpp
   vine/report_command.cpp
   vine/export_command.cpp
   vine/evaluate_command.cpp
-  vine/evaluate_plots.cpp
 )
 add_dependencies(vine_cli vine_lcm_field_visitors)
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)

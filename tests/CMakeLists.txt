@@ -84,14 +84,15 @@ if(VINE_BUILD_APPS)
   target_include_directories(vine_camera_calibrate_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_compile_definitions(vine_camera_calibrate_tests PRIVATE VINE_CAMERA_VIEWS="${camera_views}")
 
-  add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp camera/chessboard_views_test.cpp)
+  add_executable(vine_camera_tests camera/fisheye_calibration_test.cpp camera/chessboard_views_test.cpp
+    camera/camera_commands_test.cpp)
   target_link_libraries(vine_camera_tests PRIVATE vine::camera_calibration vine::sim vine::io opencv_calib3d GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_camera_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_camera_tests DISCOVERY_TIMEOUT 60)
 
   vine_cli_test(vine_hardware_check_tests SERIAL
     SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
-    LIBS vine::nodes)
+    LIBS vine::nodes vine::tools vine::app)
 
   vine_test(vine_node_tests SOURCES nodes/valve_controller_test.cpp nodes/authenticated_valves_test.cpp nodes/imu_node_test.cpp
     nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/recovery_test.cpp nodes/node_rigs.cpp
@@ -220,7 +221,8 @@ if(VINE_BUILD_APPS)
   vine_test(vine_plot_tests SOURCES plot/drawing_batch_test.cpp LIBS vine::plot)
 
   # The work of the `vine` commands as library functions (tools/).
-  vine_test(vine_tools_tests SOURCES tools/report_test.cpp LIBS vine::tools vine_test_support)
+  vine_test(vine_tools_tests SOURCES tools/report_test.cpp tools/calibrate_test.cpp tools/plots_test.cpp
+    LIBS vine::tools vine::io vine_test_support)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)

@@ -1,218 +1,16 @@
 // `vine calibrate` (Sec. V-A: robot model and tracker registration from measured tips),
 // `vine calibrate curvature` (Eq. 52, Fig. 14), `vine calibrate growth` (curvature of growth
 // trials at constant pressure, Fig. 15) and `vine calibrate synthesize` (the synthetic set in
-// data/calibration/). Every input is read and checked before anything is fitted or written.
-#include <Eigen/Geometry>
-#include <cmath>
-#include <filesystem>
+// data/calibration/): their options; the work is vine::tools' (tools/include/vine/tools/calibrate.hpp).
 #include <memory>
 
-#include "calibrate_report.hpp"
 #include "cli_support.hpp"
-#include "vine/plot/figure.hpp"
-#include "vine/angles.hpp"
-#include "vine/calibration.hpp"
-#include "vine/curvature_fit.hpp"
-#include "vine/demand.hpp"
-#include "vine/io/csv.hpp"
-#include "vine/io/numbers.hpp"
-#include "vine/io/robot_yaml.hpp"
+#include "vine/tools/calibrate.hpp"
 
 namespace vine::cli {
 namespace {
 
-const std::vector<std::string> kSampleColumns = {"alpha", "p1_kpa", "p2_kpa", "p3_kpa",
-                                                 "x_m",   "y_m",    "z_m"};
-const std::vector<std::string> kCurvatureColumns = {"pressure_kpa", "curvature_per_m"};
-const std::vector<std::string> kGrowthColumns = {"pressure_kpa", "length_m", "x_m", "y_m"};
-
-// ---- shared helpers ----
-
-std::string atLine(const std::string& path, const io::NumericTable& table, std::size_t row) {
-  return path + ":" + std::to_string(table.line_numbers[row]) + ": ";
-}
-
-// Runs `check` on every row's value; a failure names file:line and the column (the key).
-template <typename Value, typename Check>
-void checkRows(const std::string& path, const io::NumericTable& table,
-               const std::vector<Value>& values, Check check) {
-  for (std::size_t r = 0; r < values.size(); ++r) {
-    try {
-      check(values[r]);
-    } catch (const InvalidInput& e) {
-      throw InvalidInput(atLine(path, table, r) + e.what());
-    }
-  }
-}
-
-// Library messages about the data as a whole ("12 samples for 16 parameters") name the file.
-template <typename Fn>
-auto namingFile(const std::string& path, Fn fn) -> decltype(fn()) {
-  try {
-    return fn();
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(path + ": " + e.what());
-  }
-}
-
-void requirePng(const std::string& path, const std::string& option) {
-  if (!path.empty() && std::filesystem::path(path).extension() != ".png") {
-    throw InvalidInput(option + ": '" + path + "' must end in .png");
-  }
-}
-
-void requireWritableFolderOf(const std::string& path, const std::string& option) {
-  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-    throw InvalidInput(option + ": folder '" + parent.string() + "' does not exist");
-  }
-}
-
-void createFolder(const std::string& dir, const std::string& option) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error || !std::filesystem::is_directory(dir)) {
-    throw InvalidInput(option + ": cannot create folder '" + dir + "'");
-  }
-}
-
-nlohmann::json estimateJson(double value, const std::optional<double>& std_dev) {
-  return {{"value", value}, {"std", std_dev ? nlohmann::json(*std_dev) : nlohmann::json()}};
-}
-
-nlohmann::json optionalVectorJson(const std::array<std::optional<double>, 3>& values) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& v : values) out.push_back(v ? nlohmann::json(*v) : nlohmann::json());
-  return out;
-}
-
-// ---- vine calibrate ----
-
-struct CalibrateOptions {
-  std::string robot_path, data_path, output_path, report_dir;
-  bool base_frame = false, fix_angles = false, registration_only = false;
-  std::string loss = "huber";
-  double loss_scale_m = 0.01;
-  double holdout = 0.0;
-  std::uint64_t seed = 1;
-  double noise_m = 0.0;
-  bool noise_given = false;
-  int max_iterations = 200;
-};
-
-std::vector<TipSample> readTipSamples(const std::string& path) {
-  const io::NumericTable table = io::readNumericCsv(path, kSampleColumns);
-  std::vector<TipSample> samples;
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    samples.push_back({table.at(r, 0), Pressures(table.at(r, 1), table.at(r, 2), table.at(r, 3)),
-                       Eigen::Vector3d(table.at(r, 4), table.at(r, 5), table.at(r, 6))});
-  }
-  checkRows(path, table, samples, checkTipSample);
-  return samples;
-}
-
-RobustLoss lossNamed(const std::string& name) {
-  if (name == "huber") return RobustLoss::kHuber;
-  if (name == "cauchy") return RobustLoss::kCauchy;
-  if (name == "none") return RobustLoss::kNone;
-  throw InvalidInput("--loss: '" + name + "' is not one of huber, cauchy, none");
-}
-
-CalibrationOptions libraryOptions(const CalibrateOptions& o) {
-  CalibrationOptions c;
-  c.register_tracker = !o.base_frame;
-  c.fit_angles = !o.fix_angles;
-  c.fit_robot = !o.registration_only;
-  c.loss = lossNamed(o.loss);
-  c.loss_scale_m = o.loss_scale_m;
-  if (o.noise_given) c.noise_m = o.noise_m;
-  c.holdout_fraction = o.holdout;
-  c.holdout_seed = o.seed;
-  c.max_iterations = o.max_iterations;
-  try {
-    c.validate();
-  } catch (const InvalidInput& e) {  // name the command-line option, not the field
-    static const std::vector<std::pair<std::string, std::string>> kFlags = {
-        {"loss_scale_m", "--loss-scale-m"}, {"noise_m", "--noise-m"},
-        {"holdout_fraction", "--holdout"}, {"max_iterations", "--max-iterations"}};
-    std::string message = e.what();
-    for (const auto& [field, flag] : kFlags) {
-      if (message.rfind(field + ":", 0) == 0) message.replace(0, field.size(), flag);
-    }
-    throw InvalidInput(message);
-  }
-  return c;
-}
-
-nlohmann::json calibrationJson(const CalibrationResult& r, std::size_t n_samples,
-                               const CalibrateOptions& o) {
-  nlohmann::json parameters = nlohmann::json::object(), fixed = nlohmann::json::object();
-  for (const ParameterEstimate& e : r.parameters) parameters[e.name] = estimateJson(e.value, e.std_dev);
-  for (const FixedParameter& f : r.fixed) fixed[f.name] = {{"value", f.value}, {"reason", f.reason}};
-  nlohmann::json j = {
-      {"n_samples", n_samples},
-      {"n_fit_samples", r.fit_indices.size()},
-      {"mean_error_m", r.mean_error_m},
-      {"median_error_m", r.median_error_m},
-      {"max_error_m", r.max_error_m},
-      {"residual_std_m", r.residual_std_m},
-      {"noise_estimate_m", r.noise_estimate_m},
-      {"free_parameters", r.free_parameters},
-      {"parameters", parameters},
-      {"base_in_tracker",
-       {{"rotation", matrixRowsJson(r.base_in_tracker.R_TrackerBase)},
-        {"translation_m", vectorJson(r.base_in_tracker.p_TrackerBase_Tracker)},
-        {"rotation_std_rad", optionalVectorJson(r.rotation_std_rad)},
-        {"translation_std_m", optionalVectorJson(r.translation_std_m)}}},
-      {"fixed", fixed},
-      {"warnings", r.warnings},
-      {"angles_from_primary_trials", r.initialisation.angle_from_trials},
-      {"loss", {{"type", o.loss}, {"scale_m", o.loss_scale_m}}},
-      {"noise_m", o.noise_given ? nlohmann::json(o.noise_m) : nlohmann::json()},
-      {"solver", {{"iterations", r.iterations}, {"report", r.termination}}},
-      {"errors_m", r.errors_m}};  // per sample, in file order
-  if (r.holdout_mean_error_m) {
-    j["holdout_mean_error_m"] = *r.holdout_mean_error_m;
-    j["n_holdout_samples"] = r.holdout_indices.size();
-    nlohmann::json lines = nlohmann::json::array();
-    for (std::size_t k : r.holdout_indices) lines.push_back(k + 2);  // the header is line 1
-    j["holdout_lines"] = lines;
-  }
-  return j;
-}
-
-void writeCalibrationReport(const std::string& dir, const CalibrationResult& r,
-                            const std::vector<TipSample>& samples, const nlohmann::json& json) {
-  createFolder(dir, "--report");
-  const std::filesystem::path folder(dir);
-  plot::DrawingBatch batch;  // both figures in one Python process
-  writeTipFigure(r, samples, (folder / "tips.png").string());
-  writeErrorHistogram(r, (folder / "errors.png").string());
-  batch.draw();
-  io::writeTextFileAtomically((folder / "calibration.json").string(), json.dump(2) + "\n");
-}
-
-void runCalibrate(const CalibrateOptions& o) {
-  if (o.robot_path.empty() || o.data_path.empty() || o.output_path.empty()) {
-    throw InvalidInput("calibrate: --robot, --data and --output are required");
-  }
-  const CalibrationOptions options = libraryOptions(o);
-  requireWritableFolderOf(o.output_path, "--output");
-  if (!o.report_dir.empty() && std::filesystem::exists(o.report_dir) &&
-      !std::filesystem::is_directory(o.report_dir)) {
-    throw InvalidInput("--report: '" + o.report_dir + "' exists and is not a folder");
-  }
-  const RobotParameters initial = io::loadRobotYaml(o.robot_path);
-  const std::vector<TipSample> samples = readTipSamples(o.data_path);
-  const CalibrationResult result =
-      namingFile(o.data_path, [&] { return calibrate(initial, samples, options); });
-  const nlohmann::json json = calibrationJson(result, samples.size(), o);
-  if (!o.report_dir.empty()) writeCalibrationReport(o.report_dir, result, samples, json);
-  io::writeRobotYaml(result.robot, o.output_path);
-  printJson(json);
-}
-
-void addCalibrateOptions(CLI::App& cmd, CalibrateOptions& o) {
+void addCalibrateOptions(CLI::App& cmd, tools::CalibrateOptions& o, double& noise_m) {
   cmd.add_option("--robot", o.robot_path, "Initial robot YAML (config/robot.yaml schema)");
   cmd.add_option("--data", o.data_path,
                  "Samples CSV: alpha,p1_kpa,p2_kpa,p3_kpa,x_m,y_m,z_m (tip in the tracker frame)");
@@ -228,27 +26,12 @@ void addCalibrateOptions(CLI::App& cmd, CalibrateOptions& o) {
   cmd.add_option("--holdout", o.holdout, "Share of samples held out of the fit, in [0, 1)")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "Seed of the holdout split")->capture_default_str();
-  cmd.add_option("--noise-m", o.noise_m,
-                 "Known tracker noise (1 sigma per axis) [m]: whitens the residuals");
+  cmd.add_option("--noise-m", noise_m, "Known tracker noise (1 sigma per axis) [m]: whitens the residuals");
   cmd.add_option("--max-iterations", o.max_iterations, "Solver iteration limit")->capture_default_str();
 }
 
-// ---- vine calibrate curvature ----
-
-std::vector<CurvatureSample> readCurvatureSamples(const std::string& path) {
-  const io::NumericTable table = io::readNumericCsv(path, kCurvatureColumns);
-  std::vector<CurvatureSample> samples;
-  for (std::size_t r = 0; r < table.rows(); ++r) samples.push_back({table.at(r, 0), table.at(r, 1)});
-  checkRows(path, table, samples, checkCurvatureSample);
-  return samples;
-}
-
 void addCurvature(CLI::App& parent) {
-  struct Options {
-    std::string data_path, plot_path, robot_path;
-    int spam = 1;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<tools::CurvatureOptions>();
   CLI::App* cmd = parent.add_subcommand(
       "curvature", "Fit Eq. 52 (curvature = k1 p / (k2 p + 1)) to measured curvatures (Fig. 14)");
   cmd->add_option("--data", o->data_path, "CSV with header pressure_kpa,curvature_per_m")->required();
@@ -256,62 +39,11 @@ void addCurvature(CLI::App& parent) {
   cmd->add_option("--robot", o->robot_path, "Also draw the curve this robot file predicts");
   cmd->add_option("--spam", o->spam, "The sPAM (1..3) of the trials, for --robot")
       ->capture_default_str()->check(CLI::Range(1, 3));
-  cmd->callback([o] {
-    requirePng(o->plot_path, "--plot");
-    std::optional<KinematicsModel::CurvatureCoefficients> model;
-    if (!o->robot_path.empty()) {
-      model = KinematicsModel(io::loadRobotYaml(o->robot_path)).curvatureCoefficients(o->spam - 1);
-    }
-    const std::vector<CurvatureSample> samples = readCurvatureSamples(o->data_path);
-    const CurvatureFit fit = namingFile(o->data_path, [&] { return fitCurvatureCoefficients(samples); });
-    if (!o->plot_path.empty()) writeCurvatureFigure(samples, fit, model, o->plot_path);
-    nlohmann::json table = nlohmann::json::array();
-    for (std::size_t j = 0; j < samples.size(); ++j) {
-      table.push_back({{"pressure_kpa", samples[j].pressure_kpa},
-                       {"curvature_per_m", samples[j].curvature_per_m},
-                       {"fitted_per_m", samples[j].curvature_per_m + fit.residuals_per_m[j]}});
-    }
-    nlohmann::json j = {{"n_samples", samples.size()},
-                        {"k1_per_m_kpa", estimateJson(fit.coefficients.k1_per_m_kpa, fit.k1_std_per_m_kpa)},
-                        {"k2_per_kpa", estimateJson(fit.coefficients.k2_per_kpa, fit.k2_std_per_kpa)},
-                        {"rms_error_per_m", fit.rms_error_per_m},
-                        {"samples", table},
-                        {"warnings", fit.warnings}};
-    if (model) {
-      j["model"] = {{"spam", o->spam}, {"k1_per_m_kpa", model->k1_per_m_kpa},
-                    {"k2_per_kpa", model->k2_per_kpa}};
-    }
-    printJson(j);
-  });
-}
-
-// ---- vine calibrate growth ----
-
-std::vector<GrowthTrialPlot> readGrowthTrials(const std::string& path) {
-  const io::NumericTable table = io::readNumericCsv(path, kGrowthColumns);
-  std::vector<GrowthTrialPoint> points;
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    points.push_back({table.at(r, 1), Eigen::Vector2d(table.at(r, 2), table.at(r, 3))});
-    if (table.at(r, 0) < 0.0) throw InvalidInput(atLine(path, table, r) + "pressure_kpa: must be >= 0");
-  }
-  checkRows(path, table, points, checkGrowthTrialPoint);
-  std::vector<GrowthTrialPlot> trials;  // one per distinct pressure, in order of appearance
-  for (std::size_t r = 0; r < table.rows(); ++r) {
-    auto trial = std::find_if(trials.begin(), trials.end(), [&](const GrowthTrialPlot& t) {
-      return t.pressure_kpa == table.at(r, 0);
-    });
-    if (trial == trials.end()) trial = trials.insert(trials.end(), GrowthTrialPlot{table.at(r, 0), {}, {}});
-    trial->points.push_back(points[r]);
-  }
-  if (trials.empty()) throw InvalidInput(path + ": no tip positions");
-  return trials;
+  cmd->callback([o] { printJson(tools::runCurvature(*o)); });
 }
 
 void addGrowth(CLI::App& parent) {
-  struct Options {
-    std::string data_path, output_path, plot_path;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<tools::GrowthOptions>();
   CLI::App* cmd = parent.add_subcommand(
       "growth", "Curvature of growth trials at constant pressure from tip positions over length "
                 "(Fig. 15); one trial per distinct pressure");
@@ -321,130 +53,32 @@ void addGrowth(CLI::App& parent) {
   cmd->add_option("--output", o->output_path, "CSV pressure_kpa,curvature_per_m (the input of "
                                              "`vine calibrate curvature`)");
   cmd->add_option("--plot", o->plot_path, "PNG of Fig. 15: deflection against length");
-  cmd->callback([o] {
-    requirePng(o->plot_path, "--plot");
-    if (!o->output_path.empty()) requireWritableFolderOf(o->output_path, "--output");
-    std::vector<GrowthTrialPlot> trials = readGrowthTrials(o->data_path);
-    nlohmann::json list = nlohmann::json::array();
-    std::string csv = "pressure_kpa,curvature_per_m\n";
-    for (GrowthTrialPlot& t : trials) {
-      t.fit = namingFile(o->data_path + ": trial at " + formatNumber(t.pressure_kpa) + " kPa",
-                         [&] { return fitGrowthTrialCurvature(t.points); });
-      list.push_back({{"pressure_kpa", t.pressure_kpa},
-                      {"n_points", t.points.size()},
-                      {"curvature_per_m", estimateJson(t.fit.curvature_per_m, t.fit.curvature_std_per_m)},
-                      {"rms_error_m", t.fit.rms_error_m}});
-      io::appendNumber(csv, t.pressure_kpa);
-      csv.push_back(',');
-      io::appendNumber(csv, t.fit.curvature_per_m);
-      csv.push_back('\n');
-    }
-    if (!o->plot_path.empty()) writeGrowthFigure(trials, o->plot_path);
-    if (!o->output_path.empty()) io::writeTextFileAtomically(o->output_path, csv);
-    printJson({{"trials", list}});
-  });
+  cmd->callback([o] { printJson(tools::runGrowth(*o)); });
 }
 
-// ---- vine calibrate synthesize ----
-
-struct SynthesizeOptions {
-  std::string robot_path, output_dir;
-  SyntheticDataOptions data;
+// The synthesize command's list options, parsed into the library's options.
+struct SynthesizeLists {
   std::string rotation_vector_deg = "25,-40,130";
   std::string translation_m = "0.35,-0.2,0.55";
   bool base_frame = false;
   std::string growth_pressures_kpa = "1.241,3.827,6.412,8.998";  // 0.18 ... 1.305 psi
-  int growth_spam = 1;
-  double growth_step_m = 0.04;
-  double growth_noise_m = 0.003;
 };
 
-RigidTransform syntheticTransform(const SynthesizeOptions& o) {
-  RigidTransform t;
-  if (o.base_frame) return t;
-  const std::vector<double> w = parseNumberList(o.rotation_vector_deg, "--tracker-rotation-vector-deg", {"x", "y", "z"},
-                                                "a rotation vector X,Y,Z in degrees");
-  const Eigen::Vector3d w_rad = Eigen::Vector3d(w[0], w[1], w[2]) * kPi / 180.0;
-  if (w_rad.norm() > 0.0) t.R_TrackerBase = Eigen::AngleAxisd(w_rad.norm(), w_rad.normalized()).toRotationMatrix();
-  const std::vector<double> p = parseNumberList(o.translation_m, "--tracker-translation-m", {"x", "y", "z"},
-                                                "a translation X,Y,Z in metres");
-  t.p_TrackerBase_Tracker = Eigen::Vector3d(p[0], p[1], p[2]);
-  return t;
-}
-
-void appendRow(std::string& out, std::initializer_list<double> values) {
-  bool first = true;
-  for (double v : values) {
-    if (!first) out.push_back(',');
-    first = false;
-    io::appendNumber(out, v);
+void applyLists(const SynthesizeLists& lists, tools::SynthesizeCalibrationOptions& o) {
+  if (!lists.base_frame) {
+    const std::vector<double> w = parseNumberList(lists.rotation_vector_deg, "--tracker-rotation-vector-deg",
+                                                  {"x", "y", "z"}, "a rotation vector X,Y,Z in degrees");
+    o.base_in_tracker.R_TrackerBase = tools::rotationFromVectorDeg(Eigen::Vector3d(w[0], w[1], w[2]));
+    const std::vector<double> p = parseNumberList(lists.translation_m, "--tracker-translation-m", {"x", "y", "z"},
+                                                  "a translation X,Y,Z in metres");
+    o.base_in_tracker.p_TrackerBase_Tracker = Eigen::Vector3d(p[0], p[1], p[2]);
   }
-  out.push_back('\n');
-}
-
-std::string samplesCsv(const std::vector<TipSample>& samples) {
-  std::string out = "alpha,p1_kpa,p2_kpa,p3_kpa,x_m,y_m,z_m\n";
-  for (const TipSample& s : samples) {
-    appendRow(out, {s.alpha, s.pressures_kpa[0], s.pressures_kpa[1], s.pressures_kpa[2],
-                    s.x_tracker_m[0], s.x_tracker_m[1], s.x_tracker_m[2]});
-  }
-  return out;
-}
-
-// Growth trials: trial k uses seed + 1000 + k, so they do not depend on the sample count.
-std::string growthCsv(const RobotParameters& truth, const SynthesizeOptions& o,
-                      const std::vector<double>& pressures_kpa) {
-  std::string out = "pressure_kpa,length_m,x_m,y_m\n";
-  for (std::size_t k = 0; k < pressures_kpa.size(); ++k) {
-    for (const GrowthTrialPoint& p : synthesizeGrowthTrial(truth, o.growth_spam - 1, pressures_kpa[k],
-                                                           o.growth_step_m, o.growth_noise_m,
-                                                           o.data.seed + 1000 + k)) {
-      appendRow(out, {pressures_kpa[k], p.length_m, p.p_m.x(), p.p_m.y()});
-    }
-  }
-  return out;
-}
-
-nlohmann::json truthJson(const RobotParameters& truth, const SynthesizeOptions& o,
-                         const RigidTransform& t, const SyntheticData& data,
-                         const std::vector<double>& growth_pressures_kpa) {
-  nlohmann::json outlier_lines = nlohmann::json::array();
-  for (std::size_t j : data.outlier_indices) outlier_lines.push_back(j + 2);  // header is line 1
-  const auto eq52 = KinematicsModel(truth).curvatureCoefficients(o.growth_spam - 1);
-  return {{"robot", o.robot_path},
-          {"seed", o.data.seed},
-          {"samples", {{"random_triples", o.data.random_samples},
-                       {"primary_pressure_kpa", o.data.primary_pressure_kpa},
-                       {"alpha", o.data.alpha},
-                       {"noise_m", o.data.noise_m},
-                       {"outlier_lines", outlier_lines},
-                       {"outlier_displacement_m", {o.data.outlier_min_m, o.data.outlier_max_m}}}},
-          {"base_in_tracker", {{"rotation", matrixRowsJson(t.R_TrackerBase)},
-                               {"translation_m", vectorJson(t.p_TrackerBase_Tracker)}}},
-          {"growth_trials", {{"spam", o.growth_spam},
-                             {"pressures_kpa", growth_pressures_kpa},
-                             {"step_m", o.growth_step_m},
-                             {"noise_m", o.growth_noise_m},
-                             {"eq52_k1_per_m_kpa", eq52.k1_per_m_kpa},
-                             {"eq52_k2_per_kpa", eq52.k2_per_kpa}}}};
-}
-
-void runSynthesize(const SynthesizeOptions& o) {
-  const RobotParameters truth = io::loadRobotYaml(o.robot_path);
-  const RigidTransform t = syntheticTransform(o);
-  const std::vector<double> growth_pressures = parseNumberList(o.growth_pressures_kpa, "--growth-pressures-kpa");
-  const SyntheticData data = synthesizeTipSamples(truth, t, o.data);
-  const std::string growth = growthCsv(truth, o, growth_pressures);
-  createFolder(o.output_dir, "--output-dir");
-  const std::filesystem::path dir(o.output_dir);
-  io::writeTextFileAtomically((dir / "samples.csv").string(), samplesCsv(data.samples));
-  io::writeTextFileAtomically((dir / "growth_trials.csv").string(), growth);
-  io::writeTextFileAtomically((dir / "truth.json").string(),
-                              truthJson(truth, o, t, data, growth_pressures).dump(2) + "\n");
+  o.growth_pressures_kpa = parseNumberList(lists.growth_pressures_kpa, "--growth-pressures-kpa");
 }
 
 void addSynthesize(CLI::App& parent) {
-  auto o = std::make_shared<SynthesizeOptions>();
+  auto o = std::make_shared<tools::SynthesizeCalibrationOptions>();
+  auto lists = std::make_shared<SynthesizeLists>();
   o->data.primary_pressure_kpa = 6.9;
   o->data.noise_m = 0.002;
   o->data.outliers = 3;
@@ -460,37 +94,41 @@ void addSynthesize(CLI::App& parent) {
   cmd->add_option("--noise-m", o->data.noise_m, "Tracker noise, 1 sigma per axis [m]")->capture_default_str();
   cmd->add_option("--outliers", o->data.outliers, "Random samples moved by 5-15 cm")->capture_default_str();
   cmd->add_option("--seed", o->data.seed, "Random seed")->capture_default_str();
-  cmd->add_option("--tracker-rotation-vector-deg", o->rotation_vector_deg,
+  cmd->add_option("--tracker-rotation-vector-deg", lists->rotation_vector_deg,
                   "R_TrackerBase as a rotation vector [deg]")->capture_default_str();
-  cmd->add_option("--tracker-translation-m", o->translation_m, "p_TrackerBase_Tracker [m]")
+  cmd->add_option("--tracker-translation-m", lists->translation_m, "p_TrackerBase_Tracker [m]")
       ->capture_default_str();
-  cmd->add_flag("--base-frame", o->base_frame, "Samples in the base frame (identity registration)");
-  cmd->add_option("--growth-pressures-kpa", o->growth_pressures_kpa,
+  cmd->add_flag("--base-frame", lists->base_frame, "Samples in the base frame (identity registration)");
+  cmd->add_option("--growth-pressures-kpa", lists->growth_pressures_kpa,
                   "One growth trial per pressure")->capture_default_str();
   cmd->add_option("--growth-spam", o->growth_spam, "The sPAM of the growth trials (1..3)")
       ->capture_default_str()->check(CLI::Range(1, 3));
   cmd->add_option("--growth-step-m", o->growth_step_m, "Length between tip positions")->capture_default_str();
   cmd->add_option("--growth-noise-m", o->growth_noise_m, "Tip position noise of the growth trials")
       ->capture_default_str();
-  cmd->callback([o] { runSynthesize(*o); });
+  cmd->callback([o, lists] {
+    applyLists(*lists, *o);
+    tools::runSynthesizeCalibration(*o);
+  });
 }
 
 }  // namespace
 
 void addCalibrateCommands(CLI::App& app) {
-  auto o = std::make_shared<CalibrateOptions>();
+  auto o = std::make_shared<tools::CalibrateOptions>();
+  auto noise_m = std::make_shared<double>(0.0);
   CLI::App* cmd = app.add_subcommand(
       "calibrate", "Fit the robot model and the tracker registration to measured tips (Sec. V-A, "
                    "Ceres); subcommands for curvature (Sec. V-B) and synthetic data");
   cmd->require_subcommand(0, 1);
-  addCalibrateOptions(*cmd, *o);
+  addCalibrateOptions(*cmd, *o, *noise_m);
   addCurvature(*cmd);
   addGrowth(*cmd);
   addSynthesize(*cmd);
-  cmd->callback([o, cmd] {
+  cmd->callback([o, noise_m, cmd] {
     if (!cmd->get_subcommands().empty()) return;  // a subcommand ran instead
-    o->noise_given = cmd->count("--noise-m") > 0;
-    runCalibrate(*o);
+    if (cmd->count("--noise-m") > 0) o->noise_m = *noise_m;
+    printJson(tools::runCalibrate(*o));
   });
 }
 

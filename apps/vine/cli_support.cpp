@@ -41,19 +41,6 @@ Pressures parsePressureList(const std::string& text, const std::string& option) 
 
 void printJson(const nlohmann::json& object) { std::cout << object.dump() << std::endl; }
 
-nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index c = 0; c < matrix.cols(); ++c) row.push_back(matrix(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v[0], v[1], v[2]}; }
-
-
 void reportLogDefect(const std::string& command, const std::string& path, const std::optional<bus::LogDefect>& defect,
                      std::int64_t events_before, bool accept) {
   if (!defect) return;

@@ -8,6 +8,7 @@
 
 #include "vine/bus/lcm_log.hpp"
 #include "vine/kinematics.hpp"
+#include "vine/tools/json_support.hpp"
 #include "vine/tools/progress_bar.hpp"
 
 namespace vine::cli {
@@ -35,8 +36,8 @@ Pressures parsePressureList(const std::string& text, const std::string& option);
 /// Prints one JSON object on stdout (one line, numbers with round-trip precision).
 void printJson(const nlohmann::json& object);
 
-nlohmann::json matrixRowsJson(const Eigen::MatrixXd& matrix);  // rows of columns
-nlohmann::json vectorJson(const Eigen::Vector3d& vector);
+using tools::matrixRowsJson;  // Eigen values in JSON (vine/tools/json_support.hpp)
+using tools::vectorJson;
 
 using tools::ProgressBar;
 using tools::stderrIsTerminal;

@@ -12,7 +12,7 @@
 #include "cli_support.hpp"
 #include "demo_monitor.hpp"
 #include "vine/launcher/launcher.hpp"
-#include "run_plots.hpp"
+#include "vine/tools/run_plots.hpp"
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/bus/authentication.hpp"
@@ -108,7 +108,7 @@ nlohmann::json loopJson(const std::vector<nodes::RecordedMessage>& messages, con
 
 std::vector<std::string> writeScenarioPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
                                             const sim::Scenario& scenario) {
-  return writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height));
+  return tools::writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height));
 }
 
 void writeSummary(const DemoOptions& o, const nodes::RunSummary& summary, nlohmann::json json,

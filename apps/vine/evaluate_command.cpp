@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "cli_support.hpp"
-#include "evaluate_plots.hpp"
+#include "vine/tools/evaluate_plots.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/demand.hpp"
 #include "vine/experiments/evaluate.hpp"
@@ -56,7 +56,7 @@ void writeResults(const EvaluateOptions& o, const std::vector<experiments::Sweep
                           : "vine evaluate: the scenarios of " + o.sweep.scenarios_dir;
   if (jobs.size() < total) title += " (" + std::to_string(jobs.size()) + " runs finished)";
   io::writeTextFileAtomically(dir + "/summary.md", experiments::summaryMarkdown(results, title, sweep_wall_s));
-  const std::vector<std::string> plots = writeEvaluatePlots(results, dir);
+  const std::vector<std::string> plots = tools::writeEvaluatePlots(results, dir);
   const experiments::SweepTotals t = experiments::sweepTotals(results);
   nlohmann::json causes = nlohmann::json::object();
   for (const auto& [cause, ids] : t.failures_by_cause) causes[cause] = ids.size();

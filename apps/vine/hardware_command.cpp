@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "cli_support.hpp"
-#include "hardware_check.hpp"
+#include "vine/tools/hardware_check.hpp"
 #include "vine/demand.hpp"
 
 namespace vine::cli {
@@ -13,7 +13,7 @@ void addHardwareCommands(CLI::App& app) {
   hardware->require_subcommand(1);
   auto valves_config = std::make_shared<std::string>("config/valves.yaml");
   auto imu_config = std::make_shared<std::string>("config/imu.yaml");
-  auto o = std::make_shared<HardwareCheckOptions>();
+  auto o = std::make_shared<tools::HardwareCheckOptions>();
   auto no_imu = std::make_shared<bool>(false);
   CLI::App* check = hardware->add_subcommand(
       "check", "Zero the sensors, step each valve a little and confirm its own sensor answers (and no other), "
@@ -29,9 +29,9 @@ void addHardwareCommands(CLI::App& app) {
     o->valves = app::loadValvesConfig(*valves_config);
     o->check_imu = !*no_imu;
     if (o->check_imu) o->imu = app::loadImuConfig(*imu_config);
-    const std::vector<CheckItem> items = runHardwareCheck(*o);
+    const std::vector<tools::CheckItem> items = tools::runHardwareCheck(*o);
     int failures = 0;
-    for (const CheckItem& item : items) {
+    for (const tools::CheckItem& item : items) {
       std::cout << item.status << "  " << item.name << ": " << item.detail << std::endl;
       failures += item.status == "FAIL";
     }

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "cli_support.hpp"
-#include "run_plots.hpp"
+#include "vine/tools/run_plots.hpp"
 #include "vine/bus/lcm_log.hpp"
 #include "vine/demand.hpp"
 #include "vine/visp/camera_file.hpp"
@@ -124,7 +124,7 @@ void runPlot(const PlotOptions& o) {
   if (!o.csv_channel.empty()) return runCsv(o);
   if (o.out_dir.empty()) throw InvalidInput("vine plot: give --out DIR (plots) or --csv CHANNEL --output FILE");
   const KannalaBrandtCamera camera = visp::loadCameraYaml(o.camera_path);
-  RunPlots plots(static_cast<int>(camera.width), static_cast<int>(camera.height));
+  tools::RunPlots plots(static_cast<int>(camera.width), static_cast<int>(camera.height));
   bus::LcmLogReader reader(o.log_path);
   bus::LogEvent e;
   std::int64_t events = 0;

@@ -8,6 +8,8 @@
 #include "support/fake_bno055.hpp"
 #include "support/fake_pneumatics.hpp"
 #include "support/run_command.hpp"
+#include "vine/app/node_configs.hpp"
+#include "vine/tools/hardware_check.hpp"
 
 namespace vine {
 namespace {
@@ -61,6 +63,33 @@ TEST(HardwareCheck, ReportsDeadValveSwappedSensorAndLeak) {
   EXPECT_TRUE(has(r.out, "FAIL  valve sPAM 2: its sensor did not answer; sensor of sPAM 3 did")) << r.out;
   EXPECT_TRUE(has(r.out, "FAIL  leak main tube")) << r.out;
   EXPECT_TRUE(has(r.out, "hardware check: FAIL")) << r.out;
+}
+
+// The check's work called directly (tools/hardware_check.hpp), as the command calls it.
+TEST(HardwareCheck, TheLibraryFunctionNamesEachItemAndTheDeadValve) {
+  HardwareRig rig;
+  rig.board.plant.dead_valve = 0;
+  testing::writeFile(rig.dir + "/valves.yaml", "robot: " + std::string(VINE_SOURCE_DIR) +
+                                                   "/config/robot.yaml\nbackend: serial\nserial: {device: " +
+                                                   rig.board.devicePath() + ", baud: 115200}\n");
+  tools::HardwareCheckOptions o;
+  o.valves = app::loadValvesConfig(rig.dir + "/valves.yaml");
+  o.check_imu = false;
+  o.leak_window_s = 0.5;
+  rig.board.startRealTime();
+  const std::vector<tools::CheckItem> items = tools::runHardwareCheck(o);
+  rig.board.stopRealTime();
+  auto item = [&](const std::string& name) {
+    for (const tools::CheckItem& i : items) {
+      if (i.name.rfind(name, 0) == 0) return i;
+    }
+    return tools::CheckItem{"MISSING", name, ""};
+  };
+  EXPECT_EQ(item("valve sPAM 1").status, "FAIL");
+  EXPECT_EQ(item("valve sPAM 1").detail.rfind("no response", 0), 0u) << item("valve sPAM 1").detail;
+  EXPECT_EQ(item("valve sPAM 2").status, "PASS") << item("valve sPAM 2").detail;
+  EXPECT_EQ(item("IMU").status, "SKIP");
+  EXPECT_EQ(item("camera").status, "SKIP");
 }
 
 TEST(HardwareCheck, NoBoardFailsClearly) {

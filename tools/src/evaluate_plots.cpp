@@ -1,11 +1,11 @@
-#include "evaluate_plots.hpp"
+#include "vine/tools/evaluate_plots.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "vine/plot/figure.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 const cv::Scalar kBar(200, 120, 40), kFail(40, 60, 200), kText(0, 0, 0);
@@ -136,4 +136,4 @@ std::vector<std::string> writeEvaluatePlots(const std::vector<experiments::RunRe
   return written;
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

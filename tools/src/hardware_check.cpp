@@ -1,4 +1,4 @@
-#include "hardware_check.hpp"
+#include "vine/tools/hardware_check.hpp"
 
 #include <opencv2/videoio.hpp>
 
@@ -12,7 +12,7 @@
 #include "vine/nodes/imu_node.hpp"
 #include "vine/nodes/serial_valve_backend.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -182,4 +182,4 @@ std::vector<CheckItem> runHardwareCheck(const HardwareCheckOptions& o) {
   return items;
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -53,6 +53,13 @@ void writeJacobianFigure(const experiments::JacobianConsistency& c, const std::s
 
 void writeCurvatureFigure(const std::vector<experiments::GrowthTrial>& trials, const std::vector<CurvatureCurve>& curves,
                           double p_max_kpa, const std::string& path) {
+  std::vector<CurvatureSample> measured;
+  for (const auto& t : trials) measured.push_back({t.pressure_kpa, t.fit.curvature_per_m});
+  writeCurvatureFigure(measured, "growth trials (simulated robot)", curves, p_max_kpa, path);
+}
+
+void writeCurvatureFigure(const std::vector<CurvatureSample>& measured, const std::string& measured_label,
+                          const std::vector<CurvatureCurve>& curves, double p_max_kpa, const std::string& path) {
   const std::vector<double> p = linspace(0.0, p_max_kpa, 60);
   plot::Figure figure(1, 1, 900, 520);
   plot::Panel& panel = figure.panel(0, 0, "Fig. 14: curvature against sPAM pressure (Eq. 52)", "sPAM pressure [kPa]",
@@ -63,15 +70,16 @@ void writeCurvatureFigure(const std::vector<experiments::GrowthTrial>& trials, c
     panel.line(p, kappa, {c.label});
   }
   std::vector<double> measured_p, measured_kappa;
-  for (const auto& t : trials) {
-    measured_p.push_back(t.pressure_kpa);
-    measured_kappa.push_back(t.fit.curvature_per_m);
+  for (const CurvatureSample& m : measured) {
+    measured_p.push_back(m.pressure_kpa);
+    measured_kappa.push_back(m.curvature_per_m);
   }
-  panel.points(measured_p, measured_kappa, "growth trials (simulated robot)", 7, 6.0);
+  panel.points(measured_p, measured_kappa, measured_label, 7, 6.0);
   figure.save(path);
 }
 
-void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, const std::string& path) {
+void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, const std::string& path,
+                       const std::string& measured_label) {
   plot::Figure figure(1, 1, 900, 520);
   plot::Panel& panel = figure.panel(0, 0, "Fig. 15: tip deflection against length at constant pressure",
                                     "backbone length [m]", "deflection from the straight line [m]");
@@ -85,7 +93,7 @@ void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, cons
     char pressure[32];
     std::snprintf(pressure, sizeof pressure, "%.2f kPa", trials[i].pressure_kpa);
     const int colour = static_cast<int>(i % 7);
-    panel.points(s, measured, std::string(pressure) + ": simulated robot", colour, 4.0);
+    panel.points(s, measured, std::string(pressure) + ": " + measured_label, colour, 4.0);
     panel.line(s, fitted, {std::string(pressure) + ": constant curvature fit", colour, true});
   }
   figure.save(path);

@@ -1,4 +1,4 @@
-#include "run_plots.hpp"
+#include "vine/tools/run_plots.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -10,7 +10,7 @@
 
 #include "vine/plot/figure.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 constexpr int kSpamColour[3] = {0, 1, 2};  // palette: sPAM 1 blue, 2 vermillion, 3 green (same in every figure)
@@ -235,4 +235,4 @@ std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>
   return plots.write(dir);
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

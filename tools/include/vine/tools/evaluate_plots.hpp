@@ -9,9 +9,9 @@
 
 #include "vine/experiments/evaluate.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 /// Writes the plots into `dir`; returns their paths.
 std::vector<std::string> writeEvaluatePlots(const std::vector<experiments::RunResult>& results, const std::string& dir);
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -8,7 +8,7 @@
 
 #include "vine/app/node_configs.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 struct HardwareCheckOptions {
   app::ValvesProcessConfig valves;    // the board's device, baud and limits
@@ -30,4 +30,4 @@ struct CheckItem {
 
 std::vector<CheckItem> runHardwareCheck(const HardwareCheckOptions& options);
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -24,9 +24,14 @@ struct CurvatureCurve {
 };
 void writeCurvatureFigure(const std::vector<experiments::GrowthTrial>& trials,
                           const std::vector<CurvatureCurve>& curves, double p_max_kpa, const std::string& path);
+/// The same figure from any measured curvatures (`vine calibrate curvature`), labelled `measured_label`.
+void writeCurvatureFigure(const std::vector<CurvatureSample>& measured, const std::string& measured_label,
+                          const std::vector<CurvatureCurve>& curves, double p_max_kpa, const std::string& path);
 
-/// Fig. 15: tip deflection from the straight line against length, measured and predicted.
-void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, const std::string& path);
+/// Fig. 15: tip deflection from the straight line against length, measured and predicted
+/// (the constant-curvature fit); `measured_label` names where the tips come from.
+void writeGrowthFigure(const std::vector<experiments::GrowthTrial>& trials, const std::string& path,
+                       const std::string& measured_label = "simulated robot");
 
 /// Fig. 16: magnitude and phase lag against frequency for each length.
 struct BodeCurve {

@@ -25,7 +25,7 @@
 #include "vine/plot/figure.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 struct Series {
   std::vector<double> t, v;
@@ -82,4 +82,4 @@ class RunPlots {
 std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
                                        int camera_width_px, int camera_height_px);
 
-}  // namespace vine::cli
+}  // namespace vine::tools
