@@ -12,7 +12,7 @@
 #include "cli_support.hpp"
 #include "demo_monitor.hpp"
 #include "vine/launcher/launcher.hpp"
-#include "run_plots.hpp"
+#include "vine/tools/run_plots.hpp"
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/bus/authentication.hpp"
@@ -111,7 +111,7 @@ std::vector<std::string> writeScenarioPlots(const std::vector<nodes::RecordedMes
                                             const sim::Scenario& scenario) {
   std::vector<Eigen::Vector3d> targets_Base;
   for (const sim::TargetSpec& t : scenario.targets) targets_Base.push_back(t.position_m);  // as the report's figures
-  return writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height),
+  return tools::writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height),
                        std::move(targets_Base));
 }
 

@@ -37,7 +37,7 @@ TrackerNodeOptions trackerOptions(const sim::Scenario& scenario, const LockstepO
   TrackerNodeOptions t;
   for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
     t.kind_per_target[static_cast<int>(i)] =
-        scenario.targets[i].kind == sim::TargetKind::kLight ? TrackerKind::kDot : o.marker_tracker;
+        scenario.targets[i].kind == sim::TargetKind::kLight ? visp::TrackerKind::kDot : o.marker_tracker;
   }
   return t;
 }

@@ -8,7 +8,7 @@
 
 #include "vine/io/process_configs.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 struct HardwareCheckOptions {
   io::ValvesProcessConfig valves;    // the board's device, baud and limits
@@ -30,4 +30,4 @@ struct CheckItem {
 
 std::vector<CheckItem> runHardwareCheck(const HardwareCheckOptions& options);
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -1,4 +1,4 @@
-#include "run_plots.hpp"
+#include "vine/tools/run_plots.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -12,7 +12,7 @@
 #include "vine/plot/figure.hpp"
 #include "vine/tools/report_figures.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 constexpr int kSpamColour[3] = {0, 1, 2};  // palette: sPAM 1 blue, 2 vermillion, 3 green (same in every figure)
@@ -248,4 +248,4 @@ std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>
   return plots.write(dir);
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

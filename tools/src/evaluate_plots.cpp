@@ -1,11 +1,11 @@
-#include "evaluate_plots.hpp"
+#include "vine/tools/evaluate_plots.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "vine/plot/figure.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 constexpr int kBins = 6;
@@ -172,4 +172,4 @@ std::vector<std::string> writeEvaluatePlots(const std::vector<experiments::RunRe
   return written;
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -1,8 +1,8 @@
-#include "vine/sim/random.hpp"
+#include "vine/random.hpp"
 
 #include <cmath>
 
-namespace vine::sim {
+namespace vine {
 namespace {
 
 std::uint64_t splitmix64(std::uint64_t& state) {
@@ -16,13 +16,19 @@ std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); 
 
 }  // namespace
 
+std::pair<double, double> boxMuller(double u1, double u2) {
+  const double radius = std::sqrt(-2.0 * std::log(u1));
+  const double angle = 6.283185307179586 * u2;  // 2 pi
+  return {radius * std::cos(angle), radius * std::sin(angle)};
+}
+
 RandomStream::RandomStream(std::uint64_t seed) {
   std::uint64_t state = seed;
   for (std::uint64_t& word : s_) word = splitmix64(state);
 }
 
-RandomStream::RandomStream(std::uint64_t scenario_seed, StreamId stream)
-    : RandomStream(scenario_seed * 0xD1B54A32D192ED03ULL + static_cast<std::uint64_t>(stream)) {}
+RandomStream::RandomStream(std::uint64_t seed, std::uint64_t stream)
+    : RandomStream(seed * 0xD1B54A32D192ED03ULL + stream) {}
 
 std::uint64_t RandomStream::nextU64() {
   const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
@@ -36,21 +42,17 @@ std::uint64_t RandomStream::nextU64() {
   return result;
 }
 
-double RandomStream::uniform() { return static_cast<double>(nextU64() >> 11) * 0x1.0p-53; }
-
 double RandomStream::normal() {
   if (has_spare_) {
     has_spare_ = false;
     return spare_normal_;
   }
-  // Box-Muller on (0, 1] x [0, 1): never log(0).
-  const double u1 = 1.0 - uniform();
+  const double u1 = 1.0 - uniform();  // (0, 1]: never log(0); drawn before u2
   const double u2 = uniform();
-  const double radius = std::sqrt(-2.0 * std::log(u1));
-  const double angle = 6.283185307179586 * u2;
-  spare_normal_ = radius * std::sin(angle);
+  const auto [first, second] = boxMuller(u1, u2);
+  spare_normal_ = second;
   has_spare_ = true;
-  return radius * std::cos(angle);
+  return first;
 }
 
-}  // namespace vine::sim
+}  // namespace vine

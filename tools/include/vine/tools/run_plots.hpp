@@ -27,7 +27,7 @@
 #include "vine/plot/figure.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 struct Series {
   std::vector<double> t, v;
@@ -89,4 +89,4 @@ std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>
                                        int camera_width_px, int camera_height_px,
                                        std::vector<Eigen::Vector3d> targets_Base = {});
 
-}  // namespace vine::cli
+}  // namespace vine::tools
