@@ -92,7 +92,7 @@ if(VINE_BUILD_APPS)
 
   vine_cli_test(vine_hardware_check_tests SERIAL
     SOURCES cli/hardware_check_test.cpp support/fake_pneumatics.cpp support/fake_bno055.cpp support/pseudo_terminal.cpp
-    LIBS vine::nodes vine::tools vine::app)
+    LIBS vine::nodes vine::tools vine::process_config)
 
   vine_test(vine_node_tests SOURCES nodes/valve_controller_test.cpp nodes/authenticated_valves_test.cpp nodes/imu_node_test.cpp
     nodes/malformed_messages_test.cpp nodes/servo_node_test.cpp nodes/sim_node_test.cpp nodes/recovery_test.cpp nodes/node_rigs.cpp

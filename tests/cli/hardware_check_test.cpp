@@ -8,7 +8,7 @@
 #include "support/fake_bno055.hpp"
 #include "support/fake_pneumatics.hpp"
 #include "support/run_command.hpp"
-#include "vine/app/node_configs.hpp"
+#include "vine/io/process_configs.hpp"
 #include "vine/tools/hardware_check.hpp"
 
 namespace vine {
@@ -73,7 +73,7 @@ TEST(HardwareCheck, TheLibraryFunctionNamesEachItemAndTheDeadValve) {
                                                    "/config/robot.yaml\nbackend: serial\nserial: {device: " +
                                                    rig.board.devicePath() + ", baud: 115200}\n");
   tools::HardwareCheckOptions o;
-  o.valves = app::loadValvesConfig(rig.dir + "/valves.yaml");
+  o.valves = io::loadValvesConfig(rig.dir + "/valves.yaml");
   o.check_imu = false;
   o.leak_window_s = 0.5;
   rig.board.startRealTime();
