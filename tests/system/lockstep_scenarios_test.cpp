@@ -198,10 +198,11 @@ TEST(LockstepScenario, Fig19GrowsToTheLight) {
 }
 
 // A bus as bad as UDP under load: 20 % of the messages on every channel lost (a seeded stream
-// per channel) and 10 % of the rest delayed by up to 20 ms (out of order). The light should
-// still be reached. DISABLED: it is not today (seed 1: closest 0.0625 m; with loss alone,
-// 20 %, seeds 1 and 3 miss and seed 2 reaches; docs/system.md); enable it with the fix.
-TEST(LockstepScenario, DISABLED_Fig19ReachesTheLightWithTwentyPercentLossOnEveryChannel) {
+// per channel) and 10 % of the rest delayed by up to 20 ms (out of order). The light is still
+// reached (`vine demo --lockstep --loss 0.2 --delay-fraction 0.1`, loss seeds 1-10: 10 of 10,
+// closest 0.06-0.36 cm). Before the servo repeated its growth words, seed 7 lost the release
+// after calibration and never grew (closest 0.22 m).
+TEST(LockstepScenario, Fig19ReachesTheLightWithTwentyPercentLossOnEveryChannel) {
   bus::LossOptions loss;
   loss.drop_fraction = 0.2;
   loss.delay_fraction = 0.1;

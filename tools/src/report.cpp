@@ -25,6 +25,9 @@
 #include "vine/plot/figure.hpp"
 #include "vine/tools/progress_bar.hpp"
 #include "vine/tools/report_figures.hpp"
+#include "vine/tools/run_plots.hpp"
+#include "vine/bus/typed_channel.hpp"
+#include "vine_lcm/sim_body_t.hpp"
 #include "vine/tools/workspace_output.hpp"
 #include "vine/workspace.hpp"
 
@@ -108,6 +111,20 @@ class Report {
     options.servo.law.solver = law.solver;
     options.servo.gains.length_aware = law.length_aware;
     options.record = false;
+    const experiments::ClosedLoopRun& run = runs_.emplace(key, experiments::runClosedLoop(s, options)).first->second;
+    advance();
+    return run;
+  }
+
+  /// The scenario's run with every message but the camera's recorded (the body's shape).
+  const experiments::ClosedLoopRun& recordedRun(const std::string& file) {
+    const std::string key = file + "/recorded";
+    auto it = runs_.find(key);
+    if (it != runs_.end()) return it->second;
+    sim::Scenario s = scenario(file, false);
+    nodes::LockstepOptions options;
+    options.servo = io::loadServoYaml(servo_base_path_, s.robot);
+    options.record = true;
     const experiments::ClosedLoopRun& run = runs_.emplace(key, experiments::runClosedLoop(s, options)).first->second;
     advance();
     return run;
@@ -483,12 +500,87 @@ void lawsSection(Report& r) {
   r.section("laws", "The paper's law against Eq. 42 and length-aware gains", j, md);
 }
 
+// ---- contact (issue 17: Figs. 18 and 20 and Sec. VI with the body against the scene) ----
+
+struct ContactRun {
+  std::string file, title, paper;
+};
+const std::vector<ContactRun> kContactRuns = {
+    {"fig18_tunnel_contact.yaml", "Fig. 18: into a tunnel, through it, on to a light",
+     "steered into the tunnel by its entrance, the light designated inside, reached after leaving the tunnel"},
+    {"fig20_obstacle_contact.yaml", "Fig. 20: past an obstacle by a waypoint",
+     "the waypoint left of the obstacle, then the destination, the body bearing on the obstacle"},
+    {"growing_onto_table_to_light.yaml", "Sec. VI: resting on a table while steered",
+     "the whole body moves when it bends (Sec. VI)"}};
+
+// From the simulator's VINE_SIM_BODY messages of a run: how often the body touched the scene
+// and how deep its deepest sample went.
+struct ContactMeasures {
+  int body_messages = 0, touching_messages = 0;
+  double max_penetration_m = 0.0, max_normal_force_n = 0.0;
+};
+
+ContactMeasures contactMeasures(const std::vector<nodes::RecordedMessage>& recorded) {
+  ContactMeasures m;
+  bus::ChannelCounters counters;
+  for (const nodes::RecordedMessage& message : recorded) {
+    if (message.channel != bus::channels::kSimBody) continue;
+    const auto body = bus::decodeChecked<vine_lcm::sim_body_t>(message.bytes.data(), message.bytes.size(), counters);
+    if (!body) continue;
+    ++m.body_messages;
+    m.touching_messages += body->contact_count > 0;
+    m.max_penetration_m = std::max(m.max_penetration_m, body->max_penetration_m);
+    for (int k = 0; k < body->contact_count; ++k) {
+      const double* f = body->contact_normal_force_n[k];
+      m.max_normal_force_n = std::max(m.max_normal_force_n, std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]));
+    }
+  }
+  return m;
+}
+
+void contactSection(Report& r) {
+  nlohmann::json j = nlohmann::json::object();
+  std::string md = "All nodes in lockstep with contact on (`sim/contact.hpp`: the tube's spheres against the scene, "
+                   "a penalty in the quasi-static shape solve, Coulomb friction, eversion holding the body). Each "
+                   "figure is `vine plot`'s tip path: the body every second (grey), at the end (orange), the contacts "
+                   "at the end (crosses).\n\n| run | paper | here | touching | deepest |\n|---|---|---|---|---|\n";
+  std::string figures;
+  for (const ContactRun& c : kContactRuns) {
+    const sim::Scenario s = r.scenario(c.file, false);
+    const experiments::ClosedLoopRun& run = r.recordedRun(c.file);
+    const ContactMeasures m = contactMeasures(run.recorded);
+    const std::string name = c.file.substr(0, c.file.find('.'));
+    const std::string figure = "contact_" + name + ".png";
+    RunPlots plots(static_cast<int>(s.camera.width), static_cast<int>(s.camera.height));
+    std::vector<Eigen::Vector3d> targets_Base;
+    for (const sim::TargetSpec& t : s.targets) targets_Base.push_back(t.position_m);
+    plots.setTargets(std::move(targets_Base));
+    for (const nodes::RecordedMessage& m : run.recorded) plots.add(m.utime, m.channel, m.bytes.data(), m.bytes.size());
+    plots.writeTipPath(r.png(figure), c.title);
+    nlohmann::json row = runJson(run);
+    const double touching = m.body_messages > 0 ? static_cast<double>(m.touching_messages) / m.body_messages : 0.0;
+    row["touching_fraction"] = touching;
+    row["max_penetration_m"] = m.max_penetration_m;
+    row["max_normal_force_n"] = m.max_normal_force_n;
+    j[name] = row;
+    std::string here;
+    for (const auto& t : run.summary.targets) {
+      here += t.name + (t.reached ? " reached" : " **not reached**") + " (closest " + fixed(100 * t.closest_approach_m, 1) + " cm); ";
+    }
+    md += "| `" + name + "` | " + c.paper + " | " + here + " | " + fixed(100 * touching, 0) + " % of the run | " +
+          fixed(1e3 * m.max_penetration_m, 2) + " mm |\n";
+    figures += "`config/scenarios/" + c.file + "`\n\n" + image(figure, c.title);
+  }
+  r.section("contact", "Contact: the paper's tunnel, obstacle and resting runs (Figs. 18, 20; Sec. VI)", j, md + "\n" + figures);
+}
+
 // Work units per section for the progress bar.
 std::uint64_t unitsOf(const std::string& section) {
   if (section == "curvature" || section == "bode") return 4;
   if (section == "workspace") return 2;
   if (section == "laws") return 9;
   if (section == "spin") return 4;  // the open-loop bend and three closed-loop runs
+  if (section == "contact") return 3;
   return 1;
 }
 
@@ -504,7 +596,8 @@ void prepareOutDir(const std::string& dir) {
 
 const std::vector<std::string>& reportSections() {
   static const std::vector<std::string> sections = {"workspace", "jacobian", "curvature", "bode", "step",
-                                                    "light",     "obstacle", "calibration", "spin", "laws"};
+                                                    "light",     "obstacle", "contact",     "calibration", "spin",
+                                                    "laws"};
   return sections;
 }
 
@@ -541,7 +634,8 @@ ReportFiles writeReport(const ReportOptions& o) {
       {"workspace", [&] { workspaceSection(r); }},         {"jacobian", [&] { jacobianSection(r); }},
       {"curvature", [&] { curvatureSection(r); }},         {"bode", [&] { bodeSection(r); }},
       {"step", [&] { closedLoopSection(r, kClosedLoop[0]); }}, {"light", [&] { closedLoopSection(r, kClosedLoop[1]); }},
-      {"obstacle", [&] { closedLoopSection(r, kClosedLoop[2]); }}, {"calibration", [&] { calibrationSection(r); }},
+      {"obstacle", [&] { closedLoopSection(r, kClosedLoop[2]); }}, {"contact", [&] { contactSection(r); }},
+      {"calibration", [&] { calibrationSection(r); }},
       {"spin", [&] { spinSection(r); }},                   {"laws", [&] { lawsSection(r); }}};
   for (const std::string& s : kSections) {  // the page's order
     if (r.selected(s)) run.at(s)();

@@ -178,6 +178,24 @@ void RunPlots::markRun(plot::Panel& panel, const std::string& calibration_label)
   }
 }
 
+std::string RunPlots::writeTipPath(const std::string& path, const std::string& title) const {
+  if (tip_x_.t.empty()) return "";
+  std::vector<Eigen::Vector3d> path_Base;
+  for (std::size_t k = 0; k < tip_x_.t.size(); ++k) path_Base.emplace_back(tip_x_.v[k], tip_y_.v[k], tip_x_.t[k]);
+  std::string far;
+  const std::vector<Eigen::Vector3d> near = tools::targetsInView(path_Base, targets_Base_, far);
+  plot::Figure figure(1, 2, 560, 460);
+  figure.title(title + (far.empty() ? "" : "; beyond the view: " + far));
+  plot::Panel& top = figure.panel(0, 0, "top view", "base z [m]", "base x [m]", {}, {}, true);
+  drawScene(top, 0, near);
+  top.line(tip_x_.t, tip_x_.v, {"tip", 0}).points({tip_x_.t.front()}, {tip_x_.v.front()}, "start", 7, 6.0);
+  plot::Panel& side = figure.panel(0, 1, "side view", "base z [m]", "base y [m]", {}, {}, true);
+  drawScene(side, 1, near);
+  side.line(tip_y_.t, tip_y_.v, {"tip", 2}).points({tip_y_.t.front()}, {tip_y_.v.front()}, "start", 7, 6.0);
+  figure.save(path);
+  return path;
+}
+
 std::vector<std::string> RunPlots::write(const std::string& dir) const {
   plot::DrawingBatch batch;  // every figure of the run in one Python process
   std::vector<std::string> written;
@@ -218,22 +236,7 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
     figure.save(dir + "/beta.png");
     written.push_back(dir + "/beta.png");
   }
-  if (!tip_x_.t.empty()) {
-    std::vector<Eigen::Vector3d> path_Base;
-    for (std::size_t k = 0; k < tip_x_.t.size(); ++k) path_Base.emplace_back(tip_x_.v[k], tip_y_.v[k], tip_x_.t[k]);
-    std::string far;
-    const std::vector<Eigen::Vector3d> near = tools::targetsInView(path_Base, targets_Base_, far);
-    plot::Figure figure(1, 2, 560, 460);
-    figure.title("True tip path (simulator)" + (far.empty() ? "" : "; beyond the view: " + far));
-    plot::Panel& top = figure.panel(0, 0, "top view", "base z [m]", "base x [m]", {}, {}, true);
-    drawScene(top, 0, near);
-    top.line(tip_x_.t, tip_x_.v, {"tip", 0}).points({tip_x_.t.front()}, {tip_x_.v.front()}, "start", 7, 6.0);
-    plot::Panel& side = figure.panel(0, 1, "side view", "base z [m]", "base y [m]", {}, {}, true);
-    drawScene(side, 1, near);
-    side.line(tip_y_.t, tip_y_.v, {"tip", 2}).points({tip_y_.t.front()}, {tip_y_.v.front()}, "start", 7, 6.0);
-    figure.save(dir + "/tip_path.png");
-    written.push_back(dir + "/tip_path.png");
-  }
+  if (!tip_x_.t.empty()) written.push_back(writeTipPath(dir + "/tip_path.png"));
   if (!track_px_.empty() || !frame_.empty()) written.push_back(writeCameraView(dir));
   batch.draw();
   return written;

@@ -48,6 +48,8 @@ class RunPlots {
   void setTargets(std::vector<Eigen::Vector3d> targets_Base) { targets_Base_ = std::move(targets_Base); }
   /// Writes the plots into `dir` (which must exist); returns the files written.
   std::vector<std::string> write(const std::string& dir) const;
+  /// The true tip path and body (top and side views) alone, at `path` (PNG); "" without truth.
+  std::string writeTipPath(const std::string& path, const std::string& title = "True tip path (simulator)") const;
   std::int64_t dropped() const { return counters_.dropped(); }
 
  private:
