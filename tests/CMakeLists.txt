@@ -148,12 +148,11 @@ if(VINE_BUILD_APPS)
   vine_python_test(valves_process_udpm valves_process_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
   vine_python_test(demo_lockstep_grow_to_light demo_lockstep_test.py PROPERTIES TIMEOUT 600)
   vine_python_test(demo_processes_udpm demo_processes_test.py PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
-  # DISABLED: fails today (3 of 3 runs on the loaded 2-core machine, load 17-29): the restarted
-  # servo resumes its calibration and growth resumes once it is aligned, but the light is missed
-  # (closest 0.072 m against a 0.05 m reach radius); see issue 14's closing note. Enable it with
-  # the fix.
+  # The servo killed 3 s after calibration: restarted, it resumes its persisted calibration and
+  # the light is reached (6 of 6 runs with issue 12's servo, 2 of them with the other core busy:
+  # at 11.2-14.6 s; before it, 0 of 3, closest 0.072 m).
   vine_python_test(demo_processes_servo_killed demo_processes_test.py ARGS --kill vine-servo
-    PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE DISABLED TRUE)
+    PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   vine_python_test(tracker_servo_processes_udpm tracker_servo_process_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 
   vine_python_test(operator_commands_udpm operator_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
