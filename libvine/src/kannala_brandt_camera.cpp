@@ -60,7 +60,7 @@ Eigen::Vector2d pixelFromNormalized(const KannalaBrandtCamera& camera, const Eig
   return {camera.u0 + camera.px * s.x() * scale, camera.v0 + camera.py * s.y() * scale};
 }
 
-Eigen::Vector2d normalizedFromPixel(const KannalaBrandtCamera& camera,
+Eigen::Vector2d normalisedFromPixel(const KannalaBrandtCamera& camera,
                                     const Eigen::Vector2d& uv_px) {
   const Eigen::Vector2d d((uv_px.x() - camera.u0) / camera.px,
                           (uv_px.y() - camera.v0) / camera.py);

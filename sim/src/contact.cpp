@@ -5,13 +5,14 @@
 #include <cmath>
 #include <string>
 
+#include "vine/config_error.hpp"
 #include "vine/demand.hpp"
 
 namespace vine::sim {
 namespace {
 
 [[noreturn]] void fail(const std::string& key, const std::string& message) {
-  throw InvalidInput("contact." + key + ": " + message);
+  throw ConfigError("contact." + key, message);
 }
 
 /// A unit vector perpendicular to a (unit) axis.

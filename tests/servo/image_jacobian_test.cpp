@@ -223,7 +223,7 @@ TEST(FisheyeCamera, PixelAndNormalisedRoundTrip) {
     const Eigen::Vector2d s =
         std::tan(off_axis) * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
     const Eigen::Vector2d uv = pixelFromNormalized(camera, s);
-    EXPECT_MATRIX_NEAR(normalizedFromPixel(camera, uv), s, 1e-9 * std::max(1.0, s.squaredNorm()));
+    EXPECT_MATRIX_NEAR(normalisedFromPixel(camera, uv), s, 1e-9 * std::max(1.0, s.squaredNorm()));
   }
   EXPECT_MATRIX_NEAR(pixelFromNormalized(camera, Eigen::Vector2d::Zero()),
                      Eigen::Vector2d(camera.u0, camera.v0), 0.0);

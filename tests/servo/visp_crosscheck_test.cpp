@@ -79,8 +79,8 @@ TEST(VispCrossCheck, KannalaBrandtEqualsViSP) {
         std::tan(off_axis) * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
     const Eigen::Vector2d uv = visp::pixelFromNormalized(camera, s);
     EXPECT_MATRIX_NEAR(vine::pixelFromNormalized(intrinsics, s), uv, 1e-9);
-    const Eigen::Vector2d s_visp = visp::normalizedFromPixel(camera, uv);
-    EXPECT_MATRIX_NEAR(vine::normalizedFromPixel(intrinsics, uv), s_visp,
+    const Eigen::Vector2d s_visp = visp::normalisedFromPixel(camera, uv);
+    EXPECT_MATRIX_NEAR(vine::normalisedFromPixel(intrinsics, uv), s_visp,
                        1e-7 * std::max(1.0, s.squaredNorm()));
     EXPECT_MATRIX_NEAR(s_visp, s, 1e-7 * std::max(1.0, s.squaredNorm()));
   }
@@ -88,7 +88,7 @@ TEST(VispCrossCheck, KannalaBrandtEqualsViSP) {
   const servo::FeatureInput feature = visp::featureInputFromPixel(camera, uv, 3, 9, 1234);
   EXPECT_EQ(feature.target_id, 3);
   EXPECT_TRUE(feature.valid);
-  EXPECT_MATRIX_NEAR(feature.s, vine::normalizedFromPixel(intrinsics, uv), 1e-9);
+  EXPECT_MATRIX_NEAR(feature.s, vine::normalisedFromPixel(intrinsics, uv), 1e-9);
 }
 
 // True if x satisfies the KKT conditions of min |A x - b|^2 on the box.

@@ -21,7 +21,7 @@ vpCameraParameters toVispCamera(const KannalaBrandtCamera& camera) {
   return kannalaBrandtParameters(camera);
 }
 
-Eigen::Vector2d normalizedFromPixel(const vpCameraParameters& camera,
+Eigen::Vector2d normalisedFromPixel(const vpCameraParameters& camera,
                                     const Eigen::Vector2d& uv_px) {
   vpFeaturePoint feature;
   vpFeatureBuilder::create(feature, camera, vpImagePoint(uv_px.y(), uv_px.x()));  // (i, j)
@@ -44,7 +44,7 @@ servo::FeatureInput featureInputFromPixel(const vpCameraParameters& camera,
   feature.target_id = target_id;
   feature.valid = true;
   feature.uv_px = uv_px;
-  feature.s = normalizedFromPixel(camera, uv_px);
+  feature.s = normalisedFromPixel(camera, uv_px);
   return feature;
 }
 

@@ -45,7 +45,7 @@ double distortedRadius(const KannalaBrandtCamera& camera, double theta, double* 
 Eigen::Vector2d pixelFromNormalized(const KannalaBrandtCamera& camera, const Eigen::Vector2d& s);
 
 /// Normalised point of a fisheye pixel (the field of view is limited below 90 deg off axis).
-Eigen::Vector2d normalizedFromPixel(const KannalaBrandtCamera& camera,
+Eigen::Vector2d normalisedFromPixel(const KannalaBrandtCamera& camera,
                                     const Eigen::Vector2d& uv_px);
 
 }  // namespace vine

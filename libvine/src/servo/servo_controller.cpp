@@ -97,7 +97,7 @@ ServoController::ServoController(const ServoOptions& options, const RobotParamet
       online_jacobian_(options_.online_jacobian),
       spin_(options_.spin),
       alignment_(options_.waypoints) {
-  s_desired_ = normalizedFromPixel(camera_, uv_desired_px_);
+  s_desired_ = normalisedFromPixel(camera_, uv_desired_px_);
 }
 
 bool ServoController::addWaypoint(const Waypoint& waypoint) { return waypoints_.push(waypoint); }
@@ -105,7 +105,7 @@ bool ServoController::addWaypoint(const Waypoint& waypoint) { return waypoints_.
 void ServoController::setDesiredFeaturePx(const Eigen::Vector2d& uv_px) {
   if (!uv_px.allFinite()) throw ConfigError("desired_feature_px", "must be finite");
   uv_desired_px_ = uv_px;
-  s_desired_ = normalizedFromPixel(camera_, uv_desired_px_);
+  s_desired_ = normalisedFromPixel(camera_, uv_desired_px_);
   alignment_.reset();
 }
 

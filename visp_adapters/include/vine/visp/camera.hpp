@@ -2,7 +2,7 @@
 // The tip camera in ViSP: vpCameraParameters with the Kannala-Brandt model (a 170 degree
 // fisheye), and tracked pixels turned into the servo's feature in undistorted normalised
 // coordinates through vpFeatureBuilder / vpPixelMeterConversion (Eq. 38 holds there, not in
-// fisheye pixels). libvine's vine::normalizedFromPixel implements the same model for the
+// fisheye pixels). libvine's vine::normalisedFromPixel implements the same model for the
 // servo's own use; tests/servo cross-checks the two. This is the one conversion from Vine's
 // camera model (vine::KannalaBrandtCamera) to ViSP's.
 #include <visp3/core/vpCameraParameters.h>
@@ -21,7 +21,7 @@ vpCameraParameters toVispCamera(const KannalaBrandtCamera& camera);
 vpCameraParameters kannalaBrandtParameters(const KannalaBrandtCamera& camera);
 
 /// vpFeatureBuilder::create(vpFeaturePoint, cam, vpImagePoint): pixel -> (x, y).
-Eigen::Vector2d normalizedFromPixel(const vpCameraParameters& camera,
+Eigen::Vector2d normalisedFromPixel(const vpCameraParameters& camera,
                                     const Eigen::Vector2d& uv_px);
 
 /// vpMeterPixelConversion: (x, y) -> pixel.
