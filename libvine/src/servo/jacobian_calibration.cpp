@@ -410,12 +410,7 @@ bool JacobianCalibrator::firstPairIsGood(int spam) {
   } else {
     return true;
   }
-  const double largest_kpa = 0.5 * plan_.max_level_kpa[spam];
-  if (stroke_kpa < largest_kpa * (1.0 - 1e-9)) {
-    stroke_kpa_[spam] = std::min(wanted_kpa, largest_kpa);
-    diagnostics_.stroke_kpa = stroke_kpa_;
-    return false;
-  }
+  if (growStroke(spam, wanted_kpa)) return false;
   if (up_norm >= needed) return true;  // the pre-load is judged with the columns (finish)
   refuse(CalibrationFailure::kResponseBelowNoise, spam,
          "sPAM %d's largest stroke (%.2f to %.2f kPa, set by %s) moves the feature by %.4f, below "
@@ -424,6 +419,15 @@ bool JacobianCalibrator::firstPairIsGood(int spam) {
          spam + 1, stroke_kpa, 2.0 * stroke_kpa, strokeLimitName(spam), up_norm, options_.min_response_to_noise,
          diagnostics_.noise_at_rest, options_.min_response);
   return false;
+}
+
+// d_i toward wanted_kpa, at most the largest stroke the plan allows; false if already there.
+bool JacobianCalibrator::growStroke(int spam, double wanted_kpa) {
+  const double largest_kpa = 0.5 * plan_.max_level_kpa[spam];
+  if (stroke_kpa_[spam] >= largest_kpa * (1.0 - 1e-9)) return false;
+  stroke_kpa_[spam] = std::min(wanted_kpa, largest_kpa);
+  diagnostics_.stroke_kpa = stroke_kpa_;
+  return true;
 }
 
 const char* JacobianCalibrator::strokeLimitName(int spam) const {
@@ -524,15 +528,13 @@ bool JacobianCalibrator::restartWithWeakColumnsGrown(std::int64_t now_us, const 
   bool grown = false;
   for (int i = 0; i < kNumSpams; ++i) {
     const double column = J.col(i).norm();
-    const double largest_kpa = 0.5 * plan_.max_level_kpa[i];
-    if (column >= options_.min_column_ratio * strongest || stroke_kpa_[i] >= largest_kpa * (1.0 - 1e-9)) continue;
+    if (column >= options_.min_column_ratio * strongest) continue;
     const double factor = kStrokeGrowthMargin * options_.min_column_ratio * strongest / std::max(column, 1e-12);
-    stroke_kpa_[i] = std::min(stroke_kpa_[i] * std::min(options_.max_stroke_growth, factor), largest_kpa);
+    if (!growStroke(i, stroke_kpa_[i] * std::min(options_.max_stroke_growth, factor))) continue;
     ++diagnostics_.tries[i];
     grown = true;
   }
   if (!grown) return false;
-  diagnostics_.stroke_kpa = stroke_kpa_;
   beginLevel(now_us, Level{LevelKind::kDip, 0, 0});
   return true;
 }

@@ -232,6 +232,7 @@ class JacobianCalibrator {
   bool checkConsistency(int spam, const ImageJacobian& J, double noise);
   bool checkColumns(const ImageJacobian& J);
   bool restartWithWeakColumnsGrown(std::int64_t now_us, const ImageJacobian& J);
+  bool growStroke(int spam, double wanted_kpa);
   bool checkPreloads();
   const char* strokeLimitName(int spam) const;
   void fail(CalibrationFailure failure, int spam = -1);
