@@ -23,7 +23,6 @@ add_executable(vine_cli
   vine/hardware_command.cpp
   vine/imu_command.cpp
   vine/demo_command.cpp
-  vine/demo_monitor.cpp
   vine/op_command.cpp
   vine/replay_command.cpp
   vine/plot_command.cpp
@@ -31,11 +30,10 @@ add_executable(vine_cli
   vine/export_command.cpp
   vine/evaluate_command.cpp
 )
-add_dependencies(vine_cli vine_lcm_field_visitors)
+
 set_target_properties(vine_cli PROPERTIES OUTPUT_NAME vine)
 add_dependencies(vine_cli vine_lcm_python)
-target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::process_config vine::plot vine::app vine_launcher vine::system vine::experiments vine::tools vine::camera_calibration visp_sensor visp_gui opencv_videoio
-                      opencv_imgcodecs opencv_imgproc CLI11::CLI11
+target_link_libraries(vine_cli PRIVATE vine::vine vine::io vine::process_config vine::plot vine::app vine_launcher vine::system vine::experiments vine::tools vine::camera_calibration CLI11::CLI11
                       nlohmann_json::nlohmann_json vine_warnings)
 
 add_executable(vine_launch launcher/main.cpp)

@@ -194,7 +194,8 @@ if(VINE_BUILD_APPS)
     set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
   endif()
 
-  add_executable(vine_bus_tests bus/lcm_log_test.cpp bus/lossy_bus_test.cpp bus/authentication_test.cpp support/run_command.cpp)
+  add_executable(vine_bus_tests bus/lcm_log_test.cpp bus/lossy_bus_test.cpp bus/authentication_test.cpp bus/subscription_test.cpp
+                 support/run_command.cpp)
   target_include_directories(vine_bus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(vine_bus_tests PRIVATE vine::bus GTest::gtest_main vine_warnings)
   gtest_discover_tests(vine_bus_tests DISCOVERY_TIMEOUT 60)
@@ -225,6 +226,7 @@ if(VINE_BUILD_APPS)
 
   # The work of the `vine` commands as library functions (tools/).
   vine_test(vine_tools_tests SOURCES tools/report_test.cpp tools/calibrate_test.cpp tools/plots_test.cpp
+    tools/commands_test.cpp
     LIBS vine::tools vine::io vine_test_support)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)

@@ -1,13 +1,6 @@
 // `vine camera calibrate | synthesize | capture`: fisheye intrinsics of the tip camera from
-// chessboard views (docs/camera_calibration.md): the options; the work of calibrate and
-// synthesize is vine::camcal's (camera_calibration/include/vine/camera_calibration/camera_commands.hpp).
-#include <visp3/core/vpDisplay.h>
-#include <visp3/core/vpImage.h>
-#include <visp3/gui/vpDisplayX.h>
-#include <visp3/sensor/vpV4l2Grabber.h>
-
-#include <cstdlib>
-#include <filesystem>
+// chessboard views (docs/camera_calibration.md): the options; the work of calibrate,
+// synthesize and capture is vine::camcal's (camera_calibration/include/vine/camera_calibration/camera_commands.hpp).
 #include <iostream>
 #include <memory>
 
@@ -18,7 +11,6 @@
 namespace vine::cli {
 namespace {
 
-namespace fs = std::filesystem;
 using camcal::CameraCalibrateOptions;
 using camcal::ChessboardSynthesisOptions;
 
@@ -36,51 +28,6 @@ void runCalibrate(const CameraCalibrateOptions& o) {
               << " px is above --max-rms-px " << o.max_rms_px << "; nothing written" << std::endl;
     throw CheckFailed{};
   }
-}
-
-// ---- capture -----------------------------------------------------------------------------
-
-struct CaptureOptions {
-  std::string device = "/dev/video0", board = "9x6", images;
-};
-
-void runCapture(const CaptureOptions& o) {
-  const camcal::BoardSize board = camcal::parseBoardSize(o.board, "--board");
-  if (!fs::exists(o.device)) throw InvalidInput(o.device + ": no such camera device");
-  vpImage<unsigned char> I;
-  vpV4l2Grabber grabber;
-  grabber.setDevice(o.device);
-  grabber.setScale(1);
-  try {
-    grabber.open(I);
-    grabber.acquire(I);
-  } catch (const vpException& e) {
-    throw InvalidInput(o.device + ": cannot open the camera: " + e.getMessage());
-  }
-  if (std::getenv("DISPLAY") == nullptr) throw InvalidInput("no X display for the capture window (DISPLAY is not set)");
-  fs::create_directories(o.images);
-  vpDisplayX display(I, 0, 0, "vine camera capture: space keeps a view, q quits");
-  int kept = 0;
-  for (bool running = true; running;) {
-    grabber.acquire(I);
-    const cv::Mat grey(static_cast<int>(I.getHeight()), static_cast<int>(I.getWidth()), CV_8UC1, I.bitmap);
-    const std::vector<cv::Point2f> corners = camcal::findChessboard(grey, board);
-    vpDisplay::display(I);
-    for (const cv::Point2f& p : corners) vpDisplay::displayCross(I, vpImagePoint(p.y, p.x), 8, vpColor::green, 2);
-    vpDisplay::displayText(I, 15, 10, (corners.empty() ? "no board" : "board found") + std::string(": space keeps (") +
-                                          std::to_string(kept) + " kept), q quits", vpColor::red);
-    vpDisplay::flush(I);
-    std::string key;
-    if (vpDisplay::getKeyboardEvent(I, key, false)) {
-      if (key == "q" || key == "\x1b") running = false;
-      if ((key == " " || key == "k") && !corners.empty()) {
-        char name[32];
-        std::snprintf(name, sizeof name, "view_%03d.png", kept++);
-        camcal::writePng((fs::path(o.images) / name).string(), grey.clone());
-      }
-    }
-  }
-  printJson({{"device", o.device}, {"kept", kept}, {"images", o.images}});
 }
 
 void addCalibrate(CLI::App* camera) {
@@ -123,12 +70,12 @@ void addSynthesize(CLI::App* camera) {
 }
 
 void addCapture(CLI::App* camera) {
-  auto o = std::make_shared<CaptureOptions>();
+  auto o = std::make_shared<camcal::ChessboardCaptureOptions>();
   CLI::App* c = camera->add_subcommand("capture", "Keep chessboard views from a live V4L2 camera (X display)");
   c->add_option("--device", o->device, "V4L2 device")->capture_default_str();
   c->add_option("--board", o->board, "Inner corners COLSxROWS")->capture_default_str();
   c->add_option("--images", o->images, "Folder to save kept views into")->required();
-  c->callback([o] { runCapture(*o); });
+  c->callback([o] { printJson(camcal::captureChessboardViews(*o)); });
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "vine/bus/lcm_log.hpp"
 #include "vine/kinematics.hpp"
+#include "vine/tools/command_outcome.hpp"
 #include "vine/tools/json_support.hpp"
 #include "vine/tools/progress_bar.hpp"
 
@@ -42,19 +43,11 @@ using tools::vectorJson;
 using tools::ProgressBar;
 using tools::stderrIsTerminal;
 
-/// Thrown by a command whose run completed but whose result is a failure (exit status 1,
-/// the command has printed why).
-struct CheckFailed {};
-
-/// Thrown by a command that has printed its bad-input message itself (exit status 2).
-struct BadInputReported {};
-
-/// After reading a log: nothing if it had no defect; a truncated last event (the writer stopped
-/// mid-event) is a warning; any other defect (corruption inside the file) is one line on stderr
-/// naming the file and the byte offset, then BadInputReported (exit 2), or with `accept` only a
-/// warning.
-void reportLogDefect(const std::string& command, const std::string& path, const std::optional<bus::LogDefect>& defect,
-                     std::int64_t events_before, bool accept);
+// A run that completed with a failed result (exit 1), bad input already reported (exit 2),
+// and the shared policy for a defective log (vine/tools/command_outcome.hpp).
+using tools::BadInputReported;
+using tools::CheckFailed;
+using tools::checkLogDefect;
 
 /// Adds the subcommands; each registers its own callback.
 void addKinematicsCommands(CLI::App& app);

@@ -105,7 +105,7 @@ nlohmann::json writeCalibrationFiles(const CameraCalibrateOptions& o, const Cali
   fs::rename(xml + ".tmp", xml);
   io::writeTextFileAtomically(coverage, coverage_png);
   io::writeTextFileAtomically(
-      o.output, visp::formatCameraYaml(result.camera, "Written by vine camera calibrate from " + o.images + " (" + o.board +
+      o.output, visp::cameraYamlText(result.camera, "Written by vine camera calibrate from " + o.images + " (" + o.board +
                                                         " board, " + std::to_string(result.viewsUsed()) + " views, rms " +
                                                         io::formatNumber(result.rms_px) + " px)."));
   return {o.output, xml, coverage};

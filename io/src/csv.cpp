@@ -90,46 +90,53 @@ void writeTextFileAtomically(const std::string& path, const std::string& text) {
   }
 }
 
+NumericCsvLineParser::NumericCsvLineParser(std::string source_name, std::vector<std::string> columns,
+                                           bool allow_extra_columns)
+    : source_(std::move(source_name)), columns_(std::move(columns)), allow_extra_(allow_extra_columns) {}
+
+bool NumericCsvLineParser::parseLine(std::string_view line, std::vector<double>& values) {
+  ++line_number_;
+  if (trimmed(line).empty()) return false;
+  if (slot_of_field_.empty()) {
+    if (line_number_ != 1) throw InvalidInput(source_ + ":1: the header row is empty");
+    slot_of_field_ = mapHeader(line, source_, columns_, allow_extra_);
+    return false;
+  }
+  splitCsvLine(line, fields_);
+  if (fields_.size() != slot_of_field_.size()) {
+    throw InvalidInput(location(source_, line_number_, std::min(fields_.size(), slot_of_field_.size()) + 1) +
+                       "expected " + std::to_string(slot_of_field_.size()) + " fields, found " +
+                       std::to_string(fields_.size()));
+  }
+  const std::size_t row_start = values.size();
+  values.resize(row_start + columns_.size());
+  for (std::size_t f = 0; f < fields_.size(); ++f) {
+    const int slot = slot_of_field_[f];
+    if (slot < 0) continue;
+    const std::optional<double> value = parseNumber(fields_[f]);
+    if (!value || !std::isfinite(*value)) {
+      values.resize(row_start);
+      throw InvalidInput(location(source_, line_number_, f + 1) + columns_[slot] + ": '" +
+                         std::string(trimmed(fields_[f])) + "' is not a finite number");
+    }
+    values[row_start + slot] = *value;
+  }
+  return true;
+}
+
 NumericTable parseNumericCsv(const std::string& text, const std::string& source,
                              const std::vector<std::string>& columns, bool allow_extra) {
+  NumericCsvLineParser parser(source, columns, allow_extra);
   NumericTable table;
   table.columns = columns;
   std::string_view rest(text);
-  std::size_t line_number = 0;
-  std::vector<int> slot_of_field;
-  std::vector<std::string_view> fields;
   while (!rest.empty()) {
     const std::size_t end = rest.find('\n');
     const std::string_view line = rest.substr(0, end);
     rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
-    ++line_number;
-    if (trimmed(line).empty()) continue;
-    if (slot_of_field.empty()) {
-      if (line_number != 1) throw InvalidInput(source + ":1: the header row is empty");
-      slot_of_field = mapHeader(line, source, columns, allow_extra);
-      continue;
-    }
-    splitCsvLine(line, fields);
-    if (fields.size() != slot_of_field.size()) {
-      throw InvalidInput(location(source, line_number, std::min(fields.size(), slot_of_field.size()) + 1) +
-                         "expected " + std::to_string(slot_of_field.size()) + " fields, found " +
-                         std::to_string(fields.size()));
-    }
-    const std::size_t row_start = table.values.size();
-    table.values.resize(row_start + columns.size());
-    for (std::size_t f = 0; f < fields.size(); ++f) {
-      const int slot = slot_of_field[f];
-      if (slot < 0) continue;
-      const std::optional<double> value = parseNumber(fields[f]);
-      if (!value || !std::isfinite(*value)) {
-        throw InvalidInput(location(source, line_number, f + 1) + columns[slot] + ": '" +
-                           std::string(trimmed(fields[f])) + "' is not a finite number");
-      }
-      table.values[row_start + slot] = *value;
-    }
-    table.line_numbers.push_back(line_number);
+    if (parser.parseLine(line, table.values)) table.line_numbers.push_back(parser.lineNumber());
   }
-  if (slot_of_field.empty()) throw InvalidInput(source + ": empty file (no header row)");
+  if (!parser.sawHeader()) throw InvalidInput(source + ": empty file (no header row)");
   return table;
 }
 

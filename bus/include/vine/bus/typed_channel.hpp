@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,18 +51,24 @@ std::optional<T> decodeChecked(const std::uint8_t* data, std::size_t size, Chann
   return message;
 }
 
-/// Subscribes to `channel`: the handler sees only decoded, well-formed messages of type T.
+/// Subscribes to `channel`: the handler sees only decoded, well-formed messages of type T,
+/// while this object lives. (A bus keeps its raw handlers for its own life, so a subscription
+/// made in a function, e.g. a wait for one reply, leaves an inert handler behind, never one
+/// that calls into a destroyed object.)
 template <typename T>
 class Subscription {
  public:
   using Handler = std::function<void(const T&)>;
   Subscription(MessageBus& bus, std::string channel, Handler handler)
-      : bus_(bus), channel_(std::move(channel)), handler_(std::move(handler)),
+      : bus_(bus), channel_(std::move(channel)), handler_(std::make_shared<Handler>(std::move(handler))),
         counters_(bus.addSubscriptionCounters(channel_)) {
-    bus.subscribeRaw(channel_, [this](const std::string&, const std::uint8_t* data, std::size_t size) {
-      if (std::optional<T> message = decodeChecked<T>(data, size, counters_)) handler_(*message);
+    bus.subscribeRaw(channel_, [live = handler_, counters = &counters_](const std::string&, const std::uint8_t* data,
+                                                                        std::size_t size) {
+      if (!*live) return;  // this Subscription is gone
+      if (std::optional<T> message = decodeChecked<T>(data, size, *counters)) (*live)(*message);
     });
   }
+  ~Subscription() { *handler_ = nullptr; }
   Subscription(const Subscription&) = delete;
   Subscription& operator=(const Subscription&) = delete;
 
@@ -76,8 +83,8 @@ class Subscription {
  private:
   MessageBus& bus_;
   std::string channel_;
-  Handler handler_;
-  ChannelCounters& counters_;  // owned by the bus (MessageBus::addSubscriptionCounters)
+  std::shared_ptr<Handler> handler_;  // shared with the raw handler, which outlives this object
+  ChannelCounters& counters_;         // owned by the bus (MessageBus::addSubscriptionCounters)
 };
 
 /// Channel names (docs/channels.md has the table of types, rates and publishers).

@@ -1,8 +1,8 @@
 #pragma once
-// The work of `vine camera calibrate` and `vine camera synthesize` (docs/camera_calibration.md):
+// The work of `vine camera calibrate`, `synthesize` and `capture` (docs/camera_calibration.md):
 // chessboard views read from a folder or a video, the fisheye calibration and its files (the
 // camera YAML, the ViSP XML file, the coverage picture, optional undistorted check views),
-// and synthetic views rendered through a known camera. apps/vine/camera_command.cpp holds
+// synthetic views rendered through a known camera, and the live capture of views. apps/vine/camera_command.cpp holds
 // their options. Bad input throws vine::InvalidInput naming the file or the option.
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -53,6 +53,16 @@ struct ChessboardSynthesisOptions {
 
 /// Renders view_NNN.png into options.out; returns what the command prints.
 nlohmann::json synthesizeChessboardViews(const ChessboardSynthesisOptions& options);
+
+struct ChessboardCaptureOptions {
+  std::string device = "/dev/video0", board = "9x6", images;
+};
+
+/// `vine camera capture`: a live V4L2 camera in an X window with the detected corners; space
+/// (or k) keeps the view as images/view_NNN.png when a board is found, q or Esc ends. Returns
+/// what the command prints. Throws vine::InvalidInput when the device cannot be opened or
+/// there is no X display.
+nlohmann::json captureChessboardViews(const ChessboardCaptureOptions& options);
 
 /// Writes `image` as a PNG (replacing `path` whole).
 void writePng(const std::string& path, const cv::Mat& image);

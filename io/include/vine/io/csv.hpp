@@ -3,6 +3,7 @@
 // Errors name the file, the line and the column: "in.csv:12:3: p2_kpa: 'abc' is not a number".
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace vine::io {
@@ -28,6 +29,27 @@ NumericTable readNumericCsv(const std::string& path, const std::vector<std::stri
 NumericTable parseNumericCsv(const std::string& text, const std::string& source_name,
                              const std::vector<std::string>& columns,
                              bool allow_extra_columns = false);
+
+/// The parser behind both, a line at a time, for a caller that answers each row as it reads
+/// it (`vine kinematics fk --input -`): the first line is the header, every later non-blank
+/// line a row; messages as above, with the line numbers counted here.
+class NumericCsvLineParser {
+ public:
+  NumericCsvLineParser(std::string source_name, std::vector<std::string> columns, bool allow_extra_columns = false);
+  /// True if `line` was a row: its values (in the requested column order) appended to `values`.
+  bool parseLine(std::string_view line, std::vector<double>& values);
+  std::size_t lineNumber() const { return line_number_; }  // of the line parsed last
+  bool sawHeader() const { return !slot_of_field_.empty(); }
+  const std::string& sourceName() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<std::string> columns_;
+  bool allow_extra_;
+  std::size_t line_number_ = 0;
+  std::vector<int> slot_of_field_;  // per header field: the requested column it fills, or -1
+  std::vector<std::string_view> fields_;
+};
 
 /// Reads a whole file; throws vine::InvalidInput naming the file if it cannot be read.
 std::string readTextFile(const std::string& path);

@@ -30,11 +30,6 @@ void writeCameraXml(const KannalaBrandtCamera& camera, const std::string& path);
 /// The camera YAML text of `camera` (every key, numbers with round-trip precision), after
 /// `comment` (each line prefixed with "# "); loadCameraYaml reads it back exactly.
 std::string cameraYamlText(const KannalaBrandtCamera& camera, const std::string& comment);
-/// The old name, kept only while apps/vine/camera_command.cpp (moved by another change)
-/// still calls it: use cameraYamlText.
-inline std::string formatCameraYaml(const KannalaBrandtCamera& camera, const std::string& comment) {
-  return cameraYamlText(camera, comment);
-}
 
 /// loadCameraXml(path, first camera name in the file) for ".xml", else loadCameraYaml.
 KannalaBrandtCamera loadCamera(const std::string& path);

@@ -4,7 +4,7 @@
 
 #include "vine/bus/typed_channel.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 namespace {
 
 std::chrono::steady_clock::duration seconds(double s) {
@@ -54,4 +54,4 @@ bool DemoMonitor::poll() {
   return !finished(Clock::now());
 }
 
-}  // namespace vine::cli
+}  // namespace vine::tools

@@ -11,7 +11,7 @@
 #include "vine/launcher/real_time_watch.hpp"
 #include "vine/bus/message_bus.hpp"
 
-namespace vine::cli {
+namespace vine::tools {
 
 class DemoMonitor {
  public:
@@ -35,4 +35,4 @@ class DemoMonitor {
   launcher::RealTimeWatch real_time_;
 };
 
-}  // namespace vine::cli
+}  // namespace vine::tools
