@@ -227,7 +227,7 @@ if(VINE_BUILD_APPS)
   # The work of the `vine` commands as library functions (tools/).
   vine_test(vine_tools_tests SOURCES tools/report_test.cpp tools/calibrate_test.cpp tools/plots_test.cpp
     tools/commands_test.cpp
-    LIBS vine::tools vine::io vine_test_support)
+    LIBS vine::tools vine::io vine::process_config vine_test_support)
 
   add_executable(vine_lcm_types_tests lcm_types_test.cpp)
   target_link_libraries(vine_lcm_types_tests PRIVATE vine::lcmtypes GTest::gtest_main vine_warnings)

@@ -13,6 +13,7 @@
 #include "vine/bus/typed_channel.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/csv.hpp"
+#include "vine/io/process_configs.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/nodes/imu_node.hpp"
 #include "vine/tools/command_outcome.hpp"
@@ -51,7 +52,8 @@ TEST(KinematicsCommands, TheStreamAnswersEveryRowAsTheBatchDoesAndNamesABadRowsL
   } catch (const InvalidInput& e) {
     EXPECT_EQ(std::string(e.what()).rfind("stdin:4: ", 0), 0u) << e.what();  // its line, blank lines counted
   }
-  EXPECT_EQ(std::count(answered.str().begin(), answered.str().end(), '\n'), 2) << "the header and the good row";
+  const std::string answered_text = answered.str();
+  EXPECT_EQ(std::count(answered_text.begin(), answered_text.end(), '\n'), 2) << "the header and the good row";
 }
 
 TEST(KinematicsCommands, TheCurvatureTableFollowsEq52AndRefusesABadSpam) {
@@ -185,8 +187,9 @@ TEST(ImuAlignCommand, TheRotationIsRecoveredAndWrittenBesideTheOtherLines) {
   testing::writeFile(dir + "/imu.yaml", config);
   const nlohmann::json report = alignImu({dir + "/poses.csv", dir + "/imu.yaml", ""});
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(report.at("R_CameraImu_rpy_deg")[k].get<double>(), truth.R_CameraImu_rpy_deg[k], 1e-3);
+  const Eigen::Vector3d written_rpy_deg = io::loadImuConfig(dir + "/imu.yaml").imu.R_CameraImu_rpy_deg;
+  EXPECT_LT((written_rpy_deg - truth.R_CameraImu_rpy_deg).norm(), 1e-3) << "read back by vine-imu's loader";
   const std::string updated = testing::readFile(dir + "/imu.yaml");
-  EXPECT_NE(updated.find("R_CameraImu_rpy_deg: [4"), std::string::npos) << updated;
   EXPECT_NE(updated.find("publish_rate_hz: 100"), std::string::npos) << "the other lines are kept";
 
   testing::writeFile(dir + "/broken.yaml", "backend: [\n");
