@@ -31,7 +31,7 @@ struct OpOptions {
 
 // The operator's bus for one command: LCM, signing with the bus key if one is configured;
 // every message sent printed as a JSON line. A command that reports an outcome (grow, vent)
-// exits 1 when it is false.
+// exits 1 when it is false. Requests are validated before the bus is opened.
 template <typename Work>
 void withOperator(const OpOptions& o, Work&& work) {
   app::ProcessBus process_bus(o.lcm_url, app::resolveKeyFile(o.key_file, ""));
@@ -52,9 +52,16 @@ void designate(const OpOptions& o) {
 
 void manual(const OpOptions& o) {
   if (o.manual_off == !o.heading_rate.empty()) throw InvalidInput("manual: give exactly one of --heading-rate X,Y and --off");
-  std::vector<double> xy = {0.0, 0.0};
-  if (!o.manual_off) xy = parseNumberList(o.heading_rate, "--heading-rate", {"x", "y"}, "a heading rate X,Y [1/s]");
-  withOperator(o, [&](tools::OperatorCommands& op) { op.manual(!o.manual_off, xy[0], xy[1], o.duration_s); });
+  tools::ManualRequest request;
+  request.enable = !o.manual_off;
+  request.duration_s = o.duration_s;
+  if (request.enable) {
+    const std::vector<double> xy = parseNumberList(o.heading_rate, "--heading-rate", {"x", "y"}, "a heading rate X,Y [1/s]");
+    request.heading_rate_x = xy[0];
+    request.heading_rate_y = xy[1];
+  }
+  request.validate();
+  withOperator(o, [&](tools::OperatorCommands& op) { op.manual(request); });
 }
 
 void servoCommand(const OpOptions& o, std::int8_t command, const char* name) {
@@ -88,7 +95,9 @@ void addOperatorCommands(CLI::App& app) {
                                                     "servo to be aligned (VINE_SERVO_STATUS), else exit 1 and send nothing")
       ->capture_default_str();
   g->callback([o] {
-    withOperator(*o, [&](tools::OperatorCommands& op) { return op.grow({o->rate_per_s, o->duration_s, o->when_aligned_s}); });
+    const tools::GrowRequest request{o->rate_per_s, o->duration_s, o->when_aligned_s};
+    request.validate();
+    withOperator(*o, [&](tools::OperatorCommands& op) { return op.grow(request); });
   });
   addOp(op, o, "stop", "Stop growing (a zero growth rate on VINE_GROWTH_CMD)")->callback([o] { withOperator(*o, [](tools::OperatorCommands& op) { op.stopGrowing(); }); });
   CLI::App* v = addOp(op, o, "vent", "Emergency vent (VINE_EMERGENCY_VENT): the valve controller vents at once and stays "
@@ -97,7 +106,11 @@ void addOperatorCommands(CLI::App& app) {
   v->add_flag("--reset", o->reset, "Leave the emergency state (the watchdog then waits for commands)");
   v->add_option("--confirm-timeout", o->confirm_timeout_ms, "Give up (exit 1) if no state shows the vent within this [ms]")
       ->capture_default_str();
-  v->callback([o] { withOperator(*o, [&](tools::OperatorCommands& op) { return op.vent(o->reset, o->confirm_timeout_ms); }); });
+  v->callback([o] {
+    const tools::VentRequest request{o->reset, o->confirm_timeout_ms};
+    request.validate();
+    withOperator(*o, [&](tools::OperatorCommands& op) { return op.vent(request); });
+  });
   CLI::App* m = addOp(op, o, "manual", "Servo: steer by hand (VINE_MANUAL): a heading rate in the image, or --off to "
                                       "hand back to the servo");
   m->add_option("--heading-rate", o->heading_rate, "Desired feature velocity X,Y [normalised units/s]");

@@ -93,7 +93,7 @@ TEST(OperatorCommands, TheVentIsRepeatedUntilAStateShowsItAndReportsTheTimeItToo
     s.watchdog = vine_lcm::pressure_state_t::WATCHDOG_EMERGENCY;
     bus::publish(rig.bus, bus::channels::kPressureState, s);
   });
-  EXPECT_TRUE(rig.op.vent(false, 500.0));
+  EXPECT_TRUE(rig.op.vent({false, 500.0}));
   ASSERT_EQ(rig.reports.size(), 1u);
   EXPECT_EQ(rig.reports[0].at("sent").get<int>(), 2);
   EXPECT_TRUE(rig.reports[0].at("confirmed").get<bool>());
@@ -102,7 +102,7 @@ TEST(OperatorCommands, TheVentIsRepeatedUntilAStateShowsItAndReportsTheTimeItToo
 
 TEST(OperatorCommands, AnUnconfirmedVentIsAFailureAfterItsTimeout) {
   OperatorRig rig;
-  EXPECT_FALSE(rig.op.vent(false, 120.0));
+  EXPECT_FALSE(rig.op.vent({false, 120.0}));
   EXPECT_EQ(rig.published[bus::channels::kEmergencyVent], 3) << "at 0, 50 and 100 ms";
   EXPECT_FALSE(rig.reports.at(0).at("confirmed").get<bool>());
 }
@@ -112,9 +112,9 @@ TEST(OperatorCommands, BadValuesAreRefusedAndNothingIsSent) {
   EXPECT_THROW(rig.op.grow({std::nan(""), 0.0, 0.0}), InvalidInput);
   EXPECT_THROW(rig.op.grow({-0.1, 0.0, 0.0}), InvalidInput);
   EXPECT_THROW(rig.op.grow({0.01, std::numeric_limits<double>::infinity(), 0.0}), InvalidInput);
-  EXPECT_THROW(rig.op.vent(false, 0.0), InvalidInput);
+  EXPECT_THROW(rig.op.vent({false, 0.0}), InvalidInput);
   EXPECT_THROW(rig.op.designateObject(-1), InvalidInput);
-  EXPECT_THROW(rig.op.manual(true, 0.1, 0.0, -1.0), InvalidInput);
+  EXPECT_THROW(rig.op.manual({true, 0.1, 0.0, -1.0}), InvalidInput);
   EXPECT_TRUE(rig.published.empty());
   EXPECT_TRUE(rig.reports.empty());
 }

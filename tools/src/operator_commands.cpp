@@ -33,6 +33,25 @@ void requireNonNegative(double value, const std::string& option, const std::stri
 
 }  // namespace
 
+void GrowRequest::validate() const {
+  requireNonNegative(rate_per_s, "grow: --rate", "alpha per second");
+  requireNonNegative(duration_s, "grow: --duration", "s");
+  requireNonNegative(when_aligned_s, "grow: --when-aligned", "s");
+}
+
+void VentRequest::validate() const {
+  if (!std::isfinite(confirm_timeout_ms) || confirm_timeout_ms <= 0.0) {
+    throw InvalidInput("vent: --confirm-timeout must be > 0 ms");
+  }
+}
+
+void ManualRequest::validate() const {
+  if (!std::isfinite(heading_rate_x) || !std::isfinite(heading_rate_y)) {
+    throw InvalidInput("manual: --heading-rate must be finite numbers");
+  }
+  requireNonNegative(duration_s, "manual: --duration", "s");
+}
+
 template <typename T>
 std::int64_t OperatorCommands::send(const char* channel, const T& message, nlohmann::json report) {
   const std::int64_t sequence = publishNow(bus_, channel, message);
@@ -98,9 +117,7 @@ bool OperatorCommands::growFor(double duration_s, std::int64_t own_sequence) {
 }
 
 bool OperatorCommands::grow(const GrowRequest& r) {
-  requireNonNegative(r.rate_per_s, "grow: --rate", "alpha per second");
-  requireNonNegative(r.duration_s, "grow: --duration", "s");
-  requireNonNegative(r.when_aligned_s, "grow: --when-aligned", "s");
+  r.validate();
   if (r.when_aligned_s > 0.0 && !waitUntilAligned(r.when_aligned_s)) {
     std::cerr << "vine op grow: the servo was not aligned within " << r.when_aligned_s << " s: growth not resumed" << std::endl;
     return false;
@@ -114,10 +131,10 @@ bool OperatorCommands::grow(const GrowRequest& r) {
   return completed;
 }
 
-bool OperatorCommands::vent(bool reset, double confirm_timeout_ms) {
-  if (!std::isfinite(confirm_timeout_ms) || confirm_timeout_ms <= 0.0) {
-    throw InvalidInput("vent: --confirm-timeout must be > 0 ms");
-  }
+bool OperatorCommands::vent(const VentRequest& request) {
+  request.validate();
+  const bool reset = request.reset;
+  const double confirm_timeout_ms = request.confirm_timeout_ms;
   std::int64_t first_sent_utime = 0;
   std::optional<std::int64_t> confirmed_utime;
   bus::Subscription<vine_lcm::pressure_state_t> states(bus_, bus::channels::kPressureState, [&](const vine_lcm::pressure_state_t& s) {
@@ -154,12 +171,14 @@ bool OperatorCommands::vent(bool reset, double confirm_timeout_ms) {
   return confirmed_utime.has_value();
 }
 
-void OperatorCommands::manual(bool enable, double heading_rate_x, double heading_rate_y, double duration_s) {
-  requireNonNegative(duration_s, "manual: --duration", "s");
+void OperatorCommands::manual(const ManualRequest& request) {
+  request.validate();
+  const bool enable = request.enable;
+  const double duration_s = request.duration_s;
   vine_lcm::manual_command_t m{};
   m.enable = enable;
-  m.heading_rate_xy[0] = enable ? heading_rate_x : 0.0;
-  m.heading_rate_xy[1] = enable ? heading_rate_y : 0.0;
+  m.heading_rate_xy[0] = enable ? request.heading_rate_x : 0.0;
+  m.heading_rate_xy[1] = enable ? request.heading_rate_y : 0.0;
   const nlohmann::json report = {{"manual", {{"enable", m.enable}, {"heading_rate_xy", m.heading_rate_xy}}}};
   send(bus::channels::kManual, m, report);
   if (!enable || duration_s <= 0.0) return;

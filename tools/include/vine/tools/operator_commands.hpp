@@ -15,10 +15,26 @@ namespace vine::tools {
 
 using OperatorReport = std::function<void(const nlohmann::json&)>;
 
+// Each request's validate() throws vine::InvalidInput naming the option; the commands call it
+// before sending anything, and a caller may call it before it even opens the bus.
 struct GrowRequest {
   double rate_per_s = 0.0;      // d alpha / dt, >= 0
   double duration_s = 0.0;      // > 0: stop again after this long (0: keep growing)
   double when_aligned_s = 0.0;  // > 0: resuming after a stop; first wait this long for the servo to be aligned
+  void validate() const;
+};
+
+struct VentRequest {
+  bool reset = false;                 // leave the emergency state instead
+  double confirm_timeout_ms = 500.0;  // > 0
+  void validate() const;
+};
+
+struct ManualRequest {
+  bool enable = true;
+  double heading_rate_x = 0.0, heading_rate_y = 0.0;  // desired feature velocity [normalised units/s]
+  double duration_s = 0.0;                            // >= 0: hold the rate this long (0: one message)
+  void validate() const;
 };
 
 class OperatorCommands {
@@ -35,10 +51,10 @@ class OperatorCommands {
   /// VINE_EMERGENCY_VENT (or its reset), sent every 50 ms until a VINE_PRESSURE_STATE made
   /// after the first send shows it, or confirm_timeout_ms passes: false (the operator must act
   /// otherwise, e.g. cut the supply). The report has the count sent and the confirmation time.
-  bool vent(bool reset, double confirm_timeout_ms);
+  bool vent(const VentRequest& request);
   /// VINE_MANUAL. The servo counts a heading rate older than its manual_timeout_s (0.5 s) as
   /// zero, so a held rate is repeated at 20 Hz for duration_s.
-  void manual(bool enable, double heading_rate_x, double heading_rate_y, double duration_s);
+  void manual(const ManualRequest& request);
   /// VINE_OPERATOR: pause, resume, next waypoint, recalibrate.
   void servoCommand(std::int8_t command, const std::string& name);
 
