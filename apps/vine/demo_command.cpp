@@ -111,8 +111,7 @@ std::vector<std::string> writeScenarioPlots(const std::vector<nodes::RecordedMes
                                             const sim::Scenario& scenario) {
   std::vector<Eigen::Vector3d> targets_Base;
   for (const sim::TargetSpec& t : scenario.targets) targets_Base.push_back(t.position_m);  // as the report's figures
-  return tools::writeRunPlots(messages, dir, static_cast<int>(scenario.camera.width), static_cast<int>(scenario.camera.height),
-                       std::move(targets_Base));
+  return tools::writeRunPlots(messages, dir, scenario.camera, std::move(targets_Base));
 }
 
 void writeSummary(const DemoOptions& o, const nodes::RunSummary& summary, nlohmann::json json,

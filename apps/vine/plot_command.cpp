@@ -124,7 +124,7 @@ void runPlot(const PlotOptions& o) {
   if (!o.csv_channel.empty()) return runCsv(o);
   if (o.out_dir.empty()) throw InvalidInput("vine plot: give --out DIR (plots) or --csv CHANNEL --output FILE");
   const KannalaBrandtCamera camera = visp::loadCameraYaml(o.camera_path);
-  tools::RunPlots plots(static_cast<int>(camera.width), static_cast<int>(camera.height));
+  tools::RunPlots plots(camera);
   bus::LcmLogReader reader(o.log_path);
   bus::LogEvent e;
   std::int64_t events = 0;
@@ -146,7 +146,7 @@ void addPlotCommands(CLI::App& app) {
   CLI::App* plot = app.add_subcommand("plot", "PNG plots of a run from its LCM log, or one channel as CSV");
   plot->add_option("log", o->log_path, "LCM log")->required();
   plot->add_option("--out", o->out_dir, "Folder for the PNG plots");
-  plot->add_option("--camera", o->camera_path, "Camera YAML (canvas size when the log has no frame)")->capture_default_str();
+  plot->add_option("--camera", o->camera_path, "Camera YAML (the camera view: its size without a frame, the principal point as the target s*)")->capture_default_str();
   plot->add_option("--csv", o->csv_channel, "Export this channel as CSV (every field a column) instead of plotting");
   plot->add_option("--output", o->output_path, "CSV file (with --csv)");
   plot->add_flag("--accept-truncated", o->accept_truncated,

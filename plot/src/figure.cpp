@@ -144,6 +144,23 @@ Panel& Panel::note(double x, double y, const std::string& text) {
   return *this;
 }
 
+Panel& Panel::image(const std::string& file_name, int width_px, int height_px) {
+  VINE_DEMAND(file_name.find('/') == std::string::npos && width_px > 0 && height_px > 0);
+  Series s;
+  s.kind = "image";
+  s.x = {-0.5, width_px - 0.5}, s.y = {-0.5, height_px - 0.5}, s.file = file_name;  // the outer edges of the pixels
+  state_->series.push_back(std::move(s));
+  return *this;
+}
+
+Panel& Panel::imageAxes(int width_px, int height_px) {
+  VINE_DEMAND(width_px > 0 && height_px > 0);
+  state_->x = {-0.5, width_px - 0.5};
+  state_->y = {-0.5, height_px - 0.5};
+  state_->image_axes = true;
+  return *this;
+}
+
 Panel& Panel::logX() {
   state_->log_x = true;
   return *this;
@@ -218,6 +235,7 @@ std::string Panel::json(int row, int col) const {
     j["dashed"] = s.dashed, j["width"] = s.width, j["size"] = s.size;
     j["marker"] = s.marker.empty() ? "o" : s.marker;
     j["vmin"] = s.vmin, j["vmax"] = s.vmax, j["text"] = s.text;
+    if (!s.file.empty()) j["file"] = s.file;
     series.push_back(j);
   }
   nlohmann::json ticks = nlohmann::json::array();
@@ -225,7 +243,8 @@ std::string Panel::json(int row, int col) const {
   const nlohmann::json panel = {{"row", row}, {"col", col}, {"title", state_->title}, {"x_label", state_->x_label},
                                 {"y_label", state_->y_label}, {"x_range", rangeJson(state_->x)},
                                 {"y_range", rangeJson(state_->y)}, {"equal_aspect", state_->equal_aspect},
-                                {"log_x", state_->log_x}, {"log_y", state_->log_y}, {"x_ticks", ticks},
+                                {"log_x", state_->log_x}, {"log_y", state_->log_y}, {"image_axes", state_->image_axes},
+                                {"x_ticks", ticks},
                                 {"series", series}};
   return panel.dump();
 }

@@ -6,18 +6,23 @@ plot/include/vine/plot/figure.hpp) into FIGURE.png and FIGURE.pdf with matplotli
 
 Schema: {"rows", "cols", "panel_size_in": [w, h], "title", "panels": [{"row", "col", "title",
 "x_label", "y_label", "x_range", "y_range" ([min, max] or null), "equal_aspect", "log_x",
-"log_y", "x_ticks" ([[position, label], ...]: a categorical axis), "series": [{"kind": line |
-points | scatter | coloured_points | bars | span | vline | hline | text, "x", "y", "values",
-"colours", "label", "colour", "dashed", "width", "size", "marker", "vmin", "vmax", "text"}]}]}. Labelled series go into the panel's legend; a
+"log_y", "image_axes", "x_ticks" ([[position, label], ...]: a categorical axis), "series":
+[{"kind": line | points | scatter | coloured_points | bars | span | vline | hline | text |
+image, "x", "y", "values", "colours", "label", "colour", "dashed", "width", "size", "marker",
+"vmin", "vmax", "text", "file"}]}]}. Labelled series go into the panel's legend; a
 coloured_points series gets a colour bar named by its label; spans are shaded (a calibration
-period), vlines mark instants (the tip passing the target); null values are gaps.
+period), vlines mark instants (the tip passing the target); null values are gaps. An image
+series draws the PNG "file" (a name beside the JSON: a camera frame) over x = [left, right],
+y = [top, bottom] (the pixels' outer edges); image_axes panels are drawn as a camera sees, y
+(image v) downwards, one unit per pixel on both axes, no grid over the picture.
 
 The drawing keeps a figure readable whatever its data: log axes are labelled in plain numbers
 (0.05, 0.1, 0.2 ...), a colour bar shows arrows where values lie beyond its range, counts
 ("number of ...") get whole-number ticks, the grid stays behind the data, and a title too
 wide for its panel (or the figure) is set smaller, then wrapped. problems(spec) lists what
 a reader would miss: a figure without a title, an axis without a unit ("[unit]", a count
-"number of ...", or categorical ticks), a title that still does not fit.
+"number of ...", or categorical ticks), a title that still does not fit, a picture that is not
+beside the data.
 """
 import json
 import os
@@ -56,7 +61,13 @@ def _is_count(label):
     return label.lower().startswith("number of")
 
 
-def _draw_series(ax, s, figure):
+def _draw_image(ax, s, base_dir):
+    picture = plt.imread(os.path.join(base_dir, s["file"]))   # floats in [0, 1]; 2-D if grey
+    grey = dict(cmap="gray", vmin=0.0, vmax=1.0) if picture.ndim == 2 else {}
+    ax.imshow(picture, extent=(s["x"][0], s["x"][1], s["y"][1], s["y"][0]), zorder=0, **grey)
+
+
+def _draw_series(ax, s, figure, base_dir):
     kind, label = s["kind"], s.get("label") or None
     x, y = _values(s.get("x", [])), _values(s.get("y", []))
     if kind == "line":
@@ -83,13 +94,15 @@ def _draw_series(ax, s, figure):
         ax.axhline(y[0], color=s["colour"], lw=1.0, ls="--", label=label)
     elif kind == "text":
         ax.annotate(s["text"], (x[0], y[0]), color=s["colour"], fontsize=8)
+    elif kind == "image":
+        _draw_image(ax, s, base_dir)
     else:
         raise ValueError(f"unknown series kind '{kind}'")
 
 
-def _draw_panel(ax, p, figure):
+def _draw_panel(ax, p, figure, base_dir):
     for s in p["series"]:
-        _draw_series(ax, s, figure)
+        _draw_series(ax, s, figure, base_dir)
     if p.get("log_x"):
         ax.set_xscale("log")
         _plain_log_ticks(ax.xaxis)
@@ -104,13 +117,17 @@ def _draw_panel(ax, p, figure):
         ax.set_xlim(*p["x_range"])
     if p.get("y_range"):
         ax.set_ylim(*p["y_range"])
-    if p.get("equal_aspect"):
+    if p.get("image_axes"):
+        ax.invert_yaxis()                          # image v grows downwards
+        ax.set_aspect("equal", adjustable="box")   # the box over exactly the image
+    elif p.get("equal_aspect"):
         ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(p.get("title", ""), fontsize=10, wrap=True)
     ax.set_xlabel(p.get("x_label", ""))
     ax.set_ylabel(p.get("y_label", ""))
-    ax.set_axisbelow(True)   # the grid behind bars and points
-    ax.grid(True, color="0.92", lw=0.6)
+    if not p.get("image_axes"):
+        ax.set_axisbelow(True)   # the grid behind bars and points
+        ax.grid(True, color="0.92", lw=0.6)
     if any(s.get("label") and s["kind"] != "coloured_points" for s in p["series"]):
         ax.legend(fontsize=8, framealpha=0.85)
 
@@ -165,6 +182,12 @@ def _unitless(label, categorical):
     return not categorical and not label.rstrip().endswith("]") and not _is_count(label)
 
 
+def missing_images(spec, base_dir):
+    """The image series whose PNG is not beside the figure's data (the figure cannot be drawn)."""
+    return [f"image '{s['file']}' is not in {base_dir}" for p in spec["panels"] for s in p["series"]
+            if s["kind"] == "image" and not os.path.isfile(os.path.join(base_dir, s["file"]))]
+
+
 def problems(spec, overflowing=()):
     """What a reader would miss in a figure's data (and, given, the titles that do not fit)."""
     found = []
@@ -180,14 +203,14 @@ def problems(spec, overflowing=()):
     return found
 
 
-def _figure_of(spec):
+def _figure_of(spec, base_dir="."):
     rows, cols = spec["rows"], spec["cols"]
     width, height = spec.get("panel_size_in", [6.4, 5.2])
     figure, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False,
                                 layout="constrained")
     used = set()
     for p in spec["panels"]:
-        _draw_panel(axes[p["row"]][p["col"]], p, figure)
+        _draw_panel(axes[p["row"]][p["col"]], p, figure, base_dir)
         used.add((p["row"], p["col"]))
     for r in range(rows):
         for c in range(cols):
@@ -204,7 +227,11 @@ def check(json_path):
     """problems() of a figure's data file, with the titles that do not fit once drawn."""
     with open(json_path) as f:
         spec = json.load(f)
-    figure, drawn = _figure_of(spec)
+    base_dir = os.path.dirname(os.path.abspath(json_path))
+    missing = missing_images(spec, base_dir)
+    if missing:
+        return problems(spec) + missing
+    figure, drawn = _figure_of(spec, base_dir)
     try:
         return problems(spec, _overflowing_titles(figure, drawn))
     finally:
@@ -215,7 +242,7 @@ def draw(json_path):
     """Draws one figure's data file; returns the files written (PNG, PDF)."""
     with open(json_path) as f:
         spec = json.load(f)
-    figure, _ = _figure_of(spec)
+    figure, _ = _figure_of(spec, os.path.dirname(os.path.abspath(json_path)))
     stem = os.path.splitext(json_path)[0]
     written = []
     for ext in ("png", "pdf"):

@@ -5,12 +5,14 @@
 // plots and CSV are written with the documented names and header.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "support/figure_check.hpp"
 #include "support/run_command.hpp"
 #include "vine/bus/lcm_log.hpp"
 #include "vine_lcm/camera_image_t.hpp"
@@ -275,6 +277,33 @@ std::pair<int, int> pngSize(const std::string& path) {
   return {be32(16), be32(20)};
 }
 
+/// The pixels of the valid features in a log, in order ((u, v) [px]).
+std::vector<std::array<double, 2>> validFeaturePixels(const std::string& path) {
+  bus::LcmLogReader reader(path);
+  bus::LogEvent e;
+  std::vector<std::array<double, 2>> uv;
+  while (reader.next(e, [](const std::string& c) { return c == "VINE_FEATURE"; })) {
+    vine_lcm::image_feature_t f;
+    if (e.channel != "VINE_FEATURE" || f.decode(e.data.data(), 0, static_cast<int>(e.data.size())) < 0) continue;
+    if (f.valid) uv.push_back({f.pixel_uv[0], f.pixel_uv[1]});
+  }
+  return uv;
+}
+
+/// camera_view.json's panel and its series by role: "image", "track", "start", "end", "target".
+nlohmann::json cameraView(const std::string& dir) {
+  const nlohmann::json figure = nlohmann::json::parse(testing::readFile(dir + "/camera_view.json"));
+  nlohmann::json view = {{"panel", figure.at("panels").at(0)}};
+  for (const nlohmann::json& s : view["panel"].at("series")) {
+    const std::string label = s.at("label");
+    if (s.at("kind") == "image") view["image"] = s;
+    if (s.at("kind") == "line" && label.rfind("feature track", 0) == 0) view["track"] = s;
+    if (label == "start" || label == "end") view[label] = s;
+    if (label.rfind("target s*", 0) == 0) view["target"] = s;
+  }
+  return view;
+}
+
 // A real robot's log has no ground truth: replay still reproduces it and the plots that need
 // truth are left out; a camera frame in the log becomes the camera view's background.
 TEST(PlotCli, LogsWithoutTruthAndWithACameraFrame) {
@@ -295,11 +324,35 @@ TEST(PlotCli, LogsWithoutTruthAndWithACameraFrame) {
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_FALSE(testing::fileExists(dir + "/plots/tip_path.png"));
   EXPECT_TRUE(testing::fileExists(dir + "/plots/beta.png"));  // the servo's estimate alone
-  EXPECT_EQ(pngSize(dir + "/plots/camera_view.png"), std::make_pair(64, 48));
-  // Without a frame: a canvas of the camera file's size.
+  // The camera view is drawn as every figure is: its data (camera_view.json) with the frame
+  // itself beside it as a plain PNG (grey, as it came), the valid features' track in pixels
+  // with its start and end, and the servo's target s* (the --camera's principal point).
+  EXPECT_EQ(pngSize(dir + "/plots/camera_view_frame.png"), std::make_pair(64, 48));
+  EXPECT_EQ(testing::readFile(dir + "/plots/camera_view_frame.png").at(25), 0) << "PNG colour type: grey";
+  const nlohmann::json view = cameraView(dir + "/plots");
+  const nlohmann::json& image = view.at("image");
+  EXPECT_EQ(image.at("file"), "camera_view_frame.png");
+  EXPECT_EQ(image.at("x"), nlohmann::json::array({-0.5, 63.5}));
+  EXPECT_EQ(image.at("y"), nlohmann::json::array({-0.5, 47.5}));
+  EXPECT_EQ(view.at("panel").at("x_range"), nlohmann::json::array({-0.5, 63.5}));
+  EXPECT_EQ(view.at("track").at("x").size(), validFeaturePixels(kFig19).size());
+  EXPECT_EQ(view.at("track").at("x").front(), validFeaturePixels(kFig19).front()[0]);
+  EXPECT_EQ(view.at("end").at("y").front(), validFeaturePixels(kFig19).back()[1]);
+  EXPECT_EQ(view.at("target").at("x").front(), 319.5);
+  EXPECT_EQ(view.at("target").at("y").front(), 239.5);
+  const CommandResult check = testing::checkFigures(kSource, {dir + "/plots/camera_view.png"});
+  EXPECT_EQ(check.exit_status, 0) << check.out << check.err;  // draws the frame under the track
+  EXPECT_TRUE(testing::fileExists(dir + "/plots/camera_view.pdf"));
+  // Without a frame: image axes of the camera file's size, no picture.
   r = vine("plot " + kFig19 + " --out " + dir + "/plots_sim");
   ASSERT_EQ(r.exit_status, 0) << r.err;
-  EXPECT_EQ(pngSize(dir + "/plots_sim/camera_view.png"), std::make_pair(640, 480));
+  const nlohmann::json blank = cameraView(dir + "/plots_sim");
+  EXPECT_FALSE(blank.contains("image"));
+  EXPECT_FALSE(testing::fileExists(dir + "/plots_sim/camera_view_frame.png"));
+  EXPECT_EQ(blank.at("panel").at("x_range"), nlohmann::json::array({-0.5, 639.5}));
+  EXPECT_EQ(blank.at("panel").at("y_range"), nlohmann::json::array({-0.5, 479.5}));
+  EXPECT_TRUE(blank.at("panel").at("image_axes").get<bool>());
+  EXPECT_GT(std::filesystem::file_size(dir + "/plots_sim/camera_view.png"), 5000u);
 }
 
 TEST(PlotCli, ExportsAnyChannelAsCsvWithEveryField) {

@@ -4,7 +4,8 @@ data (NAME.json) and vine_tools.figures draws NAME.png and NAME.pdf from it; the
 shade the calibration period (no error drawn through it) and mark where the tip passed the
 target; series carry legend labels, not colours named in titles; every figure has a title
 that fits and units on its axes (vine_tools.figures --check, which finds a missing unit, a
-missing title and a title too wide for its panel); a bad data file is refused.
+missing title and a title too wide for its panel); the camera view is drawn over its frame, a PNG
+beside its data, in image axes, and a lost frame is named; a bad data file is refused.
 Usage: figures_test.py BUILD SOURCE"""
 import json
 import os
@@ -20,6 +21,7 @@ BUILD, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 VINE = os.path.join(BUILD, "bin", "vine")
 LOG = os.path.join(SOURCE, "data", "logs", "fig19_grow_to_light.lcmlog")
 PYTHON = os.path.join(SOURCE, ".venv", "bin", "python")
+FIGURES = ("angular_error", "pixel_error", "pressures", "beta", "tip_path", "camera_view")
 COLOUR_WORDS = ("blue", "green", "red", "purple", "black", "grey", "dark", "light")
 
 
@@ -40,7 +42,7 @@ class FiguresTest(unittest.TestCase):
             return json.load(f)
 
     def test_every_figure_has_its_data_png_and_pdf(self):
-        for name in ("angular_error", "pixel_error", "pressures", "beta", "tip_path"):
+        for name in FIGURES:
             for ext, magic in (("png", b"\x89PNG"), ("pdf", b"%PDF")):
                 with open(os.path.join(self.tmp.name, f"{name}.{ext}"), "rb") as f:
                     self.assertEqual(f.read(4), magic, (name, ext))
@@ -73,7 +75,7 @@ class FiguresTest(unittest.TestCase):
         self.assertGreater(max(after), 3 * max(before) + 1.0)
 
     def test_legends_not_colours_in_titles(self):
-        for name in ("angular_error", "pixel_error", "pressures", "beta", "tip_path"):
+        for name in FIGURES:
             spec = self.spec(name)
             for panel in spec["panels"]:
                 title = (spec.get("title", "") + " " + panel["title"]).lower()
@@ -83,8 +85,7 @@ class FiguresTest(unittest.TestCase):
         self.assertIn("sPAM 1 measured", labels)
 
     def test_every_figure_has_a_title_that_fits_and_units(self):
-        paths = [os.path.join(self.tmp.name, n + ".json")
-                 for n in ("angular_error", "pixel_error", "pressures", "beta", "tip_path")]
+        paths = [os.path.join(self.tmp.name, n + ".json") for n in FIGURES]
         r = subprocess.run([PYTHON, "-m", "vine_tools.figures", "--check", *paths], capture_output=True, text=True,
                            timeout=120, env=dict(os.environ, PYTHONPATH=os.path.join(SOURCE, "python")))
         self.assertEqual((r.returncode, r.stdout), (0, ""), r.stderr)
@@ -114,6 +115,36 @@ class FiguresTest(unittest.TestCase):
         drawn[0].title.set_text(spec["panels"][0]["title"])   # as drawn without fitting: found
         self.assertEqual(len(figures._overflowing_titles(figure, drawn)), 1)
         figures.plt.close(figure)
+
+    def test_the_camera_view_is_drawn_over_its_frame_beside_the_data(self):
+        spec = self.spec("camera_view")
+        panel = spec["panels"][0]
+        self.assertTrue(panel["image_axes"])
+        self.assertEqual((panel["x_label"], panel["y_label"]), ("u [px]", "v [px]"))
+        # A frame as the C++ side writes it (a plain PNG beside the JSON), drawn under the track.
+        frame = figures.np.zeros((48, 64, 3))
+        frame[:, 32:] = 1.0   # the right half white
+        figures.plt.imsave(os.path.join(self.tmp.name, "frame.png"), frame)
+        panel["series"].insert(0, {"kind": "image", "file": "frame.png", "x": [-0.5, 63.5], "y": [-0.5, 47.5],
+                                   "label": ""})
+        panel["x_range"], panel["y_range"] = [-0.5, 63.5], [-0.5, 47.5]
+        path = os.path.join(self.tmp.name, "view_with_frame.json")
+        with open(path, "w") as f:
+            json.dump(spec, f)
+        self.assertEqual(figures.check(path), [])
+        figure, drawn = figures._figure_of(spec, self.tmp.name)
+        ax = drawn[0]
+        self.assertEqual(ax.get_ylim(), (47.5, -0.5))   # v downwards, as the camera sees
+        self.assertEqual(ax.get_images()[0].get_extent(), [-0.5, 63.5, 47.5, -0.5])
+        self.assertEqual(ax.get_images()[0].get_array()[0, 40, 0], 1.0)
+        figures.plt.close(figure)
+        os.remove(os.path.join(self.tmp.name, "frame.png"))   # the picture lost: named, nothing drawn
+        self.assertEqual(figures.check(path), [f"image 'frame.png' is not in {self.tmp.name}"])
+        r = subprocess.run([PYTHON, "-m", "vine_tools.figures", path], capture_output=True, text=True, timeout=120,
+                           env=dict(os.environ, PYTHONPATH=os.path.join(SOURCE, "python")))
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("frame.png", r.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "view_with_frame.png")))
 
     def test_a_colour_bar_shows_values_beyond_its_range(self):
         values = figures._values([0.5, 1.5, None])

@@ -28,7 +28,7 @@ bool written(const std::vector<std::string>& files, const std::string& name) {
 
 TEST(RunPlots, PressuresArePlottedAndAMalformedMessageIsCountedAndSkipped) {
   const std::string dir = testing::makeTemporaryDirectory("run_plots");
-  RunPlots plots(640, 480);
+  RunPlots plots{KannalaBrandtCamera{}};
   for (int k = 0; k < 20; ++k) {
     vine_lcm::pressure_state_t s{};
     s.utime = 1000000 + 10000 * k;

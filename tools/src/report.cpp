@@ -551,7 +551,7 @@ void contactSection(Report& r) {
     const ContactMeasures m = contactMeasures(run.recorded);
     const std::string name = c.file.substr(0, c.file.find('.'));
     const std::string figure = "contact_" + name + ".png";
-    RunPlots plots(static_cast<int>(s.camera.width), static_cast<int>(s.camera.height));
+    RunPlots plots(s.camera);
     std::vector<Eigen::Vector3d> targets_Base;
     for (const sim::TargetSpec& t : s.targets) targets_Base.push_back(t.position_m);
     plots.setTargets(std::move(targets_Base));

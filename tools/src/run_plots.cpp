@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "vine/angles.hpp"
 #include "vine/demand.hpp"
@@ -32,8 +31,10 @@ std::string centimetres(double m) {
 
 }  // namespace
 
-RunPlots::RunPlots(int camera_width_px, int camera_height_px)
-    : camera_width_px_(camera_width_px), camera_height_px_(camera_height_px) {}
+RunPlots::RunPlots(const KannalaBrandtCamera& camera)
+    : camera_width_px_(static_cast<int>(camera.width)),
+      camera_height_px_(static_cast<int>(camera.height)),
+      desired_feature_px_(camera.u0, camera.v0) {}
 
 bool RunPlots::wants(const std::string& channel) const {
   return channel != bus::channels::kCamera || frame_.empty();
@@ -132,38 +133,38 @@ void RunPlots::drawScene(plot::Panel& panel, int lateral_axis, const std::vector
 }
 
 void RunPlots::addFrame(const vine_lcm::camera_image_t& image) {
-  const cv::Mat wrapped(image.height, image.width, image.channels == 1 ? CV_8UC1 : CV_8UC3,
-                        const_cast<std::uint8_t*>(image.data.data()));
-  if (image.channels == 1) {
-    cv::cvtColor(wrapped, frame_, cv::COLOR_GRAY2BGR);
-  } else {
-    frame_ = wrapped.clone();
-  }
+  // Kept as it came (grey or BGR): camera_view_frame.png is the frame itself.
+  frame_ = cv::Mat(image.height, image.width, image.channels == 1 ? CV_8UC1 : CV_8UC3,
+                   const_cast<std::uint8_t*>(image.data.data()))
+               .clone();
 }
 
 std::string RunPlots::writeCameraView(const std::string& dir) const {
   const int width = frame_.empty() ? camera_width_px_ : frame_.cols;
   const int height = frame_.empty() ? camera_height_px_ : frame_.rows;
-  cv::Mat canvas(height, width, CV_8UC3, cv::Scalar(40, 40, 40));
-  if (frame_.empty()) {
-    cv::putText(canvas, "no camera frame in the log", {10, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {200, 200, 200}, 1, cv::LINE_AA);
-  } else {
-    frame_.copyTo(canvas);
-  }
-  const cv::Scalar orange(0, 159, 230);  // Okabe-Ito orange (BGR), readable on the dark frame
-  for (std::size_t k = 1; k < track_px_.size(); ++k) {
-    cv::line(canvas, track_px_[k - 1], track_px_[k], orange, 1, cv::LINE_AA);
+  plot::Figure figure(1, 1, 720, 570);
+  plot::Panel& panel = figure.panel(0, 0, frame_.empty() ? "Tip camera (no camera frame in the log)"
+                                                         : "Tip camera, the log's first frame",
+                                    "u [px]", "v [px]");
+  panel.imageAxes(width, height);
+  if (!frame_.empty()) {
+    // The frame is the figure's data, written as a plain PNG beside its JSON (OpenCV encodes,
+    // vine_tools.figures draws it under the track).
+    std::vector<uchar> png;
+    if (!cv::imencode(".png", frame_, png)) throw vine::InvalidInput(dir + "/camera_view_frame.png: PNG encoding failed");
+    io::writeTextFileAtomically(dir + "/camera_view_frame.png", std::string(png.begin(), png.end()));
+    panel.image("camera_view_frame.png", width, height);
   }
   if (!track_px_.empty()) {
-    cv::circle(canvas, track_px_.front(), 6, orange, 2, cv::LINE_AA);          // start: a ring
-    cv::circle(canvas, track_px_.back(), 5, orange, cv::FILLED, cv::LINE_AA);  // end: a dot
+    std::vector<double> u, v;
+    for (const cv::Point2d& p : track_px_) u.push_back(p.x), v.push_back(p.y);
+    panel.line(u, v, {"feature track (" + std::to_string(track_px_.size()) + " frames)", 4, false, 1.2});
+    panel.points({u.front()}, {v.front()}, "start", 5, 8.0, "o");
+    panel.points({u.back()}, {v.back()}, "end", 1, 8.0, "s");
   }
-  cv::putText(canvas, "feature track: ring = start, dot = end", {10, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-              orange, 1, cv::LINE_AA);
+  panel.points({desired_feature_px_.x()}, {desired_feature_px_.y()}, "target s* (principal point)", 3, 14.0, "+");
   const std::string path = dir + "/camera_view.png";
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", canvas, png)) throw vine::InvalidInput(path + ": PNG encoding failed");
-  io::writeTextFileAtomically(path, std::string(png.begin(), png.end()));
+  figure.save(path);
   return path;
 }
 
@@ -243,9 +244,8 @@ std::vector<std::string> RunPlots::write(const std::string& dir) const {
 }
 
 std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
-                                       int camera_width_px, int camera_height_px,
-                                       std::vector<Eigen::Vector3d> targets_Base) {
-  RunPlots plots(camera_width_px, camera_height_px);
+                                       const KannalaBrandtCamera& camera, std::vector<Eigen::Vector3d> targets_Base) {
+  RunPlots plots(camera);
   plots.setTargets(std::move(targets_Base));
   for (const nodes::RecordedMessage& m : messages) plots.add(m.utime, m.channel, m.bytes.data(), m.bytes.size());
   return plots.write(dir);

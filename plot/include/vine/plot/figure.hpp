@@ -52,6 +52,12 @@ class Panel {
   Panel& vline(double x, const std::string& label, int colour = 7);  // a marked instant
   Panel& hline(double y, const std::string& label, int colour = kGrey);
   Panel& note(double x, double y, const std::string& text);          // text at data coordinates
+  /// A picture under the data: `file_name`, a PNG beside the figure's JSON (a name, not a path:
+  /// the figure and its data move together), its pixels centred on (0, 0) ... (width-1, height-1).
+  Panel& image(const std::string& file_name, int width_px, int height_px);
+  /// Image axes, as a camera sees: x = u to the right, y = v downwards, one unit per pixel, the
+  /// panel's box over exactly the image (pixel centres 0 ... width-1, 0 ... height-1).
+  Panel& imageAxes(int width_px, int height_px);
   Panel& logX();
   Panel& logY();
   /// A categorical x axis: ticks only at these positions, with these labels.
@@ -68,17 +74,17 @@ class Panel {
 
  private:
   struct Series {
-    std::string kind;  // line, points, coloured_points, bars, span, vline, hline, text
+    std::string kind;  // line, points, coloured_points, bars, span, vline, hline, text, image
     std::vector<double> x, y, values;
     std::vector<std::string> colours;  // per point (older scatter calls)
-    std::string label, colour, marker, text;
+    std::string label, colour, marker, text, file;
     bool dashed = false;
     double width = 1.5, size = 4.0, vmin = 0.0, vmax = 1.0;
   };
   struct State {
     std::string title, x_label, y_label;
     Range x, y;
-    bool equal_aspect = false, log_x = false, log_y = false;
+    bool equal_aspect = false, log_x = false, log_y = false, image_axes = false;
     std::vector<std::pair<double, std::string>> x_ticks;
     int next_colour = 0;
     std::vector<Series> series;

@@ -10,10 +10,12 @@
 //                     (setTargets: `vine demo` has the scenario, a log has not), the body's shape
 //                     (sim_body_t) every second of the run and at its end, and the points
 //                     where the tube touches the scene at the end
-//   camera_view.png   a camera frame from the log (else a blank canvas of the camera's size)
-//                     with the feature track (image_feature_t pixels)
-// Each figure's data is written beside it (NAME.json) and drawn by vine_tools.figures into
-// NAME.png and NAME.pdf (plot/include/vine/plot/figure.hpp); camera_view is a picture (OpenCV, PNG only).
+//   camera_view.png   the log's first camera frame (else image axes of the camera's size) with
+//                     the feature track (image_feature_t pixels), its start and end, and the
+//                     servo's target s* (the principal point, servo.yaml's default)
+// Each figure's data is written beside it (NAME.json; the camera frame as
+// camera_view_frame.png) and drawn by vine_tools.figures into NAME.png and NAME.pdf
+// (plot/include/vine/plot/figure.hpp).
 // A plot whose data is absent is not written.
 #include <array>
 #include <cstdint>
@@ -24,6 +26,7 @@
 #include <opencv2/core.hpp>
 
 #include "vine/bus/typed_channel.hpp"
+#include "vine/kannala_brandt_camera.hpp"
 #include "vine/plot/figure.hpp"
 #include "vine/nodes/lockstep_system.hpp"
 
@@ -39,7 +42,8 @@ struct Series {
 
 class RunPlots {
  public:
-  RunPlots(int camera_width_px, int camera_height_px);
+  /// The camera gives the camera view's size without a frame and the target s* (its principal point).
+  explicit RunPlots(const KannalaBrandtCamera& camera);
   /// One message; a message that fails decoding or checking is counted and skipped.
   void add(std::int64_t utime, const std::string& channel, const std::uint8_t* data, std::size_t size);
   /// Whether add() needs this channel's data (camera frames: only until one is kept).
@@ -84,11 +88,11 @@ class RunPlots {
   std::vector<cv::Point2d> track_px_;
   cv::Mat frame_;
   int camera_width_px_, camera_height_px_;
+  Eigen::Vector2d desired_feature_px_;  // s*, fisheye pixels
 };
 
 /// Every message of a lockstep record through RunPlots (with the scenario's targets).
 std::vector<std::string> writeRunPlots(const std::vector<nodes::RecordedMessage>& messages, const std::string& dir,
-                                       int camera_width_px, int camera_height_px,
-                                       std::vector<Eigen::Vector3d> targets_Base = {});
+                                       const KannalaBrandtCamera& camera, std::vector<Eigen::Vector3d> targets_Base = {});
 
 }  // namespace vine::tools
