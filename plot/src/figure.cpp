@@ -93,11 +93,12 @@ Panel& Panel::points(const std::vector<double>& xs, const std::vector<double>& y
 
 Panel& Panel::colouredPoints(const std::vector<double>& xs, const std::vector<double>& ys,
                              const std::vector<double>& values, const std::string& colourbar_label, double vmin,
-                             double vmax, double size_pt) {
+                             double vmax, double size_pt, const std::string& colourbar_group) {
   VINE_DEMAND(xs.size() == ys.size() && xs.size() == values.size());
   Series s;
   s.kind = "coloured_points";
   s.x = xs, s.y = ys, s.values = values, s.label = colourbar_label, s.vmin = vmin, s.vmax = vmax, s.size = size_pt;
+  s.colourbar_group = colourbar_group;
   state_->series.push_back(std::move(s));
   return *this;
 }
@@ -236,6 +237,7 @@ std::string Panel::json(int row, int col) const {
     j["marker"] = s.marker.empty() ? "o" : s.marker;
     j["vmin"] = s.vmin, j["vmax"] = s.vmax, j["text"] = s.text;
     if (!s.file.empty()) j["file"] = s.file;
+    if (!s.colourbar_group.empty()) j["colourbar_group"] = s.colourbar_group;
     series.push_back(j);
   }
   nlohmann::json ticks = nlohmann::json::array();

@@ -9,8 +9,9 @@ Schema: {"rows", "cols", "panel_size_in": [w, h], "title", "panels": [{"row", "c
 "log_y", "image_axes", "x_ticks" ([[position, label], ...]: a categorical axis), "series":
 [{"kind": line | points | scatter | coloured_points | bars | span | vline | hline | text |
 image, "x", "y", "values", "colours", "label", "colour", "dashed", "width", "size", "marker",
-"vmin", "vmax", "text", "file"}]}]}. Labelled series go into the panel's legend; a
-coloured_points series gets a colour bar named by its label; spans are shaded (a calibration
+"vmin", "vmax", "text", "file", "colourbar_group"}]}]}. Labelled series go into the panel's
+legend; a coloured_points series gets a colour bar named by its label (coloured_points of one
+"colourbar_group" share one, beside the group's last panel); spans are shaded (a calibration
 period), vlines mark instants (the tip passing the target); null values are gaps. An image
 series draws the PNG "file" (a name beside the JSON: a camera frame) over x = [left, right],
 y = [top, bottom] (the pixels' outer edges); image_axes panels are drawn as a camera sees, y
@@ -22,7 +23,7 @@ The drawing keeps a figure readable whatever its data: log axes are labelled in 
 wide for its panel (or the figure) is set smaller, then wrapped. problems(spec) lists what
 a reader would miss: a figure without a title, an axis without a unit ("[unit]", a count
 "number of ...", or categorical ticks), a title that still does not fit, a picture that is not
-beside the data.
+beside the data, panels sharing a colour bar with different labels or ranges.
 """
 import json
 import os
@@ -82,8 +83,11 @@ def _draw_series(ax, s, figure, base_dir):
         values = _values(s["values"])
         mappable = ax.scatter(x, y, s=s["size"] ** 2, c=values, cmap="viridis", vmin=s["vmin"],
                               vmax=s["vmax"], edgecolors="none", rasterized=len(x) > 2000)
-        ax.vine_colourbar = figure.colorbar(mappable, ax=ax, label=s.get("label", ""),
-                                            extend=_extend(values, s["vmin"], s["vmax"]))
+        if s.get("colourbar_group"):   # drawn once the group's panels are (_draw_shared_colourbars)
+            figure.vine_groups.setdefault(s["colourbar_group"], []).append((ax, mappable, values, s.get("label", "")))
+        else:
+            ax.vine_colourbar = figure.colorbar(mappable, ax=ax, label=s.get("label", ""),
+                                                extend=_extend(values, s["vmin"], s["vmax"]))
     elif kind == "bars":
         ax.bar(x, y, width=s["width"], align="edge", color=s["colour"], label=label)
     elif kind == "span":
@@ -98,6 +102,16 @@ def _draw_series(ax, s, figure, base_dir):
         _draw_image(ax, s, base_dir)
     else:
         raise ValueError(f"unknown series kind '{kind}'")
+
+
+def _draw_shared_colourbars(figure):
+    """One colour bar per colourbar_group, beside all of its panels (the last one's title may reach over it)."""
+    for members in figure.vine_groups.values():
+        axes = [ax for ax, _, _, _ in members]
+        _, mappable, _, label = members[-1]
+        values = np.concatenate([v for _, _, v, _ in members])
+        vmin, vmax = mappable.get_clim()
+        axes[-1].vine_colourbar = figure.colorbar(mappable, ax=axes, label=label, extend=_extend(values, vmin, vmax))
 
 
 def _draw_panel(ax, p, figure, base_dir):
@@ -199,6 +213,13 @@ def problems(spec, overflowing=()):
             found.append(f"{where}: x axis '{p.get('x_label', '')}' has no unit")
         if _unitless(p.get("y_label", ""), False):
             found.append(f"{where}: y axis '{p.get('y_label', '')}' has no unit")
+    groups = {}
+    for p in spec["panels"]:
+        for s in p["series"]:
+            if s["kind"] == "coloured_points" and s.get("colourbar_group"):
+                groups.setdefault(s["colourbar_group"], set()).add((s.get("label", ""), s["vmin"], s["vmax"]))
+    found += [f"colour bar group '{g}' mixes labels or ranges: {sorted(kinds)}" for g, kinds in groups.items()
+              if len(kinds) > 1]
     found += [f"title does not fit: '{t}'" for t in overflowing]
     return found
 
@@ -209,9 +230,11 @@ def _figure_of(spec, base_dir="."):
     figure, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False,
                                 layout="constrained")
     used = set()
+    figure.vine_groups = {}   # colourbar_group -> [(axes, mappable, values, label)]
     for p in spec["panels"]:
         _draw_panel(axes[p["row"]][p["col"]], p, figure, base_dir)
         used.add((p["row"], p["col"]))
+    _draw_shared_colourbars(figure)
     for r in range(rows):
         for c in range(cols):
             if (r, c) not in used:

@@ -5,6 +5,10 @@
 // V-A), the page and its figures, and bad arguments (exit 2, a message, nothing written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "support/figure_check.hpp"
@@ -40,6 +44,37 @@ void checkJacobian(const nlohmann::json& j) {
     EXPECT_LT(j["image"]["angle_max_deg"].get<double>(), j[physical]["angle_max_deg"].get<double>()) << physical;
     EXPECT_LT(j["image"]["eq49_max_deg"].get<double>(), j[physical]["eq49_max_deg"].get<double>()) << physical;
     EXPECT_LT(j["image"]["angle_mean_deg"].get<double>(), j[physical]["angle_mean_deg"].get<double>()) << physical;
+  }
+}
+
+// Fig. 12's panels as the paper's (a)-(d) for each Jacobian: direction and magnitude, each from
+// the side (base z, base y) and from above (base z, base x), the two views of a quantity on one
+// colour bar; the same samples in every view.
+void checkJacobianFigure(const std::string& dir) {
+  const nlohmann::json figure = nlohmann::json::parse(testing::readFile(dir + "/jacobian_consistency.json"));
+  ASSERT_EQ(figure["panels"].size(), 12u);
+  std::map<std::pair<int, int>, nlohmann::json> at;
+  for (const auto& p : figure["panels"]) at[{p["row"].get<int>(), p["col"].get<int>()}] = p;
+  const char* views[] = {"(a) direction, side", "(b) direction, above", "(c) magnitude, side", "(d) magnitude, above"};
+  for (int row = 0; row < 3; ++row) {
+    std::vector<double> sorted_z[4];
+    for (int col = 0; col < 4; ++col) {
+      SCOPED_TRACE(::testing::Message() << "panel " << row << ", " << col);
+      const nlohmann::json& p = at.at({row, col});
+      EXPECT_NE(p["title"].get<std::string>().find(views[col]), std::string::npos) << p["title"];
+      EXPECT_EQ(p["x_label"], "base z [m]");
+      EXPECT_EQ(p["y_label"], col % 2 == 0 ? "base y [m]" : "base x [m]");
+      const nlohmann::json& points = p["series"].at(0);
+      ASSERT_EQ(points["kind"], "coloured_points");
+      const nlohmann::json& pair = at.at({row, col - col % 2})["series"].at(0);  // its side view
+      EXPECT_EQ(points["colourbar_group"], pair["colourbar_group"]);
+      EXPECT_EQ(points["vmax"], pair["vmax"]);
+      EXPECT_EQ(points["vmax"].get<double>(), col < 2 ? 90.0 : 1.0);
+      sorted_z[col] = points["x"].get<std::vector<double>>();
+      std::sort(sorted_z[col].begin(), sorted_z[col].end());
+      EXPECT_EQ(sorted_z[col], sorted_z[0]);
+    }
+    EXPECT_NE(at.at({row, 0})["series"][0]["colourbar_group"], at.at({row, 2})["series"][0]["colourbar_group"]);
   }
 }
 
@@ -87,6 +122,7 @@ TEST(ReportCli, QuickReportMeetsThePapersClaims) {
   {
     SCOPED_TRACE("Jacobian consistency (Fig. 12)");
     checkJacobian(json["jacobian"]);
+    checkJacobianFigure(dir);
   }
   {
     SCOPED_TRACE("spin");

@@ -5,7 +5,8 @@ shade the calibration period (no error drawn through it) and mark where the tip 
 target; series carry legend labels, not colours named in titles; every figure has a title
 that fits and units on its axes (vine_tools.figures --check, which finds a missing unit, a
 missing title and a title too wide for its panel); the camera view is drawn over its frame, a PNG
-beside its data, in image axes, and a lost frame is named; a bad data file is refused.
+beside its data, in image axes, and a lost frame is named; two views of one quantity share a
+colour bar; a bad data file is refused.
 Usage: figures_test.py BUILD SOURCE"""
 import json
 import os
@@ -145,6 +146,25 @@ class FiguresTest(unittest.TestCase):
         self.assertEqual(r.returncode, 2)
         self.assertIn("frame.png", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp.name, "view_with_frame.png")))
+
+    def test_two_views_of_one_quantity_share_one_colour_bar(self):
+        def view(col, vmax):
+            points = {"kind": "coloured_points", "x": [0.0, 1.0], "y": [0.0, 1.0], "values": [0.2, 1.5],
+                      "label": "error [deg]", "vmin": 0.0, "vmax": vmax, "size": 3.0, "colourbar_group": "error"}
+            return {"row": 0, "col": col, "title": f"view {col}", "x_label": "z [m]", "y_label": "x [m]",
+                    "series": [points]}
+        spec = {"rows": 1, "cols": 2, "title": "two views", "panels": [view(0, 1.0), view(1, 1.0)]}
+        self.assertEqual(figures.problems(spec), [])
+        figure, drawn = figures._figure_of(spec)
+        bars = [ax for ax in figure.axes if ax not in drawn]
+        self.assertEqual(len(bars), 1)                                  # one bar for both views
+        self.assertIs(drawn[1].vine_colourbar.ax, bars[0])              # beside the group's last panel
+        self.assertFalse(hasattr(drawn[0], "vine_colourbar"))
+        self.assertEqual(drawn[1].vine_colourbar.extend, "max")         # 1.5 beyond its end
+        figures.plt.close(figure)
+        spec["panels"][1]["series"][0]["vmax"] = 2.0                    # one bar cannot show two scales
+        self.assertEqual(len(figures.problems(spec)), 1)
+        self.assertIn("colour bar group 'error' mixes", figures.problems(spec)[0])
 
     def test_a_colour_bar_shows_values_beyond_its_range(self):
         values = figures._values([0.5, 1.5, None])

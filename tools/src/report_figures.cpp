@@ -11,19 +11,33 @@ namespace {
 
 constexpr std::size_t kMaxScatterPoints = 8000;
 
-// Side view (base x against base z) of the samples coloured by value on a colour bar.
-void colouredSideView(plot::Figure& figure, int row, int col, const std::string& title, const std::string& bar_label,
-                      const experiments::JacobianConsistency& c, double scale,
-                      double (*value)(const experiments::ConsistencySample&, int), int kind) {
-  std::vector<double> x, z, v;
+// A view of the tip positions coloured by value, as in Fig. 12 and as `vine plot`'s tip path
+// (base z, the growth direction, to the right): from the side (base y, vertical when the robot
+// grows horizontally as in the shipped scenarios and the paper) or from above (base x, the
+// horizontal lateral axis). The points nearest the viewer are drawn last (depth: base -x for
+// the side view, base -y, up, for the view from above), so each view shows what it would see.
+enum class View { kSide, kAbove };
+
+void colouredView(plot::Figure& figure, int row, int col, View view, const std::string& title,
+                  const std::string& bar_label, const experiments::JacobianConsistency& c, double scale,
+                  double (*value)(const experiments::ConsistencySample&, int), int kind) {
+  const int vertical_axis = view == View::kSide ? 1 : 0;
+  auto nearness = [view](const Eigen::Vector3d& p) { return view == View::kSide ? -p.x() : -p.y(); };
+  std::vector<const experiments::ConsistencySample*> shown;
   const std::size_t stride = 1 + c.samples.size() / kMaxScatterPoints;  // a readable, small figure
-  for (std::size_t k = 0; k < c.samples.size(); k += stride) {
-    const experiments::ConsistencySample& s = c.samples[k];
-    x.push_back(s.p_BaseTip_Base.x());
-    z.push_back(s.p_BaseTip_Base.z());
-    v.push_back(value(s, kind));
+  for (std::size_t k = 0; k < c.samples.size(); k += stride) shown.push_back(&c.samples[k]);
+  std::stable_sort(shown.begin(), shown.end(), [&](const auto* a, const auto* b) {
+    return nearness(a->p_BaseTip_Base) < nearness(b->p_BaseTip_Base);
+  });
+  std::vector<double> z, vertical, v;
+  for (const experiments::ConsistencySample* s : shown) {
+    z.push_back(s->p_BaseTip_Base.z());
+    vertical.push_back(s->p_BaseTip_Base[vertical_axis]);
+    v.push_back(value(*s, kind));
   }
-  figure.panel(row, col, title, "base x [m]", "base z [m]", {}, {}, true).colouredPoints(x, z, v, bar_label, 0.0, scale, 3.0);
+  const std::string group = std::to_string(row) + ":" + bar_label;  // the two views of one quantity share a bar
+  figure.panel(row, col, title, "base z [m]", view == View::kSide ? "base y [m]" : "base x [m]", {}, {}, true)
+      .colouredPoints(z, vertical, v, bar_label, 0.0, scale, 3.0, group);
 }
 
 double directionError(const experiments::ConsistencySample& s, int kind) { return s.kinds[kind].eq49_deg; }
@@ -39,14 +53,18 @@ std::vector<double> linspace(double a, double b, int n) {
 }  // namespace
 
 void writeJacobianFigure(const experiments::JacobianConsistency& c, const std::string& path) {
-  plot::Figure figure(3, 2, 540, 440);
-  figure.title("Fig. 12: Jacobian consistency over the workspace (side view of the tip positions)");
+  // Per row one Jacobian as the paper's Fig. 12 shows the image one: (a) direction from the side,
+  // (b) from above, (c) magnitude from the side, (d) from above; each pair with one colour bar.
+  plot::Figure figure(3, 4, 430, 400);
+  figure.title("Fig. 12: Jacobian consistency over the workspace (tip positions from the side and from above)");
   const char* names[] = {"image J_s", "physical angular", "physical linear"};
   for (int k = 0; k < experiments::kJacobianKinds; ++k) {
-    colouredSideView(figure, k, 0, std::string(names[k]) + ": direction error (Eq. 49)", "direction error [deg]", c, 90.0,
-                     directionError, k);
-    colouredSideView(figure, k, 1, std::string(names[k]) + ": magnitude (Eq. 48)", "mean|J| / mean|J0| [-]", c, 1.0,
-                     magnitudeRatio, k);
+    const std::string name = names[k];
+    const std::string direction = "direction error, Eq. 49 [deg]", magnitude = "mean|J| / mean|J0| [-]";
+    colouredView(figure, k, 0, View::kSide, name + ": (a) direction, side", direction, c, 90.0, directionError, k);
+    colouredView(figure, k, 1, View::kAbove, name + ": (b) direction, above", direction, c, 90.0, directionError, k);
+    colouredView(figure, k, 2, View::kSide, name + ": (c) magnitude, side", magnitude, c, 1.0, magnitudeRatio, k);
+    colouredView(figure, k, 3, View::kAbove, name + ": (d) magnitude, above", magnitude, c, 1.0, magnitudeRatio, k);
   }
   figure.save(path);
 }

@@ -43,9 +43,12 @@ class Panel {
   Panel& line(const std::vector<double>& xs, const std::vector<double>& ys, const LineStyle& style);
   Panel& points(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& label,
                 int colour = -1, double size_pt = 4.0, const std::string& marker = "o");
-  /// Points coloured by `values` on a colour bar (viridis) over [vmin, vmax].
+  /// Points coloured by `values` on a colour bar (viridis) over [vmin, vmax]. Panels whose points
+  /// name the same `colourbar_group` share one colour bar, beside the last of them (two views of
+  /// one quantity: give them the same label, vmin and vmax).
   Panel& colouredPoints(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& values,
-                        const std::string& colourbar_label, double vmin, double vmax, double size_pt = 2.0);
+                        const std::string& colourbar_label, double vmin, double vmax, double size_pt = 2.0,
+                        const std::string& colourbar_group = "");
   Panel& bars(const std::vector<double>& x_left, const std::vector<double>& heights, double width,
               const std::string& label, int colour = -1);
   Panel& span(double x0, double x1, const std::string& label);      // shaded x interval (calibration ...)
@@ -77,7 +80,7 @@ class Panel {
     std::string kind;  // line, points, coloured_points, bars, span, vline, hline, text, image
     std::vector<double> x, y, values;
     std::vector<std::string> colours;  // per point (older scatter calls)
-    std::string label, colour, marker, text, file;
+    std::string label, colour, marker, text, file, colourbar_group;
     bool dashed = false;
     double width = 1.5, size = 4.0, vmin = 0.0, vmax = 1.0;
   };
