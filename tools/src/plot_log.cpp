@@ -114,7 +114,7 @@ nlohmann::json runPlot(const PlotOptions& o) {
   if (!o.csv_channel.empty()) return runCsv(o);
   if (o.out_dir.empty()) throw InvalidInput("vine plot: give --out DIR (plots) or --csv CHANNEL --output FILE");
   const KannalaBrandtCamera camera = visp::loadCameraYaml(o.camera_path);
-  RunPlots plots(static_cast<int>(camera.width), static_cast<int>(camera.height));
+  RunPlots plots(camera);
   bus::LcmLogReader reader(o.log_path);
   bus::LogEvent e;
   std::int64_t events = 0;

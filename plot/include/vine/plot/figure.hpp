@@ -43,15 +43,24 @@ class Panel {
   Panel& line(const std::vector<double>& xs, const std::vector<double>& ys, const LineStyle& style);
   Panel& points(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& label,
                 int colour = -1, double size_pt = 4.0, const std::string& marker = "o");
-  /// Points coloured by `values` on a colour bar (viridis) over [vmin, vmax].
+  /// Points coloured by `values` on a colour bar (viridis) over [vmin, vmax]. Panels whose points
+  /// name the same `colourbar_group` share one colour bar, beside the last of them (two views of
+  /// one quantity: give them the same label, vmin and vmax).
   Panel& colouredPoints(const std::vector<double>& xs, const std::vector<double>& ys, const std::vector<double>& values,
-                        const std::string& colourbar_label, double vmin, double vmax, double size_pt = 2.0);
+                        const std::string& colourbar_label, double vmin, double vmax, double size_pt = 2.0,
+                        const std::string& colourbar_group = "");
   Panel& bars(const std::vector<double>& x_left, const std::vector<double>& heights, double width,
               const std::string& label, int colour = -1);
   Panel& span(double x0, double x1, const std::string& label);      // shaded x interval (calibration ...)
   Panel& vline(double x, const std::string& label, int colour = 7);  // a marked instant
   Panel& hline(double y, const std::string& label, int colour = kGrey);
   Panel& note(double x, double y, const std::string& text);          // text at data coordinates
+  /// A picture under the data: `file_name`, a PNG beside the figure's JSON (a name, not a path:
+  /// the figure and its data move together), its pixels centred on (0, 0) ... (width-1, height-1).
+  Panel& image(const std::string& file_name, int width_px, int height_px);
+  /// Image axes, as a camera sees: x = u to the right, y = v downwards, one unit per pixel, the
+  /// panel's box over exactly the image (pixel centres 0 ... width-1, 0 ... height-1).
+  Panel& imageAxes(int width_px, int height_px);
   Panel& logX();
   Panel& logY();
   /// A categorical x axis: ticks only at these positions, with these labels.
@@ -68,17 +77,17 @@ class Panel {
 
  private:
   struct Series {
-    std::string kind;  // line, points, coloured_points, bars, span, vline, hline, text
+    std::string kind;  // line, points, coloured_points, bars, span, vline, hline, text, image
     std::vector<double> x, y, values;
     std::vector<std::string> colours;  // per point (older scatter calls)
-    std::string label, colour, marker, text;
+    std::string label, colour, marker, text, file, colourbar_group;
     bool dashed = false;
     double width = 1.5, size = 4.0, vmin = 0.0, vmax = 1.0;
   };
   struct State {
     std::string title, x_label, y_label;
     Range x, y;
-    bool equal_aspect = false, log_x = false, log_y = false;
+    bool equal_aspect = false, log_x = false, log_y = false, image_axes = false;
     std::vector<std::pair<double, std::string>> x_ticks;
     int next_colour = 0;
     std::vector<Series> series;
