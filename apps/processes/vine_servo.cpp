@@ -2,41 +2,15 @@
 // the tracker's LCM features, or with its own camera and tracker in-process; pause, manual
 // steering (keyboard or VINE_MANUAL) and an optional display.
 #include <memory>
-#include <sstream>
 
 #include "vine/app/process_main.hpp"
 #include "tracking_cli.hpp"
 #include "vine/visp/camera_file.hpp"
 #include "vine/io/csv.hpp"
-#include "vine/io/numbers.hpp"
 #include "vine/io/robot_yaml.hpp"
 #include "vine/io/servo_yaml.hpp"
 #include "vine/nodes/eye_in_hand.hpp"
 #include "vine/visp/camera.hpp"
-
-namespace {
-
-/// The commands the servo sent, as CSV (for --record-commands).
-class CommandRecord {
- public:
-  void add(const vine::servo::ServoOutput& out) {
-    if (out.command.sequence == last_sequence_) return;
-    last_sequence_ = out.command.sequence;
-    text_ << out.command.utime_us << ',' << out.command.sequence << ',' << out.command.frame_utime_us << ','
-          << static_cast<int>(out.status.state);
-    for (int i = 0; i < 3; ++i) text_ << ',' << vine::io::formatNumber(out.command.setpoint_kpa[i]);
-    text_ << ',' << vine::io::formatNumber(out.status.angular_error_deg) << '\n';
-  }
-  std::string text() const {
-    return "utime_us,sequence,answered_frame_utime_us,state,p1_kpa,p2_kpa,p3_kpa,angular_error_deg\n" + text_.str();
-  }
-
- private:
-  std::int64_t last_sequence_ = 0;
-  std::ostringstream text_;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"vine-servo: the visual servo of Sec. IV on VINE_FEATURE (or its own camera and tracker), VINE_IMU, "
@@ -95,7 +69,7 @@ int main(int argc, char** argv) {
     }
     std::unique_ptr<vine::visp::CameraDisplay> display;
     if (tracking.display) display = std::make_unique<vine::visp::CameraDisplay>("vine-servo");
-    CommandRecord record;
+    vine::nodes::ServoCommandRecord record;
     vine::app::LoopOptions loop;
     loop.rate_hz = rate_hz;
     loop.realtime_priority = realtime_priority;
@@ -114,7 +88,7 @@ int main(int argc, char** argv) {
       }
       if (own_tracker && tracker->source().finished()) vine::app::requestStop();
     });
-    if (!record_path.empty()) vine::io::writeTextFileAtomically(record_path, record.text());
+    if (!record_path.empty()) vine::io::writeTextFileAtomically(record_path, record.csvText());
     std::cout << "vine-servo: state " << vine::servo::servoStateName(node.controller().state()) << ", "
               << node.output().command.sequence << " commands" << (own_tracker ? ", " + std::to_string(tracker->published()) + " features" : "")
               << (display && display->opened() ? ", display opened" : "") << std::endl;

@@ -7,6 +7,7 @@
 #include "vine/bus/growth_words.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/jacobian_calibration_file.hpp"
+#include "vine/io/numbers.hpp"
 
 namespace vine::nodes {
 namespace {
@@ -292,6 +293,19 @@ void ServoNode::publishCalibration(std::int64_t now_us) {
     r.strokes_per_spam = cal->strokes_per_spam;
   }
   bus::publish(bus_, bus::channels::kJacobianCalibration, r);
+}
+
+void ServoCommandRecord::add(const servo::ServoOutput& out) {
+  if (out.command.sequence == last_sequence_) return;
+  last_sequence_ = out.command.sequence;
+  rows_ += std::to_string(out.command.utime_us) + ',' + std::to_string(out.command.sequence) + ',' +
+           std::to_string(out.command.frame_utime_us) + ',' + std::to_string(static_cast<int>(out.status.state));
+  for (int i = 0; i < 3; ++i) rows_ += ',' + io::formatNumber(out.command.setpoint_kpa[i]);
+  rows_ += ',' + io::formatNumber(out.status.angular_error_deg) + '\n';
+}
+
+std::string ServoCommandRecord::csvText() const {
+  return "utime_us,sequence,answered_frame_utime_us,state,p1_kpa,p2_kpa,p3_kpa,angular_error_deg\n" + rows_;
 }
 
 }  // namespace vine::nodes

@@ -103,4 +103,17 @@ class ServoNode {
   bus::Subscription<vine_lcm::operator_command_t> operator_;
 };
 
+/// The commands a servo sent, one CSV row per new command sequence (`vine-servo
+/// --record-commands`): utime_us, sequence, answered_frame_utime_us, state, p1..p3_kpa,
+/// angular_error_deg.
+class ServoCommandRecord {
+ public:
+  void add(const servo::ServoOutput& out);  // a repeated sequence adds nothing
+  std::string csvText() const;
+
+ private:
+  std::int64_t last_sequence_ = 0;
+  std::string rows_;
+};
+
 }  // namespace vine::nodes
