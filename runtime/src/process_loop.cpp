@@ -1,8 +1,10 @@
 #include "vine/app/process_loop.hpp"
 
+#include <dirent.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -11,8 +13,10 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <vector>
 
 #include "vine/bus/typed_channel.hpp"
 
@@ -63,14 +67,32 @@ void publishHealth(bus::MessageBus& bus, const LoopOptions& options, const LoopS
   bus::publish(bus, bus::channels::kHealth, m);
 }
 
-void useRealtimePriority(int priority) {
-  if (priority <= 0) return;
+// Every thread of this process but the calling one (LCM udpm's receive thread, made when
+// the bus subscribed): their kernel thread ids, from /proc/self/task.
+std::vector<pid_t> otherThreads() {
+  std::vector<pid_t> tids;
+  const pid_t self = static_cast<pid_t>(syscall(SYS_gettid));
+  DIR* tasks = opendir("/proc/self/task");
+  if (!tasks) return tids;
+  while (const dirent* entry = readdir(tasks)) {
+    const pid_t tid = static_cast<pid_t>(std::atol(entry->d_name));
+    if (tid > 0 && tid != self) tids.push_back(tid);
+  }
+  closedir(tasks);
+  return tids;
+}
+
+bool useRealtimePriority(pid_t tid, int priority) {
   sched_param param{};
   param.sched_priority = priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &param) != 0) {
-    std::cerr << "warning: realtime priority " << priority << " refused (" << std::strerror(errno)
-              << "): normal scheduling" << std::endl;
-  }
+  return sched_setscheduler(tid, SCHED_FIFO, &param) == 0;
+}
+
+bool pinToCpu(pid_t tid, int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  return sched_setaffinity(tid, sizeof set, &set) == 0;
 }
 
 void lockMemory() {
@@ -79,13 +101,32 @@ void lockMemory() {
   }
 }
 
-void pinToCpu(int cpu) {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(cpu, &set);
-  if (sched_setaffinity(0, sizeof set, &set) != 0) {
-    std::cerr << "warning: pinning to CPU " << cpu << " refused (" << std::strerror(errno) << ")" << std::endl;
+// The loop's thread first, then the process's other threads: pinned to the same CPU and one
+// real-time priority below the loop. Left under normal scheduling on any CPU, a CPU hog
+// delays the bus's receive thread while it holds the receive queue's lock that the loop's
+// lcm_handle waits for (a priority inversion: the loop stalls for the hog's time slice), and
+// delays every message the loop is waiting for. One below, not equal: a flood of messages
+// cannot keep the loop from its step (SCHED_FIFO never preempts a thread of equal priority),
+// and the receive thread still runs before every normally scheduled program. Threads made
+// later by the loop's thread inherit the loop's own policy and CPU.
+void applyRealtimeOptions(const LoopOptions& options) {
+  if (options.lock_memory) lockMemory();
+  const std::vector<pid_t> others = otherThreads();
+  if (options.cpu >= 0) {
+    if (!pinToCpu(0, options.cpu)) {
+      std::cerr << "warning: pinning to CPU " << options.cpu << " refused (" << std::strerror(errno) << ")" << std::endl;
+    }
+    for (pid_t tid : others) pinToCpu(tid, options.cpu);
   }
+  if (options.realtime_priority <= 0) return;
+  if (!useRealtimePriority(0, options.realtime_priority)) {
+    std::cerr << "warning: realtime priority " << options.realtime_priority << " refused (" << std::strerror(errno)
+              << "): normal scheduling" << std::endl;
+    return;
+  }
+  const int helper_priority = options.realtime_priority - 1;
+  if (helper_priority < 1) return;  // SCHED_FIFO has no priority 0: left under normal scheduling
+  for (pid_t tid : others) useRealtimePriority(tid, helper_priority);
 }
 
 }  // namespace
@@ -131,9 +172,7 @@ double LatenessHistogram::quantileUs(double q) const {
 LoopStatistics runLoop(bus::MessageBus& bus, const LoopOptions& options,
                        const std::function<void(std::int64_t)>& step) {
   prctl(PR_SET_TIMERSLACK, 1UL);  // wake-ups within a microsecond, not the default 50 us
-  if (options.lock_memory) lockMemory();
-  if (options.cpu >= 0) pinToCpu(options.cpu);
-  useRealtimePriority(options.realtime_priority);
+  applyRealtimeOptions(options);
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz));
   const auto health_period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.health.period_s));
   LoopStatistics stats;

@@ -2,7 +2,12 @@
 // when an input arrives (input_ready), health on VINE_HEALTH with step rate and lateness; the
 // lateness histogram's statistics. In-memory bus.
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -132,6 +137,62 @@ TEST(ProcessLoop, HealthCountsEverySubscriptionsDrops) {
   clearStopRequest();
   ASSERT_FALSE(health.empty());
   EXPECT_EQ(health.back().messages_dropped, 3 + 2 + 1);
+}
+
+// The loop's real-time options reach the process's other threads (in a process, LCM udpm's
+// receive thread, which holds the receive queue's lock the loop's handle waits for): pinned to
+// the loop's CPU and SCHED_FIFO one priority below the loop. Below, not equal: the other
+// thread here spins without end (a flood on the bus) and the loop still takes its steps
+// (SCHED_FIFO never preempts a thread of equal priority: the loop would wait for ever). In a
+// child process, since the options change the whole process; alarm() ends a stuck child.
+// Needs SCHED_FIFO (root or CAP_SYS_NICE), else skipped.
+TEST(ProcessLoop, RealtimeOptionsReachTheOtherThreadsOneBelowTheLoop) {
+  sched_param probe{};
+  probe.sched_priority = 1;
+  if (sched_setscheduler(0, SCHED_FIFO, &probe) != 0) GTEST_SKIP() << "SCHED_FIFO refused (needs root or CAP_SYS_NICE)";
+  sched_param normal{};
+  sched_setscheduler(0, SCHED_OTHER, &normal);
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    alarm(10);
+    std::atomic<pid_t> spinner{0};
+    std::atomic<bool> done{false};
+    std::thread flood([&] {
+      spinner = static_cast<pid_t>(syscall(SYS_gettid));
+      while (!done) {
+      }
+    });
+    while (spinner == 0) std::this_thread::yield();
+    bus::LcmBus bus("memq://");  // waits in select() between steps, as on udpm
+    LoopOptions options;
+    options.rate_hz = 500.0;
+    options.realtime_priority = 5;
+    options.cpu = 0;
+    int code = 0, steps = 0;
+    runLoop(bus, options, [&](std::int64_t) {
+      if (++steps < 50) return;
+      sched_param loop{}, other{};
+      sched_getparam(0, &loop);
+      sched_getparam(spinner, &other);
+      cpu_set_t cpus;
+      sched_getaffinity(spinner, sizeof cpus, &cpus);
+      if (sched_getscheduler(0) != SCHED_FIFO || loop.sched_priority != 5) code |= 1;
+      if (sched_getscheduler(spinner) != SCHED_FIFO || other.sched_priority != 4) code |= 2;
+      if (CPU_COUNT(&cpus) != 1 || !CPU_ISSET(0, &cpus)) code |= 4;
+      requestStop();
+    });
+    done = true;
+    flood.join();
+    _exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status)) << "the loop did not take its 50 steps beside a spinning thread (signal "
+                                 << (WIFSIGNALED(status) ? WTERMSIG(status) : 0) << ")";
+  EXPECT_EQ(WEXITSTATUS(status) & 1, 0) << "the loop's thread is not SCHED_FIFO 5";
+  EXPECT_EQ(WEXITSTATUS(status) & 2, 0) << "the other thread is not SCHED_FIFO 4 (one below the loop)";
+  EXPECT_EQ(WEXITSTATUS(status) & 4, 0) << "the other thread is not pinned to the loop's CPU 0";
 }
 
 }  // namespace

@@ -74,12 +74,15 @@ struct LoopOptions {
   HealthOptions health;
   /// > 0: SCHED_FIFO at this priority (1..99) for the loop's thread, so other work on the
   /// machine does not delay its steps (the valve loop's jitter; needs root or CAP_SYS_NICE,
-  /// else a warning and normal scheduling). 0: normal scheduling.
+  /// else a warning and normal scheduling), and one below it for the process's other threads
+  /// (LCM udpm's receive thread: no priority inversion on its queue's lock, no flood keeps the
+  /// loop from its step). 0: normal scheduling.
   int realtime_priority = 0;
   /// Before the loop: lock the process's memory (mlockall, so no page fault stalls a step;
   /// needs root or CAP_IPC_LOCK, else a warning).
   bool lock_memory = false;
-  /// >= 0: pin the loop's thread to this CPU (sched_setaffinity; a warning if refused).
+  /// >= 0: pin the loop's thread, and the process's other threads, to this CPU
+  /// (sched_setaffinity; a warning if refused).
   int cpu = -1;
 };
 
