@@ -189,6 +189,7 @@ TEST(CliKinematicsBadInput, MalformedCsvRowsNameLineAndColumnAndWriteNothing) {
 
 TEST(CliBadInput, UnknownCommandIsNamedWithTheClosestOne) {
   expectBadInput(vine("kinematik fk"), "vine: unknown command 'kinematik' (did you mean 'kinematics'?)");
+  expectBadInput(vine("kinematik"), "vine: unknown command 'kinematik' (did you mean 'kinematics'?)");
   expectBadInput(vine("kinematics fkk --robot " + kRobot), "vine kinematics: unknown command 'fkk' (did you mean 'fk'?)");
   expectBadInput(vine("zzzzzz"), "vine: unknown command 'zzzzzz'");
   EXPECT_EQ(vine("zzzzzz").err.find("did you mean"), std::string::npos);
