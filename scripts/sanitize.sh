@@ -12,7 +12,13 @@ cd "$(dirname "$0")/.."
 case ${1-} in -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 ./scripts/setup.sh
 site=$(ls -d "$PWD"/.venv/lib/python3*/site-packages | head -n 1)
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# EIGEN_MALLOC_ALREADY_ALIGNED=1: under __SANITIZE_ADDRESS__ Eigen switches its heap to its own
+# aligned malloc (a pointer offset into a bigger block), but Debian's libceres.a was built
+# without ASan and keeps glibc's malloc/free; the linker keeps one copy of each inline Eigen
+# template, so a block allocated by one was freed by the other ("attempting free on address
+# which was not malloc()-ed" in Ceres's covariance SVD, every calibration test). The define
+# makes our code allocate as libceres.a does (glibc's, and ASan's, malloc align to 16 bytes).
+flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_PREFIX_PATH="$site" \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
