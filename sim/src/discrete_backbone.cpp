@@ -30,7 +30,10 @@ DiscreteBackbone::DiscreteBackbone(const RobotParameters& robot, const RobotPhys
     v->setZero(n);
   }
   hessian_.setZero(n, n);
-  factor_ = Eigen::LDLT<Eigen::MatrixXd>(n);
+  // Sizes the factor's storage now, so no step allocates. Not `factor_ = LDLT(n)`: that
+  // constructor leaves the factor's ComputationInfo unset and the move copied it (undefined
+  // behaviour, caught by UBSan: "not a valid value for type 'ComputationInfo'").
+  factor_.compute(hessian_);
   node_mass_.assign(segments_ + 1, 0.0);
   for (auto* v : {&p_node_, &p_work_}) v->assign(segments_ + 1, Eigen::Vector3d::Zero());
   for (auto* v : {&R_node_, &R_work_}) v->assign(segments_ + 1, Eigen::Matrix3d::Identity());
