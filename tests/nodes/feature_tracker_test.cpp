@@ -7,6 +7,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "marker_scenes.hpp"
 #include "synthetic_frames.hpp"
 #include "vine/demand.hpp"
 #include "vine/visp/feature_tracker.hpp"
@@ -136,6 +137,64 @@ TEST(TemplateTracker, FollowsAMarkerThatSwellsAsTheRobotApproaches) {
       EXPECT_LT(tracked_frames, 50);
     }
   }
+}
+
+// The tracked pixel's displacement from the designation against the true displacement of the
+// marker's centre, over frames with the camera shifted by k * step_Camera (k = 0..frames-1):
+// the RMS (about its mean) and the largest error [px].
+struct UniformMarkerRun {
+  double jitter_rms_px = 0.0, worst_px = 0.0;
+  int tracked = 0;
+};
+
+UniformMarkerRun trackUniformMarker(testing::MarkerScene& scene, const Eigen::Vector3d& step_Camera, int frames) {
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  const Eigen::Vector2d designated = scene.pixel(0);
+  tracker->designate(Designation{designated, 48});  // the default box: inside the marker's disc
+  std::vector<Eigen::Vector2d> errors;
+  UniformMarkerRun run;
+  for (int k = 0; k < frames; ++k) {
+    scene.render(k * step_Camera, image);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    if (!p) continue;
+    ++run.tracked;
+    errors.push_back((p->uv_px - designated) - (scene.pixel(0, k * step_Camera) - designated));
+    run.worst_px = std::max(run.worst_px, errors.back().norm());
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& e : errors) mean += e / static_cast<double>(errors.size());
+  for (const Eigen::Vector2d& e : errors) run.jitter_rms_px += (e - mean).squaredNorm() / static_cast<double>(errors.size());
+  run.jitter_rms_px = std::sqrt(run.jitter_rms_px);
+  return run;
+}
+
+// A red marker 11 cm from the tip, 25 deg off the axis (sweep run 0011): a disc of about
+// 100 px whose inside is smooth shading. A 48 px template inside it has no texture across
+// the shading's level lines and slid along them by pixels from frame to frame at rest (RMS
+// 2.9 px, 0.014 in normalised units: the "feature noise" that made the start-up
+// calibration refuse); the box grown to hold the marker's outline holds it.
+TEST(TemplateTracker, HoldsAUniformMarkerAtRest) {
+  const double off_axis = 25.0 * M_PI / 180.0;
+  testing::MarkerScene scene({{0.11 * Eigen::Vector3d(-0.1 * std::sin(off_axis), -std::sin(off_axis), std::cos(off_axis)),
+                               0.025, sim::Rgb{0.85f, 0.1f, 0.1f}}});
+  const UniformMarkerRun run = trackUniformMarker(scene, Eigen::Vector3d::Zero(), 40);
+  std::cout << "uniform marker at rest: jitter RMS " << run.jitter_rms_px << " px, worst " << run.worst_px << " px\n";
+  EXPECT_EQ(run.tracked, 40);
+  EXPECT_LT(run.jitter_rms_px, 0.3);
+  EXPECT_LT(run.worst_px, 1.0);
+}
+
+// The same marker while the camera moves 1 mm a frame across it (a calibration stroke moves
+// its image by 1-2 px a frame): the tracked motion is the marker's.
+TEST(TemplateTracker, FollowsAUniformMarkerAsTheCameraMoves) {
+  const double off_axis = 25.0 * M_PI / 180.0;
+  testing::MarkerScene scene({{0.11 * Eigen::Vector3d(-0.1 * std::sin(off_axis), -std::sin(off_axis), std::cos(off_axis)),
+                               0.025, sim::Rgb{0.85f, 0.1f, 0.1f}}});
+  const UniformMarkerRun run = trackUniformMarker(scene, Eigen::Vector3d(0.001, 0.0005, 0.0), 30);
+  std::cout << "uniform marker, camera moving: jitter RMS " << run.jitter_rms_px << " px, worst " << run.worst_px << " px\n";
+  EXPECT_EQ(run.tracked, 30);
+  EXPECT_LT(run.worst_px, 1.5);
 }
 
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {

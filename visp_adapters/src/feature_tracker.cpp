@@ -1,6 +1,7 @@
 #include "vine/visp/feature_tracker.hpp"
 
 #include <cmath>
+#include <string>
 
 #include "patch_trackers.hpp"
 #include "vine/demand.hpp"
@@ -71,6 +72,8 @@ void FeatureTrackerOptions::validate() const {
   templ.validate();
   if (!(min_match_score > 0.0 && min_match_score <= 1.0)) throw InvalidInput("min_match_score: must be in (0, 1]");
   if (default_box_px < 8) throw InvalidInput("box: must be >= 8 px");
+  if (max_box_px < default_box_px) throw InvalidInput("max_box_px: must be >= box (" + std::to_string(default_box_px) + " px)");
+  if (!(min_texture >= 0.0)) throw InvalidInput("min_texture: must be >= 0");
 }
 
 std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& options) {

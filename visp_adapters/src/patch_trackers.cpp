@@ -38,7 +38,36 @@ bool PatchTracker::boxInside(const vpImage<unsigned char>& image, const Eigen::V
 
 void PatchTracker::designate(const Designation& designation) {
   pending_ = designation;
+  requested_box_px_ = designation.box_px;
   tracking_ = false;
+}
+
+int PatchTracker::texturedBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv) {
+  constexpr int kMarginPx = 4;  // beyond the largest box: the smoothing's and derivative's support
+  int largest = requested_box_px_;
+  for (int b = requested_box_px_; b <= options_.max_box_px && boxInside(image, uv, b); b = (b * 5 + 3) / 4) largest = b;
+  if (largest == requested_box_px_) return largest;
+  // The structure tensor's entries (du^2, dv^2, du dv) once over the largest box, then their
+  // sums over each candidate box from integral images.
+  const cv::Mat frame = asMat(image);
+  const cv::Point outer = boxCorner(uv, largest) - cv::Point(kMarginPx, kMarginPx);
+  const cv::Rect region = cv::Rect(outer, cv::Size(largest + 2 * kMarginPx, largest + 2 * kMarginPx)) &
+                          cv::Rect(0, 0, frame.cols, frame.rows);
+  cv::GaussianBlur(frame(region), smoothed_, cv::Size(0, 0), 1.0);
+  cv::Sobel(smoothed_, du_, CV_32F, 1, 0, 1, 0.5);  // central differences [grey / px]
+  cv::Sobel(smoothed_, dv_, CV_32F, 0, 1, 1, 0.5);
+  const cv::Mat products[3] = {du_.mul(du_), dv_.mul(dv_), du_.mul(dv_)};
+  cv::merge(products, 3, tensor_);
+  cv::integral(tensor_, tensor_sums_, CV_64F);
+  for (int b = requested_box_px_; b <= largest; b = (b * 5 + 3) / 4) {
+    const cv::Point c = boxCorner(uv, b) - region.tl();
+    const cv::Vec3d s = tensor_sums_.at<cv::Vec3d>(c.y + b, c.x + b) - tensor_sums_.at<cv::Vec3d>(c.y, c.x + b) -
+                        tensor_sums_.at<cv::Vec3d>(c.y + b, c.x) + tensor_sums_.at<cv::Vec3d>(c.y, c.x);
+    const double half_trace = 0.5 * (s[0] + s[1]);
+    const double smaller_eigenvalue = half_trace - std::hypot(0.5 * (s[0] - s[1]), s[2]);
+    if (smaller_eigenvalue >= options_.min_texture * b * b) return b;
+  }
+  return largest;
 }
 
 bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designation& at) {
@@ -49,10 +78,11 @@ bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designatio
 
 std::optional<TrackedPoint> PatchTracker::track(const vpImage<unsigned char>& image) {
   if (pending_) {
-    const Designation d = *pending_;
+    Designation d = *pending_;
     pending_.reset();
     designation_.reset();
     if (!boxInside(image, d.uv_px, d.box_px)) return std::nullopt;  // nothing to keep
+    d.box_px = texturedBox(image, d.uv_px);
     const cv::Point corner = boxCorner(d.uv_px, d.box_px);
     asMat(image)(cv::Rect(corner.x, corner.y, d.box_px, d.box_px)).copyTo(reference_);
     reference_offset_px_ = d.uv_px - Eigen::Vector2d(corner.x, corner.y);
@@ -198,7 +228,7 @@ std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>
   const TrackedPoint tracked{uv, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
   if (last_residual_ > options_.templ.update_residual_grey) {
     ++reference_updates_;
-    if (!start(image, Designation{uv, box_px_})) return std::nullopt;
+    if (!start(image, Designation{uv, texturedBox(image, uv)})) return std::nullopt;
   }
   return tracked;
 }

@@ -35,6 +35,12 @@ class PatchTracker : public FeatureTracker {
   /// Normalised cross-correlation in [-1, 1] of the designated patch with the patch that
   /// would put the designated pixel at uv.
   double similarity(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
+  /// The side of the smallest box centred at uv, from the designated side growing by 25 %
+  /// steps up to options_.max_box_px (and the image), whose texture fixes a translation in
+  /// every direction: the smaller eigenvalue of the structure tensor of the frame smoothed at
+  /// 1 px, summed over the box, at least options_.min_texture per pixel. The largest box
+  /// that fits if none does.
+  int texturedBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
 
   FeatureTrackerOptions options_;
 
@@ -43,10 +49,12 @@ class PatchTracker : public FeatureTracker {
   std::optional<Eigen::Vector2d> findReference(const vpImage<unsigned char>& image);
 
   std::optional<Designation> pending_;      // designated, not yet started
-  std::optional<Designation> designation_;  // the last one started
+  std::optional<Designation> designation_;  // the last one started (its box grown, texturedBox)
+  int requested_box_px_ = 0;                // the designation's own box side
   cv::Mat reference_;                       // the designated patch (8-bit)
   Eigen::Vector2d reference_offset_px_ = Eigen::Vector2d::Zero();  // designation - patch corner
   cv::Mat scores_, candidate_, score_;
+  cv::Mat smoothed_, du_, dv_, tensor_, tensor_sums_;  // texturedBox's buffers
   bool tracking_ = false;
   int acquisitions_ = 0;
 };

@@ -14,6 +14,10 @@
 //             image, which a translation warp cannot follow.
 //
 // A designation (pixel and box) comes from a click, an LCM designation_t or the config.
+// KLT and template grow the designated box until its texture fixes a translation in every
+// direction (min_texture): a box inside a uniform marker's disc holds only its smooth
+// shading and camera noise, and a tracker on it slides along the shading's level lines
+// (pixels of jitter at rest); the grown box holds the marker's outline.
 // KLT and template keep the designated patch and, once lost, re-acquire by normalised
 // cross-correlation template matching (cv::matchTemplate) over the whole frame: a match
 // scoring at least min_match_score restarts tracking there. Frames are borrowed, never
@@ -68,6 +72,11 @@ struct FeatureTrackerOptions {
   TemplateOptions templ;
   double min_match_score = 0.8;     // re-acquisition: normalised cross-correlation in [-1, 1]
   int default_box_px = 48;
+  // klt, template: a designated box whose texture does not fix a translation in every
+  // direction (a box inside a uniform marker's disc) grows by 25 % steps up to max_box_px
+  // until the smaller eigenvalue of its structure tensor, per pixel, reaches min_texture.
+  int max_box_px = 192;
+  double min_texture = 1.0;         // [grey^2 / px^2], gradients of the frame smoothed at 1 px
   void validate() const;            // vine::InvalidInput naming the field
 };
 
