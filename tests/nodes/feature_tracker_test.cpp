@@ -197,6 +197,72 @@ TEST(TemplateTracker, FollowsAUniformMarkerAsTheCameraMoves) {
   EXPECT_LT(run.worst_px, 1.5);
 }
 
+// A start-up calibration's strokes on a marker 13.6 cm from the tip, 45 deg off the axis (sweep
+// run 0003): the camera turns between held poses (each step moves the marker's image by 20-50
+// px in a frame, and each time the reference is taken again), through the same cycle twice.
+// Re-taking the reference where the last one was tracked walked off the marker's centre step
+// by step: the second visit of a pose read up to 5 px from the first (the calibration saw
+// "repeated strokes differ by 22 %"); aligned against the patch taken at acquisition, each
+// pose reads the same on every visit.
+TEST(TemplateTracker, AUniformMarkerReadsTheSameOnEveryVisitOfAPose) {
+  const double off_axis = 45.0 * M_PI / 180.0;
+  testing::MarkerScene scene({{0.136 * Eigen::Vector3d(0.79 * std::sin(off_axis), 0.61 * std::sin(off_axis), std::cos(off_axis)),
+                               0.025, sim::Rgb{0.85f, 0.1f, 0.1f}}});
+  const std::vector<Eigen::Vector3d> poses{{0, 0, 0},        {0.08, 0, 0},      {0.2, 0.01, 0},  {-0.03, -0.07, 0},
+                                           {-0.09, -0.17, 0}, {0.01, 0.07, 0.05}, {-0.07, 0.2, 0.03}, {0.08, 0.0, 0}};
+  constexpr int kHoldFrames = 6;
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{scene.pixel(0), 48});
+  std::vector<Eigen::Vector2d> read(2 * poses.size());  // the tracked pixel at the end of each hold
+  for (std::size_t visit = 0; visit < read.size(); ++visit) {
+    const Eigen::Vector3d turn = poses[visit % poses.size()];
+    for (int k = 0; k < kHoldFrames; ++k) {
+      scene.render(Eigen::Vector3d::Zero(), image, turn);
+      const std::optional<TrackedPoint> p = tracker->track(image);
+      ASSERT_TRUE(p) << "pose " << visit % poses.size() << ", visit " << visit / poses.size() << ", frame " << k;
+      read[visit] = p->uv_px;
+    }
+  }
+  double worst_repeat_px = 0.0, worst_truth_px = 0.0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    worst_repeat_px = std::max(worst_repeat_px, (read[i + poses.size()] - read[i]).norm());
+    worst_truth_px = std::max(worst_truth_px, (read[i] - scene.pixel(0, Eigen::Vector3d::Zero(), poses[i])).norm());
+  }
+  std::cout << "uniform marker, calibration-like strokes: worst repeat " << worst_repeat_px << " px, worst error "
+            << worst_truth_px << " px\n";
+  EXPECT_LT(worst_repeat_px, 0.5);
+  EXPECT_LT(worst_truth_px, 3.0);
+}
+
+// KNOWN FAILURE (issue 12, sweep runs 0001 and 0012), kept disabled as the reproduction of
+// what is still to fix: the tip has just reached a red marker (5 cm away, a disc of ~110 px
+// radius) and a green one 17 cm away is designated just below it; as the tip moves, the
+// near red marker's image moves 2-4 times as fast as the green one's. The template box on the
+// green marker holds the red marker's edge, whose contrast dominates the SSD: the track jumps
+// 67 px onto the red edge in the first frame, and after re-acquisition drifts 10-33 px off the
+// green centre within 20 frames. What the test asks: never report a pixel more than half the
+// green marker's image radius (31 px) from it; lost is allowed.
+TEST(TemplateTracker, DISABLED_StaysOnTheDesignatedMarkerBesideANearerOne) {
+  const auto at = [](double du_px, double dv_px, double distance_m) {  // from the principal point
+    const double r = std::hypot(du_px, dv_px), theta = r / 213.07;     // the fisheye's px
+    return Eigen::Vector3d(distance_m * std::sin(theta) * du_px / r, distance_m * std::sin(theta) * dv_px / r,
+                           distance_m * std::cos(theta));
+  };
+  testing::MarkerScene scene({{at(-37.5, -12.5, 0.05), 0.025, sim::Rgb{0.85f, 0.1f, 0.1f}},
+                              {at(-91.5, 112.5, 0.17), 0.025, sim::Rgb{0.1f, 0.75f, 0.2f}}});
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  const Eigen::Vector3d step_Camera(-0.004, 0.003, 0.0);
+  tracker->designate(Designation{scene.pixel(1), 48});
+  for (int k = 0; k < 20; ++k) {
+    scene.render(k * step_Camera, image);
+    if (const std::optional<TrackedPoint> p = tracker->track(image)) {
+      EXPECT_LT((p->uv_px - scene.pixel(1, k * step_Camera)).norm(), 15.0) << "frame " << k;
+    }
+  }
+}
+
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   vpImage<unsigned char> image(480, 640, 30);
   cv::Mat view(480, 640, CV_8UC1, image.bitmap);

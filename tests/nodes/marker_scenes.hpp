@@ -7,6 +7,7 @@
 #include <visp3/core/vpImage.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -29,6 +30,7 @@ class MarkerScene {
   explicit MarkerScene(const std::vector<Marker>& markers, const std::string& scenario = "fig19_grow_to_light.yaml")
       : scenario_(sim::loadScenarioYaml(std::string(VINE_SOURCE_DIR) + "/config/scenarios/" + scenario)),
         camera_(scenario_.camera) {
+    scenario_.scene.boxes.clear();  // the room (floor, walls) without furniture, as `vine evaluate` draws it
     const sim::GroundTruth truth = sim::Simulator(scenario_).groundTruth();
     R_BaseCamera_ = truth.R_BaseCamera;
     p_BaseCamera_Base_ = truth.p_BaseCamera_Base;
@@ -48,9 +50,11 @@ class MarkerScene {
                                                 scenario_.noise, 20261217);
   }
 
-  /// A frame (new camera noise each call) from the camera shifted by shift_Camera [m].
-  void render(const Eigen::Vector3d& shift_Camera, vpImage<unsigned char>& grey) {
-    renderer_->render(R_BaseCamera_, p_BaseCamera_Base_ + R_BaseCamera_ * shift_Camera, noise_, bgr_);
+  /// A frame (new camera noise each call) from the camera shifted by shift_Camera [m] and
+  /// turned by the rotation vector turn_Camera [rad] (both in the unmoved camera's frame).
+  void render(const Eigen::Vector3d& shift_Camera, vpImage<unsigned char>& grey,
+              const Eigen::Vector3d& turn_Camera = Eigen::Vector3d::Zero()) {
+    renderer_->render(R_BaseCamera_ * turn(turn_Camera), p_BaseCamera_Base_ + R_BaseCamera_ * shift_Camera, noise_, bgr_);
     grey.resize(camera_.intrinsics().height, camera_.intrinsics().width);
     for (std::size_t k = 0; k < grey.getSize(); ++k) {
       const std::uint8_t* p = &bgr_[3 * k];
@@ -58,14 +62,21 @@ class MarkerScene {
     }
   }
 
-  /// Where marker i's centre projects from the camera shifted by shift_Camera.
-  Eigen::Vector2d pixel(std::size_t i, const Eigen::Vector3d& shift_Camera = Eigen::Vector3d::Zero()) const {
+  /// Where marker i's centre projects from the camera shifted and turned as in render().
+  Eigen::Vector2d pixel(std::size_t i, const Eigen::Vector3d& shift_Camera = Eigen::Vector3d::Zero(),
+                        const Eigen::Vector3d& turn_Camera = Eigen::Vector3d::Zero()) const {
     Eigen::Vector2d uv;
-    camera_.project(R_BaseCamera_.transpose() * (centres_Base_[i] - p_BaseCamera_Base_) - shift_Camera, uv);
+    camera_.project(turn(turn_Camera).transpose() * (R_BaseCamera_.transpose() * (centres_Base_[i] - p_BaseCamera_Base_) - shift_Camera), uv);
     return uv;
   }
 
  private:
+  static Eigen::Matrix3d turn(const Eigen::Vector3d& rotation_vector) {
+    const double angle = rotation_vector.norm();
+    if (angle == 0.0) return Eigen::Matrix3d::Identity();
+    return Eigen::AngleAxisd(angle, rotation_vector / angle).toRotationMatrix();
+  }
+
   sim::Scenario scenario_;
   visp::FisheyeCamera camera_;
   Eigen::Matrix3d R_BaseCamera_;

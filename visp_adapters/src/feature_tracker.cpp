@@ -64,6 +64,7 @@ void TemplateOptions::validate() const {
   }
   if (max_iterations < 1) throw InvalidInput("template.max_iterations: must be >= 1");
   if (pyramid_levels < 1 || pyramid_levels > 5) throw InvalidInput("template.pyramid_levels: must be in [1, 5]");
+  if (!(anchor_agreement_px >= 0.0)) throw InvalidInput("template.anchor_agreement_px: must be >= 0");
 }
 
 void FeatureTrackerOptions::validate() const {

@@ -186,15 +186,14 @@ std::optional<TrackedPoint> KltTracker::follow(const vpImage<unsigned char>& ima
 
 // ---- template (SSD, inverse compositional, translation) ----
 
-TemplateTracker::TemplateTracker(const FeatureTrackerOptions& options)
-    : PatchTracker(options), tracker_(&warp_) {
+TemplateTracker::Reference::Reference(const TemplateOptions& options) : tracker_(&warp_) {
   tracker_.setSampling(1, 1);
   tracker_.setLambda(0.001);
-  tracker_.setIterationMax(static_cast<unsigned>(options_.templ.max_iterations));
-  tracker_.setPyramidal(static_cast<unsigned>(options_.templ.pyramid_levels), 0);
+  tracker_.setIterationMax(static_cast<unsigned>(options.max_iterations));
+  tracker_.setPyramidal(static_cast<unsigned>(options.pyramid_levels), 0);
 }
 
-bool TemplateTracker::start(const vpImage<unsigned char>& image, const Designation& at) {
+bool TemplateTracker::Reference::take(const vpImage<unsigned char>& image, const Designation& at) {
   const cv::Point c = boxCorner(at.uv_px, at.box_px);
   const double u0 = c.x, v0 = c.y, u1 = c.x + at.box_px - 1, v1 = c.y + at.box_px - 1;
   // Two triangles covering the box; vpImagePoint is (i = v, j = u).
@@ -208,29 +207,73 @@ bool TemplateTracker::start(const vpImage<unsigned char>& image, const Designati
   start_uv_px_ = at.uv_px;
   box_px_ = at.box_px;
   cv::getRectSubPix(asMat(image), cv::Size(box_px_, box_px_), cv::Point2f(float(at.uv_px.x()), float(at.uv_px.y())),
-                    reference_f_, CV_32F);
+                    patch_f_, CV_32F);
   return true;
 }
 
-std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>& image) {
+std::optional<Eigen::Vector2d> TemplateTracker::Reference::align(const vpImage<unsigned char>& image,
+                                                                 const Eigen::Vector2d& guess) {
+  vpColVector p(2);
+  p[0] = guess.x() - start_uv_px_.x();
+  p[1] = guess.y() - start_uv_px_.y();
+  tracker_.setp(p);
   try {
     tracker_.track(image);
   } catch (const vpException&) {
     return std::nullopt;
   }
-  const vpColVector p = tracker_.getp();  // translation (u, v) of the box since start
-  const Eigen::Vector2d uv = start_uv_px_ + Eigen::Vector2d(p[0], p[1]);
-  if (!uv.allFinite() || !boxInside(image, uv, box_px_)) return std::nullopt;
+  const vpColVector q = tracker_.getp();  // translation (u, v) of the box since take()
+  const Eigen::Vector2d uv = start_uv_px_ + Eigen::Vector2d(q[0], q[1]);
+  if (!uv.allFinite()) return std::nullopt;
+  return uv;
+}
+
+double TemplateTracker::Reference::residual(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv) {
   cv::getRectSubPix(asMat(image), cv::Size(box_px_, box_px_), cv::Point2f(float(uv.x()), float(uv.y())), tracked_f_,
                     CV_32F);
-  last_residual_ = cv::norm(reference_f_, tracked_f_, cv::NORM_L2) / box_px_;  // RMS over box_px^2 pixels
+  return cv::norm(patch_f_, tracked_f_, cv::NORM_L2) / box_px_;  // RMS over box_px^2 pixels
+}
+
+namespace {
+constexpr double kRetakeAfterCorrectionPx = 1.0;  // a larger drift correction re-takes the latest reference
+}  // namespace
+
+TemplateTracker::TemplateTracker(const FeatureTrackerOptions& options)
+    : PatchTracker(options), current_(options_.templ), acquired_(options_.templ) {}
+
+bool TemplateTracker::start(const vpImage<unsigned char>& image, const Designation& at) {
+  if (!current_.take(image, at) || !acquired_.take(image, at)) return false;
+  uv_px_ = at.uv_px;
+  return true;
+}
+
+std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>& image) {
+  const std::optional<Eigen::Vector2d> tracked_uv = current_.align(image, uv_px_);
+  if (!tracked_uv || !boxInside(image, *tracked_uv, current_.box())) return std::nullopt;
+  const std::optional<Eigen::Vector2d> anchored_uv = anchor(image, *tracked_uv);
+  uv_px_ = anchored_uv ? *anchored_uv : *tracked_uv;
+  last_residual_ = current_.residual(image, uv_px_);
   if (!(last_residual_ <= options_.templ.max_residual_grey)) return std::nullopt;
-  const TrackedPoint tracked{uv, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
+  const TrackedPoint tracked{uv_px_, std::clamp(1.0 - last_residual_ / options_.templ.max_residual_grey, 0.0, 1.0)};
   if (last_residual_ > options_.templ.update_residual_grey) {
     ++reference_updates_;
-    if (!start(image, Designation{uv, texturedBox(image, uv)})) return std::nullopt;
+    if (!current_.take(image, Designation{uv_px_, texturedBox(image, uv_px_)})) return std::nullopt;
   }
   return tracked;
+}
+
+std::optional<Eigen::Vector2d> TemplateTracker::anchor(const vpImage<unsigned char>& image,
+                                                       const Eigen::Vector2d& tracked_uv) {
+  const std::optional<Eigen::Vector2d> uv = acquired_.align(image, tracked_uv);
+  if (!uv || (*uv - tracked_uv).norm() > options_.templ.anchor_agreement_px || !boxInside(image, *uv, acquired_.box()) ||
+      !(acquired_.residual(image, *uv) <= options_.templ.update_residual_grey)) {
+    return std::nullopt;
+  }
+  if ((*uv - tracked_uv).norm() > kRetakeAfterCorrectionPx) {
+    ++reference_updates_;
+    if (!current_.take(image, Designation{*uv, texturedBox(image, *uv)})) return std::nullopt;
+  }
+  return uv;
 }
 
 }  // namespace vine::visp

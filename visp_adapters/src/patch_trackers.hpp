@@ -86,14 +86,40 @@ class TemplateTracker final : public PatchTracker {
   int referenceUpdates() const { return reference_updates_; }
 
  private:
+  /// One reference patch and its SSD tracker (ViSP, inverse compositional, translation).
+  class Reference {
+   public:
+    explicit Reference(const TemplateOptions& options);
+    /// The box of `at` in `image` as the reference; false if ViSP cannot initialise on it.
+    bool take(const vpImage<unsigned char>& image, const Designation& at);
+    /// The reference's pixel in `image`, aligned from `guess`; nullopt if ViSP fails.
+    std::optional<Eigen::Vector2d> align(const vpImage<unsigned char>& image, const Eigen::Vector2d& guess);
+    /// RMS grey difference of the reference and the box centred at uv.
+    double residual(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
+    int box() const { return box_px_; }
+
+   private:
+    vpTemplateTrackerWarpTranslation warp_;
+    vpTemplateTrackerSSDInverseCompositional tracker_;
+    Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
+    int box_px_ = 0;
+    cv::Mat patch_f_, tracked_f_;
+  };
+
   bool start(const vpImage<unsigned char>& image, const Designation& at) override;
   std::optional<TrackedPoint> follow(const vpImage<unsigned char>& image) override;
+  /// Drift correction (Matthews, Ishikawa and Baker, "The template update problem", 2004):
+  /// the patch taken at acquisition, aligned from the latest reference's estimate, where it
+  /// still describes the target (residual within update_residual_grey, within
+  /// anchor_agreement_px); the latest reference is then taken again there if they differ by
+  /// more than a pixel. Updates of the reference cannot then walk off the target stroke by
+  /// stroke (sweep run 0003: 5 px apart on two visits of one pose without it). nullopt where
+  /// the acquired patch no longer fits (a swollen target).
+  std::optional<Eigen::Vector2d> anchor(const vpImage<unsigned char>& image, const Eigen::Vector2d& tracked_uv);
 
-  vpTemplateTrackerWarpTranslation warp_;
-  vpTemplateTrackerSSDInverseCompositional tracker_;
-  Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
-  int box_px_ = 0;
-  cv::Mat reference_f_, tracked_f_;
+  Reference current_;   // the latest reference (taken again past update_residual_grey)
+  Reference acquired_;  // the patch at (re-)acquisition: the anchor against drift
+  Eigen::Vector2d uv_px_ = Eigen::Vector2d::Zero();  // the target's pixel in the last frame
   double last_residual_ = 0.0;
   int reference_updates_ = 0;
 };

@@ -11,7 +11,9 @@
 //             and the tracked one exceeds max_residual_grey, or the box leaves the image.
 //             The reference is taken again where the target is tracked once the residual
 //             passes update_residual_grey: a target the robot grows toward swells in the
-//             image, which a translation warp cannot follow.
+//             image, which a translation warp cannot follow. Against the drift such updates
+//             add up to, the patch taken at acquisition is aligned too and fixes the
+//             position wherever it still describes the target (anchor_agreement_px).
 //
 // A designation (pixel and box) comes from a click, an LCM designation_t or the config.
 // KLT and template grow the designated box until its texture fixes a translation in every
@@ -62,6 +64,9 @@ struct TemplateOptions {
   double update_residual_grey = 15.0;  // above (and tracked): the reference is taken again there
   int max_iterations = 30;
   int pyramid_levels = 2;
+  // The patch taken at acquisition, aligned from the tracked pixel, replaces it when the two
+  // agree within this and its residual is within update_residual_grey (drift correction).
+  double anchor_agreement_px = 8.0;
   void validate() const;
 };
 
