@@ -156,6 +156,38 @@ TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   EXPECT_FALSE(designated->track(image));
 }
 
+// The tip passing a light floods the sensor (vine evaluate runs 0005, 0014: 51-89 % of the
+// frame at grey >= 200, reaching every edge, the next light designated within it): the glare's
+// centre is the principal point whatever the direction of any light, so a dot tracker that took
+// it read "aligned" on nothing (feature (319.5, 239.5), 0 deg, while the target was 38-44 deg off).
+TEST(DotTracker, ALightFloodingTheFrameIsNotADot) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  cv::circle(view, {320, 240}, 330, 255, cv::FILLED);  // the fisheye's image circle, saturated
+  std::unique_ptr<FeatureTracker> designated = trackerOf(TrackerKind::kDot);
+  designated->designate(Designation{{335.0, 225.0}, 48});  // the next light, somewhere in the glare
+  EXPECT_FALSE(designated->track(image));
+  std::unique_ptr<FeatureTracker> undesignated = trackerOf(TrackerKind::kDot);
+  EXPECT_FALSE(undesignated->track(image));
+
+  // A tracked light that swells into a flood is lost, not followed to the centre.
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{360.0, 200.0}, 48});
+  int tracked_while_flooding = 0;
+  for (int radius = 40; radius <= 400; radius += 20) {
+    view.setTo(30);
+    cv::circle(view, {360, 200}, radius, 255, cv::FILLED);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    const bool floods = (radius >= 200 && 200 + radius >= 479) || (radius >= 360 && 360 + radius >= 639);  // edge to edge
+    if (!floods) {
+      ASSERT_TRUE(p) << "radius " << radius;
+    } else if (p) {
+      ++tracked_while_flooding;
+    }
+  }
+  EXPECT_EQ(tracked_while_flooding, 0);
+}
+
 TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   EXPECT_THROW(parseTrackerKind("sift"), InvalidInput);
   try {

@@ -5,6 +5,18 @@
 #include "vine/demand.hpp"
 
 namespace vine::visp {
+namespace {
+
+/// A bright region whose extent reaches from one edge of the frame to the opposite edge is a
+/// light at the lens flooding the sensor (the tip passing a light), not a dot: its centre of
+/// gravity is about the principal point whatever the direction of any light, so following it
+/// would read as "aligned" on nothing.
+/// Extents as pixel counts or as max - min (vpDot2): one pixel of slack.
+bool floodsTheFrame(double width_px, double height_px, const vpImage<unsigned char>& image) {
+  return width_px + 1.0 >= image.getWidth() || height_px + 1.0 >= image.getHeight();
+}
+
+}  // namespace
 
 void BlobTrackerOptions::validate() const {
   if (min_grey_level < 1 || min_grey_level > 255) throw InvalidInput("min_grey_level: must be in [1, 255]");
@@ -29,6 +41,7 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
   for (int label = 1; label < n; ++label) {
     const int area = stats_.at<int>(label, cv::CC_STAT_AREA);
     if (area < options_.min_area_px) continue;
+    if (floodsTheFrame(stats_.at<int>(label, cv::CC_STAT_WIDTH), stats_.at<int>(label, cv::CC_STAT_HEIGHT), image)) continue;
     double score = area;
     if (designated_uv_px_) {
       const Eigen::Vector2d c(centroids_.at<double>(label, 0), centroids_.at<double>(label, 1));
@@ -48,6 +61,7 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
   } catch (const vpException&) {
     return std::nullopt;
   }
+  if (floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) return std::nullopt;  // vpDot2 grew over the glare
   tracking_ = true;
   ++acquisitions_;
   last_uv_px_ = Eigen::Vector2d(dot_.getCog().get_u(), dot_.getCog().get_v());
@@ -69,7 +83,7 @@ std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& 
     return std::nullopt;
   }
   const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
-  if ((uv - last_uv_px_).norm() > options_.max_jump_px) {
+  if ((uv - last_uv_px_).norm() > options_.max_jump_px || floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) {
     tracking_ = false;
     return std::nullopt;
   }

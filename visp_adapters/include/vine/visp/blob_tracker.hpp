@@ -4,7 +4,9 @@
 // after a loss, take the largest connected region above `min_grey_level` (OpenCV connected
 // components), which is where vpDot2 is initialised; with a designation, the region whose
 // centre is nearest the designated pixel (within `designation_radius_px`), which then follows
-// the track, so that a lost blob is re-acquired near where it was last seen.
+// the track, so that a lost blob is re-acquired near where it was last seen. A region reaching
+// across the frame (edge to edge in width or height: a light at the lens flooding the sensor)
+// is never a dot: it is not acquired, and a tracked blob that grows into one is a loss.
 #include <visp3/blob/vpDot2.h>
 #include <visp3/core/vpImage.h>
 
