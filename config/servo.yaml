@@ -36,7 +36,9 @@ calibration:                    # start-up J_hat (Eqs. 45-47), from the straight
   settle_speed_per_s: 0.01      # fitted |s_dot| over the window below this = settled (~0.6 deg/s)
   window_samples: 15            # frames per settle window (level = mean, noise = scatter)
   settle_timeout_s: 8.0         # a level that does not settle in this time: refused
-  target_lost_timeout_s: 0.5    # no target for this long: refused
+  target_lost_timeout_s: 0.5    # no target for this long: a loss (back to straight, wait, measure again)
+  reacquire_timeout_s: 5.0      # after a loss, not seen again within this: refused
+  max_target_losses: 3          # lost more often than this: refused
   min_column_ratio: 0.25        # each |J_i| >= this x the largest (a dead sPAM otherwise)
   min_singular_value_ratio: 0.2 # sigma_2 / sigma_1 of J_hat (near-degenerate below)
   require_positive_span: true   # columns must positively span the image plane

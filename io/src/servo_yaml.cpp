@@ -58,6 +58,8 @@ void describe(Archive& a, CalibrationOptions& x) {
   a.field("window_samples", x.window_samples);
   a.field("settle_timeout_s", x.settle_timeout_s);
   a.field("target_lost_timeout_s", x.target_lost_timeout_s);
+  a.field("reacquire_timeout_s", x.reacquire_timeout_s);
+  a.field("max_target_losses", x.max_target_losses);
   a.field("min_column_ratio", x.min_column_ratio);
   a.field("min_singular_value_ratio", x.min_singular_value_ratio);
   a.field("require_positive_span", x.require_positive_span);

@@ -188,6 +188,35 @@ TEST(DotTracker, ALightFloodingTheFrameIsNotADot) {
   EXPECT_EQ(tracked_while_flooding, 0);
 }
 
+// A light that moves further between two frames than vpDot2 searches (a stroke of the
+// start-up calibration; vine evaluate's 0004 lost it every third frame) is found again in the
+// same frame, and then followed on, though it is now beyond the designation's radius (24 px)
+// of the click. Before: that frame was a loss, and re-acquisition only looked within 24 px of
+// where it was lost, so it was lost for good ("the target was not seen for 0.50 s").
+TEST(DotTracker, ALightThatJumpsIsFoundAgainInTheSameFrame) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{200.0, 200.0}, 48});
+  cv::circle(view, {200, 200}, 6, 255, cv::FILLED);
+  ASSERT_TRUE(tracker->track(image));
+  ASSERT_TRUE(tracker->track(image));
+  for (const int u : {260, 320, 380}) {  // 60 px a frame: far beyond vpDot2's search area
+    view.setTo(30);
+    cv::circle(view, {u, 200}, 6, 255, cv::FILLED);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "u " << u;
+    EXPECT_NEAR(p->uv_px.x(), u, 0.5);
+    const std::optional<TrackedPoint> again = tracker->track(image);
+    ASSERT_TRUE(again) << "u " << u;
+    EXPECT_NEAR(again->uv_px.x(), u, 0.5);
+  }
+  // Beyond max_jump_px (120) of the last sighting it is not the same light: lost.
+  view.setTo(30);
+  cv::circle(view, {600, 400}, 6, 255, cv::FILLED);
+  EXPECT_FALSE(tracker->track(image));
+}
+
 TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   EXPECT_THROW(parseTrackerKind("sift"), InvalidInput);
   try {

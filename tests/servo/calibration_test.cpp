@@ -38,6 +38,8 @@ struct LinearPlant {
   double tau_s = 1.0 / (2 * M_PI * 0.5);
   Eigen::Vector2d drift_per_s = Eigen::Vector2d::Zero();
   bool visible = true;
+  double view_radius = 1e9;              // the tracker sees the target only while |s| is below this
+  double hidden_from_s = -1.0, hidden_to_s = -1.0;  // and not in this interval (run time)
   double play_kpa = 0.0;  // hysteresis: full width of the play (as the simulator's)
   // A body that sticks (static friction on what it rests on): below stuck_below_kpa, sPAM
   // stuck_spam's pressure moves the feature stuck_fraction as much as above it.
@@ -87,7 +89,10 @@ CalibrationRun calibrate(LinearPlant plant, const CalibrationOptions& options = 
     const ImageJacobian J = changed ? (plant.gain_after * plant.J).eval() : plant.J;
     TimedFeature frame{now, plant.feature(J, acting) + plant.drift_per_s * t_s +
                                 plant.noise * Eigen::Vector2d(normal(rng), normal(rng))};
-    const Pressures& setpoint = run.calibrator.step(now, plant.visible ? &frame : nullptr);
+    const double run_s = 1e-6 * (now - 5000000);
+    const bool seen = plant.visible && frame.s.norm() < plant.view_radius &&
+                      !(run_s >= plant.hidden_from_s && run_s < plant.hidden_to_s);
+    const Pressures& setpoint = run.calibrator.step(now, seen ? &frame : nullptr);
     run.max_setpoint = std::max(run.max_setpoint, setpoint.maxCoeff());
     run.min_setpoint = std::min(run.min_setpoint, setpoint.minCoeff());
     p = setpoint + (p - setpoint) * std::exp(-1.0 / 30 / plant.tau_s);
@@ -319,10 +324,68 @@ TEST(JacobianCalibration, RefusesOneDeadSpam) {
 TEST(JacobianCalibration, RefusesWhenTheTargetIsLost) {
   LinearPlant plant;
   plant.J = columnsAt(90, 210, 330, 0.35);
-  plant.visible = false;
-  const CalibrationRun run = calibrate(plant);
+  plant.visible = false;  // never seen: a loss after target_lost_timeout_s, then the wait
+  CalibrationOptions options;
+  const CalibrationRun run = calibrate(plant, options);
   EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kTargetLost);
-  EXPECT_LT(run.duration_s, 1.0);
+  EXPECT_NEAR(run.duration_s, options.target_lost_timeout_s + options.reacquire_timeout_s, 0.1);
+}
+
+// A target hidden for 1.5 s in the middle of the strokes (vine evaluate 0057 was refused):
+// back to straight, wait, and measure every level again.
+TEST(JacobianCalibration, WaitsForAHiddenTargetAndMeasuresAgain) {
+  LinearPlant plant;
+  plant.J = columnsAt(90, 210, 330, 0.35);
+  plant.hidden_from_s = 4.0;
+  plant.hidden_to_s = 5.5;
+  const CalibrationRun run = calibrate(plant);
+  ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+  EXPECT_EQ(run.calibrator.diagnostics().target_losses, 1);
+  EXPECT_LT(worstColumnError(run.calibrator.result().D_p_s, plant.J), 0.1);
+  EXPECT_GE(run.min_setpoint, 0.0);
+}
+
+// A near target at the edge of the view: the model's first strokes carry it out (|s| past
+// the view radius at the stroke tops). The sPAMs' levels are halved where it was lost and
+// the calibration succeeds with smaller strokes still well above the noise (vine evaluate
+// 0004, 0010, ... refused "the target was not seen for 0.50 s" before).
+TEST(JacobianCalibration, AStrokeThatCarriesTheTargetOutOfViewIsHalved) {
+  LinearPlant plant;
+  plant.J = columnsAt(90, 210, 330, 0.35);
+  plant.s0 = Eigen::Vector2d(0.0, 0.0);
+  plant.view_radius = 0.25;        // 2 x 0.5 kPa x 0.35 = 0.35 at a stroke top: out of view
+  const CalibrationRun run = calibrate(plant);
+  ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+  const CalibrationDiagnostics& d = run.calibrator.diagnostics();
+  EXPECT_GE(d.target_losses, 1);
+  EXPECT_TRUE(d.view_limited[0] || d.view_limited[1] || d.view_limited[2]);
+  EXPECT_LT(2.0 * d.stroke_kpa.maxCoeff() * 0.35, 0.25);  // every stroke top keeps it in view
+  EXPECT_LT(worstColumnError(run.calibrator.result().D_p_s, plant.J), 0.1);
+}
+
+TEST(JacobianCalibration, RefusesATargetNotSeenAgainAfterALoss) {
+  LinearPlant plant;
+  plant.J = columnsAt(90, 210, 330, 0.35);
+  plant.hidden_from_s = 4.0;
+  plant.hidden_to_s = 1e9;
+  CalibrationOptions options;
+  const CalibrationRun run = calibrate(plant, options);
+  EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kTargetLost);
+  EXPECT_NE(sentenceOf(run).find("calibration.reacquire_timeout_s"), std::string::npos) << sentenceOf(run);
+  EXPECT_NEAR(run.duration_s, 4.0 + options.target_lost_timeout_s + options.reacquire_timeout_s, 0.2);
+  EXPECT_EQ(run.calibrator.setpoint(), Pressures::Zero());
+}
+
+TEST(JacobianCalibration, RefusesATargetLostTooOften) {
+  LinearPlant plant;
+  plant.J = columnsAt(90, 210, 330, 0.35);
+  plant.s0 = Eigen::Vector2d(0.0, 0.0);
+  plant.view_radius = 0.25;
+  CalibrationOptions options;
+  options.max_target_losses = 0;  // the first loss refuses
+  const CalibrationRun run = calibrate(plant, options);
+  EXPECT_EQ(run.calibrator.failure(), CalibrationFailure::kTargetLost);
+  EXPECT_NE(sentenceOf(run).find("calibration.max_target_losses"), std::string::npos) << sentenceOf(run);
 }
 
 TEST(JacobianCalibration, RefusesAFeatureThatNeverSettles) {

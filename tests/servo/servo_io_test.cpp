@@ -38,6 +38,8 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_EQ(c.window_samples, d.window_samples);
   EXPECT_DOUBLE_EQ(c.settle_timeout_s, d.settle_timeout_s);
   EXPECT_DOUBLE_EQ(c.target_lost_timeout_s, d.target_lost_timeout_s);
+  EXPECT_DOUBLE_EQ(c.reacquire_timeout_s, d.reacquire_timeout_s);
+  EXPECT_EQ(c.max_target_losses, d.max_target_losses);
   EXPECT_DOUBLE_EQ(c.min_response_to_noise, d.min_response_to_noise);
   EXPECT_DOUBLE_EQ(c.min_response, d.min_response);
   EXPECT_DOUBLE_EQ(c.min_column_ratio, d.min_column_ratio);

@@ -1,5 +1,7 @@
 #include "vine/visp/blob_tracker.hpp"
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 #include "vine/demand.hpp"
@@ -31,7 +33,7 @@ BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options) 
   dot_.setGrayLevelPrecision(0.7);
 }
 
-std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image) {
+std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image, double radius_px) {
   const cv::Mat grey(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
                      const_cast<unsigned char*>(image.bitmap));
   cv::threshold(grey, bright_, options_.min_grey_level - 1, 255, cv::THRESH_BINARY);
@@ -46,7 +48,7 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
     if (designated_uv_px_) {
       const Eigen::Vector2d c(centroids_.at<double>(label, 0), centroids_.at<double>(label, 1));
       const double distance = (c - *designated_uv_px_).norm();
-      if (distance > designation_radius_px_) continue;
+      if (distance > radius_px) continue;
       score = -distance;
     }
     if (best < 0 || score > best_score) {
@@ -72,19 +74,36 @@ void BlobTracker::designate(const Eigen::Vector2d& uv_px, double radius_px) {
   designated_uv_px_ = uv_px;
   designation_radius_px_ = radius_px;
   tracking_ = false;
+  lost_track_ = false;
+}
+
+// A first acquisition takes a region within the designation's radius of the click. Once the
+// blob has been followed, the centre that vpDot2 reports (of the pixels in its grey-level band)
+// and the centre of the region above min_grey_level differ by tens of pixels for a light with
+// glare (25-30 px in vine evaluate's 0004, a 120 px halo), so a re-acquisition looks as far as
+// a tracked blob may move between frames.
+double BlobTracker::acquisitionRadiusPx() const {
+  return lost_track_ ? std::max(designation_radius_px_, options_.max_jump_px) : designation_radius_px_;
 }
 
 std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& image) {
-  if (!tracking_) return acquire(image);
+  if (tracking_) {
+    if (const std::optional<Eigen::Vector2d> uv = followDot(image)) return uv;
+    tracking_ = false;
+    lost_track_ = true;
+  }
+  // Not tracking, or vpDot2 lost the blob in this frame: look for its region in this frame.
+  return acquire(image, acquisitionRadiusPx());
+}
+
+std::optional<Eigen::Vector2d> BlobTracker::followDot(const vpImage<unsigned char>& image) {
   try {
     dot_.track(image);
   } catch (const vpException&) {
-    tracking_ = false;
     return std::nullopt;
   }
   const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
   if ((uv - last_uv_px_).norm() > options_.max_jump_px || floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) {
-    tracking_ = false;
     return std::nullopt;
   }
   last_uv_px_ = uv;

@@ -123,6 +123,10 @@ void CalibrationOptions::validate(double max_pressure_kpa) const {
   }
   requirePositive(settle_timeout_s, "calibration.settle_timeout_s");
   requirePositive(target_lost_timeout_s, "calibration.target_lost_timeout_s");
+  requirePositive(reacquire_timeout_s, "calibration.reacquire_timeout_s");
+  if (max_target_losses < 0 || max_target_losses > 100) {
+    throw ConfigError("calibration.max_target_losses", "must be in [0, 100]");
+  }
   if (!std::isfinite(min_column_ratio) || min_column_ratio < 0.0 || min_column_ratio > 1.0) {
     throw ConfigError("calibration.min_column_ratio", "must be in [0, 1]");
   }
@@ -271,6 +275,7 @@ void JacobianCalibrator::start(std::int64_t now_us, double alpha, const StrokePl
   diagnostics_ = CalibrationDiagnostics{};
   for (int i = 0; i < kNumSpams; ++i) stroke_kpa_[i] = std::min(options_.delta_kpa, 0.5 * plan_.max_level_kpa[i]);
   last_seen_us_ = now_us;
+  waiting_for_target_ = false;
   levels_done_ = 0;
   beginLevel(now_us, Level{LevelKind::kRest, 0, 0});
 }
@@ -293,10 +298,12 @@ void JacobianCalibrator::beginLevel(std::int64_t now_us, const Level& level) {
 const Pressures& JacobianCalibrator::step(std::int64_t now_us, const TimedFeature* feature) {
   if (phase_ != CalibrationPhase::kRunning) return setpoint_;
   if (feature) last_seen_us_ = now_us;
+  if (waiting_for_target_) {
+    waitForTarget(now_us, feature);
+    return setpoint_;
+  }
   if (1e-6 * static_cast<double>(now_us - last_seen_us_) > options_.target_lost_timeout_s) {
-    refuse(CalibrationFailure::kTargetLost, -1,
-           "the target was not seen for %.2f s during calibration (calibration.target_lost_timeout_s)",
-           options_.target_lost_timeout_s);
+    loseTarget(now_us);
     return setpoint_;
   }
   const double in_level_s = 1e-6 * static_cast<double>(now_us - level_start_us_);
@@ -310,6 +317,43 @@ const Pressures& JacobianCalibrator::step(std::int64_t now_us, const TimedFeatur
            options_.settle_timeout_s, setpoint_[0], setpoint_[1], setpoint_[2]);
   }
   return setpoint_;
+}
+
+// Not seen for target_lost_timeout_s: back to straight and wait, the sPAM whose stroke it was
+// lost at bounded to half that level (the class comment).
+void JacobianCalibrator::loseTarget(std::int64_t now_us) {
+  if (diagnostics_.target_losses >= options_.max_target_losses) {
+    refuse(CalibrationFailure::kTargetLost, -1,
+           "the target was lost %d times during calibration (calibration.max_target_losses %d): is it "
+           "hidden, or at the edge of the view?",
+           diagnostics_.target_losses + 1, options_.max_target_losses);
+    return;
+  }
+  ++diagnostics_.target_losses;
+  if (level_.kind == LevelKind::kPreload || level_.kind == LevelKind::kStrokeTop) {
+    const int i = level_.spam;
+    plan_.max_level_kpa[i] = std::min(plan_.max_level_kpa[i], 0.5 * setpoint_[i]);
+    plan_.view_limited[i] = true;
+    diagnostics_.view_limited[i] = true;
+  }
+  waiting_for_target_ = true;
+  lost_at_us_ = now_us;
+  setpoint_ = Pressures::Zero();
+}
+
+// Straight until the target is seen again, then everything from the rest level once more.
+void JacobianCalibrator::waitForTarget(std::int64_t now_us, const TimedFeature* feature) {
+  if (feature) {
+    waiting_for_target_ = false;
+    beginLevel(now_us, Level{LevelKind::kRest, 0, 0});
+    return;
+  }
+  if (1e-6 * static_cast<double>(now_us - lost_at_us_) > options_.reacquire_timeout_s) {
+    refuse(CalibrationFailure::kTargetLost, -1,
+           "the target was lost during calibration and not seen again within %.1f s at the straight "
+           "configuration (calibration.reacquire_timeout_s)",
+           options_.reacquire_timeout_s);
+  }
 }
 
 // Adds a frame to the window; true when the window is full and its fitted speed is below
@@ -431,6 +475,7 @@ bool JacobianCalibrator::growStroke(int spam, double wanted_kpa) {
 }
 
 const char* JacobianCalibrator::strokeLimitName(int spam) const {
+  if (plan_.view_limited[spam]) return "the target leaving the view at twice that level";
   return plan_.bend_limited[spam] ? "calibration.max_bend_deg" : "limits.max_pressure_kpa";
 }
 

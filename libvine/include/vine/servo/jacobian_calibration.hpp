@@ -40,8 +40,17 @@
 //
 //     J_hat^(i) = sum_r (U_ir - R_ir) / (2 R d_i),     J_hat = [J^(1) J^(2) J^(3)]   (Eq. 45)
 //
+// The target lost. A stroke can carry a near target out of the tracker's view (the bend turns
+// the camera away from it), and a target can be hidden for a moment. Not seen for
+// target_lost_timeout_s, the calibrator goes back to straight (where the target was seen at
+// rest) and waits for it up to reacquire_timeout_s. If the loss came at one of sPAM i's stroke
+// levels, that sPAM's largest level becomes half the level it was lost at (view_limited: the
+// stroke can no longer grow to where the target left the view). Then it measures everything
+// again from the rest level. Lost more than max_target_losses times: refused.
+//
 // Refusals (no Jacobian; a code, failedSpam() and a sentence, failureSentence()), in this
-// order: the target lost for longer than target_lost_timeout_s; a level that does not settle;
+// order: the target lost for good (not seen again within reacquire_timeout_s, or lost more
+// than max_target_losses times); a level that does not settle;
 // a response below the noise at the largest stroke; a column below min_column_ratio x the
 // largest (a dead or disconnected sPAM); a pre-load still inside the play at the largest
 // stroke; repeats that disagree (max_r,r' |U_ir - U_ir'| or the same of the returns above
@@ -79,7 +88,9 @@ struct CalibrationOptions {
   double settle_speed_per_s = 0.01;   // |fitted s_dot| threshold [1/s] (~0.6 deg/s)
   int window_samples = 15;            // frames per settle window (<= kMaxWindowSamples)
   double settle_timeout_s = 8.0;      // per level
-  double target_lost_timeout_s = 0.5;
+  double target_lost_timeout_s = 0.5;  // not seen this long: a loss (back to straight, wait)
+  double reacquire_timeout_s = 5.0;   // after a loss, not seen again within this: refused
+  int max_target_losses = 3;          // lost more often than this: refused
   // The columns.
   double min_column_ratio = 0.25;     // each |J^(i)| >= this x the largest
   double min_singular_value_ratio = 0.2;
@@ -104,6 +115,7 @@ struct StrokePlan {
   std::array<double, kNumSpams> response_per_kpa{};
   std::array<double, kNumSpams> max_level_kpa{};
   std::array<bool, kNumSpams> bend_limited{};
+  std::array<bool, kNumSpams> view_limited{};  // halved after the target left the view there
 };
 
 /// The plan from the model at growth alpha (the bend of one sPAM's level, by bisection).
@@ -135,6 +147,8 @@ struct CalibrationDiagnostics {
   Pressures preload_response = Pressures::Zero();  // (s(A) - s0) . U / |U|^2, first pair
   Pressures repeat_disagreement = Pressures::Zero();     // of |J^(i)| d_i
   Pressures up_return_disagreement = Pressures::Zero();  // of |J^(i)| d_i
+  int target_losses = 0;                 // times the target was lost and the strokes restarted
+  std::array<bool, kNumSpams> view_limited{};  // a loss at its strokes bounds the sPAM's levels
 };
 
 /// The plain, file-ready form (vine::io reads and writes it: io/jacobian_calibration_file.hpp).
@@ -220,6 +234,8 @@ class JacobianCalibrator {
 
   Pressures levelSetpoint(const Level& level) const;
   void beginLevel(std::int64_t now_us, const Level& level);
+  void loseTarget(std::int64_t now_us);
+  void waitForTarget(std::int64_t now_us, const TimedFeature* feature);
   bool addSample(const TimedFeature& feature, Eigen::Vector2d& settled);
   void finishLevel(std::int64_t now_us, const Eigen::Vector2d& value);
   double neededResponse() const;
@@ -254,6 +270,8 @@ class JacobianCalibrator {
   int levels_done_ = 0;
   std::int64_t level_start_us_ = 0;
   std::int64_t last_seen_us_ = 0;
+  bool waiting_for_target_ = false;  // after a loss, straight until the target is seen again
+  std::int64_t lost_at_us_ = 0;
   // The settle window (ring buffer of the newest frames of the current level).
   std::array<std::int64_t, CalibrationOptions::kMaxWindowSamples> window_utime_{};
   std::array<Eigen::Vector2d, CalibrationOptions::kMaxWindowSamples> window_s_{};

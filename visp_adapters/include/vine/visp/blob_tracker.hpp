@@ -4,7 +4,9 @@
 // after a loss, take the largest connected region above `min_grey_level` (OpenCV connected
 // components), which is where vpDot2 is initialised; with a designation, the region whose
 // centre is nearest the designated pixel (within `designation_radius_px`), which then follows
-// the track, so that a lost blob is re-acquired near where it was last seen. A region reaching
+// the track, so that a lost blob is re-acquired near where it was last seen: in the very frame
+// vpDot2 loses it, and within max_jump_px of there (a first acquisition: within the
+// designation's radius). A region reaching
 // across the frame (edge to edge in width or height: a light at the lens flooding the sensor)
 // is never a dot: it is not acquired, and a tracked blob that grows into one is a loss.
 #include <visp3/blob/vpDot2.h>
@@ -36,7 +38,9 @@ class BlobTracker {
   void designate(const Eigen::Vector2d& uv_px, double radius_px);
 
  private:
-  std::optional<Eigen::Vector2d> acquire(const vpImage<unsigned char>& image);
+  std::optional<Eigen::Vector2d> acquire(const vpImage<unsigned char>& image, double radius_px);
+  std::optional<Eigen::Vector2d> followDot(const vpImage<unsigned char>& image);
+  double acquisitionRadiusPx() const;
   BlobTrackerOptions options_;
   vpDot2 dot_;
   bool tracking_ = false;
@@ -44,6 +48,7 @@ class BlobTracker {
   int acquisitions_ = 0;
   std::optional<Eigen::Vector2d> designated_uv_px_;
   double designation_radius_px_ = 0.0;
+  bool lost_track_ = false;  // the blob was followed since the designation, then lost
   cv::Mat bright_, labels_, stats_, centroids_;  // acquisition buffers, reused
 };
 
