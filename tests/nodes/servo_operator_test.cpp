@@ -90,5 +90,33 @@ TEST_F(ServoOperatorTest, UnknownCommandIsDroppedAndCounted) {
   EXPECT_EQ(node_.inputsDropped(), 1);
 }
 
+// The operator clicks the current target again (the simulator's operator does while the servo
+// has lost it): the tracker looks there; the servo keeps its waypoints. Another target is a
+// new waypoint, switched to at once.
+TEST_F(ServoOperatorTest, TheCurrentTargetClickedAgainIsNotANewWaypoint) {
+  for (int k = 0; k < 3; ++k) frame();
+  const servo::Waypoint* current = node_.controller().waypoints().current();
+  ASSERT_NE(current, nullptr);
+  const int target = current->target_id, waypoints = node_.controller().waypoints().size();
+  auto click = [&](std::int64_t sequence, int target_id) {
+    vine_lcm::designation_t d{};
+    d.utime = now_us_;
+    d.sequence = sequence;
+    d.target_id = target_id;
+    d.kind = vine_lcm::designation_t::KIND_PIXEL;
+    d.pixel_uv[0] = 400.0;
+    d.pixel_uv[1] = 240.0;
+    bus::publish(bus_, bus::channels::kDesignation, d);
+    frame();
+  };
+  click(100, target);
+  click(101, target);
+  EXPECT_EQ(node_.controller().waypoints().size(), waypoints);
+  EXPECT_EQ(node_.controller().waypoints().current()->target_id, target);
+  click(102, target + 1);
+  EXPECT_EQ(node_.controller().waypoints().size(), waypoints + 1);
+  EXPECT_EQ(node_.controller().waypoints().current()->target_id, target + 1);
+}
+
 }  // namespace
 }  // namespace vine::nodes

@@ -86,5 +86,54 @@ TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
   EXPECT_TRUE(node.growthHeld());
 }
 
+// The operator clicks the target again while the servo has lost it (every
+// redesignate_after_s, a new sequence at the target's pixel now), and not while it servos.
+TEST(SimNode, TheOperatorClicksALostTargetAgain) {
+  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
+  RecordingBus bus;
+  nodes::SimNodeOptions options;
+  options.publish_frames = false;
+  nodes::SimNode node(options, scenario, bus);
+  node.holdScenario(true);  // the first target stays designated
+  std::vector<vine_lcm::designation_t> clicks;  // new sequences only
+  bus::Subscription<vine_lcm::designation_t> designated(bus, bus::channels::kDesignation, [&](const vine_lcm::designation_t& d) {
+    if (clicks.empty() || d.sequence != clicks.back().sequence) clicks.push_back(d);
+  });
+  std::int64_t now = 1'000'000;
+  std::int8_t state = vine_lcm::servo_status_t::STATE_SERVOING;
+  auto runFor = [&](double seconds) {
+    for (const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6); now < end; now += 1000) {
+      if (now % 10'000 == 0) {
+        vine_lcm::servo_status_t m{};
+        m.utime = now;
+        m.state = state;
+        bus::publish(bus, bus::channels::kServoStatus, m);
+      }
+      node.step(now);
+      bus.dispatch(0);
+    }
+  };
+  runFor(2.0);
+  ASSERT_EQ(clicks.size(), 1u);  // the designation, nothing more while servoing
+  state = vine_lcm::servo_status_t::STATE_TARGET_LOST;
+  runFor(2.5);
+  ASSERT_EQ(clicks.size(), 3u);  // after 1 s and 2 s of "target lost"
+  EXPECT_EQ(node.redesignations(), 2);
+  for (const vine_lcm::designation_t& d : clicks) {
+    EXPECT_EQ(d.target_id, 0);
+    EXPECT_EQ(d.kind, vine_lcm::designation_t::KIND_PIXEL);
+  }
+  const sim::TargetTruth truth = node.simulator().targetTruth(0);
+  EXPECT_NEAR(clicks.back().pixel_uv[0], truth.pixel_uv[0], 1.0);
+  EXPECT_NEAR(clicks.back().pixel_uv[1], truth.pixel_uv[1], 1.0);
+  EXPECT_NEAR((clicks[2].utime - clicks[1].utime) * 1e-6, options.redesignate_after_s, 0.02);
+  state = vine_lcm::servo_status_t::STATE_SEARCHING;  // still lost: the clicks go on
+  runFor(1.2);
+  EXPECT_EQ(clicks.size(), 4u);
+  state = vine_lcm::servo_status_t::STATE_SERVOING;  // found: no more
+  runFor(3.0);
+  EXPECT_EQ(clicks.size(), 4u);
+}
+
 }  // namespace
 }  // namespace vine::testing

@@ -77,8 +77,11 @@ ServoNode::ServoNode(const ServoNodeOptions& options, const RobotParameters& rob
                      last_designation_sequence_ = d.sequence;
                      // The operator designates where to go now (Figs. 1, 17, 18, 20): queued
                      // after the current target, and switched to at once (as the tracker does).
+                     // The current target clicked again (a new sequence, the same id): the
+                     // tracker looks for it there; the waypoints stay as they are.
                      const servo::Waypoint* current = controller_.waypoints().current();
-                     const bool switch_now = current && current->target_id != d.target_id;
+                     if (current && current->target_id == d.target_id) return;
+                     const bool switch_now = current != nullptr;
                      addWaypoint(d);
                      if (switch_now) pending_command_ = servo::OperatorCommand::kNextWaypoint;
                    }),

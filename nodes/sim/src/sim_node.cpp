@@ -54,6 +54,23 @@ void SimNode::onServoStatus(const vine_lcm::servo_status_t& m) {
     ++growth_resumes_;
   }
   servo_was_aligned_ = aligned;
+  servo_lost_target_ = m.state == vine_lcm::servo_status_t::STATE_TARGET_LOST ||
+                       m.state == vine_lcm::servo_status_t::STATE_SEARCHING;
+}
+
+void SimNode::designateAgainIfLost(std::int64_t now_us) {
+  if (!servo_lost_target_ || options_.redesignate_after_s <= 0.0 || last_designated_ < 0) {
+    lost_since_us_ = -1;
+    return;
+  }
+  if (lost_since_us_ < 0) lost_since_us_ = now_us;
+  if ((now_us - lost_since_us_) * 1e-6 < options_.redesignate_after_s) return;
+  lost_since_us_ = now_us;  // wait as long again before the next click
+  const sim::TargetTruth target = simulator_.targetTruth(static_cast<std::size_t>(last_designated_));
+  if (!target.in_field || target.occluded) return;  // nothing to click on
+  ++designation_sequence_;
+  ++redesignations_;
+  publishDesignation(now_us);
 }
 
 void SimNode::boardWatchdog(std::int64_t now_us) {
@@ -94,6 +111,7 @@ void SimNode::step(std::int64_t now_us) {
   } else if (designation_.due(now_us)) {
     publishDesignation(now_us);  // latched: the same designation (sequence) for late starters
   }
+  designateAgainIfLost(now_us);
   if (options_.publish_frames && frames_.due(now_us)) publishFrame(now_us);
   if (truth_.due(now_us)) publishTruth(now_us);
   if (body_.due(now_us)) publishBody(now_us);

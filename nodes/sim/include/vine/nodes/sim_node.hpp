@@ -6,6 +6,13 @@
 // shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
 // included (DESIGN.md section 4).
 //
+// The operator clicks again. A click is one pixel at one moment: a target designated while
+// the last one's glare hides it, or lost and then seen elsewhere, is not where it was clicked
+// when the tracker looks for it again. As a person watching the camera would, the operator
+// designates the current target once more (a new sequence, its pixel now) whenever the servo
+// has reported it lost (STATE_TARGET_LOST or STATE_SEARCHING) for redesignate_after_s and the
+// camera shows it (docs/evaluate.md: 5 of 99 generated runs never acquired a second light).
+//
 // The valve board's own watchdog (docs/valve_board_protocol.md): once valve outputs have
 // arrived, none for board_watchdog_ms closes every fill valve and opens every sPAM vent (the
 // main tube's valves close), as the board does when its host stops.
@@ -37,6 +44,7 @@ struct SimNodeOptions {
   bool publish_frames = true;
   bool grey_frames = false;  // one byte per pixel: a third of the bandwidth (multicast)
   double board_watchdog_ms = 100.0;  // the valve board's own watchdog (0: none)
+  double redesignate_after_s = 1.0;  // the servo lost the target this long: click it again (0: never)
 };
 
 class SimNode {
@@ -64,6 +72,8 @@ class SimNode {
   bool boardWatchdogTripped() const { return board_watchdog_tripped_; }
   std::int64_t growthStops() const { return growth_stops_; }
   std::int64_t growthResumes() const { return growth_resumes_; }
+  /// Designations of the current target made again because the servo had lost it.
+  std::int64_t redesignations() const { return redesignations_; }
 
  private:
   void publishSensors(std::int64_t now_us);
@@ -72,6 +82,7 @@ class SimNode {
   void publishTruth(std::int64_t now_us);
   void publishBody(std::int64_t now_us);
   void publishDesignation(std::int64_t now_us);
+  void designateAgainIfLost(std::int64_t now_us);
   void onGrowthCommand(const vine_lcm::growth_command_t& m);
   void onServoStatus(const vine_lcm::servo_status_t& m);
   void boardWatchdog(std::int64_t now_us);
@@ -90,6 +101,9 @@ class SimNode {
   std::optional<double> growth_override_per_s_;  // a rate > 0 from VINE_GROWTH_CMD
   bool growth_stopped_ = false;                  // a rate 0 from VINE_GROWTH_CMD, until aligned
   bool servo_was_aligned_ = false;
+  bool servo_lost_target_ = false;               // the servo's newest status: target lost or searching
+  std::int64_t lost_since_us_ = -1;              // since when (sim time), or since the last click
+  std::int64_t redesignations_ = 0;
   std::int64_t growth_stops_ = 0, growth_resumes_ = 0;
   bool valve_output_received_ = false;           // since the last step
   std::int64_t last_valve_output_us_ = -1;
