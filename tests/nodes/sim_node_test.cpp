@@ -9,6 +9,18 @@
 namespace vine::testing {
 namespace {
 
+// Fig. 17's scene on a recording bus, without camera frames.
+struct Fig17Rig {
+  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
+  RecordingBus bus;
+  nodes::SimNodeOptions options = [] {
+    nodes::SimNodeOptions o;
+    o.publish_frames = false;
+    return o;
+  }();
+  nodes::SimNode node{options, scenario, bus};
+};
+
 TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
   // Fig. 17: light B is designated at t = 1 s; Fig. 19's growth starts at t = 1 s.
   sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
@@ -54,11 +66,9 @@ TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
 // each once, so a repeated hold does not undo the operator's newer rate, and a restarted
 // servo's words (its sequence from 1 again) are obeyed.
 TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
-  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
-  RecordingBus bus;
-  nodes::SimNodeOptions options;
-  options.publish_frames = false;
-  nodes::SimNode node(options, scenario, bus);
+  Fig17Rig rig;
+  RecordingBus& bus = rig.bus;
+  nodes::SimNode& node = rig.node;
   std::int64_t now = 1'000'000;
   const auto send = [&](std::int64_t sequence, std::int8_t kind, double rate_per_s = 0.0) {
     vine_lcm::growth_command_t g{};
@@ -89,11 +99,9 @@ TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
 // The operator clicks the target again while the servo has lost it (every
 // redesignate_after_s, a new sequence at the target's pixel now), and not while it servos.
 TEST(SimNode, TheOperatorClicksALostTargetAgain) {
-  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
-  RecordingBus bus;
-  nodes::SimNodeOptions options;
-  options.publish_frames = false;
-  nodes::SimNode node(options, scenario, bus);
+  Fig17Rig rig;
+  RecordingBus& bus = rig.bus;
+  nodes::SimNode& node = rig.node;
   node.holdScenario(true);  // the first target stays designated
   std::vector<vine_lcm::designation_t> clicks;  // new sequences only
   bus::Subscription<vine_lcm::designation_t> designated(bus, bus::channels::kDesignation, [&](const vine_lcm::designation_t& d) {
@@ -126,7 +134,7 @@ TEST(SimNode, TheOperatorClicksALostTargetAgain) {
   const sim::TargetTruth truth = node.simulator().targetTruth(0);
   EXPECT_NEAR(clicks.back().pixel_uv[0], truth.pixel_uv[0], 1.0);
   EXPECT_NEAR(clicks.back().pixel_uv[1], truth.pixel_uv[1], 1.0);
-  EXPECT_NEAR((clicks[2].utime - clicks[1].utime) * 1e-6, options.redesignate_after_s, 0.02);
+  EXPECT_NEAR((clicks[2].utime - clicks[1].utime) * 1e-6, rig.options.redesignate_after_s, 0.02);
   state = vine_lcm::servo_status_t::STATE_SEARCHING;  // still lost: the clicks go on
   runFor(1.2);
   EXPECT_EQ(clicks.size(), 4u);
