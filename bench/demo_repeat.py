@@ -60,8 +60,10 @@ def main():
         for k in range(runs):
             row = run_once(vine, os.path.join(out, f"run{k + 1:02d}"), extra)
             rows.append(row)
-            print(f"demo_repeat: run {k + 1}/{runs}: {'reached' if row['reached'] else 'MISSED'} "
-                  f"closest {row['closest_m']} m, {row['wall_s']} s", file=sys.stderr)
+            outcome = "reached" if row["reached"] else "MISSED" if row["closest_m"] else \
+                f"NO RESULT (exit {row['exit']}: {' '.join(row['stderr_tail'])})"
+            print(f"demo_repeat: run {k + 1}/{runs}: {outcome}, closest {row['closest_m']} m, "
+                  f"calibration {row['calibration_status'][:60] or '-'}, {row['wall_s']} s", file=sys.stderr)
     finally:
         stop_hogs(hogs)
     with open(os.path.join(out, "runs.csv"), "w", newline="") as f:
@@ -70,6 +72,7 @@ def main():
         writer.writerows(rows)
     closest = [c for r in rows for c in r["closest_m"]]
     print(json.dumps({"runs": len(rows), "reached": sum(r["reached"] for r in rows), "hogs": hogs_wanted,
+                      "without_result": sum(not r["closest_m"] for r in rows),
                       "closest_m_max": max(closest) if closest else None,
                       "closest_m_median": sorted(closest)[len(closest) // 2] if closest else None,
                       "csv": os.path.join(out, "runs.csv")}, indent=1))

@@ -43,7 +43,8 @@ calibration:                    # start-up J_hat (Eqs. 45-47), from the straight
   min_singular_value_ratio: 0.2 # sigma_2 / sigma_1 of J_hat (near-degenerate below)
   require_positive_span: true   # columns must positively span the image plane
   hold_growth: true             # hold growth (VINE_GROWTH_CMD) during the strokes; released when accepted
-  retry_after_growth_alpha: 0.1 # after a refusal, calibrate again once alpha has grown this much (0: never)
+  retries_at_once: 1            # after a refusal, calibrate again at once this many times (a disturbed attempt)
+  retry_after_growth_alpha: 0.1 # then, calibrate again once alpha has grown this much (0: never)
 online_jacobian:                # refine J_hat while servoing (RLS with forgetting; docs/servo.md)
   enabled: false                # false: J_hat stays as calibrated
   forgetting: 0.9               # lambda per update

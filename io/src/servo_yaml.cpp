@@ -64,6 +64,7 @@ void describe(Archive& a, CalibrationOptions& x) {
   a.field("min_singular_value_ratio", x.min_singular_value_ratio);
   a.field("require_positive_span", x.require_positive_span);
   a.field("hold_growth", x.hold_growth);
+  a.field("retries_at_once", x.retries_at_once);
   a.field("retry_after_growth_alpha", x.retry_after_growth_alpha);
 }
 

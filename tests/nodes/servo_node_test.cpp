@@ -163,6 +163,7 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
   options.servo.calibration.min_response =
       std::sqrt(strokeResponse(model, 0.15, 0, 1.0, 2.0, target) * strokeResponse(model, 0.3, 0, 1.0, 2.0, target));
   options.servo.calibration.retry_after_growth_alpha = 0.1;
+  options.servo.calibration.retries_at_once = 0;  // this test is the retry after growth
   ServoRig rig(options, plant);
   std::vector<vine_lcm::jacobian_calibration_t> outcomes;
   bus::Subscription<vine_lcm::jacobian_calibration_t> calibrations(
@@ -211,6 +212,37 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
 // A release lost on the bus (UDP under load) held growth for the rest of a Fig. 19 run with 20 %
 // loss (seed 7: light missed by 0.22 m). The servo repeats its latest hold or release, with
 // its sequence, every 0.5 s; the rig (as the simulator) applies each word once.
+// The same refusal with retries_at_once 2: published, then the strokes again at once (growth
+// held all along), twice; then it waits for growth (none comes): three refusals in all.
+TEST(ServoNode, ARefusedCalibrationIsTriedAgainAtOnce) {
+  servo::testing::PlantOptions plant;
+  plant.alpha = 0.15;
+  plant.robot.limits.max_pressure_kpa = 2.0;
+  const Eigen::Vector3d target = servo::testing::directionOffAxis(3.0 * kDeg, 0.5);
+  const KinematicsModel model(plant.robot);
+  nodes::ServoNodeOptions options = ServoRig::defaultOptions();
+  options.servo.calibration.min_response =
+      std::sqrt(strokeResponse(model, 0.15, 0, 1.0, 2.0, target) * strokeResponse(model, 0.3, 0, 1.0, 2.0, target));
+  options.servo.calibration.retries_at_once = 2;
+  ServoRig rig(options, plant);
+  std::vector<vine_lcm::jacobian_calibration_t> outcomes;
+  bus::Subscription<vine_lcm::jacobian_calibration_t> calibrations(
+      rig.bus, bus::channels::kJacobianCalibration,
+      [&](const vine_lcm::jacobian_calibration_t& c) { outcomes.push_back(c); });
+  rig.designate(0, target);
+  for (int k = 0; k < 9000 && outcomes.size() < 3; ++k) rig.frame();
+  rig.frames(600);  // 20 s more: no fourth attempt without growth
+  ASSERT_EQ(outcomes.size(), 3u);
+  for (const vine_lcm::jacobian_calibration_t& c : outcomes) {
+    EXPECT_FALSE(c.ok);
+    EXPECT_EQ(c.status.rfind("sPAM 1's largest stroke (1.00 to 2.00 kPa", 0), 0u) << c.status;
+  }
+  EXPECT_EQ(rig.statuses.back().state, vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED);
+  EXPECT_EQ(rig.node.controller().output().status.calibration_attempts, 3);
+  EXPECT_EQ(countOf(rig, Growth::KIND_RELEASE), 0);
+  EXPECT_EQ(rig.plant.alpha(), 0.15);
+}
+
 TEST(ServoNode, RepeatsItsLatestGrowthWordEveryHalfSecond) {
   servo::testing::PlantOptions plant;
   plant.alpha = 0.6;

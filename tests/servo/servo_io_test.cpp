@@ -52,6 +52,7 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_DOUBLE_EQ(c.max_up_return_disagreement, d.max_up_return_disagreement);
   EXPECT_EQ(c.hold_growth, d.hold_growth);
   EXPECT_DOUBLE_EQ(c.retry_after_growth_alpha, d.retry_after_growth_alpha);
+  EXPECT_EQ(c.retries_at_once, d.retries_at_once);
   EXPECT_EQ(a.spin.estimator, b.spin.estimator);
   EXPECT_DOUBLE_EQ(a.spin.unobservable_cone_rad, b.spin.unobservable_cone_rad);
   EXPECT_DOUBLE_EQ(a.spin.imu_timeout_s, b.spin.imu_timeout_s);

@@ -134,6 +134,9 @@ void CalibrationOptions::validate(double max_pressure_kpa) const {
       min_singular_value_ratio > 1.0) {
     throw ConfigError("calibration.min_singular_value_ratio", "must be in (0, 1]");
   }
+  if (retries_at_once < 0 || retries_at_once > 10) {
+    throw ConfigError("calibration.retries_at_once", "must be in [0, 10]");
+  }
   if (!std::isfinite(retry_after_growth_alpha) || retry_after_growth_alpha < 0.0) {
     throw ConfigError("calibration.retry_after_growth_alpha", "must be finite and >= 0 (0: no retry)");
   }

@@ -135,7 +135,7 @@ const ServoOutput& ServoController::step(std::int64_t now_us, const ServoInputs&
     case ServoState::kAligned:
     case ServoState::kTargetLost: stepServo(now_us, in.feature, visible, joints); break;
     case ServoState::kManual: stepManual(now_us, in.manual, joints); break;
-    case ServoState::kCalibrationFailed: retryAfterGrowth(now_us, joints, visible); break;
+    case ServoState::kCalibrationFailed: retryCalibration(now_us, joints, visible); break;
     case ServoState::kIdle:
     case ServoState::kHolding: break;  // hold the set-point
   }
@@ -183,7 +183,7 @@ void ServoController::applyCommand(std::int64_t now_us, OperatorCommand command,
       if (state_ == ServoState::kHolding) enterServoing(now_us, /*continuous=*/false);
       break;
     case OperatorCommand::kRecalibrate:
-      if (waypoints_.current()) startCalibration(now_us, joints);
+      if (waypoints_.current()) startFreshCalibration(now_us, joints);
       break;
   }
 }
@@ -228,7 +228,7 @@ void ServoController::begin(std::int64_t now_us, const Joints& joints, bool targ
   if (calibration_ || options_.law.jacobian == JacobianSource::kModel) {
     enterServoing(now_us, /*continuous=*/false);
   } else if (target_visible) {
-    startCalibration(now_us, joints);
+    startFreshCalibration(now_us, joints);
   }
 }
 
@@ -243,12 +243,27 @@ void ServoController::startCalibration(std::int64_t now_us, const Joints& joints
   state_ = ServoState::kCalibrating;
 }
 
-// After a refusal: calibrate again once the robot has grown by retry_after_growth_alpha
-// (a longer robot answers a stroke more, Sec. IV-B), from the next frame of the target.
-void ServoController::retryAfterGrowth(std::int64_t now_us, const Joints& joints, bool visible) {
+// A new series of attempts (start-up, the operator's recalibrate, after growth), each with
+// its retries_at_once.
+void ServoController::startFreshCalibration(std::int64_t now_us, const Joints& joints) {
+  retries_at_once_left_ = options_.calibration.retries_at_once;
+  startCalibration(now_us, joints);
+}
+
+// After a refusal, from the next frame of the target (the refusal is published first): again
+// at once, retries_at_once times (an attempt disturbed by the robot, the camera or the target
+// moving, or by a loaded machine, passes the next time); then once the robot has grown by
+// retry_after_growth_alpha (a longer robot answers a stroke more, Sec. IV-B).
+void ServoController::retryCalibration(std::int64_t now_us, const Joints& joints, bool visible) {
+  if (!visible) return;
+  if (retries_at_once_left_ > 0) {
+    --retries_at_once_left_;
+    startCalibration(now_us, joints);
+    return;
+  }
   const double growth = options_.calibration.retry_after_growth_alpha;
-  if (growth <= 0.0 || !visible || !joints.measured_alpha) return;
-  if (*joints.measured_alpha >= refused_alpha_ + growth) startCalibration(now_us, joints);
+  if (growth <= 0.0 || !joints.measured_alpha) return;
+  if (*joints.measured_alpha >= refused_alpha_ + growth) startFreshCalibration(now_us, joints);
 }
 
 void ServoController::stepCalibration(std::int64_t now_us, const ServoInputs& in, bool visible) {

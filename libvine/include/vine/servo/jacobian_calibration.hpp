@@ -97,7 +97,8 @@ struct CalibrationOptions {
   bool require_positive_span = true;
   // Around the strokes (the servo controller and node).
   bool hold_growth = true;            // the servo holds growth (VINE_GROWTH_CMD) while it strokes
-  double retry_after_growth_alpha = 0.1;  // after a refusal, calibrate again once alpha grew
+  int retries_at_once = 1;            // after a refusal, calibrate again at once this many times
+  double retry_after_growth_alpha = 0.1;  // then, calibrate again once alpha grew
                                           // by this much (0: only on the operator's recalibrate)
 
   static constexpr int kMaxWindowSamples = 64;

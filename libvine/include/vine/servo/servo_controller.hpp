@@ -248,7 +248,8 @@ class ServoController {
   void begin(std::int64_t now_us, const Joints& joints, bool target_visible);
   void startCalibration(std::int64_t now_us, const Joints& joints);
   void stepCalibration(std::int64_t now_us, const ServoInputs& in, bool visible);
-  void retryAfterGrowth(std::int64_t now_us, const Joints& joints, bool visible);
+  void startFreshCalibration(std::int64_t now_us, const Joints& joints);
+  void retryCalibration(std::int64_t now_us, const Joints& joints, bool visible);
   void enterServoing(std::int64_t now_us, bool continuous);
   void restartTrack();
   void switchTarget(std::int64_t now_us);
@@ -281,6 +282,7 @@ class ServoController {
   AlignmentDetector alignment_;
   std::optional<CalibratedJacobian> calibration_;
   int calibration_attempts_ = 0;
+  int retries_at_once_left_ = 0;  // of the current series (CalibrationOptions::retries_at_once)
   double refused_alpha_ = 0.0;  // growth at the last refusal
 
   ServoState state_ = ServoState::kIdle;
