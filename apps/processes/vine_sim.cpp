@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     vine::nodes::SimNode node(options, scenario, bus);
     node.holdScenario(hold);
     vine::bus::Subscription<vine_lcm::jacobian_calibration_t> calibrated(
-        bus, vine::bus::channels::kJacobianCalibration, [&](const vine_lcm::jacobian_calibration_t&) { node.holdScenario(false); });
+        bus, vine::bus::channels::kJacobianCalibration,
+        [&](const vine_lcm::jacobian_calibration_t& m) { node.onCalibrationResult(m.ok); });
     vine::app::LoopOptions loop;
     loop.rate_hz = 1000.0;
     loop.health = {"vine-sim", nullptr, [&] {

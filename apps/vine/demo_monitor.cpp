@@ -33,12 +33,16 @@ void DemoMonitor::onMessage(const std::string& channel, const std::uint8_t* data
   if (channel == bus::channels::kSimTruth && !first_truth_) {
     first_truth_ = Clock::now();
     std::cerr << "vine demo: simulator running after " << elapsedS() << " s; servo calibrating" << std::endl;
-  } else if (channel == bus::channels::kJacobianCalibration && !calibrated_) {
+  } else if (channel == bus::channels::kJacobianCalibration && !accepted_) {
+    // The scenario runs from the accepted calibration, or from the last refusal: a refused
+    // attempt may be tried again at once (calibration.retries_at_once), the scenario held.
     bus::ChannelCounters ignored;
     if (auto m = bus::decodeChecked<vine_lcm::jacobian_calibration_t>(data, size, ignored)) {
       calibrated_ = Clock::now();
+      accepted_ = m->ok;
       std::cerr << "vine demo: calibration " << m->status << " after " << elapsedS() << " s; running the scenario ("
-                << std::chrono::duration<double>(duration_).count() << " s)" << std::endl;
+                << std::chrono::duration<double>(duration_).count() << " s" << (m->ok ? "" : " unless it is tried again")
+                << ")" << std::endl;
     }
   }
 }

@@ -30,7 +30,8 @@ class DemoMonitor {
   bus::MessageBus& bus_;
   Clock::duration duration_, max_calibration_;
   Clock::time_point started_ = Clock::now();
-  std::optional<Clock::time_point> first_truth_, calibrated_;
+  std::optional<Clock::time_point> first_truth_, calibrated_;  // calibrated_: the newest result
+  bool accepted_ = false;
   std::map<std::string, std::int64_t> counts_;
   launcher::RealTimeWatch real_time_;
 };

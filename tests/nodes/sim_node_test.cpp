@@ -96,6 +96,43 @@ TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
   EXPECT_TRUE(node.growthHeld());
 }
 
+// A refusal releases the held scenario only when the servo does not calibrate again at once:
+// a retry (STATE_CALIBRATING within SimNode::kRetryWait_s) keeps it held until its result.
+TEST(SimNode, ARefusalReleasesTheScenarioOnlyIfNoRetryFollows) {
+  Fig17Rig rig;
+  rig.node.holdScenario(true);
+  std::int64_t now = 1'000'000;
+  std::int8_t state = vine_lcm::servo_status_t::STATE_CALIBRATING;
+  auto runFor = [&](double seconds) {
+    for (const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6); now < end; now += 1000) {
+      vine_lcm::servo_status_t m{};
+      m.utime = now;
+      m.state = state;
+      if (now % 10'000 == 0) bus::publish(rig.bus, bus::channels::kServoStatus, m);
+      rig.node.step(now);
+      rig.bus.dispatch(0);
+    }
+  };
+  runFor(0.5);
+  rig.node.onCalibrationResult(false);  // refused, and tried again at once
+  state = vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED;
+  runFor(0.1);
+  state = vine_lcm::servo_status_t::STATE_CALIBRATING;
+  runFor(2.0);
+  EXPECT_TRUE(rig.node.scenarioHeld());
+  rig.node.onCalibrationResult(false);  // refused for good: no new attempt
+  state = vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED;
+  runFor(0.9);
+  EXPECT_TRUE(rig.node.scenarioHeld());
+  runFor(0.2);
+  EXPECT_FALSE(rig.node.scenarioHeld());
+
+  Fig17Rig accepted;
+  accepted.node.holdScenario(true);
+  accepted.node.onCalibrationResult(true);
+  EXPECT_FALSE(accepted.node.scenarioHeld());
+}
+
 // The operator clicks the target again while the servo has lost it (every
 // redesignate_after_s, a new sequence at the target's pixel now), and not while it servos.
 TEST(SimNode, TheOperatorClicksALostTargetAgain) {

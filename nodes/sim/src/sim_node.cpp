@@ -54,6 +54,7 @@ void SimNode::onServoStatus(const vine_lcm::servo_status_t& m) {
     ++growth_resumes_;
   }
   servo_was_aligned_ = aligned;
+  servo_state_ = m.state;
   servo_lost_target_ = m.state == vine_lcm::servo_status_t::STATE_TARGET_LOST ||
                        m.state == vine_lcm::servo_status_t::STATE_SEARCHING;
 }
@@ -88,6 +89,7 @@ void SimNode::boardWatchdog(std::int64_t now_us) {
 
 void SimNode::step(std::int64_t now_us) {
   if (start_us_ < 0) start_us_ = now_us;
+  now_us_ = now_us;
   boardWatchdog(now_us);
   if (!hold_scenario_) operator_.act(simulator_);  // the scenario acting as the operator (growth, switches)
   if (growth_override_per_s_) simulator_.setGrowthRate(*growth_override_per_s_);
@@ -112,6 +114,7 @@ void SimNode::step(std::int64_t now_us) {
     publishDesignation(now_us);  // latched: the same designation (sequence) for late starters
   }
   designateAgainIfLost(now_us);
+  releaseAfterFinalRefusal(now_us);
   if (options_.publish_frames && frames_.due(now_us)) publishFrame(now_us);
   if (truth_.due(now_us)) publishTruth(now_us);
   if (body_.due(now_us)) publishBody(now_us);
@@ -132,6 +135,22 @@ void SimNode::publishDesignation(std::int64_t now_us) {
     d.pixel_uv[1] = target.pixel_uv[1];
   }
   bus::publish(bus_, bus::channels::kDesignation, d);
+}
+
+void SimNode::onCalibrationResult(bool ok) {
+  if (ok) {
+    refused_at_us_ = -1;
+    holdScenario(false);
+  } else if (hold_scenario_) {
+    refused_at_us_ = now_us_;
+  }
+}
+
+// A refusal releases the held scenario once kRetryWait_s passed without a new attempt.
+void SimNode::releaseAfterFinalRefusal(std::int64_t now_us) {
+  if (refused_at_us_ < 0 || (now_us - refused_at_us_) * 1e-6 < kRetryWait_s) return;
+  refused_at_us_ = -1;
+  if (servo_state_ != vine_lcm::servo_status_t::STATE_CALIBRATING) holdScenario(false);
 }
 
 void SimNode::holdScenario(bool hold) {

@@ -115,7 +115,8 @@ RunSummary LockstepSystem::run(const std::function<void(std::int64_t)>& on_tick)
   std::int64_t end_us = options_.start_utime + (calibrating ? static_cast<std::int64_t>(options_.max_calibration_s * 1e6) : 0) + duration_us;
   for (now_us_ = options_.start_utime; now_us_ <= end_us; now_us_ += options_.tick_us) {
     const servo::ServoState state = n.servo.controller().state();
-    if (calibrating && (n.servo.controller().calibration() || state == servo::ServoState::kCalibrationFailed)) {
+    const bool refused_for_now = state == servo::ServoState::kCalibrationFailed && !n.servo.controller().calibrationRetryPending();
+    if (calibrating && (n.servo.controller().calibration() || refused_for_now)) {
       calibrating = false;  // the scenario's operator takes over now
       n.sim.holdScenario(false);
       summary.calibration_s = (now_us_ - options_.start_utime) * 1e-6;

@@ -215,6 +215,10 @@ class ServoController {
   /// False when the queue is full.
   bool addWaypoint(const Waypoint& waypoint);
   const WaypointQueue& waypoints() const { return waypoints_; }
+  /// Refused, and about to calibrate again at once (CalibrationOptions::retries_at_once).
+  bool calibrationRetryPending() const {
+    return state_ == ServoState::kCalibrationFailed && retries_at_once_left_ > 0;
+  }
 
   /// Reuses a stored calibration (skips the start-up strokes); call before stepping. Its
   /// gravity, if any, is the beta = 0 reference; otherwise the first IMU sample once

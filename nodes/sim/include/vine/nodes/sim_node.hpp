@@ -59,6 +59,11 @@ class SimNode {
   /// act (no growth, no target switches, the first target designated); on release the
   /// scenario's clock starts, so its times (growth start_s, switch_at_s) count from then.
   void holdScenario(bool hold);
+  /// A start-up calibration's outcome (VINE_JACOBIAN_CALIBRATION): accepted releases a held
+  /// scenario at once; a refusal releases it only if the servo does not try again at once
+  /// (calibration.retries_at_once): not calibrating again within kRetryWait_s.
+  void onCalibrationResult(bool ok);
+  static constexpr double kRetryWait_s = 1.0;
   /// Messages on VINE_VALVE_OUTPUT, VINE_GROWTH_CMD and VINE_SERVO_STATUS dropped (malformed or invalid).
   std::int64_t inputsDropped() const {
     return valves_.counters().dropped() + growth_.counters().dropped() + servo_status_.counters().dropped();
@@ -83,6 +88,7 @@ class SimNode {
   void publishBody(std::int64_t now_us);
   void publishDesignation(std::int64_t now_us);
   void designateAgainIfLost(std::int64_t now_us);
+  void releaseAfterFinalRefusal(std::int64_t now_us);
   void onGrowthCommand(const vine_lcm::growth_command_t& m);
   void onServoStatus(const vine_lcm::servo_status_t& m);
   void boardWatchdog(std::int64_t now_us);
@@ -111,6 +117,9 @@ class SimNode {
   bus::GrowthWordFilter growth_words_;            // the servo repeats its words: each applied once
   bool growth_held_ = false;                     // a KIND_HOLD from the servo, not yet released
   bool hold_scenario_ = false;
+  std::int64_t refused_at_us_ = -1;  // a refusal while held: release unless a retry starts
+  std::int64_t now_us_ = 0;
+  std::int8_t servo_state_ = -1;     // the servo's newest VINE_SERVO_STATUS state
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;
   vine_lcm::camera_image_t image_message_;
