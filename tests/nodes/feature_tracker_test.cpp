@@ -281,6 +281,67 @@ TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   EXPECT_FALSE(designated->track(image));
 }
 
+// The tip passing a light floods the sensor (vine evaluate runs 0005, 0014: 51-89 % of the
+// frame at grey >= 200, reaching every edge, the next light designated within it): the glare's
+// centre is the principal point whatever the direction of any light, so a dot tracker that took
+// it read "aligned" on nothing (feature (319.5, 239.5), 0 deg, while the target was 38-44 deg off).
+TEST(DotTracker, ALightFloodingTheFrameIsNotADot) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  cv::circle(view, {320, 240}, 330, 255, cv::FILLED);  // the fisheye's image circle, saturated
+  std::unique_ptr<FeatureTracker> designated = trackerOf(TrackerKind::kDot);
+  designated->designate(Designation{{335.0, 225.0}, 48});  // the next light, somewhere in the glare
+  EXPECT_FALSE(designated->track(image));
+  std::unique_ptr<FeatureTracker> undesignated = trackerOf(TrackerKind::kDot);
+  EXPECT_FALSE(undesignated->track(image));
+
+  // A tracked light that swells into a flood is lost, not followed to the centre.
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{360.0, 200.0}, 48});
+  int tracked_while_flooding = 0;
+  for (int radius = 40; radius <= 400; radius += 20) {
+    view.setTo(30);
+    cv::circle(view, {360, 200}, radius, 255, cv::FILLED);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    const bool floods = (radius >= 200 && 200 + radius >= 479) || (radius >= 360 && 360 + radius >= 639);  // edge to edge
+    if (!floods) {
+      ASSERT_TRUE(p) << "radius " << radius;
+    } else if (p) {
+      ++tracked_while_flooding;
+    }
+  }
+  EXPECT_EQ(tracked_while_flooding, 0);
+}
+
+// A light that moves further between two frames than vpDot2 searches (a stroke of the
+// start-up calibration; vine evaluate's 0004 lost it every third frame) is found again in the
+// same frame, and then followed on, though it is now beyond the designation's radius (24 px)
+// of the click. Before: that frame was a loss, and re-acquisition only looked within 24 px of
+// where it was lost, so it was lost for good ("the target was not seen for 0.50 s").
+TEST(DotTracker, ALightThatJumpsIsFoundAgainInTheSameFrame) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{200.0, 200.0}, 48});
+  cv::circle(view, {200, 200}, 6, 255, cv::FILLED);
+  ASSERT_TRUE(tracker->track(image));
+  ASSERT_TRUE(tracker->track(image));
+  for (const int u : {260, 320, 380}) {  // 60 px a frame: far beyond vpDot2's search area
+    view.setTo(30);
+    cv::circle(view, {u, 200}, 6, 255, cv::FILLED);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "u " << u;
+    EXPECT_NEAR(p->uv_px.x(), u, 0.5);
+    const std::optional<TrackedPoint> again = tracker->track(image);
+    ASSERT_TRUE(again) << "u " << u;
+    EXPECT_NEAR(again->uv_px.x(), u, 0.5);
+  }
+  // Beyond max_jump_px (120) of the last sighting it is not the same light: lost.
+  view.setTo(30);
+  cv::circle(view, {600, 400}, 6, 255, cv::FILLED);
+  EXPECT_FALSE(tracker->track(image));
+}
+
 TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   EXPECT_THROW(parseTrackerKind("sift"), InvalidInput);
   try {

@@ -9,6 +9,18 @@
 namespace vine::testing {
 namespace {
 
+// Fig. 17's scene on a recording bus, without camera frames.
+struct Fig17Rig {
+  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
+  RecordingBus bus;
+  nodes::SimNodeOptions options = [] {
+    nodes::SimNodeOptions o;
+    o.publish_frames = false;
+    return o;
+  }();
+  nodes::SimNode node{options, scenario, bus};
+};
+
 TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
   // Fig. 17: light B is designated at t = 1 s; Fig. 19's growth starts at t = 1 s.
   sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
@@ -54,11 +66,9 @@ TEST(SimNode, AHeldScenarioStartsItsClockOnRelease) {
 // each once, so a repeated hold does not undo the operator's newer rate, and a restarted
 // servo's words (its sequence from 1 again) are obeyed.
 TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
-  sim::Scenario scenario = sim::loadScenarioYaml(VINE_SOURCE_DIR "/config/scenarios/fig17_step_15deg.yaml");
-  RecordingBus bus;
-  nodes::SimNodeOptions options;
-  options.publish_frames = false;
-  nodes::SimNode node(options, scenario, bus);
+  Fig17Rig rig;
+  RecordingBus& bus = rig.bus;
+  nodes::SimNode& node = rig.node;
   std::int64_t now = 1'000'000;
   const auto send = [&](std::int64_t sequence, std::int8_t kind, double rate_per_s = 0.0) {
     vine_lcm::growth_command_t g{};
@@ -84,6 +94,90 @@ TEST(SimNode, AppliesEachGrowthWordOnceAndTheOperatorsNewerRateStands) {
   EXPECT_FALSE(node.growthHeld());
   send(1, G::KIND_HOLD);  // a restarted servo's first word
   EXPECT_TRUE(node.growthHeld());
+}
+
+// A refusal releases the held scenario only when the servo does not calibrate again at once:
+// a retry (STATE_CALIBRATING within SimNode::kRetryWait_s) keeps it held until its result.
+TEST(SimNode, ARefusalReleasesTheScenarioOnlyIfNoRetryFollows) {
+  Fig17Rig rig;
+  rig.node.holdScenario(true);
+  std::int64_t now = 1'000'000;
+  std::int8_t state = vine_lcm::servo_status_t::STATE_CALIBRATING;
+  auto runFor = [&](double seconds) {
+    for (const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6); now < end; now += 1000) {
+      vine_lcm::servo_status_t m{};
+      m.utime = now;
+      m.state = state;
+      if (now % 10'000 == 0) bus::publish(rig.bus, bus::channels::kServoStatus, m);
+      rig.node.step(now);
+      rig.bus.dispatch(0);
+    }
+  };
+  runFor(0.5);
+  rig.node.onCalibrationResult(false);  // refused, and tried again at once
+  state = vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED;
+  runFor(0.1);
+  state = vine_lcm::servo_status_t::STATE_CALIBRATING;
+  runFor(2.0);
+  EXPECT_TRUE(rig.node.scenarioHeld());
+  rig.node.onCalibrationResult(false);  // refused for good: no new attempt
+  state = vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED;
+  runFor(0.9);
+  EXPECT_TRUE(rig.node.scenarioHeld());
+  runFor(0.2);
+  EXPECT_FALSE(rig.node.scenarioHeld());
+
+  Fig17Rig accepted;
+  accepted.node.holdScenario(true);
+  accepted.node.onCalibrationResult(true);
+  EXPECT_FALSE(accepted.node.scenarioHeld());
+}
+
+// The operator clicks the target again while the servo has lost it (every
+// redesignate_after_s, a new sequence at the target's pixel now), and not while it servos.
+TEST(SimNode, TheOperatorClicksALostTargetAgain) {
+  Fig17Rig rig;
+  RecordingBus& bus = rig.bus;
+  nodes::SimNode& node = rig.node;
+  node.holdScenario(true);  // the first target stays designated
+  std::vector<vine_lcm::designation_t> clicks;  // new sequences only
+  bus::Subscription<vine_lcm::designation_t> designated(bus, bus::channels::kDesignation, [&](const vine_lcm::designation_t& d) {
+    if (clicks.empty() || d.sequence != clicks.back().sequence) clicks.push_back(d);
+  });
+  std::int64_t now = 1'000'000;
+  std::int8_t state = vine_lcm::servo_status_t::STATE_SERVOING;
+  auto runFor = [&](double seconds) {
+    for (const std::int64_t end = now + static_cast<std::int64_t>(seconds * 1e6); now < end; now += 1000) {
+      if (now % 10'000 == 0) {
+        vine_lcm::servo_status_t m{};
+        m.utime = now;
+        m.state = state;
+        bus::publish(bus, bus::channels::kServoStatus, m);
+      }
+      node.step(now);
+      bus.dispatch(0);
+    }
+  };
+  runFor(2.0);
+  ASSERT_EQ(clicks.size(), 1u);  // the designation, nothing more while servoing
+  state = vine_lcm::servo_status_t::STATE_TARGET_LOST;
+  runFor(2.5);
+  ASSERT_EQ(clicks.size(), 3u);  // after 1 s and 2 s of "target lost"
+  EXPECT_EQ(node.redesignations(), 2);
+  for (const vine_lcm::designation_t& d : clicks) {
+    EXPECT_EQ(d.target_id, 0);
+    EXPECT_EQ(d.kind, vine_lcm::designation_t::KIND_PIXEL);
+  }
+  const sim::TargetTruth truth = node.simulator().targetTruth(0);
+  EXPECT_NEAR(clicks.back().pixel_uv[0], truth.pixel_uv[0], 1.0);
+  EXPECT_NEAR(clicks.back().pixel_uv[1], truth.pixel_uv[1], 1.0);
+  EXPECT_NEAR((clicks[2].utime - clicks[1].utime) * 1e-6, rig.options.redesignate_after_s, 0.02);
+  state = vine_lcm::servo_status_t::STATE_SEARCHING;  // still lost: the clicks go on
+  runFor(1.2);
+  EXPECT_EQ(clicks.size(), 4u);
+  state = vine_lcm::servo_status_t::STATE_SERVOING;  // found: no more
+  runFor(3.0);
+  EXPECT_EQ(clicks.size(), 4u);
 }
 
 }  // namespace

@@ -38,6 +38,8 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_EQ(c.window_samples, d.window_samples);
   EXPECT_DOUBLE_EQ(c.settle_timeout_s, d.settle_timeout_s);
   EXPECT_DOUBLE_EQ(c.target_lost_timeout_s, d.target_lost_timeout_s);
+  EXPECT_DOUBLE_EQ(c.reacquire_timeout_s, d.reacquire_timeout_s);
+  EXPECT_EQ(c.max_target_losses, d.max_target_losses);
   EXPECT_DOUBLE_EQ(c.min_response_to_noise, d.min_response_to_noise);
   EXPECT_DOUBLE_EQ(c.min_response, d.min_response);
   EXPECT_DOUBLE_EQ(c.min_column_ratio, d.min_column_ratio);
@@ -50,6 +52,7 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_DOUBLE_EQ(c.max_up_return_disagreement, d.max_up_return_disagreement);
   EXPECT_EQ(c.hold_growth, d.hold_growth);
   EXPECT_DOUBLE_EQ(c.retry_after_growth_alpha, d.retry_after_growth_alpha);
+  EXPECT_EQ(c.retries_at_once, d.retries_at_once);
   EXPECT_EQ(a.spin.estimator, b.spin.estimator);
   EXPECT_DOUBLE_EQ(a.spin.unobservable_cone_rad, b.spin.unobservable_cone_rad);
   EXPECT_DOUBLE_EQ(a.spin.imu_timeout_s, b.spin.imu_timeout_s);

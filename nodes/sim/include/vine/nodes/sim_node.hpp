@@ -6,6 +6,13 @@
 // shows it, as a click would; KIND_OBJECT otherwise). It owns all the physics, pneumatics
 // included (DESIGN.md section 4).
 //
+// The operator clicks again. A click is one pixel at one moment: a target designated while
+// the last one's glare hides it, or lost and then seen elsewhere, is not where it was clicked
+// when the tracker looks for it again. As a person watching the camera would, the operator
+// designates the current target once more (a new sequence, its pixel now) whenever the servo
+// has reported it lost (STATE_TARGET_LOST or STATE_SEARCHING) for redesignate_after_s and the
+// camera shows it (docs/evaluate.md: 5 of 99 generated runs never acquired a second light).
+//
 // The valve board's own watchdog (docs/valve_board_protocol.md): once valve outputs have
 // arrived, none for board_watchdog_ms closes every fill valve and opens every sPAM vent (the
 // main tube's valves close), as the board does when its host stops.
@@ -37,6 +44,7 @@ struct SimNodeOptions {
   bool publish_frames = true;
   bool grey_frames = false;  // one byte per pixel: a third of the bandwidth (multicast)
   double board_watchdog_ms = 100.0;  // the valve board's own watchdog (0: none)
+  double redesignate_after_s = 1.0;  // the servo lost the target this long: click it again (0: never)
 };
 
 class SimNode {
@@ -51,6 +59,11 @@ class SimNode {
   /// act (no growth, no target switches, the first target designated); on release the
   /// scenario's clock starts, so its times (growth start_s, switch_at_s) count from then.
   void holdScenario(bool hold);
+  /// A start-up calibration's outcome (VINE_JACOBIAN_CALIBRATION): accepted releases a held
+  /// scenario at once; a refusal releases it only if the servo does not try again at once
+  /// (calibration.retries_at_once): not calibrating again within kRetryWait_s.
+  void onCalibrationResult(bool ok);
+  static constexpr double kRetryWait_s = 1.0;
   /// Messages on VINE_VALVE_OUTPUT, VINE_GROWTH_CMD and VINE_SERVO_STATUS dropped (malformed or invalid).
   std::int64_t inputsDropped() const {
     return valves_.counters().dropped() + growth_.counters().dropped() + servo_status_.counters().dropped();
@@ -64,6 +77,8 @@ class SimNode {
   bool boardWatchdogTripped() const { return board_watchdog_tripped_; }
   std::int64_t growthStops() const { return growth_stops_; }
   std::int64_t growthResumes() const { return growth_resumes_; }
+  /// Designations of the current target made again because the servo had lost it.
+  std::int64_t redesignations() const { return redesignations_; }
 
  private:
   void publishSensors(std::int64_t now_us);
@@ -72,6 +87,8 @@ class SimNode {
   void publishTruth(std::int64_t now_us);
   void publishBody(std::int64_t now_us);
   void publishDesignation(std::int64_t now_us);
+  void designateAgainIfLost(std::int64_t now_us);
+  void releaseAfterFinalRefusal(std::int64_t now_us);
   void onGrowthCommand(const vine_lcm::growth_command_t& m);
   void onServoStatus(const vine_lcm::servo_status_t& m);
   void boardWatchdog(std::int64_t now_us);
@@ -90,6 +107,9 @@ class SimNode {
   std::optional<double> growth_override_per_s_;  // a rate > 0 from VINE_GROWTH_CMD
   bool growth_stopped_ = false;                  // a rate 0 from VINE_GROWTH_CMD, until aligned
   bool servo_was_aligned_ = false;
+  bool servo_lost_target_ = false;               // the servo's newest status: target lost or searching
+  std::int64_t lost_since_us_ = -1;              // since when (sim time), or since the last click
+  std::int64_t redesignations_ = 0;
   std::int64_t growth_stops_ = 0, growth_resumes_ = 0;
   bool valve_output_received_ = false;           // since the last step
   std::int64_t last_valve_output_us_ = -1;
@@ -97,6 +117,9 @@ class SimNode {
   bus::GrowthWordFilter growth_words_;            // the servo repeats its words: each applied once
   bool growth_held_ = false;                     // a KIND_HOLD from the servo, not yet released
   bool hold_scenario_ = false;
+  std::int64_t refused_at_us_ = -1;  // a refusal while held: release unless a retry starts
+  std::int64_t now_us_ = 0;
+  std::int8_t servo_state_ = -1;     // the servo's newest VINE_SERVO_STATUS state
   std::vector<sim::ImuSample> imu_buffer_;
   sim::CameraFrame frame_;
   vine_lcm::camera_image_t image_message_;
