@@ -32,4 +32,6 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 excluded='_udpm$|^launcher_restart_and_log$|^demo_processes|^install_consumer$'
 echo "sanitize: left out (real-time deadlines of multi-process runs; the install test):"
 ctest --test-dir build-sanitize -N -R "$excluded" | sed -n 's/^ *Test *#[0-9]*: /  /p'
-ctest --test-dir build-sanitize -j 2 --output-on-failure --timeout 600 -E "$excluded" "$@"
+# --timeout 1800: the contact report's test took 556 s alone under the sanitizers and ran past
+# 600 s with the suite's other job beside it (docs/fuzzing.md).
+ctest --test-dir build-sanitize -j 2 --output-on-failure --timeout 1800 -E "$excluded" "$@"
