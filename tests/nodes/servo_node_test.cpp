@@ -150,18 +150,28 @@ double strokeResponse(const KinematicsModel& model, double alpha, int spam, doub
 
 // A short robot with a low pressure limit: its largest stroke (1 to 2 kPa) answers less than
 // calibration.min_response at alpha 0.15 and more at 0.25 (min_response is set between the
-// model's responses at 0.15 and 0.3). Refused at 0.15 with the hold kept; the operator grows
+// model's responses at 0.15 and 0.3).
+struct RefusedAtStartUp {
+  servo::testing::PlantOptions plant;
+  Eigen::Vector3d target = servo::testing::directionOffAxis(3.0 * kDeg, 0.5);
+  nodes::ServoNodeOptions options = ServoRig::defaultOptions();
+  RefusedAtStartUp() {
+    plant.alpha = 0.15;
+    plant.robot.limits.max_pressure_kpa = 2.0;
+    const KinematicsModel model(plant.robot);
+    options.servo.calibration.min_response =
+        std::sqrt(strokeResponse(model, 0.15, 0, 1.0, 2.0, target) * strokeResponse(model, 0.3, 0, 1.0, 2.0, target));
+  }
+};
+
+// Refused at 0.15 with the hold kept; the operator grows
 // the robot on purpose (a rate lifts the hold); at 0.15 + retry_after_growth_alpha the servo
 // holds growth again, calibrates, is accepted, and releases growth to the operator's rate.
 TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew) {
-  servo::testing::PlantOptions plant;
-  plant.alpha = 0.15;
-  plant.robot.limits.max_pressure_kpa = 2.0;
-  const Eigen::Vector3d target = servo::testing::directionOffAxis(3.0 * kDeg, 0.5);
-  const KinematicsModel model(plant.robot);
-  nodes::ServoNodeOptions options = ServoRig::defaultOptions();
-  options.servo.calibration.min_response =
-      std::sqrt(strokeResponse(model, 0.15, 0, 1.0, 2.0, target) * strokeResponse(model, 0.3, 0, 1.0, 2.0, target));
+  RefusedAtStartUp setup;
+  const servo::testing::PlantOptions& plant = setup.plant;
+  const Eigen::Vector3d& target = setup.target;
+  nodes::ServoNodeOptions& options = setup.options;
   options.servo.calibration.retry_after_growth_alpha = 0.1;
   options.servo.calibration.retries_at_once = 0;  // this test is the retry after growth
   ServoRig rig(options, plant);
@@ -215,14 +225,10 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
 // The same refusal with retries_at_once 2: published, then the strokes again at once (growth
 // held all along), twice; then it waits for growth (none comes): three refusals in all.
 TEST(ServoNode, ARefusedCalibrationIsTriedAgainAtOnce) {
-  servo::testing::PlantOptions plant;
-  plant.alpha = 0.15;
-  plant.robot.limits.max_pressure_kpa = 2.0;
-  const Eigen::Vector3d target = servo::testing::directionOffAxis(3.0 * kDeg, 0.5);
-  const KinematicsModel model(plant.robot);
-  nodes::ServoNodeOptions options = ServoRig::defaultOptions();
-  options.servo.calibration.min_response =
-      std::sqrt(strokeResponse(model, 0.15, 0, 1.0, 2.0, target) * strokeResponse(model, 0.3, 0, 1.0, 2.0, target));
+  RefusedAtStartUp setup;
+  const servo::testing::PlantOptions& plant = setup.plant;
+  const Eigen::Vector3d& target = setup.target;
+  nodes::ServoNodeOptions& options = setup.options;
   options.servo.calibration.retries_at_once = 2;
   ServoRig rig(options, plant);
   std::vector<vine_lcm::jacobian_calibration_t> outcomes;
