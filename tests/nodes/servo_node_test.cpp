@@ -164,6 +164,14 @@ struct RefusedAtStartUp {
   }
 };
 
+// Every VINE_JACOBIAN_CALIBRATION the rig's servo publishes, into `outcomes`.
+bus::Subscription<vine_lcm::jacobian_calibration_t> recordCalibrations(
+    ServoRig& rig, std::vector<vine_lcm::jacobian_calibration_t>& outcomes) {
+  return bus::Subscription<vine_lcm::jacobian_calibration_t>(
+      rig.bus, bus::channels::kJacobianCalibration,
+      [&outcomes](const vine_lcm::jacobian_calibration_t& c) { outcomes.push_back(c); });
+}
+
 // Refused at 0.15 with the hold kept; the operator grows
 // the robot on purpose (a rate lifts the hold); at 0.15 + retry_after_growth_alpha the servo
 // holds growth again, calibrates, is accepted, and releases growth to the operator's rate.
@@ -176,9 +184,7 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
   options.servo.calibration.retries_at_once = 0;  // this test is the retry after growth
   ServoRig rig(options, plant);
   std::vector<vine_lcm::jacobian_calibration_t> outcomes;
-  bus::Subscription<vine_lcm::jacobian_calibration_t> calibrations(
-      rig.bus, bus::channels::kJacobianCalibration,
-      [&](const vine_lcm::jacobian_calibration_t& c) { outcomes.push_back(c); });
+  const auto calibrations = recordCalibrations(rig, outcomes);
   rig.designate(0, target);
   for (int k = 0; k < 3000 && outcomes.empty(); ++k) rig.frame();
   ASSERT_EQ(outcomes.size(), 1u);
@@ -219,9 +225,6 @@ TEST(ServoNode, ARefusedCalibrationKeepsGrowthHeldAndIsRetriedAfterTheRobotGrew)
   expectWithinLimits(rig);
 }
 
-// A release lost on the bus (UDP under load) held growth for the rest of a Fig. 19 run with 20 %
-// loss (seed 7: light missed by 0.22 m). The servo repeats its latest hold or release, with
-// its sequence, every 0.5 s; the rig (as the simulator) applies each word once.
 // The same refusal with retries_at_once 2: published, then the strokes again at once (growth
 // held all along), twice; then it waits for growth (none comes): three refusals in all.
 TEST(ServoNode, ARefusedCalibrationIsTriedAgainAtOnce) {
@@ -232,9 +235,7 @@ TEST(ServoNode, ARefusedCalibrationIsTriedAgainAtOnce) {
   options.servo.calibration.retries_at_once = 2;
   ServoRig rig(options, plant);
   std::vector<vine_lcm::jacobian_calibration_t> outcomes;
-  bus::Subscription<vine_lcm::jacobian_calibration_t> calibrations(
-      rig.bus, bus::channels::kJacobianCalibration,
-      [&](const vine_lcm::jacobian_calibration_t& c) { outcomes.push_back(c); });
+  const auto calibrations = recordCalibrations(rig, outcomes);
   rig.designate(0, target);
   for (int k = 0; k < 9000 && outcomes.size() < 3; ++k) rig.frame();
   rig.frames(600);  // 20 s more: no fourth attempt without growth
@@ -249,6 +250,9 @@ TEST(ServoNode, ARefusedCalibrationIsTriedAgainAtOnce) {
   EXPECT_EQ(rig.plant.alpha(), 0.15);
 }
 
+// A release lost on the bus (UDP under load) held growth for the rest of a Fig. 19 run with 20 %
+// loss (seed 7: light missed by 0.22 m). The servo repeats its latest hold or release, with
+// its sequence, every 0.5 s; the rig (as the simulator) applies each word once.
 TEST(ServoNode, RepeatsItsLatestGrowthWordEveryHalfSecond) {
   servo::testing::PlantOptions plant;
   plant.alpha = 0.6;
