@@ -55,12 +55,12 @@ void SimNode::onServoStatus(const vine_lcm::servo_status_t& m) {
   }
   servo_was_aligned_ = aligned;
   servo_state_ = m.state;
-  servo_lost_target_ = m.state == vine_lcm::servo_status_t::STATE_TARGET_LOST ||
-                       m.state == vine_lcm::servo_status_t::STATE_SEARCHING;
 }
 
 void SimNode::designateAgainIfLost(std::int64_t now_us) {
-  if (!servo_lost_target_ || options_.redesignate_after_s <= 0.0 || last_designated_ < 0) {
+  const bool servo_lost_target = servo_state_ == vine_lcm::servo_status_t::STATE_TARGET_LOST ||
+                                 servo_state_ == vine_lcm::servo_status_t::STATE_SEARCHING;
+  if (!servo_lost_target || options_.redesignate_after_s <= 0.0 || last_designated_ < 0) {
     lost_since_us_ = -1;
     return;
   }

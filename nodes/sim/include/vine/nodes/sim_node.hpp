@@ -107,7 +107,6 @@ class SimNode {
   std::optional<double> growth_override_per_s_;  // a rate > 0 from VINE_GROWTH_CMD
   bool growth_stopped_ = false;                  // a rate 0 from VINE_GROWTH_CMD, until aligned
   bool servo_was_aligned_ = false;
-  bool servo_lost_target_ = false;               // the servo's newest status: target lost or searching
   std::int64_t lost_since_us_ = -1;              // since when (sim time), or since the last click
   std::int64_t redesignations_ = 0;
   std::int64_t growth_stops_ = 0, growth_resumes_ = 0;
