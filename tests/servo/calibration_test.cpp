@@ -426,6 +426,24 @@ TEST(JacobianCalibration, OptionsNameTheField) {
   options = {};
   options.retry_after_growth_alpha = -0.1;
   EXPECT_THROW(options.validate(13.8), InvalidInput);
+  // The keys of a lost target and of the retry at once, each named.
+  const auto expectNamed = [](const CalibrationOptions& bad, const std::string& key) {
+    try {
+      bad.validate(13.8);
+      ADD_FAILURE() << key;
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(key + ":", 0), 0u) << e.what();
+    }
+  };
+  options = {};
+  options.reacquire_timeout_s = 0.0;
+  expectNamed(options, "calibration.reacquire_timeout_s");
+  options = {};
+  options.max_target_losses = -1;
+  expectNamed(options, "calibration.max_target_losses");
+  options = {};
+  options.retries_at_once = 11;
+  expectNamed(options, "calibration.retries_at_once");
   options = {};
   options.window_samples = 2;
   try {
