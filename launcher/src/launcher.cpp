@@ -42,6 +42,40 @@ std::string resolveExecutable(const std::string& name, const std::string& execut
   return name;  // execvp searches PATH
 }
 
+bool onPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  for (std::size_t start = 0; start <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string dir = dirs.substr(start, end - start);
+    if (!dir.empty() && access((std::filesystem::path(dir) / name).c_str(), X_OK) == 0) return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+// Every program of the launch is found before any starts: a child whose exec fails dies
+// silently in the fork (a missing lcm-logger surfaced only later as "cannot read the LCM
+// log"), so a missing program is named here and nothing is started or created.
+void requireExecutables(const LaunchConfig& config, const std::string& executable_dir,
+                        const std::string& venv_bin_dir) {
+  std::vector<std::string> names;
+  if (config.log_enabled) names.push_back("lcm-logger");
+  for (const ProcessSpec& spec : config.processes) {
+    if (spec.enabled && !spec.command.empty()) names.push_back(spec.command[0]);
+  }
+  for (const std::string& name : names) {
+    const std::string resolved = resolveExecutable(name, executable_dir, venv_bin_dir);
+    const bool found = resolved.find('/') != std::string::npos ? access(resolved.c_str(), X_OK) == 0 : onPath(name);
+    if (found) continue;
+    throw InvalidInput("launch: '" + name + "' is not an executable in " +
+                       (executable_dir.empty() ? std::string() : executable_dir + ", ") +
+                       (venv_bin_dir.empty() ? std::string() : venv_bin_dir + ", ") +
+                       "or on PATH" +
+                       (name == "lcm-logger" ? " (LCM's logger: scripts/setup.sh installs it into .venv)" : ""));
+  }
+}
+
 // `output_path` non-empty: the child's stdout and stderr are appended to that file.
 pid_t spawn(const std::vector<std::string>& argv, const LaunchConfig& config, const std::string& output_path = "") {
   const pid_t pid = fork();
@@ -215,6 +249,7 @@ const ProcessRecord* findProcess(const LaunchResult& result, const std::string& 
 
 LaunchResult runLaunch(const LaunchConfig& config, const std::string& executable_dir,
                        const std::string& venv_bin_dir, const std::function<bool()>& poll) {
+  requireExecutables(config, executable_dir, venv_bin_dir);
   LaunchResult result;
   result.run_directory = (std::filesystem::path(config.log_directory) /
                           (config.run_name.empty() ? utcStamp() : config.run_name)).string();

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
 
 #include "vine/launcher/launcher.hpp"
@@ -95,6 +96,37 @@ TEST(LaunchConfig, ACommandElementThatIsNotAStringNamesFileLineAndKey) {
     EXPECT_NE(what.find("processes[0].command[1]: must be a string"), std::string::npos) << what;
   }
   std::filesystem::remove(path);
+}
+
+// A program that cannot be found is named before anything starts or is created (a child
+// whose exec failed used to die unseen: a missing lcm-logger showed only as an unreadable log).
+TEST(LaunchConfig, AMissingProgramIsNamedAndNothingIsStarted) {
+  const std::filesystem::path logs = std::filesystem::temp_directory_path() / "vine_launch_missing_program";
+  std::filesystem::remove_all(logs);
+  launcher::LaunchConfig config;
+  config.log_directory = logs.string();
+  config.run_name = "run";
+  config.duration_s = 1.0;
+  config.processes.push_back(launcher::ProcessSpec{"sim", {"/bin/true"}});
+  config.processes.push_back(launcher::ProcessSpec{"servo", {"vine-no-such-program"}});
+  const std::string empty_dir = (logs.parent_path() / "vine_launch_no_tools").string();
+  std::filesystem::create_directories(empty_dir);
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  setenv("PATH", empty_dir.c_str(), 1);  // an lcm-logger installed system-wide is not found either
+  for (const bool log : {false, true}) {
+    config.log_enabled = log;
+    if (log) config.processes.pop_back();  // then the logger is the one missing (not in either folder)
+    try {
+      launcher::runLaunch(config, empty_dir, empty_dir, [] { return true; });
+      FAIL() << "launched without " << (log ? "lcm-logger" : "vine-no-such-program");
+    } catch (const InvalidInput& error) {
+      const std::string what = error.what();
+      EXPECT_NE(what.find(log ? "'lcm-logger'" : "'vine-no-such-program'"), std::string::npos) << what;
+      EXPECT_NE(what.find(empty_dir), std::string::npos) << what;
+    }
+    EXPECT_FALSE(std::filesystem::exists(logs)) << "the run folder was created";
+  }
+  setenv("PATH", path.c_str(), 1);
 }
 
 }  // namespace
