@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -78,10 +79,16 @@ void requireExecutables(const LaunchConfig& config, const std::string& executabl
 
 // `output_path` non-empty: the child's stdout and stderr are appended to that file.
 pid_t spawn(const std::vector<std::string>& argv, const LaunchConfig& config, const std::string& output_path = "") {
+  const pid_t launcher_pid = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     setpgid(0, 0);  // own process group: a terminal's Ctrl-C reaches the launcher only
+    // A launcher that dies without stopping its processes (SIGKILL, SIGPIPE on a closed pipe)
+    // takes them with it: SIGTERM, which every Vine process handles as a clean stop (the valve
+    // controller then vents). Left running, they would keep commanding the robot unwatched.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != launcher_pid) _exit(1);  // it died before prctl took effect
     setenv("LCM_DEFAULT_URL", config.lcm_url.c_str(), 1);
     if (!config.key_file.empty()) setenv(app::kKeyFileEnvironment, config.key_file.c_str(), 1);
     if (!output_path.empty()) {

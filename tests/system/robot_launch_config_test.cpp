@@ -6,8 +6,14 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <thread>
 
 #include "vine/launcher/launcher.hpp"
 #include "vine/io/process_configs.hpp"
@@ -127,6 +133,49 @@ TEST(LaunchConfig, AMissingProgramIsNamedAndNothingIsStarted) {
     EXPECT_FALSE(std::filesystem::exists(logs)) << "the run folder was created";
   }
   setenv("PATH", path.c_str(), 1);
+}
+
+// A launcher killed outright (SIGKILL; or SIGPIPE when the pipe it reports to closes) takes
+// its processes with it instead of leaving them running unwatched.
+TEST(LaunchConfig, AKilledLauncherTakesItsProcessesWithIt) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vine_launch_killed";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string pid_file = (dir / "child.pid").string();
+  const pid_t launcher_pid = fork();
+  ASSERT_GE(launcher_pid, 0);
+  if (launcher_pid == 0) {
+    std::ofstream quiet("/dev/null");
+    launcher::LaunchConfig config;
+    config.log_enabled = false;
+    config.log_directory = (dir / "runs").string();
+    config.report = &quiet;
+    config.processes.push_back(
+        launcher::ProcessSpec{"sleeper", {"/bin/sh", "-c", "echo $$ > " + pid_file + "; exec sleep 30"}});
+    launcher::runLaunch(config, "", "", [] { return true; });
+    _exit(0);
+  }
+  pid_t child = 0;
+  for (int k = 0; k < 200 && child <= 0; ++k) {  // up to 10 s for the child to start
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::ifstream(pid_file) >> child;
+  }
+  ASSERT_GT(child, 0) << "the launched process never started";
+  kill(launcher_pid, SIGKILL);
+  waitpid(launcher_pid, nullptr, 0);
+  const auto alive = [child] {  // a zombie not yet reaped by init counts as gone
+    std::ifstream stat("/proc/" + std::to_string(child) + "/stat");
+    std::string pid_text, name, state;
+    return static_cast<bool>(stat >> pid_text >> name >> state) && state != "Z";
+  };
+  bool gone = false;
+  for (int k = 0; k < 100 && !gone; ++k) {  // up to 5 s
+    gone = !alive();
+    if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (!gone) kill(child, SIGKILL);
+  EXPECT_TRUE(gone) << "pid " << child << " outlived its launcher";
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
