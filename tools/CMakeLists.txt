@@ -30,6 +30,6 @@ add_library(vine::tools ALIAS vine_tools)
 target_include_directories(vine_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vine_tools SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(vine_tools PUBLIC vine::vine vine::visp vine::experiments vine::system vine::plot vine::app
-                      nlohmann_json::nlohmann_json
-                      PRIVATE vine::io vine::process_config vine::scenario_yaml vine_launcher opencv_imgcodecs opencv_imgproc opencv_videoio vine_warnings)
+                      vine_launcher nlohmann_json::nlohmann_json  # vine_launcher: demo_monitor.hpp's RealTimeWatch
+                      PRIVATE vine::io vine::process_config vine::scenario_yaml opencv_imgcodecs opencv_imgproc opencv_videoio vine_warnings)
 add_dependencies(vine_tools vine_lcm_field_visitors)  # plot_log.cpp

@@ -18,6 +18,7 @@
 #include "vine/nodes/imu_node.hpp"
 #include "vine/tools/command_outcome.hpp"
 #include "vine/tools/demo.hpp"
+#include "vine/tools/demo_monitor.hpp"
 #include "vine/tools/imu_align.hpp"
 #include "vine/tools/kinematics_commands.hpp"
 #include "vine/tools/operator_commands.hpp"
@@ -68,6 +69,50 @@ TEST(KinematicsCommands, TheCurvatureTableFollowsEq52AndRefusesABadSpam) {
   EXPECT_DOUBLE_EQ(table.at("samples").back().at("pressure_kpa").get<double>(), model.robot().limits.max_pressure_kpa);
   EXPECT_THROW(curvatureTableJson(model, 4, 5), InvalidInput);
   EXPECT_THROW(curvatureTableJson(model, 1, 1), InvalidInput);
+}
+
+// ---- the multi-process demo's supervisor ----
+
+// A refused start-up calibration that the servo tries again at once is waited for: the run
+// ends the scenario's duration after the retry's result, not after the first refusal (under
+// load both of two multi-process demos' first attempts were refused and the run ended 17 s
+// later, during the retry, with the robot never steered).
+TEST(DemoMonitor, WaitsForARetriedCalibrationAndEndsAfterItsResult) {
+  using Clock = DemoMonitor::Clock;
+  const auto s = [](double seconds) { return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds)); };
+  const auto result = [](bus::MessageBus& bus, bool ok, std::int64_t utime) {
+    vine_lcm::jacobian_calibration_t c{};
+    c.utime = utime;
+    c.ok = ok;
+    c.status = ok ? "ok" : "refused";
+    bus::publish(bus, bus::channels::kJacobianCalibration, c);
+  };
+  const auto status = [](bus::MessageBus& bus, std::int8_t state, std::int64_t utime) {
+    vine_lcm::servo_status_t m{};
+    m.utime = utime;
+    m.state = state;
+    bus::publish(bus, bus::channels::kServoStatus, m);
+  };
+  for (const bool retried : {false, true}) {
+    bus::InMemoryBus bus;
+    DemoMonitor monitor(bus, /*duration_s=*/17.0, /*max_calibration_s=*/90.0);
+    bus::publish(bus, bus::channels::kSimTruth, vine_lcm::sim_truth_t{});
+    status(bus, vine_lcm::servo_status_t::STATE_CALIBRATING, 1'000'000);  // before the refusal: not a retry
+    result(bus, false, 2'000'000);
+    status(bus, vine_lcm::servo_status_t::STATE_CALIBRATION_FAILED, 2'000'000);
+    if (retried) status(bus, vine_lcm::servo_status_t::STATE_CALIBRATING, 2'033'000);
+    monitor.poll();
+    const Clock::time_point now = Clock::now();
+    EXPECT_FALSE(monitor.finished(now + s(16.0)));
+    EXPECT_EQ(monitor.finished(now + s(18.0)), !retried) << (retried ? "ended during the retry" : "waited without a retry");
+    if (!retried) continue;
+    EXPECT_TRUE(monitor.finished(now + s(91.0))) << "a retry is given max_calibration_s, as the first attempt";
+    result(bus, true, 40'000'000);
+    monitor.poll();
+    const Clock::time_point accepted = Clock::now();
+    EXPECT_FALSE(monitor.finished(accepted + s(16.0)));
+    EXPECT_TRUE(monitor.finished(accepted + s(18.0)));
+  }
 }
 
 // ---- the operator's commands ----

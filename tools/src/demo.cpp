@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "demo_monitor.hpp"
+#include "vine/tools/demo_monitor.hpp"
 #include "vine/app/private_netns.hpp"
 #include "vine/app/process_loop.hpp"
 #include "vine/bus/authentication.hpp"

@@ -1,4 +1,4 @@
-#include "demo_monitor.hpp"
+#include "vine/tools/demo_monitor.hpp"
 
 #include <iostream>
 
@@ -20,36 +20,57 @@ DemoMonitor::DemoMonitor(bus::MessageBus& bus, double duration_s, double max_cal
       duration_(seconds(duration_s)),
       max_calibration_(seconds(max_calibration_s)),
       real_time_(bus, "vine demo", std::cerr) {
-  bus_.subscribeRaw(".*", [this](const std::string& channel, const std::uint8_t* data, std::size_t size) {
-    onMessage(channel, data, size);
+  bus_.subscribeRaw(".*", [this](const std::string& channel, const std::uint8_t*, std::size_t) {  // LCM's regex
+    if (channel.rfind("LCM_", 0) != 0) ++counts_[channel];  // not LCM's own (self test)
+  });
+  bus_.subscribeRaw(bus::channels::kSimTruth, [this](const std::string&, const std::uint8_t*, std::size_t) {
+    onSimTruth();
+  });
+  bus_.subscribeRaw(bus::channels::kJacobianCalibration,
+                    [this](const std::string&, const std::uint8_t* data, std::size_t size) {
+                      if (!accepted_) onCalibrationResult(data, size);
+                    });
+  bus_.subscribeRaw(bus::channels::kServoStatus, [this](const std::string&, const std::uint8_t* data, std::size_t size) {
+    if (refused_utime_ >= 0) onServoStatus(data, size);
   });
 }
 
 double DemoMonitor::elapsedS() const { return std::chrono::duration<double>(Clock::now() - started_).count(); }
 
-void DemoMonitor::onMessage(const std::string& channel, const std::uint8_t* data, std::size_t size) {
-  if (channel.rfind("LCM_", 0) == 0) return;  // LCM's own (self test)
-  ++counts_[channel];
-  if (channel == bus::channels::kSimTruth && !first_truth_) {
-    first_truth_ = Clock::now();
-    std::cerr << "vine demo: simulator running after " << elapsedS() << " s; servo calibrating" << std::endl;
-  } else if (channel == bus::channels::kJacobianCalibration && !accepted_) {
-    // The scenario runs from the accepted calibration, or from the last refusal: a refused
-    // attempt may be tried again at once (calibration.retries_at_once), the scenario held.
-    bus::ChannelCounters ignored;
-    if (auto m = bus::decodeChecked<vine_lcm::jacobian_calibration_t>(data, size, ignored)) {
-      calibrated_ = Clock::now();
-      accepted_ = m->ok;
-      std::cerr << "vine demo: calibration " << m->status << " after " << elapsedS() << " s; running the scenario ("
-                << std::chrono::duration<double>(duration_).count() << " s" << (m->ok ? "" : " unless it is tried again")
-                << ")" << std::endl;
-    }
-  }
+void DemoMonitor::onSimTruth() {
+  if (calibration_started_) return;
+  calibration_started_ = Clock::now();
+  std::cerr << "vine demo: simulator running after " << elapsedS() << " s; servo calibrating" << std::endl;
+}
+
+// The scenario runs from the accepted calibration, or from the last refusal.
+void DemoMonitor::onCalibrationResult(const std::uint8_t* data, std::size_t size) {
+  bus::ChannelCounters ignored;
+  const auto m = bus::decodeChecked<vine_lcm::jacobian_calibration_t>(data, size, ignored);
+  if (!m) return;
+  calibrated_ = Clock::now();
+  accepted_ = m->ok;
+  refused_utime_ = m->ok ? -1 : m->utime;
+  std::cerr << "vine demo: calibration " << m->status << " after " << elapsedS() << " s; running the scenario ("
+            << std::chrono::duration<double>(duration_).count() << " s" << (m->ok ? "" : " unless it is tried again")
+            << ")" << std::endl;
+}
+
+// A status newer than the refusal that says "calibrating": the servo tries again (at once),
+// and the run waits for that attempt's result as it waited for the first.
+void DemoMonitor::onServoStatus(const std::uint8_t* data, std::size_t size) {
+  bus::ChannelCounters ignored;
+  const auto m = bus::decodeChecked<vine_lcm::servo_status_t>(data, size, ignored);
+  if (!m || m->utime <= refused_utime_ || m->state != vine_lcm::servo_status_t::STATE_CALIBRATING) return;
+  refused_utime_ = -1;
+  calibrated_.reset();
+  calibration_started_ = Clock::now();
+  std::cerr << "vine demo: the servo calibrates again after " << elapsedS() << " s" << std::endl;
 }
 
 bool DemoMonitor::finished(Clock::time_point now) const {
   if (calibrated_) return now >= *calibrated_ + duration_;
-  if (first_truth_) return now >= *first_truth_ + max_calibration_;
+  if (calibration_started_) return now >= *calibration_started_ + max_calibration_;
   return now >= started_ + seconds(kStartTimeout_s);
 }
 
