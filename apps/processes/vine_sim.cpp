@@ -15,6 +15,11 @@ int main(int argc, char** argv) {
   std::string key_file;
   cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);
   cli.add_flag("--grey", options.grey_frames, "Publish grey frames (a third of the bandwidth of BGR)");
+  // The simulator stands for the world, which does not slow down when the computer is busy: a
+  // simulator starved of CPU (another program on both cores) stalled for most of a second at a
+  // time, the servo saw the target vanish and its strokes' responses disagree.
+  int realtime_priority = 0;
+  vine::app::addRealtimePriorityOption(cli, realtime_priority);
   cli.add_flag("--hold-growth-until-calibrated", hold, "Hold the scenario (growth, target switches) until VINE_JACOBIAN_CALIBRATION arrives (Sec. IV-D)");
   return vine::app::runProcessMain("vine-sim", cli, argc, argv, lcm_url, [&] {
     const vine::sim::Scenario scenario = vine::sim::loadScenarioYaml(scenario_path);
@@ -29,6 +34,7 @@ int main(int argc, char** argv) {
         [&](const vine_lcm::jacobian_calibration_t& m) { node.onCalibrationResult(m.ok); });
     vine::app::LoopOptions loop;
     loop.rate_hz = 1000.0;
+    loop.realtime_priority = realtime_priority;
     loop.health = {"vine-sim", nullptr, [&] {
                      if (node.scenarioHeld()) return std::string("scenario held");
                      if (node.boardWatchdogTripped()) return std::string("board watchdog: vented");

@@ -36,8 +36,7 @@ int main(int argc, char** argv) {
                                              "(tracker hardware reporting the target, docs/tracker_and_servo.md)");
   cli.add_option("--rate", rate_hz, "Poll rate [Hz] for file and camera sources (LCM frames are tracked on arrival)")->capture_default_str();
   int realtime_priority = 0;
-  cli.add_option("--realtime-priority", realtime_priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
-      ->capture_default_str()->check(CLI::Range(0, 99));
+  vine::app::addRealtimePriorityOption(cli, realtime_priority);
   cli.add_option("--lcm-url", lcm_url, "LCM URL (default: $LCM_DEFAULT_URL, else LCM's default)");
   std::string key_file;
   cli.add_option("--key-file", key_file, vine::app::kKeyFileHelp);

@@ -9,7 +9,10 @@ stop_timeout_s: 3
 key_file: runs/bus.key            # every process's bus key ($VINE_KEY_FILE; made 0600 if missing; docs/security.md)
 processes:
   - name: sim
-    command: [vine-sim, --scenario, config/scenarios/fig19_grow_to_light.yaml, --hold-growth-until-calibrated, --grey]
+    # The simulator stands for the world, which keeps time whatever else the computer runs:
+    # real-time priority, as the tracker's and the servo's (docs/system.md).
+    command: [vine-sim, --scenario, config/scenarios/fig19_grow_to_light.yaml, --hold-growth-until-calibrated, --grey,
+              --realtime-priority, "10"]
     restart: never
   - name: valves
     command: [vine-valves, --config, config/valves.yaml]

@@ -16,6 +16,14 @@ namespace vine::app {
 /// The exit statuses every main shares: parse `cli`, then run `body()`. --help exits 0; bad
 /// arguments and vine::InvalidInput (bad input) print "NAME: error: ..." and exit 2; any other
 /// exception prints "NAME: failed: ..." and exits 1.
+/// --realtime-priority N (SCHED_FIFO for the process's loop, LoopOptions::realtime_priority),
+/// the same option in every process.
+inline void addRealtimePriorityOption(CLI::App& cli, int& priority) {
+  cli.add_option("--realtime-priority", priority, "SCHED_FIFO priority 1..99 (0: normal scheduling)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
+}
+
 inline int runMain(const std::string& name, CLI::App& cli, int argc, char** argv, const std::function<void()>& body) {
   try {
     cli.parse(argc, argv);
