@@ -235,6 +235,14 @@ TEST(TemplateTracker, AUniformMarkerReadsTheSameOnEveryVisitOfAPose) {
   EXPECT_LT(worst_truth_px, 3.0);
 }
 
+/// The point distance_m from the camera seen (du_px, dv_px) from the principal point by the
+/// scenarios' fisheye (213.07 px per radian off the axis).
+Eigen::Vector3d at(double du_px, double dv_px, double distance_m) {
+  const double r = std::hypot(du_px, dv_px), theta = r / 213.07;
+  return Eigen::Vector3d(distance_m * std::sin(theta) * du_px / r, distance_m * std::sin(theta) * dv_px / r,
+                         distance_m * std::cos(theta));
+}
+
 // KNOWN FAILURE (issue 12, sweep runs 0001 and 0012), kept disabled as the reproduction of
 // what is still to fix: the tip has just reached a red marker (5 cm away, a disc of ~110 px
 // radius) and a green one 17 cm away is designated just below it; as the tip moves, the
@@ -244,11 +252,6 @@ TEST(TemplateTracker, AUniformMarkerReadsTheSameOnEveryVisitOfAPose) {
 // green centre within 20 frames. What the test asks: never report a pixel more than half the
 // green marker's image radius (31 px) from it; lost is allowed.
 TEST(TemplateTracker, DISABLED_StaysOnTheDesignatedMarkerBesideANearerOne) {
-  const auto at = [](double du_px, double dv_px, double distance_m) {  // from the principal point
-    const double r = std::hypot(du_px, dv_px), theta = r / 213.07;     // the fisheye's px
-    return Eigen::Vector3d(distance_m * std::sin(theta) * du_px / r, distance_m * std::sin(theta) * dv_px / r,
-                           distance_m * std::cos(theta));
-  };
   testing::MarkerScene scene({{at(-37.5, -12.5, 0.05), 0.025, sim::Rgb{0.85f, 0.1f, 0.1f}},
                               {at(-91.5, 112.5, 0.17), 0.025, sim::Rgb{0.1f, 0.75f, 0.2f}}});
   std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
@@ -261,6 +264,70 @@ TEST(TemplateTracker, DISABLED_StaysOnTheDesignatedMarkerBesideANearerOne) {
       EXPECT_LT((p->uv_px - scene.pixel(1, k * step_Camera)).norm(), 15.0) << "frame " << k;
     }
   }
+}
+
+// Sweep runs 0005, 0012, 0030, 0032, 0034, 0044, 0047: the tip has just reached a light (5 cm
+// ahead, on the axis) and a green marker 16 cm away, 32 deg off the axis, is designated. The
+// light's glare (additive, saturated over a disc of ~120 px radius) covers the marker's upper
+// half in grey: 31 % of the designated 48 px box is saturated in run 0030. The template of
+// that box holds the glare's edge, which dominates the SSD and moves with the light, 5 cm
+// away, 3 times as fast as the marker as the tip moves: the track left the marker in a few
+// frames and the servo ended "aligned" on the glare (675 of 703 features more than 10 deg off
+// the marker). Refused instead (not acquired; the operator designates it again later), and the
+// same designation once the glare has cleared is tracked.
+TEST(TemplateTracker, RefusesAMarkerDesignatedInALightsGlare) {
+  const Eigen::Vector3d light_Camera = at(3.0, -3.0, 0.05), marker_Camera = at(84.0, 81.0, 0.162);
+  const sim::Rgb green{0.1f, 0.75f, 0.2f};
+  testing::MarkerScene glare({{marker_Camera, 0.025, green}, {light_Camera, 0.01, sim::Rgb{1.0f, 1.0f, 1.0f}, 30.0}});
+  const Eigen::Vector3d step_Camera(0.002, -0.001, 0.0);  // the tip moving: 2.2 mm a frame
+  for (const bool check_glare : {true, false}) {
+    FeatureTrackerOptions o;
+    o.kind = TrackerKind::kTemplate;
+    if (!check_glare) o.max_glare_fraction = 1.0;  // never refuses: the tracker before the check
+    std::unique_ptr<FeatureTracker> tracker = makeFeatureTracker(o);
+    vpImage<unsigned char> image;
+    tracker->designate(Designation{glare.pixel(0), 48});
+    int tracked = 0;
+    double worst_px = 0.0;
+    for (int k = 0; k < 20; ++k) {
+      glare.render(k * step_Camera, image);
+      if (const std::optional<TrackedPoint> p = tracker->track(image)) {
+        ++tracked;
+        worst_px = std::max(worst_px, (p->uv_px - glare.pixel(0, k * step_Camera)).norm());
+      }
+    }
+    std::cout << (check_glare ? "with" : "without") << " the glare check: tracked " << tracked
+              << " of 20 frames, worst error " << worst_px << " px\n";
+    if (check_glare) {
+      EXPECT_EQ(tracked, 0);
+      EXPECT_FALSE(tracker->tracking());
+      EXPECT_EQ(tracker->acquisitions(), 0);
+    } else {
+      EXPECT_GT(worst_px, 31.0);  // beyond half the marker's image radius: on the glare
+    }
+  }
+
+  // The light out of the way (grown past): designated again, the marker is acquired and
+  // followed (the camera moving as in FollowsAUniformMarkerAsTheCameraMoves).
+  testing::MarkerScene cleared({{marker_Camera, 0.025, green}});
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{cleared.pixel(0), 48});
+  // On the marker: within a quarter of its image radius (33 px) of its centre's projection.
+  // (The error grows to 4 px over these 20 frames, 22 mm of camera motion: the template
+  // follows the sphere's shaded outline, which moves against that projection as the view
+  // turns; an accuracy limit of the tracker, not of the glare check.)
+  const Eigen::Vector3d slow_step_Camera(0.001, -0.0005, 0.0);
+  double worst_px = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    cleared.render(k * slow_step_Camera, image);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "frame " << k;
+    worst_px = std::max(worst_px, (p->uv_px - cleared.pixel(0, k * slow_step_Camera)).norm());
+  }
+  std::cout << "the glare cleared: worst error " << worst_px << " px\n";
+  EXPECT_LT(worst_px, 8.0);
+  EXPECT_EQ(tracker->acquisitions(), 1);
 }
 
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {
@@ -357,6 +424,21 @@ TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("klt.min_points"), std::string::npos);
   }
+  const auto messageOf = [](const FeatureTrackerOptions& options) {
+    try {
+      makeFeatureTracker(options);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  FeatureTrackerOptions glare;
+  glare.kind = TrackerKind::kTemplate;
+  glare.max_glare_fraction = 1.5;
+  EXPECT_NE(messageOf(glare).find("max_glare_fraction"), std::string::npos) << messageOf(glare);
+  glare.max_glare_fraction = 0.02;
+  glare.saturated_grey = 256;
+  EXPECT_NE(messageOf(glare).find("saturated_grey"), std::string::npos) << messageOf(glare);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // scenario's start, the camera possibly shifted, in grey as the tracker node converts a BGR
 // frame (ITU-R BT.601, lcm_frame_source.cpp). A marker 10 cm from the tip fills a disc of
 // about 100 px without any texture inside: what `vine evaluate`'s marker targets look like.
+// A "marker" with an intensity is a light target (a lamp) instead, with its glare.
 #include <visp3/core/vpImage.h>
 
 #include <Eigen/Core>
@@ -25,6 +26,7 @@ class MarkerScene {
     Eigen::Vector3d p_CameraMarker_Camera;  // the sphere's centre at the unshifted camera [m]
     double radius_m = 0.025;
     sim::Rgb rgb;
+    double intensity = 0.0;  // > 0: a light (a lamp of this peak radiance, radius_m) instead of a sphere
   };
 
   explicit MarkerScene(const std::vector<Marker>& markers, const std::string& scenario = "fig19_grow_to_light.yaml")
@@ -38,11 +40,12 @@ class MarkerScene {
     for (const Marker& m : markers) {
       sim::TargetSpec t;
       t.name = "marker_" + std::to_string(targets.size());
-      t.kind = sim::TargetKind::kMarker;
+      t.kind = m.intensity > 0.0 ? sim::TargetKind::kLight : sim::TargetKind::kMarker;
       t.position_m = p_BaseCamera_Base_ + R_BaseCamera_ * m.p_CameraMarker_Camera;
-      t.marker.position_m = t.position_m;
-      t.marker.radius_m = m.radius_m;
-      t.marker.rgb = m.rgb;
+      t.marker.position_m = t.light.position_m = t.position_m;
+      t.marker.radius_m = t.light.radius_m = m.radius_m;
+      t.marker.rgb = t.light.rgb = m.rgb;
+      t.light.intensity = m.intensity;
       targets.push_back(t);
       centres_Base_.push_back(t.position_m);
     }

@@ -75,6 +75,8 @@ void FeatureTrackerOptions::validate() const {
   if (default_box_px < 8) throw InvalidInput("box: must be >= 8 px");
   if (max_box_px < default_box_px) throw InvalidInput("max_box_px: must be >= box (" + std::to_string(default_box_px) + " px)");
   if (!(min_texture >= 0.0)) throw InvalidInput("min_texture: must be >= 0");
+  if (saturated_grey < 1 || saturated_grey > 255) throw InvalidInput("saturated_grey: must be in [1, 255]");
+  if (!(max_glare_fraction >= 0.0 && max_glare_fraction <= 1.0)) throw InvalidInput("max_glare_fraction: must be in [0, 1]");
 }
 
 std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& options) {

@@ -70,6 +70,18 @@ int PatchTracker::texturedBox(const vpImage<unsigned char>& image, const Eigen::
   return largest;
 }
 
+bool PatchTracker::glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) const {
+  const cv::Point c = boxCorner(uv, box_px);
+  const int limit = static_cast<int>(options_.max_glare_fraction * box_px * box_px);
+  const unsigned char saturated = static_cast<unsigned char>(options_.saturated_grey);
+  int count = 0;
+  for (int v = c.y; v < c.y + box_px; ++v) {
+    const unsigned char* row = image[static_cast<unsigned>(v)] + c.x;
+    for (int u = 0; u < box_px; ++u) count += row[u] >= saturated ? 1 : 0;
+  }
+  return count > limit;
+}
+
 bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designation& at) {
   tracking_ = boxInside(image, at.uv_px, at.box_px) && start(image, at);
   if (tracking_) ++acquisitions_;
@@ -83,6 +95,8 @@ std::optional<TrackedPoint> PatchTracker::track(const vpImage<unsigned char>& im
     designation_.reset();
     if (!boxInside(image, d.uv_px, d.box_px)) return std::nullopt;  // nothing to keep
     d.box_px = texturedBox(image, d.uv_px);
+    // Refused, nothing kept: a designation once the glare has cleared is taken.
+    if (glareInBox(image, d.uv_px, d.box_px)) return std::nullopt;
     const cv::Point corner = boxCorner(d.uv_px, d.box_px);
     asMat(image)(cv::Rect(corner.x, corner.y, d.box_px, d.box_px)).copyTo(reference_);
     reference_offset_px_ = d.uv_px - Eigen::Vector2d(corner.x, corner.y);

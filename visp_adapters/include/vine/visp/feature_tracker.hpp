@@ -82,6 +82,12 @@ struct FeatureTrackerOptions {
   // until the smaller eigenvalue of its structure tensor, per pixel, reaches min_texture.
   int max_box_px = 192;
   double min_texture = 1.0;         // [grey^2 / px^2], gradients of the frame smoothed at 1 px
+  // klt, template: a light's glare (pixels at or above saturated_grey) covering more than
+  // max_glare_fraction of the grown box refuses the designation (not acquired: the target is
+  // reported lost and can be designated again once the glare has cleared). Coloured markers
+  // never reach the sensor's ceiling; a lamp near the tip saturates a disc around it.
+  int saturated_grey = 250;
+  double max_glare_fraction = 0.02;
   void validate() const;            // vine::InvalidInput naming the field
 };
 
