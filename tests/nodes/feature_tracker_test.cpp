@@ -330,6 +330,40 @@ TEST(TemplateTracker, RefusesAMarkerDesignatedInALightsGlare) {
   EXPECT_EQ(tracker->acquisitions(), 1);
 }
 
+// Sweep run 0005: a blue marker 14 cm from the tip, 33 deg off the axis, is tracked when the
+// light reached before comes back into view beside it, its glare (30 % of the frame
+// saturated) covering the marker's half toward it from one frame to the next. The template's
+// alignment ran off 260 px in that frame onto the floor, the reference was taken again
+// there and followed (the servo then steered 60-80 deg away from the marker). Here it ran off
+// 250 px likewise; made a loss instead (a move beyond the box in one frame), the next frame's
+// re-acquisition matched the designated patch to the glare's fall-off 250 px away (normalised
+// cross-correlation ignores gain and offset), unless a glare-dominated match is refused as a
+// designation is. What the test asks: never report a pixel more than half the marker's image
+// radius (16 px) from it; lost is allowed.
+TEST(TemplateTracker, AGlareSweepingOverTheMarkerIsALossNotAJump) {
+  const Eigen::Vector3d marker_Camera = at(-107.0, -28.0, 0.139);
+  const sim::Rgb blue{0.15f, 0.3f, 0.9f};
+  testing::MarkerScene clear({{marker_Camera, 0.025, blue}});
+  testing::MarkerScene glare({{marker_Camera, 0.025, blue}, {at(80.0, 10.0, 0.04), 0.01, sim::Rgb{1.0f, 1.0f, 1.0f}, 30.0}});
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{clear.pixel(0), 48});
+  const Eigen::Vector3d step_Camera(0.001, 0.0005, 0.0);
+  int tracked_in_glare = 0;
+  for (int k = 0; k < 20; ++k) {
+    testing::MarkerScene& scene = k < 5 ? clear : glare;
+    scene.render(k * step_Camera, image);
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    if (k < 5) {
+      ASSERT_TRUE(p) << "frame " << k;
+    }
+    if (!p) continue;
+    if (k >= 5) ++tracked_in_glare;
+    EXPECT_LT((p->uv_px - scene.pixel(0, k * step_Camera)).norm(), 16.0) << "frame " << k;
+  }
+  std::cout << "glare over the marker: tracked in " << tracked_in_glare << " of 15 frames\n";
+}
+
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   vpImage<unsigned char> image(480, 640, 30);
   cv::Mat view(480, 640, CV_8UC1, image.bitmap);

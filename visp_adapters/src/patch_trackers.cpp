@@ -114,6 +114,9 @@ std::optional<TrackedPoint> PatchTracker::track(const vpImage<unsigned char>& im
   if (!found) return std::nullopt;
   Designation again = *designation_;
   again.uv_px = *found;
+  // Normalised cross-correlation ignores gain and offset: a glare's smooth fall-off can match
+  // a shaded marker's patch (0.8 and more, 200 px from the marker, run 0005's scene).
+  if (!boxInside(image, again.uv_px, again.box_px) || glareInBox(image, again.uv_px, again.box_px)) return std::nullopt;
   if (!acquire(image, again)) return std::nullopt;
   return TrackedPoint{*found, 1.0};
 }
@@ -264,6 +267,9 @@ bool TemplateTracker::start(const vpImage<unsigned char>& image, const Designati
 std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>& image) {
   const std::optional<Eigen::Vector2d> tracked_uv = current_.align(image, uv_px_);
   if (!tracked_uv || !boxInside(image, *tracked_uv, current_.box())) return std::nullopt;
+  // Moved by more than its box in a frame: the alignment left the patch's basin (a glare that
+  // swept over the target in one frame threw the Gauss-Newton steps 260 px off, run 0005).
+  if ((*tracked_uv - uv_px_).norm() > current_.box()) return std::nullopt;
   const std::optional<Eigen::Vector2d> anchored_uv = anchor(image, *tracked_uv);
   uv_px_ = anchored_uv ? *anchored_uv : *tracked_uv;
   last_residual_ = current_.residual(image, uv_px_);
