@@ -8,7 +8,8 @@
 //             fewer than min_points_fraction of the points survive.
 //   template  vpTemplateTrackerSSDInverseCompositional with a translation warp on the
 //             designated box. Lost when the RMS grey residual between the reference patch
-//             and the tracked one exceeds max_residual_grey, or the box leaves the image.
+//             and the tracked one exceeds max_residual_grey, the box leaves the image, or
+//             it moves by more than its side in one frame (the alignment diverged).
 //             The reference is taken again where the target is tracked once the residual
 //             passes update_residual_grey: a target the robot grows toward swells in the
 //             image, which a translation warp cannot follow. Against the drift such updates
@@ -22,7 +23,8 @@
 // (pixels of jitter at rest); the grown box holds the marker's outline.
 // KLT and template keep the designated patch and, once lost, re-acquire by normalised
 // cross-correlation template matching (cv::matchTemplate) over the whole frame: a match
-// scoring at least min_match_score restarts tracking there. Frames are borrowed, never
+// scoring at least min_match_score restarts tracking there, unless its box, like a
+// designated one, holds a light's glare (max_glare_fraction). Frames are borrowed, never
 // copied; per-frame work reuses the trackers' buffers.
 #include <visp3/core/vpImage.h>
 
