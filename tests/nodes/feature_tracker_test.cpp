@@ -364,6 +364,33 @@ TEST(TemplateTracker, AGlareSweepingOverTheMarkerIsALossNotAJump) {
   std::cout << "glare over the marker: tracked in " << tracked_in_glare << " of 15 frames\n";
 }
 
+// Sweep run 0005 again, one click later: the blue marker 11.8 cm from the tip, 22 deg off the
+// axis, designated with the glare's saturated edge 48 px to its right. The grown box (94 px)
+// was only 1.8 % saturated, but that edge and the halo before it (grey 130-180 over 30 px)
+// hold most of its texture: the track slid 70 px toward the glare within 6 frames and then
+// stayed at the image centre while the marker left the view. Here (the saturated edge 47 px
+// from the marker, 33 % of the frame saturated) a check of the box alone let the track slide
+// 74 px within 5 frames; the box and half its side around it are checked. What the test asks:
+// never report a pixel more than half the marker's image radius (23 px) from it; refused is
+// allowed.
+TEST(TemplateTracker, RefusesAMarkerDesignatedBesideALightsGlare) {
+  testing::MarkerScene scene({{at(-76.0, -35.0, 0.118), 0.025, sim::Rgb{0.15f, 0.3f, 0.9f}},
+                              {at(125.0, 30.0, 0.035), 0.01, sim::Rgb{1.0f, 1.0f, 1.0f}, 30.0}});
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{scene.pixel(0), 48});
+  const Eigen::Vector3d step_Camera(0.002, 0.001, 0.0);
+  int tracked = 0;
+  for (int k = 0; k < 20; ++k) {
+    scene.render(k * step_Camera, image);
+    if (const std::optional<TrackedPoint> p = tracker->track(image)) {
+      ++tracked;
+      EXPECT_LT((p->uv_px - scene.pixel(0, k * step_Camera)).norm(), 23.0) << "frame " << k;
+    }
+  }
+  std::cout << "beside the glare: tracked " << tracked << " of 20 frames\n";
+}
+
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   vpImage<unsigned char> image(480, 640, 30);
   cv::Mat view(480, 640, CV_8UC1, image.bitmap);

@@ -71,15 +71,19 @@ int PatchTracker::texturedBox(const vpImage<unsigned char>& image, const Eigen::
 }
 
 bool PatchTracker::glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) const {
-  const cv::Point c = boxCorner(uv, box_px);
-  const int limit = static_cast<int>(options_.max_glare_fraction * box_px * box_px);
+  // The box and half its side around it: a glare's halo (its smooth fall-off to the
+  // background, 30-50 px wide) reaches that far into the box from a saturated edge outside it.
+  const int side = 2 * box_px;
+  const cv::Point c = boxCorner(uv, side);
+  const cv::Rect region = cv::Rect(c.x, c.y, side, side) &
+                          cv::Rect(0, 0, static_cast<int>(image.getWidth()), static_cast<int>(image.getHeight()));
   const unsigned char saturated = static_cast<unsigned char>(options_.saturated_grey);
   int count = 0;
-  for (int v = c.y; v < c.y + box_px; ++v) {
-    const unsigned char* row = image[static_cast<unsigned>(v)] + c.x;
-    for (int u = 0; u < box_px; ++u) count += row[u] >= saturated ? 1 : 0;
+  for (int v = region.y; v < region.y + region.height; ++v) {
+    const unsigned char* row = image[static_cast<unsigned>(v)] + region.x;
+    for (int u = 0; u < region.width; ++u) count += row[u] >= saturated ? 1 : 0;
   }
-  return count > limit;
+  return count > options_.max_glare_fraction * region.area();
 }
 
 bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designation& at) {

@@ -42,8 +42,9 @@ class PatchTracker : public FeatureTracker {
   /// that fits if none does.
   int texturedBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
   /// Whether more than options_.max_glare_fraction of the box of side box_px centred at uv
-  /// (inside the image) is at or above options_.saturated_grey: a light's glare, whose edge
-  /// would dominate the patch's texture and move with the light, not the target.
+  /// and half its side around it (within the image) is at or above options_.saturated_grey:
+  /// a light's glare, whose edge and halo would dominate the patch's texture and move with
+  /// the light, not the target.
   bool glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) const;
 
   FeatureTrackerOptions options_;
