@@ -243,7 +243,7 @@ Eigen::Vector3d at(double du_px, double dv_px, double distance_m) {
                          distance_m * std::cos(theta));
 }
 
-// KNOWN FAILURE (issue 12, sweep runs 0001 and 0012), kept disabled as the reproduction of
+// KNOWN FAILURE (issue 12, sweep run 0001; 0012 was a light's glare, fixed), kept disabled as the reproduction of
 // what is still to fix: the tip has just reached a red marker (5 cm away, a disc of ~110 px
 // radius) and a green one 17 cm away is designated just below it; as the tip moves, the
 // near red marker's image moves 2-4 times as fast as the green one's. The template box on the
