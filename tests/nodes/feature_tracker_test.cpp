@@ -391,6 +391,33 @@ TEST(TemplateTracker, RefusesAMarkerDesignatedBesideALightsGlare) {
   std::cout << "beside the glare: tracked " << tracked << " of 20 frames\n";
 }
 
+// Fig. 20's scene (config/scenarios/fig20_obstacle_waypoint.yaml): the yellow waypoint marker
+// 13 cm from the tip, 50 deg off the axis, with the light 28 cm away just behind it, its
+// saturated spot (~900 px) beside the marker. A distant lamp's spot is no glare: the marker is
+// acquired and followed. (With every saturated pixel near the box counted as glare, the
+// designation was refused for good, the spot never leaving, and fig. 20 reached neither target.)
+TEST(TemplateTracker, ADistantLightBesideTheMarkerIsNoGlare) {
+  testing::MarkerScene scene({{at(-186.0, -4.0, 0.131), 0.02, sim::Rgb{0.9f, 0.8f, 0.1f}},
+                              {at(-150.0, -2.0, 0.28), 0.01, sim::Rgb{1.0f, 1.0f, 1.0f}, 30.0}});
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> image;
+  tracker->designate(Designation{scene.pixel(0), 48});
+  const Eigen::Vector3d step_Camera(0.0005, 0.0005, 0.0);
+  double worst_px = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    scene.render(k * step_Camera, image);
+    if (k == 0) {
+      const cv::Mat view(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1, image.bitmap);
+      ASSERT_GT(cv::countNonZero(view >= 250), 300) << "the light's spot is not in view";
+    }
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "frame " << k;
+    worst_px = std::max(worst_px, (p->uv_px - scene.pixel(0, k * step_Camera)).norm());
+  }
+  std::cout << "a distant light beside the marker: worst error " << worst_px << " px\n";
+  EXPECT_LT(worst_px, 5.0);
+}
+
 TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   vpImage<unsigned char> image(480, 640, 30);
   cv::Mat view(480, 640, CV_8UC1, image.bitmap);

@@ -70,20 +70,30 @@ int PatchTracker::texturedBox(const vpImage<unsigned char>& image, const Eigen::
   return largest;
 }
 
-bool PatchTracker::glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) const {
+bool PatchTracker::glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) {
   // The box and half its side around it: a glare's halo (its smooth fall-off to the
   // background, 30-50 px wide) reaches that far into the box from a saturated edge outside it.
   const int side = 2 * box_px;
   const cv::Point c = boxCorner(uv, side);
-  const cv::Rect region = cv::Rect(c.x, c.y, side, side) &
+  const cv::Rect window = cv::Rect(c.x, c.y, side, side) &
                           cv::Rect(0, 0, static_cast<int>(image.getWidth()), static_cast<int>(image.getHeight()));
-  const unsigned char saturated = static_cast<unsigned char>(options_.saturated_grey);
-  int count = 0;
-  for (int v = region.y; v < region.y + region.height; ++v) {
-    const unsigned char* row = image[static_cast<unsigned>(v)] + region.x;
-    for (int u = 0; u < region.width; ++u) count += row[u] >= saturated ? 1 : 0;
+  const double limit = options_.max_glare_fraction * window.area();
+  const cv::Mat frame = asMat(image);
+  cv::compare(frame, options_.saturated_grey, saturated_, cv::CMP_GE);  // 255 where saturated
+  if (cv::countNonZero(saturated_(window)) <= limit) return false;
+  // Only a saturated region larger than the box is a glare: a distant lamp's spot beside the
+  // marker (fig. 20's light behind its waypoint, ~900 px) is a feature of the scene like any
+  // other, with no halo to speak of; a light near the tip saturates 15-60 % of the frame.
+  const int regions = cv::connectedComponentsWithStats(saturated_, labels_, region_stats_, region_centroids_, 8, CV_32S);
+  int glare = 0;
+  for (int v = window.y; v < window.y + window.height; ++v) {
+    const int* row = labels_.ptr<int>(v);
+    for (int u = window.x; u < window.x + window.width; ++u) {
+      const int label = row[u];
+      if (label > 0 && label < regions && region_stats_.at<int>(label, cv::CC_STAT_AREA) >= box_px * box_px) ++glare;
+    }
   }
-  return count > options_.max_glare_fraction * region.area();
+  return glare > limit;
 }
 
 bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designation& at) {

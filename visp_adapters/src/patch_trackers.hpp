@@ -42,10 +42,12 @@ class PatchTracker : public FeatureTracker {
   /// that fits if none does.
   int texturedBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
   /// Whether more than options_.max_glare_fraction of the box of side box_px centred at uv
-  /// and half its side around it (within the image) is at or above options_.saturated_grey:
-  /// a light's glare, whose edge and halo would dominate the patch's texture and move with
-  /// the light, not the target.
-  bool glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) const;
+  /// and half its side around it (within the image) is at or above options_.saturated_grey
+  /// and part of a saturated region larger than the box: a light's glare, whose edge and halo
+  /// would dominate the patch's texture and move with the light, not the target. Runs only on
+  /// a designation's or a re-acquisition's frame (the connected components of the frame's
+  /// saturated pixels only when the box holds enough of them).
+  bool glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px);
 
   FeatureTrackerOptions options_;
 
@@ -60,6 +62,7 @@ class PatchTracker : public FeatureTracker {
   Eigen::Vector2d reference_offset_px_ = Eigen::Vector2d::Zero();  // designation - patch corner
   cv::Mat scores_, candidate_, score_;
   cv::Mat smoothed_, du_, dv_, tensor_, tensor_sums_;  // texturedBox's buffers
+  cv::Mat saturated_, labels_, region_stats_, region_centroids_;  // glareInBox's buffers
   bool tracking_ = false;
   int acquisitions_ = 0;
 };

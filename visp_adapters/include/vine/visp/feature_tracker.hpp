@@ -86,7 +86,8 @@ struct FeatureTrackerOptions {
   double min_texture = 1.0;         // [grey^2 / px^2], gradients of the frame smoothed at 1 px
   // klt, template: a light's glare (pixels at or above saturated_grey) covering more than
   // max_glare_fraction of the grown box and half its side around it (where a glare's halo
-  // reaches in from a saturated edge outside the box) refuses the designation (not acquired: the target is
+  // reaches in from a saturated edge outside the box), counting only saturated regions
+  // larger than the box (a distant lamp's spot is no glare), refuses the designation (not acquired: the target is
   // reported lost and can be designated again once the glare has cleared). Coloured markers
   // never reach the sensor's ceiling; a lamp near the tip saturates a disc around it.
   int saturated_grey = 250;
