@@ -70,6 +70,32 @@ int PatchTracker::texturedBox(const vpImage<unsigned char>& image, const Eigen::
   return largest;
 }
 
+bool PatchTracker::glareInBox(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv, int box_px) {
+  // The box and half its side around it: a glare's halo (its smooth fall-off to the
+  // background, 30-50 px wide) reaches that far into the box from a saturated edge outside it.
+  const int side = 2 * box_px;
+  const cv::Point c = boxCorner(uv, side);
+  const cv::Rect window = cv::Rect(c.x, c.y, side, side) &
+                          cv::Rect(0, 0, static_cast<int>(image.getWidth()), static_cast<int>(image.getHeight()));
+  const double limit = options_.max_glare_fraction * window.area();
+  const cv::Mat frame = asMat(image);
+  cv::compare(frame, options_.saturated_grey, saturated_, cv::CMP_GE);  // 255 where saturated
+  if (cv::countNonZero(saturated_(window)) <= limit) return false;
+  // Only a saturated region larger than the box is a glare: a distant lamp's spot beside the
+  // marker (fig. 20's light behind its waypoint, ~900 px) is a feature of the scene like any
+  // other, with no halo to speak of; a light near the tip saturates 15-60 % of the frame.
+  const int regions = cv::connectedComponentsWithStats(saturated_, labels_, region_stats_, region_centroids_, 8, CV_32S);
+  int glare = 0;
+  for (int v = window.y; v < window.y + window.height; ++v) {
+    const int* row = labels_.ptr<int>(v);
+    for (int u = window.x; u < window.x + window.width; ++u) {
+      const int label = row[u];
+      if (label > 0 && label < regions && region_stats_.at<int>(label, cv::CC_STAT_AREA) >= box_px * box_px) ++glare;
+    }
+  }
+  return glare > limit;
+}
+
 bool PatchTracker::acquire(const vpImage<unsigned char>& image, const Designation& at) {
   tracking_ = boxInside(image, at.uv_px, at.box_px) && start(image, at);
   if (tracking_) ++acquisitions_;
@@ -83,6 +109,8 @@ std::optional<TrackedPoint> PatchTracker::track(const vpImage<unsigned char>& im
     designation_.reset();
     if (!boxInside(image, d.uv_px, d.box_px)) return std::nullopt;  // nothing to keep
     d.box_px = texturedBox(image, d.uv_px);
+    // Refused, nothing kept: a designation once the glare has cleared is taken.
+    if (glareInBox(image, d.uv_px, d.box_px)) return std::nullopt;
     const cv::Point corner = boxCorner(d.uv_px, d.box_px);
     asMat(image)(cv::Rect(corner.x, corner.y, d.box_px, d.box_px)).copyTo(reference_);
     reference_offset_px_ = d.uv_px - Eigen::Vector2d(corner.x, corner.y);
@@ -100,6 +128,9 @@ std::optional<TrackedPoint> PatchTracker::track(const vpImage<unsigned char>& im
   if (!found) return std::nullopt;
   Designation again = *designation_;
   again.uv_px = *found;
+  // Normalised cross-correlation ignores gain and offset: a glare's smooth fall-off can match
+  // a shaded marker's patch (0.8 and more, 200 px from the marker, run 0005's scene).
+  if (!boxInside(image, again.uv_px, again.box_px) || glareInBox(image, again.uv_px, again.box_px)) return std::nullopt;
   if (!acquire(image, again)) return std::nullopt;
   return TrackedPoint{*found, 1.0};
 }
@@ -250,6 +281,9 @@ bool TemplateTracker::start(const vpImage<unsigned char>& image, const Designati
 std::optional<TrackedPoint> TemplateTracker::follow(const vpImage<unsigned char>& image) {
   const std::optional<Eigen::Vector2d> tracked_uv = current_.align(image, uv_px_);
   if (!tracked_uv || !boxInside(image, *tracked_uv, current_.box())) return std::nullopt;
+  // Moved by more than its box in a frame: the alignment left the patch's basin (a glare that
+  // swept over the target in one frame threw the Gauss-Newton steps 260 px off, run 0005).
+  if ((*tracked_uv - uv_px_).norm() > current_.box()) return std::nullopt;
   const std::optional<Eigen::Vector2d> anchored_uv = anchor(image, *tracked_uv);
   uv_px_ = anchored_uv ? *anchored_uv : *tracked_uv;
   last_residual_ = current_.residual(image, uv_px_);
