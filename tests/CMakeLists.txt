@@ -178,7 +178,9 @@ if(VINE_BUILD_APPS)
   add_executable(vine_lockstep_scenario_tests system/lockstep_scenarios_test.cpp)
   target_link_libraries(vine_lockstep_scenario_tests PRIVATE vine::system vine::io GTest::gtest_main vine_warnings)
   target_compile_definitions(vine_lockstep_scenario_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(vine_lockstep_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Fig. 20 takes 75-120 s of one core alone; beside a sweep and another test (4 jobs on 2
+  # cores) it ran past 300 s. Simulated time, so a slow machine changes only the wall time.
+  gtest_discover_tests(vine_lockstep_scenario_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
   # The eye-in-hand servo with its own tracker on simulator-rendered video; the vine-servo and
   # vine-tracker processes on file sources (memq://).
