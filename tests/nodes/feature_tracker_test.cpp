@@ -497,6 +497,51 @@ TEST(DotTracker, ALightThatJumpsIsFoundAgainInTheSameFrame) {
   EXPECT_FALSE(tracker->track(image));
 }
 
+// Two identical white lights, the designated one near (a 65 px disc), the other farther
+// behind it (a 33 px disc, 115 px away: within max_jump_px). vine evaluate's 0057, 0075,
+// 0121, 0137 and 0162: the dot tracker took the far light when it lost the near one (hidden
+// by the scenario, or vpDot2 wandering off it), and the robot reached the wrong light. The far
+// light's area is a quarter of the near one's, so it is not the lost blob: the track is lost
+// until the near light is back, and then found again where it was.
+TEST(DotTracker, ALostLightIsNotSwappedForAnotherOfADifferentSize) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  const cv::Point near_light(335, 380), far_light(318, 265);
+  const auto draw = [&](bool near_visible) {
+    view.setTo(30);
+    cv::circle(view, far_light, 33, 255, cv::FILLED);
+    if (near_visible) cv::circle(view, near_light, 65, 255, cv::FILLED);
+  };
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{near_light.x + 4.0, near_light.y - 3.0}, 48});
+  draw(true);
+  for (int k = 0; k < 3; ++k) {
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "frame " << k;
+    EXPECT_NEAR(p->uv_px.x(), near_light.x, 1.0);
+  }
+  draw(false);  // hidden for 27 frames (0.9 s at 30 Hz, as in 0057)
+  for (int k = 0; k < 27; ++k) {
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    EXPECT_FALSE(p) << "hidden frame " << k << ": took the other light at (" << p->uv_px.x() << ", " << p->uv_px.y() << ")";
+  }
+  draw(true);
+  const std::optional<TrackedPoint> back = tracker->track(image);
+  ASSERT_TRUE(back) << "the near light is back where it was lost";
+  EXPECT_NEAR(back->uv_px.x(), near_light.x, 1.0);
+  EXPECT_NEAR(back->uv_px.y(), near_light.y, 1.0);
+
+  // A light seen again after a loss with about its own area is found again (the same-frame
+  // re-acquisition of ALightThatJumpsIsFoundAgainInTheSameFrame is not narrowed): the near
+  // light moved 60 px and grew 20 % in area.
+  view.setTo(30);
+  cv::circle(view, far_light, 33, 255, cv::FILLED);
+  cv::circle(view, {near_light.x + 60, near_light.y}, 71, 255, cv::FILLED);
+  const std::optional<TrackedPoint> moved = tracker->track(image);
+  ASSERT_TRUE(moved);
+  EXPECT_NEAR(moved->uv_px.x(), near_light.x + 60, 1.0);
+}
+
 TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   EXPECT_THROW(parseTrackerKind("sift"), InvalidInput);
   try {
@@ -527,6 +572,10 @@ TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   glare.max_glare_fraction = 0.02;
   glare.saturated_grey = 256;
   EXPECT_NE(messageOf(glare).find("saturated_grey"), std::string::npos) << messageOf(glare);
+  FeatureTrackerOptions dot;
+  dot.kind = TrackerKind::kDot;
+  dot.blob.max_area_ratio = 1.0;  // every change of area would be another blob
+  EXPECT_NE(messageOf(dot).find("max_area_ratio"), std::string::npos) << messageOf(dot);
 }
 
 }  // namespace

@@ -18,12 +18,18 @@ bool floodsTheFrame(double width_px, double height_px, const vpImage<unsigned ch
   return width_px + 1.0 >= image.getWidth() || height_px + 1.0 >= image.getHeight();
 }
 
+cv::Mat greyView(const vpImage<unsigned char>& image) {  // no copy
+  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
+                 const_cast<unsigned char*>(image.bitmap));
+}
+
 }  // namespace
 
 void BlobTrackerOptions::validate() const {
   if (min_grey_level < 1 || min_grey_level > 255) throw InvalidInput("min_grey_level: must be in [1, 255]");
   if (min_area_px < 1) throw InvalidInput("min_area_px: must be >= 1");
   if (!(max_jump_px > 0)) throw InvalidInput("max_jump_px: must be > 0");
+  if (!(max_area_ratio > 1.0)) throw InvalidInput("max_area_ratio: must be > 1");
 }
 
 BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options) {
@@ -33,21 +39,36 @@ BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options) 
   dot_.setGrayLevelPrecision(0.7);
 }
 
+void BlobTracker::BrightRegions::label(const cv::Mat& grey, int min_grey_level) {
+  cv::threshold(grey, bright, min_grey_level - 1, 255, cv::THRESH_BINARY);
+  count = cv::connectedComponentsWithStats(bright, labels, stats, centroids, 8, CV_32S, cv::CCL_SAUF);
+}
+
+int BlobTracker::BrightRegions::area(int label) const { return stats.at<int>(label, cv::CC_STAT_AREA); }
+
+cv::Rect BlobTracker::BrightRegions::box(int label) const {
+  return {stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP), stats.at<int>(label, cv::CC_STAT_WIDTH),
+          stats.at<int>(label, cv::CC_STAT_HEIGHT)};
+}
+
+bool BlobTracker::similarArea(double area_px) const {
+  return area_px <= options_.max_area_ratio * region_area_px_ && region_area_px_ <= options_.max_area_ratio * area_px;
+}
+
 std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image, double radius_px) {
-  const cv::Mat grey(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
-                     const_cast<unsigned char*>(image.bitmap));
-  cv::threshold(grey, bright_, options_.min_grey_level - 1, 255, cv::THRESH_BINARY);
-  const int n = cv::connectedComponentsWithStats(bright_, labels_, stats_, centroids_, 8, CV_32S);
+  BrightRegions& regions = frame_regions_;
+  regions.label(greyView(image), options_.min_grey_level);
   int best = -1;
   double best_score = 0.0;  // area, or minus the distance to the designation
-  for (int label = 1; label < n; ++label) {
-    const int area = stats_.at<int>(label, cv::CC_STAT_AREA);
+  for (int label = 1; label < regions.count; ++label) {
+    const int area = regions.area(label);
     if (area < options_.min_area_px) continue;
-    if (floodsTheFrame(stats_.at<int>(label, cv::CC_STAT_WIDTH), stats_.at<int>(label, cv::CC_STAT_HEIGHT), image)) continue;
+    const cv::Rect box = regions.box(label);
+    if (floodsTheFrame(box.width, box.height, image)) continue;
+    if (lost_track_ && !similarArea(area)) continue;  // another light, not the lost one
     double score = area;
     if (designated_uv_px_) {
-      const Eigen::Vector2d c(centroids_.at<double>(label, 0), centroids_.at<double>(label, 1));
-      const double distance = (c - *designated_uv_px_).norm();
+      const double distance = (regions.centre(label) - *designated_uv_px_).norm();
       if (distance > radius_px) continue;
       score = -distance;
     }
@@ -57,7 +78,7 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
     }
   }
   if (best < 0) return std::nullopt;
-  const vpImagePoint seed(centroids_.at<double>(best, 1), centroids_.at<double>(best, 0));  // (i = v, j = u)
+  const vpImagePoint seed(regions.centre(best).y(), regions.centre(best).x());  // (i = v, j = u)
   try {
     dot_.initTracking(image, seed);
   } catch (const vpException&) {
@@ -67,6 +88,8 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
   tracking_ = true;
   ++acquisitions_;
   last_uv_px_ = Eigen::Vector2d(dot_.getCog().get_u(), dot_.getCog().get_v());
+  region_area_px_ = regions.area(best);
+  region_box_px_ = regions.box(best);
   return last_uv_px_;
 }
 
@@ -106,9 +129,44 @@ std::optional<Eigen::Vector2d> BlobTracker::followDot(const vpImage<unsigned cha
   if ((uv - last_uv_px_).norm() > options_.max_jump_px || floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) {
     return std::nullopt;
   }
+  const std::optional<double> area_px = regionAreaAt(image, uv);
+  if (!area_px || !similarArea(*area_px)) return std::nullopt;  // vpDot2 wandered onto another blob
+  region_area_px_ = *area_px;
   last_uv_px_ = uv;
   if (designated_uv_px_) designated_uv_px_ = uv;  // the designation follows its blob: re-acquire where it was lost
   return uv;
+}
+
+// The window: the last region's box, twice its size plus a margin (a region may grow by
+// max_area_ratio, 1.6 times in width), centred at uv. The region is the one under uv, or
+// the nearest to it (vpDot2's centre of a glare's grey-level band can lie outside the
+// region above min_grey_level). Only the window is labelled: microseconds for a small light.
+std::optional<double> BlobTracker::regionAreaAt(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv_px) {
+  constexpr int kMarginPx = 8;
+  const cv::Point at_px(static_cast<int>(uv_px.x()), static_cast<int>(uv_px.y()));
+  const cv::Size half(region_box_px_.width + kMarginPx, region_box_px_.height + kMarginPx);
+  const cv::Rect frame(0, 0, static_cast<int>(image.getWidth()), static_cast<int>(image.getHeight()));
+  const cv::Rect window = cv::Rect(at_px - cv::Point(half.width, half.height), cv::Size(2 * half.width + 1, 2 * half.height + 1)) & frame;
+  if (window.empty()) return std::nullopt;
+  BrightRegions& regions = window_regions_;
+  regions.label(greyView(image)(window), options_.min_grey_level);
+  const cv::Point in_window = at_px - window.tl();
+  int region = window.contains(at_px) ? regions.labels.at<int>(in_window) : 0;
+  double nearest_px = 0.0;
+  if (region == 0) {
+    const Eigen::Vector2d in_window_px(in_window.x, in_window.y);
+    for (int label = 1; label < regions.count; ++label) {
+      if (regions.area(label) < options_.min_area_px) continue;
+      const double distance_px = (regions.centre(label) - in_window_px).norm();
+      if (region == 0 || distance_px < nearest_px) {
+        region = label;
+        nearest_px = distance_px;
+      }
+    }
+  }
+  if (region == 0) return std::nullopt;
+  region_box_px_ = regions.box(region) + window.tl();
+  return static_cast<double>(regions.area(region));
 }
 
 }  // namespace vine::visp

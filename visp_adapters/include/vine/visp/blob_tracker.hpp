@@ -9,6 +9,14 @@
 // designation's radius). A region reaching
 // across the frame (edge to edge in width or height: a light at the lens flooding the sensor)
 // is never a dot: it is not acquired, and a tracked blob that grows into one is a loss.
+// A blob keeps its identity by its region's area: where vpDot2 lands, the region above
+// min_grey_level (measured in a window about the last region) must have the last frame's
+// area within max_area_ratio, or that frame is a loss (vpDot2 can wander onto another light);
+// a region found again after a loss must have the area last seen within the same ratio.
+// vpDot2's own area does not tell two lights apart (it takes a grey-level band of the glare:
+// 6200 px on the near light of vine evaluate's 0121, 4300 px on the far one), the regions do:
+// in 0057, 0075, 0121, 0137 and 0162 the designated near light covered 8900-13600 px, the
+// other, farther light 100-120 px away 2200-3900 px, and the tracker took the far one.
 #include <visp3/blob/vpDot2.h>
 #include <visp3/core/vpImage.h>
 
@@ -23,6 +31,7 @@ struct BlobTrackerOptions {
   int min_grey_level = 200;       // acquisition threshold (0..255)
   int min_area_px = 3;            // smaller bright regions are noise
   double max_jump_px = 120.0;     // a track that jumps further between frames is a loss
+  double max_area_ratio = 2.5;    // a region whose area changed by more (either way) is another blob
   void validate() const;          // vine::InvalidInput naming the field
 };
 
@@ -40,6 +49,10 @@ class BlobTracker {
  private:
   std::optional<Eigen::Vector2d> acquire(const vpImage<unsigned char>& image, double radius_px);
   std::optional<Eigen::Vector2d> followDot(const vpImage<unsigned char>& image);
+  /// The region above min_grey_level under (or nearest) uv_px, labelled in a window about
+  /// the last region's box; its area, and its box in region_box_px_. nullopt: none there.
+  std::optional<double> regionAreaAt(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv_px);
+  bool similarArea(double area_px) const;
   double acquisitionRadiusPx() const;
   BlobTrackerOptions options_;
   vpDot2 dot_;
@@ -49,7 +62,19 @@ class BlobTracker {
   std::optional<Eigen::Vector2d> designated_uv_px_;
   double designation_radius_px_ = 0.0;
   bool lost_track_ = false;  // the blob was followed since the designation, then lost
-  cv::Mat bright_, labels_, stats_, centroids_;  // acquisition buffers, reused
+  double region_area_px_ = 0.0;  // the blob's region above min_grey_level when last seen
+  cv::Rect region_box_px_;       // and its bounding box
+  /// Connected regions above a grey level (OpenCV), with buffers reused from frame to frame.
+  struct BrightRegions {
+    cv::Mat bright, labels, stats, centroids;
+    int count = 0;  // label 0 is the background
+    void label(const cv::Mat& grey, int min_grey_level);
+    int area(int label) const;
+    cv::Rect box(int label) const;
+    Eigen::Vector2d centre(int label) const { return {centroids.at<double>(label, 0), centroids.at<double>(label, 1)}; }
+  };
+  BrightRegions frame_regions_;   // the whole frame (acquisition)
+  BrightRegions window_regions_;  // a window about the tracked blob (its identity)
 };
 
 }  // namespace vine::visp
