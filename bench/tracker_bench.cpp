@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "nodes/synthetic_frames.hpp"
+#include "vine/visp/colour_key.hpp"
 #include "vine/visp/feature_tracker.hpp"
 
 namespace vine::visp {
@@ -59,6 +60,45 @@ void BM_TrackTemplate640x480(benchmark::State& state) { trackFrames(state, Track
 BENCHMARK(BM_TrackDot640x480)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackKlt640x480)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TrackTemplate640x480)->Unit(benchmark::kMicrosecond);
+
+
+
+// The colour key's per-frame cost (keyedGrey on a 640x480 BGR frame: a green disc on the
+// grey floor and a red one beside it) against the bus's plain BGR-to-grey conversion (the
+// same loop, greyOfBgr only), which every frame pays anyway.
+cv::Mat colourFrame() {
+  cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar(90, 95, 100));
+  cv::randn(bgr, cv::Scalar(90, 95, 100), cv::Scalar(3, 3, 3));
+  cv::circle(bgr, {300, 240}, 40, cv::Scalar(40, 150, 20), cv::FILLED, cv::LINE_AA);
+  cv::circle(bgr, {380, 240}, 70, cv::Scalar(20, 20, 170), cv::FILLED, cv::LINE_AA);
+  return bgr;
+}
+
+void BM_GreyOfBgr640x480(benchmark::State& state) {
+  const cv::Mat bgr = colourFrame();
+  vpImage<unsigned char> grey(480, 640);
+  for (auto _ : state) {
+    for (int k = 0; k < 480 * 640; ++k) {
+      const unsigned char* p = bgr.data + 3 * k;
+      grey.bitmap[k] = static_cast<unsigned char>(greyOfBgr(p[0], p[1], p[2]));
+    }
+    benchmark::DoNotOptimize(grey.bitmap);
+  }
+}
+
+void BM_KeyedGrey640x480(benchmark::State& state) {
+  const cv::Mat bgr = colourFrame();
+  const ColourKeyOptions options;
+  const ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
+  vpImage<unsigned char> keyed;
+  for (auto _ : state) {
+    keyedGrey(bgr, key, options, keyed);
+    benchmark::DoNotOptimize(keyed.bitmap);
+  }
+}
+
+BENCHMARK(BM_GreyOfBgr640x480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KeyedGrey640x480)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace vine::visp

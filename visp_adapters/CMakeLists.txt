@@ -10,6 +10,7 @@
 #     implementations (tests/servo cross-checks them).
 add_library(vine_visp
   src/blob_tracker.cpp
+  src/colour_key.cpp
   src/camera.cpp
   src/camera_display.cpp
   src/camera_file.cpp

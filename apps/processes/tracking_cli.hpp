@@ -1,6 +1,6 @@
 #pragma once
 // The camera and tracker options that vine-tracker and vine-servo share (--source,
-// --tracker, --designate, --box, --fps, --display, --min-grey), and building a TrackerNode
+// --tracker, --designate, --box, --fps, --display, --min-grey, --no-colour-key), and building a TrackerNode
 // from them. docs/tracker_and_servo.md describes them.
 #include <CLI/CLI.hpp>
 #include <memory>
@@ -22,6 +22,7 @@ struct TrackingCli {
   double fps = 0.0;
   int min_grey = 200;
   bool display = false;
+  bool colour_key = true;  // klt, template on colour frames: track the designated pixel's colour
   visp::V4l2Options v4l2;  // v4l2: sources (size from the camera file)
 };
 
@@ -35,6 +36,9 @@ inline void addTrackingOptions(CLI::App& cli, TrackingCli& t, const std::string&
   cli.add_option("--fps", t.fps, "Frame rate of a file source (0: the video's own; images: 30)")->capture_default_str();
   cli.add_option("--min-grey", t.min_grey, "dot: acquisition threshold (1-255)")->capture_default_str();
   cli.add_flag("--display", t.display, "Show the camera in an X window (click: designate)");
+  cli.add_flag("!--no-colour-key", t.colour_key,
+               "klt, template: track the plain grey image, not the keyed image of the designated pixel's colour "
+               "(docs/tracker_and_servo.md)");
   cli.add_option("--v4l2-input", t.v4l2.input, "v4l2: capture input index (set and read back)")->capture_default_str();
   cli.add_option("--v4l2-format", t.v4l2.pixel_format, "v4l2: pixel format YUYV or MJPG")->capture_default_str()
       ->check(CLI::IsMember({"YUYV", "MJPG"}));
@@ -58,6 +62,7 @@ inline nodes::TrackerNodeOptions trackerOptions(const TrackingCli& t) {
   o.tracker.blob.min_grey_level = t.min_grey;
   o.tracker.default_box_px = t.box_px;
   o.target_id = t.target_id;
+  o.colour_key = t.colour_key;
   if (!t.designate.empty()) o.designation = visp::Designation{parsePixel(t.designate), t.box_px};
   o.tracker.validate();
   return o;

@@ -10,6 +10,7 @@
 #include "marker_scenes.hpp"
 #include "synthetic_frames.hpp"
 #include "vine/demand.hpp"
+#include "vine/visp/colour_key.hpp"
 #include "vine/visp/feature_tracker.hpp"
 
 namespace vine::visp {
@@ -243,27 +244,88 @@ Eigen::Vector3d at(double du_px, double dv_px, double distance_m) {
                          distance_m * std::cos(theta));
 }
 
-// KNOWN FAILURE (issue 12, sweep run 0001; 0012 was a light's glare, fixed), kept disabled as the reproduction of
-// what is still to fix: the tip has just reached a red marker (5 cm away, a disc of ~110 px
-// radius) and a green one 17 cm away is designated just below it; as the tip moves, the
-// near red marker's image moves 2-4 times as fast as the green one's. The template box on the
-// green marker holds the red marker's edge, whose contrast dominates the SSD: the track jumps
-// 67 px onto the red edge in the first frame, and after re-acquisition drifts 10-33 px off the
-// green centre within 20 frames. What the test asks: never report a pixel more than half the
-// green marker's image radius (31 px) from it; lost is allowed.
-TEST(TemplateTracker, DISABLED_StaysOnTheDesignatedMarkerBesideANearerOne) {
+// Sweep run 0001 (and 0140, 0178, 0197): the tip has just reached a red marker (5 cm away, a
+// disc of ~110 px radius) and a green one 17 cm away is designated just below it; as the tip
+// moves, the near red marker's image moves 2-4 times as fast as the green one's. In grey, the
+// template box on the green marker holds the red marker's edge, whose contrast dominates the
+// SSD: the track jumped 67 px onto the red edge in the first frame, and after re-acquisition
+// drifted 10-33 px off the green centre within 20 frames (this test failed so, on grey).
+// Keyed on the green designated pixel's colour (colour_key.hpp), the red marker is black and
+// only the green disc is left: tracked within 15 px of the green centre in every frame.
+TEST(TemplateTracker, StaysOnTheDesignatedMarkerBesideANearerOneInItsColour) {
   testing::MarkerScene scene({{at(-37.5, -12.5, 0.05), 0.025, sim::Rgb{0.85f, 0.1f, 0.1f}},
                               {at(-91.5, 112.5, 0.17), 0.025, sim::Rgb{0.1f, 0.75f, 0.2f}}});
   std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
-  vpImage<unsigned char> image;
+  vpImage<unsigned char> grey, keyed;
+  const ColourKeyOptions options;
   const Eigen::Vector3d step_Camera(-0.004, 0.003, 0.0);
   tracker->designate(Designation{scene.pixel(1), 48});
+  scene.render(Eigen::Vector3d::Zero(), grey);
+  const std::optional<ColourKey> green = sampleColourKey(scene.bgr(), scene.pixel(1), options);
+  ASSERT_TRUE(green);
+  int tracked = 0;
   for (int k = 0; k < 20; ++k) {
-    scene.render(k * step_Camera, image);
-    if (const std::optional<TrackedPoint> p = tracker->track(image)) {
+    scene.render(k * step_Camera, grey);
+    keyedGrey(scene.bgr(), *green, options, keyed);
+    if (const std::optional<TrackedPoint> p = tracker->track(keyed)) {
+      ++tracked;
       EXPECT_LT((p->uv_px - scene.pixel(1, k * step_Camera)).norm(), 15.0) << "frame " << k;
     }
   }
+  EXPECT_EQ(tracked, 20);
+}
+
+// The key: a coloured pixel's chromaticity, none on a colourless, dark or saturated one; the
+// keyed image keeps the key's colour at its grey level, blacks out other colours, keeps glare.
+TEST(ColourKey, KeepsTheDesignatedColourAndTheGlareOnly) {
+  cv::Mat bgr(60, 120, CV_8UC3, cv::Scalar(90, 90, 90));                       // a grey floor
+  cv::rectangle(bgr, {0, 0}, {29, 59}, cv::Scalar(40, 150, 20), cv::FILLED);   // green (B, G, R)
+  cv::rectangle(bgr, {30, 0}, {59, 59}, cv::Scalar(20, 20, 170), cv::FILLED);  // red
+  cv::rectangle(bgr, {60, 0}, {89, 59}, cv::Scalar(255, 255, 255), cv::FILLED);  // a light's glare
+  cv::rectangle(bgr, {90, 0}, {119, 29}, cv::Scalar(20, 75, 10), cv::FILLED);  // green in shadow
+  cv::rectangle(bgr, {90, 30}, {119, 59}, cv::Scalar(5, 8, 4), cv::FILLED);     // too dark for a colour
+  const ColourKeyOptions options;
+  const std::optional<ColourKey> green = sampleColourKey(bgr, {15.0, 30.0}, options);
+  ASSERT_TRUE(green);
+  EXPECT_NEAR(green->chroma_rg.x(), 20.0 / 210.0, 1e-9);
+  EXPECT_NEAR(green->chroma_rg.y(), 150.0 / 210.0, 1e-9);
+  EXPECT_FALSE(sampleColourKey(bgr, {110.0, 10.0}, options) == std::nullopt);  // the shade keeps its colour
+  EXPECT_FALSE(sampleColourKey(bgr, {75.0, 30.0}, options)) << "saturated";
+  EXPECT_FALSE(sampleColourKey(bgr, {105.0, 45.0}, options)) << "dark";
+  cv::Mat floor(10, 10, CV_8UC3, cv::Scalar(90, 90, 90));
+  EXPECT_FALSE(sampleColourKey(floor, {5.0, 5.0}, options)) << "colourless";
+  EXPECT_FALSE(sampleColourKey(bgr, {-30.0, 30.0}, options)) << "outside the frame";
+
+  vpImage<unsigned char> keyed;
+  keyedGrey(bgr, *green, options, keyed);
+  ASSERT_EQ(keyed.getWidth(), 120u);
+  EXPECT_EQ(keyed[30][15], greyOfBgr(40, 150, 20));  // the key's colour: its own grey
+  EXPECT_EQ(keyed[10][110], greyOfBgr(20, 75, 10));  // and in shadow
+  EXPECT_EQ(keyed[30][45], 0);                       // red
+  EXPECT_EQ(keyed[30][75], 255);                     // glare
+  EXPECT_EQ(keyed[45][105], 0);                      // dark
+  keyedGrey(floor, *green, options, keyed);
+  EXPECT_EQ(keyed[5][5], 0);  // the grey floor
+}
+
+TEST(ColourKey, BadOptionsNameTheField) {
+  const auto messageOf = [](const ColourKeyOptions& o) {
+    try {
+      o.validate();
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  ColourKeyOptions o;
+  o.tolerance = 0.0;
+  EXPECT_NE(messageOf(o).find("colour_key.tolerance"), std::string::npos) << messageOf(o);
+  o = ColourKeyOptions{};
+  o.min_chroma = 1.5;
+  EXPECT_NE(messageOf(o).find("colour_key.min_chroma"), std::string::npos) << messageOf(o);
+  o = ColourKeyOptions{};
+  o.min_sum = 0;
+  EXPECT_NE(messageOf(o).find("colour_key.min_sum"), std::string::npos) << messageOf(o);
 }
 
 // Sweep runs 0005, 0012, 0030, 0032, 0034, 0044, 0047: the tip has just reached a light (5 cm

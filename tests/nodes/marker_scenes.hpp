@@ -7,6 +7,8 @@
 // A "marker" with an intensity is a light target (a lamp) instead, with its glare.
 #include <visp3/core/vpImage.h>
 
+#include <opencv2/core.hpp>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "vine/sim/renderer.hpp"
 #include "vine/sim/scenario_yaml.hpp"
 #include "vine/sim/simulator.hpp"
+#include "vine/visp/colour_key.hpp"
 
 namespace vine::testing {
 
@@ -61,8 +64,14 @@ class MarkerScene {
     grey.resize(camera_.intrinsics().height, camera_.intrinsics().width);
     for (std::size_t k = 0; k < grey.getSize(); ++k) {
       const std::uint8_t* p = &bgr_[3 * k];
-      grey.bitmap[k] = static_cast<unsigned char>((29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8);
+      grey.bitmap[k] = static_cast<unsigned char>(visp::greyOfBgr(p[0], p[1], p[2]));
     }
+  }
+
+  /// The last render() in colour (8-bit BGR; a header on the scene's buffer).
+  cv::Mat bgr() {
+    return cv::Mat(static_cast<int>(camera_.intrinsics().height), static_cast<int>(camera_.intrinsics().width), CV_8UC3,
+                   bgr_.data());
   }
 
   /// Where marker i's centre projects from the camera shifted and turned as in render().

@@ -117,6 +117,65 @@ TEST(TrackerNode, ADesignationOfAnotherKindOfTargetSwitchesTheTracker) {
   EXPECT_EQ(node.tracker().kind(), TrackerKind::kDot);
 }
 
+// The colour key (colour_key.hpp) on the bus's BGR frames: a template designation on a green
+// marker keys on green, and the node then tracks it beside a red marker that moves over it;
+// a white designation, the dot tracker, grey frames and colour_key off give no key.
+TEST(TrackerNode, KeysAMarkerDesignationOnItsColour) {
+  const auto frame = [](std::int64_t utime, int red_u) {
+    cv::Mat image(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+    cv::circle(image, {red_u, 240}, 60, cv::Scalar(20, 20, 170), cv::FILLED, cv::LINE_AA);  // red, moving
+    cv::circle(image, {300, 240}, 30, cv::Scalar(40, 150, 20), cv::FILLED, cv::LINE_AA);     // green, still
+    cv::rectangle(image, {500, 50}, {540, 90}, cv::Scalar(255, 255, 255), cv::FILLED);
+    return testing::bgrCameraImage(image, utime);
+  };
+  TrackerNodeOptions options;
+  options.tracker.kind = TrackerKind::kTemplate;
+  bus::InMemoryBus bus;
+  TrackerNode node(options, fisheye(), bus);
+  const auto send = [&](const vine_lcm::camera_image_t& m) {
+    bus::publish(bus, bus::channels::kCamera, m);
+    bus.dispatch(0);
+    return node.step(m.utime);
+  };
+  node.designate(visp::Designation{{300.0, 240.0}, 48}, 1);
+  ASSERT_TRUE(send(frame(1, 400)));
+  ASSERT_TRUE(node.colourKey());
+  EXPECT_NEAR(node.colourKey()->chroma_rg.y(), 150.0 / 210.0, 0.02);
+  int on_green = 0;
+  for (int k = 0; k < 12; ++k) {  // the red disc slides in behind the green one, its edge into the box
+    ASSERT_TRUE(send(frame(2 + k, 400 - 4 * k)));
+    const vine_lcm::image_feature_t& f = node.lastFeature();
+    if (f.valid && std::hypot(f.pixel_uv[0] - 300.0, f.pixel_uv[1] - 240.0) < 6.0) ++on_green;
+  }
+  EXPECT_EQ(on_green, 12);
+
+  node.designate(visp::Designation{{520.0, 70.0}, 48}, 2);  // the white square
+  ASSERT_TRUE(send(frame(20, 400)));
+  EXPECT_FALSE(node.colourKey()) << "a colourless designation";
+  node.designate(visp::Designation{{300.0, 240.0}, 48}, 1);
+  cv::Mat grey_frame(480, 640, CV_8UC1, cv::Scalar(90));
+  vine_lcm::camera_image_t grey = testing::bgrCameraImage(grey_frame, 21);
+  grey.channels = 1;
+  ASSERT_TRUE(send(grey));
+  EXPECT_FALSE(node.colourKey()) << "a grey source";
+
+  TrackerNodeOptions dot;  // the dot tracker: lights are white
+  TrackerNode dot_node(dot, fisheye(), bus);
+  dot_node.designate(visp::Designation{{300.0, 240.0}, 48}, 0);
+  bus::publish(bus, bus::channels::kCamera, frame(30, 400));
+  bus.dispatch(0);
+  ASSERT_TRUE(dot_node.step(30));
+  EXPECT_FALSE(dot_node.colourKey());
+
+  options.colour_key = false;
+  TrackerNode off(options, fisheye(), bus);
+  off.designate(visp::Designation{{300.0, 240.0}, 48}, 1);
+  bus::publish(bus, bus::channels::kCamera, frame(31, 400));
+  bus.dispatch(0);
+  ASSERT_TRUE(off.step(31));
+  EXPECT_FALSE(off.colourKey());
+}
+
 TEST(TrackerNode, MalformedFramesAreCountedAndIgnored) {
   TrackerRig rig;
   vine_lcm::camera_image_t bad = frameWithLight(1, 300, 250, true);

@@ -1,6 +1,9 @@
 #include "vine/nodes/lcm_frame_source.hpp"
 
 #include <algorithm>
+#include <utility>
+
+#include "vine/visp/colour_key.hpp"
 
 namespace vine::nodes {
 
@@ -11,9 +14,9 @@ void toGreyImage(const vine_lcm::camera_image_t& frame, vpImage<unsigned char>& 
     std::copy(frame.data.begin(), frame.data.begin() + static_cast<std::ptrdiff_t>(n), out.bitmap);
     return;
   }
-  for (std::size_t k = 0; k < n; ++k) {  // BGR -> grey (ITU-R BT.601 weights)
+  for (std::size_t k = 0; k < n; ++k) {
     const std::uint8_t* p = &frame.data[3 * k];
-    out.bitmap[k] = static_cast<unsigned char>((29 * p[0] + 150 * p[1] + 77 * p[2]) >> 8);
+    out.bitmap[k] = static_cast<unsigned char>(visp::greyOfBgr(p[0], p[1], p[2]));
   }
 }
 
@@ -26,8 +29,10 @@ LcmFrameSource::LcmFrameSource(bus::MessageBus& bus)
 bool LcmFrameSource::next(std::int64_t, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) {
   if (!has_pending_) return false;
   has_pending_ = false;
-  toGreyImage(pending_, grey);
-  frame_utime_us = pending_.utime;
+  std::swap(current_, pending_);  // no copy; pending_ keeps a buffer for the next frame
+  toGreyImage(current_, grey);
+  frame_utime_us = current_.utime;
+  colour_ = current_.channels == 3 ? cv::Mat(current_.height, current_.width, CV_8UC3, current_.data.data()) : cv::Mat();
   return true;
 }
 

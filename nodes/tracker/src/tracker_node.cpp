@@ -34,7 +34,14 @@ TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParame
       lcm_source_(dynamic_cast<const LcmFrameSource*>(source_.get())),
       target_id_(options.target_id),
       designations_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { onDesignation(d); }) {
-  if (options_.designation) tracker_->designate(*options_.designation);
+  options_.colour.validate();
+  if (options_.designation) designateTracker(*options_.designation);
+}
+
+void TrackerNode::designateTracker(const Designation& designation) {
+  tracker_->designate(designation);
+  key_.reset();
+  key_pixel_px_ = designation.uv_px;
 }
 
 TrackerKind TrackerNode::kindFor(int target_id) const {
@@ -46,7 +53,7 @@ void TrackerNode::designate(const Designation& designation, int target_id) {
   target_id_ = target_id;
   const TrackerKind kind = kindFor(target_id);
   if (kind != tracker_->kind()) tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
-  tracker_->designate(designation);
+  designateTracker(designation);
 }
 
 void TrackerNode::onDesignation(const vine_lcm::designation_t& d) {
@@ -59,15 +66,31 @@ void TrackerNode::onDesignation(const vine_lcm::designation_t& d) {
     // the right tracker, which acquires without a pixel (a dot: the largest bright region).
     target_id_ = d.target_id;
     const TrackerKind kind = kindFor(d.target_id);
-    if (kind != tracker_->kind()) tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
+    if (kind != tracker_->kind()) {
+      tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
+      key_.reset();  // no pixel to take a colour from
+      key_pixel_px_.reset();
+    }
   }
 }
 
 bool TrackerNode::step(std::int64_t now_us) {
   std::int64_t frame_utime = 0;
   if (!source_->next(now_us, grey_, frame_utime)) return false;
-  processFrame(grey_, frame_utime, now_us);
+  processFrame(trackedImage(), frame_utime, now_us);
   return true;
+}
+
+const vpImage<unsigned char>& TrackerNode::trackedImage() {
+  const cv::Mat* colour = source_->colourFrame();
+  if (!options_.colour_key || colour == nullptr || tracker_->kind() == TrackerKind::kDot) return grey_;
+  if (key_pixel_px_) {
+    key_ = visp::sampleColourKey(*colour, *key_pixel_px_, options_.colour);
+    key_pixel_px_.reset();
+  }
+  if (!key_) return grey_;
+  visp::keyedGrey(*colour, *key_, options_.colour, keyed_);
+  return keyed_;
 }
 
 const vine_lcm::image_feature_t& TrackerNode::processFrame(const vpImage<unsigned char>& image,

@@ -18,6 +18,8 @@
 // not the camera file's size (expected_width/height) is refused when it is opened.
 #include <visp3/core/vpImage.h>
 
+#include <opencv2/core.hpp>
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -55,6 +57,9 @@ class FrameSource {
   /// Pulled sources (files, cameras) return false and are polled at the process's rate.
   virtual bool framePending() const { return false; }
   virtual std::string describe() const = 0;
+  /// The last next()'s frame in colour (8-bit BGR), valid until the next call, for sources
+  /// that have it (the bus's BGR frames); nullptr otherwise.
+  virtual const cv::Mat* colourFrame() const { return nullptr; }
 };
 
 /// Opens a file or device source (checked now: vine::InvalidInput naming the source if

@@ -21,11 +21,14 @@ class LcmFrameSource final : public visp::FrameSource {
   bool next(std::int64_t now_us, vpImage<unsigned char>& grey, std::int64_t& frame_utime_us) override;
   std::string describe() const override { return "lcm (VINE_CAMERA)"; }
   bool framePending() const override { return has_pending_; }
+  const cv::Mat* colourFrame() const override { return colour_.empty() ? nullptr : &colour_; }
   /// Decoded but malformed or invalid frames.
   bus::ChannelCounters counters() const { return frames_.counters(); }
 
  private:
   vine_lcm::camera_image_t pending_;  // reused: assignment keeps the data's capacity
+  vine_lcm::camera_image_t current_;  // the frame of the last next()
+  cv::Mat colour_;                    // current_ as BGR (a header on its data), or empty if grey
   bool has_pending_ = false;
   bus::Subscription<vine_lcm::camera_image_t> frames_;
 };

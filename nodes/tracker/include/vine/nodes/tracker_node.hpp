@@ -9,6 +9,10 @@
 // last one's sequence (a latched repeat) changes nothing. kind_per_target picks the tracker
 // by the designated target (dot for a light, template for a coloured marker): a
 // designation of a target whose kind differs from the running tracker's replaces it.
+// Colour key (vine/visp/colour_key.hpp): with a source that has colour (the bus's BGR
+// frames), KLT and template track a keyed grey image that keeps only the designated
+// pixel's colour, sampled on the first frame after each pixel designation; a colourless
+// designation (or colour_key off, or a grey source) tracks the plain grey.
 #include <visp3/core/vpCameraParameters.h>
 
 #include <map>
@@ -17,6 +21,7 @@
 
 #include "vine/bus/typed_channel.hpp"
 #include "vine/nodes/lcm_frame_source.hpp"
+#include "vine/visp/colour_key.hpp"
 #include "vine/visp/feature_tracker.hpp"
 #include "vine/visp/frame_source.hpp"
 
@@ -28,6 +33,8 @@ struct TrackerNodeOptions {
   std::optional<visp::Designation> designation;  // from the config (--designate U,V)
   /// The tracker for a target id (others: tracker.kind); the start uses target_id's.
   std::map<int, visp::TrackerKind> kind_per_target;
+  bool colour_key = true;  // klt, template on colour frames: track the designated colour's keyed grey
+  visp::ColourKeyOptions colour;
 };
 
 /// The tracked pixel into a feature: pixel, undistorted normalised coordinates through the
@@ -61,10 +68,15 @@ class TrackerNode {
   /// The last frame tracked and its feature (for a display).
   const vpImage<unsigned char>& lastImage() const { return grey_; }
   const vine_lcm::image_feature_t& lastFeature() const { return feature_; }
+  /// The colour key of the current designation, if it has one (see the file comment).
+  const std::optional<visp::ColourKey>& colourKey() const { return key_; }
 
  private:
   void onDesignation(const vine_lcm::designation_t& d);
   visp::TrackerKind kindFor(int target_id) const;
+  void designateTracker(const visp::Designation& designation);
+  /// The image the tracker is given for the frame just read: the keyed grey, or grey_.
+  const vpImage<unsigned char>& trackedImage();
 
   TrackerNodeOptions options_;
   vpCameraParameters camera_;
@@ -73,6 +85,9 @@ class TrackerNode {
   std::unique_ptr<visp::FrameSource> source_;
   const LcmFrameSource* lcm_source_;  // source_ when it is the bus's, else nullptr
   vpImage<unsigned char> grey_;
+  vpImage<unsigned char> keyed_;
+  std::optional<Eigen::Vector2d> key_pixel_px_;  // designated, key not yet sampled
+  std::optional<visp::ColourKey> key_;
   vine_lcm::image_feature_t feature_{};
   int target_id_ = 0;
   std::int64_t last_designation_sequence_ = -1;

@@ -1,0 +1,47 @@
+#pragma once
+// A colour key for the patch trackers (KLT, template): the designated marker's chromaticity,
+// sampled at the click, turns each colour frame into a grey image that keeps only what has
+// that colour. A grey tracker sees shading and outlines, not colour: a red marker reached
+// just before and still in view beside a green one designated next has an outline whose
+// contrast dominates the green one's patch, and the track slid onto it (vine evaluate 0001,
+// 0140, 0178, 0197). Keyed, the red marker and the floor are black and only the green disc
+// is left. Saturated pixels (a light's glare) stay white, so the glare checks still see them.
+//
+//   chromaticity  (r, g) = (R, G) / (R + G + B): independent of the shading's brightness
+//   keyed grey    grey * max(0, 1 - (d / tolerance)^2), d the chromaticity distance to the
+//                 key; 255 where grey >= saturated_grey; 0 where R + G + B < min_sum (too
+//                 dark for a colour)
+// A designation on a colourless pixel (white, grey, black: chromaticity within
+// min_chroma of neutral) or on a glare gives no key, and the tracker keeps the plain grey.
+#include <visp3/core/vpImage.h>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <optional>
+
+namespace vine::visp {
+
+/// Grey from 8-bit B, G, R: BT.601 weights in 1/256 (every BGR-to-grey conversion in Vine).
+inline int greyOfBgr(int b, int g, int r) { return (29 * b + 150 * g + 77 * r) >> 8; }
+
+struct ColourKeyOptions {
+  double min_chroma = 0.08;   // chromaticity distance from neutral (1/3, 1/3) for a key
+  double tolerance = 0.12;    // chromaticity distance at which the keyed weight reaches 0
+  int min_sum = 45;           // R + G + B below this: too dark for a colour (camera noise)
+  int saturated_grey = 250;   // grey at or above: kept white (a light's glare)
+  int sample_half_px = 2;     // the key is the median over a (2 h + 1)^2 square at the click
+  void validate() const;      // vine::InvalidInput naming the field
+};
+
+struct ColourKey {
+  Eigen::Vector2d chroma_rg = Eigen::Vector2d::Zero();
+};
+
+/// The key at uv_px of a BGR frame (8-bit, 3 channels), or nullopt where the pixels there
+/// are colourless, too dark, saturated or outside the frame.
+std::optional<ColourKey> sampleColourKey(const cv::Mat& bgr, const Eigen::Vector2d& uv_px, const ColourKeyOptions& options);
+
+/// The keyed grey image of a BGR frame (out resized and reused).
+void keyedGrey(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, vpImage<unsigned char>& out);
+
+}  // namespace vine::visp
