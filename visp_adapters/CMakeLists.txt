@@ -2,7 +2,8 @@
 #   the camera model through ViSP: its conversion (camera.cpp), its files (YAML, ViSP XML:
 #     camera_file.cpp) and the fisheye projection the simulator renders with (fisheye_camera.cpp);
 #   the trackers on camera frames: vpDot2 for a light or blob, KLT and SSD template tracking
-#     for a designated object (blob_tracker, feature_tracker, patch_trackers);
+#     for a designated object (blob_tracker, feature_tracker, patch_trackers), and the colour
+#     key that gives those a marker's colour (colour_key);
 #   frames from files and devices: video files and image sequences (vpVideoReader) and V4L2
 #     cameras (frame_source, v4l2_camera); the bus's own source is the tracker node's;
 #   the X11 display the processes share (camera_display);
