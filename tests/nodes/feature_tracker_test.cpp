@@ -276,8 +276,8 @@ TEST(TemplateTracker, StaysOnTheDesignatedMarkerBesideANearerOneInItsColour) {
 }
 
 // The key: a coloured pixel's chromaticity, none on a colourless, dark or saturated one; the
-// keyed image keeps the key's colour at its grey level, blacks out other colours, keeps glare.
-TEST(ColourKey, KeepsTheDesignatedColourAndTheGlareOnly) {
+// keyed image keeps the key's colour at its grey level and blacks out other colours and glare.
+TEST(ColourKey, KeepsOnlyTheDesignatedColour) {
   cv::Mat bgr(60, 120, CV_8UC3, cv::Scalar(90, 90, 90));                       // a grey floor
   cv::rectangle(bgr, {0, 0}, {29, 59}, cv::Scalar(40, 150, 20), cv::FILLED);   // green (B, G, R)
   cv::rectangle(bgr, {30, 0}, {59, 59}, cv::Scalar(20, 20, 170), cv::FILLED);  // red
@@ -289,7 +289,7 @@ TEST(ColourKey, KeepsTheDesignatedColourAndTheGlareOnly) {
   ASSERT_TRUE(green);
   EXPECT_NEAR(green->chroma_rg.x(), 20.0 / 210.0, 1e-9);
   EXPECT_NEAR(green->chroma_rg.y(), 150.0 / 210.0, 1e-9);
-  EXPECT_FALSE(sampleColourKey(bgr, {110.0, 10.0}, options) == std::nullopt);  // the shade keeps its colour
+  EXPECT_TRUE(sampleColourKey(bgr, {110.0, 10.0}, options));  // the shade keeps its colour
   EXPECT_FALSE(sampleColourKey(bgr, {75.0, 30.0}, options)) << "saturated";
   EXPECT_FALSE(sampleColourKey(bgr, {105.0, 45.0}, options)) << "dark";
   cv::Mat floor(10, 10, CV_8UC3, cv::Scalar(90, 90, 90));
@@ -302,7 +302,7 @@ TEST(ColourKey, KeepsTheDesignatedColourAndTheGlareOnly) {
   EXPECT_EQ(keyed[30][15], greyOfBgr(40, 150, 20));  // the key's colour: its own grey
   EXPECT_EQ(keyed[10][110], greyOfBgr(20, 75, 10));  // and in shadow
   EXPECT_EQ(keyed[30][45], 0);                       // red
-  EXPECT_EQ(keyed[30][75], 255);                     // glare
+  EXPECT_EQ(keyed[30][75], 0);                       // glare: no colour
   EXPECT_EQ(keyed[45][105], 0);                      // dark
   keyedGrey(floor, *green, options, keyed);
   EXPECT_EQ(keyed[5][5], 0);  // the grey floor
@@ -390,6 +390,49 @@ TEST(TemplateTracker, RefusesAMarkerDesignatedInALightsGlare) {
   std::cout << "the glare cleared: worst error " << worst_px << " px\n";
   EXPECT_LT(worst_px, 8.0);
   EXPECT_EQ(tracker->acquisitions(), 1);
+}
+
+// The same designation in the light's glare, on the image keyed on the marker's green
+// (colour_key.hpp): the glare is colourless, so black like the floor, and the keyed image
+// holds only the part of the marker it leaves. Nothing for the glare check to refuse: taken
+// at once, as sweep runs 0047 and 0104 needed (refused on grey, they never had a click clear
+// of the glare before the marker left the view). The glare's edge across the marker still
+// moves with the light, and the track with it, but only within the marker's visible part:
+// every pixel reported is on the marker's image disc (here 20 of 20 frames, at most 28 px
+// from its centre, radius 33 px). On grey without the check the same designation is
+// followed onto the glare, 67 px off.
+TEST(TemplateTracker, FollowsAMarkerInALightsGlareInItsColour) {
+  const Eigen::Vector3d light_Camera = at(3.0, -3.0, 0.05), marker_Camera = at(84.0, 81.0, 0.162);
+  const double marker_radius_m = 0.025;
+  const double marker_image_radius_px = 213.07 * std::asin(marker_radius_m / marker_Camera.norm());  // 33 px
+  testing::MarkerScene glare({{marker_Camera, marker_radius_m, sim::Rgb{0.1f, 0.75f, 0.2f}},
+                              {light_Camera, 0.01, sim::Rgb{1.0f, 1.0f, 1.0f}, 30.0}});
+  const Eigen::Vector3d step_Camera(0.002, -0.001, 0.0);
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kTemplate);
+  vpImage<unsigned char> grey, keyed;
+  const ColourKeyOptions options;
+  glare.render(Eigen::Vector3d::Zero(), grey);
+  // The centre is washed out (BGR 222, 255, 204: colourless, no key there); the click is on
+  // the marker's coloured lower part, 20 px below (87, 160, 79).
+  const Eigen::Vector2d click_offset_px(0.0, 20.0);
+  EXPECT_FALSE(sampleColourKey(glare.bgr(), glare.pixel(0), options));
+  const std::optional<ColourKey> green = sampleColourKey(glare.bgr(), glare.pixel(0) + click_offset_px, options);
+  ASSERT_TRUE(green);
+  tracker->designate(Designation{glare.pixel(0) + click_offset_px, 48});
+  double farthest_from_centre_px = 0.0;
+  int tracked = 0;
+  for (int k = 0; k < 20; ++k) {
+    glare.render(k * step_Camera, grey);
+    keyedGrey(glare.bgr(), *green, options, keyed);
+    if (const std::optional<TrackedPoint> p = tracker->track(keyed)) {
+      ++tracked;
+      farthest_from_centre_px = std::max(farthest_from_centre_px, (p->uv_px - glare.pixel(0, k * step_Camera)).norm());
+    }
+  }
+  std::cout << "keyed in the glare: tracked " << tracked << " of 20 frames, at most " << farthest_from_centre_px
+            << " px from the marker's centre (its image radius " << marker_image_radius_px << " px)\n";
+  EXPECT_GE(tracked, 15);
+  EXPECT_LT(farthest_from_centre_px, marker_image_radius_px);  // always on the marker
 }
 
 // Sweep run 0005: a blue marker 14 cm from the tip, 33 deg off the axis, is tracked when the

@@ -58,10 +58,8 @@ void keyedGrey(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions&
     for (int x = 0; x < bgr.cols; ++x) {
       const cv::Vec3b p = row[x];
       const int grey = greyOf(p), sum = p[0] + p[1] + p[2];
-      if (grey >= options.saturated_grey) {
-        keyed[x] = 255;
-      } else if (sum < options.min_sum) {
-        keyed[x] = 0;
+      if (grey >= options.saturated_grey || sum < options.min_sum) {
+        keyed[x] = 0;  // a light's glare, or too dark: no colour
       } else {
         const double weight = 1.0 - (chromaOf(p, sum) - key.chroma_rg).squaredNorm() * inverse_tolerance_sq;
         keyed[x] = weight > 0.0 ? static_cast<unsigned char>(grey * weight + 0.5) : 0;

@@ -41,7 +41,7 @@ TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParame
 void TrackerNode::designateTracker(const Designation& designation) {
   tracker_->designate(designation);
   key_.reset();
-  key_pixel_px_ = designation.uv_px;
+  key_designation_ = designation;
 }
 
 TrackerKind TrackerNode::kindFor(int target_id) const {
@@ -69,7 +69,7 @@ void TrackerNode::onDesignation(const vine_lcm::designation_t& d) {
     if (kind != tracker_->kind()) {
       tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
       key_.reset();  // no pixel to take a colour from
-      key_pixel_px_.reset();
+      key_designation_.reset();
     }
   }
 }
@@ -84,9 +84,9 @@ bool TrackerNode::step(std::int64_t now_us) {
 const vpImage<unsigned char>& TrackerNode::trackedImage() {
   const cv::Mat* colour = source_->colourFrame();
   if (!options_.colour_key || colour == nullptr || tracker_->kind() == TrackerKind::kDot) return grey_;
-  if (key_pixel_px_) {
-    key_ = visp::sampleColourKey(*colour, *key_pixel_px_, options_.colour);
-    key_pixel_px_.reset();
+  if (key_designation_) {
+    key_ = visp::sampleColourKey(*colour, key_designation_->uv_px, options_.colour);
+    key_designation_.reset();
   }
   if (!key_) return grey_;
   visp::keyedGrey(*colour, *key_, options_.colour, keyed_);

@@ -5,14 +5,19 @@
 // just before and still in view beside a green one designated next has an outline whose
 // contrast dominates the green one's patch, and the track slid onto it (vine evaluate 0001,
 // 0140, 0178, 0197). Keyed, the red marker and the floor are black and only the green disc
-// is left. Saturated pixels (a light's glare) stay white, so the glare checks still see them.
+// is left. A light's glare is colourless, so black too: where it washes out part of the
+// marker, the keyed image holds the rest, and no edge there moves with the light. The patch
+// trackers' glare checks (which look for saturated pixels) then find none, and a marker
+// designated beside a light's glare is taken at once (0047, 0104: refused on grey, they
+// left the view before a click found them clear of the glare).
 //
 //   chromaticity  (r, g) = (R, G) / (R + G + B): independent of the shading's brightness
 //   keyed grey    grey * max(0, 1 - (d / tolerance)^2), d the chromaticity distance to the
-//                 key; 255 where grey >= saturated_grey; 0 where R + G + B < min_sum (too
+//                 key; 0 where grey >= saturated_grey (glare) or R + G + B < min_sum (too
 //                 dark for a colour)
-// A designation on a colourless pixel (white, grey, black: chromaticity within
-// min_chroma of neutral) or on a glare gives no key, and the tracker keeps the plain grey.
+// A designation without colour (white, grey, black: chromaticity within min_chroma of
+// neutral) or on a glare gives no key, and the tracker keeps the plain grey (and its glare
+// check: the operator clicks again once the glare has cleared, or on the marker's coloured part).
 #include <visp3/core/vpImage.h>
 
 #include <Eigen/Core>
@@ -28,7 +33,7 @@ struct ColourKeyOptions {
   double min_chroma = 0.08;   // chromaticity distance from neutral (1/3, 1/3) for a key
   double tolerance = 0.12;    // chromaticity distance at which the keyed weight reaches 0
   int min_sum = 45;           // R + G + B below this: too dark for a colour (camera noise)
-  int saturated_grey = 250;   // grey at or above: kept white (a light's glare)
+  int saturated_grey = 250;   // grey at or above: black (a light's glare; no key sampled there)
   int sample_half_px = 2;     // the key is the median over a (2 h + 1)^2 square at the click
   void validate() const;      // vine::InvalidInput naming the field
 };
@@ -37,8 +42,12 @@ struct ColourKey {
   Eigen::Vector2d chroma_rg = Eigen::Vector2d::Zero();
 };
 
-/// The key at uv_px of a BGR frame (8-bit, 3 channels), or nullopt where the pixels there
-/// are colourless, too dark, saturated or outside the frame.
+/// The key at uv_px of a BGR frame (8-bit, 3 channels): the median chromaticity of the
+/// (2 sample_half_px + 1)^2 square there, over its pixels neither too dark nor saturated
+/// (more than half of them must be); nullopt where that is colourless (a white or grey
+/// object, or the part of a marker a light's glare washes out), or the square is mostly dark,
+/// saturated or outside the frame. Only the click: a box around it can hold another marker,
+/// whose colour would be the key of a false lock.
 std::optional<ColourKey> sampleColourKey(const cv::Mat& bgr, const Eigen::Vector2d& uv_px, const ColourKeyOptions& options);
 
 /// The keyed grey image of a BGR frame (out resized and reused).

@@ -86,7 +86,7 @@ class TrackerNode {
   const LcmFrameSource* lcm_source_;  // source_ when it is the bus's, else nullptr
   vpImage<unsigned char> grey_;
   vpImage<unsigned char> keyed_;
-  std::optional<Eigen::Vector2d> key_pixel_px_;  // designated, key not yet sampled
+  std::optional<visp::Designation> key_designation_;  // designated, key not yet sampled
   std::optional<visp::ColourKey> key_;
   vine_lcm::image_feature_t feature_{};
   int target_id_ = 0;
