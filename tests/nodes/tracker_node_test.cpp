@@ -148,6 +148,13 @@ TEST(TrackerNode, KeysAMarkerDesignationOnItsColour) {
     if (f.valid && std::hypot(f.pixel_uv[0] - 300.0, f.pixel_uv[1] - 240.0) < 6.0) ++on_green;
   }
   EXPECT_EQ(on_green, 12);
+  vine_lcm::designation_t next{};  // the next target, by object (switch_when_reached): no colour known
+  next.sequence = 7;
+  next.target_id = 3;
+  next.kind = vine_lcm::designation_t::KIND_OBJECT;
+  bus::publish(bus, bus::channels::kDesignation, next);
+  bus.dispatch(0);
+  EXPECT_FALSE(node.colourKey()) << "another target's object designation";
 
   node.designate(visp::Designation{{520.0, 70.0}, 48}, 2);  // the white square
   ASSERT_TRUE(send(frame(20, 400)));

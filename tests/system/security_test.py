@@ -197,13 +197,21 @@ def inner(build_dir, source_dir):
             lc.handle_timeout(50)
         assert "vine-sim" in health, "no VINE_HEALTH from vine-sim"
         before = health["vine-sim"].messages_dropped
-        for k in range(10):
-            lc.publish("VINE_JACOBIAN_CALIBRATION", plant.sign("VINE_JACOBIAN_CALIBRATION", os.urandom(60)))
-        first = health["vine-sim"].utime
-        end = time.time() + 5
-        while time.time() < end and (health["vine-sim"].utime == first or health["vine-sim"].messages_dropped < before + 10):
-            lc.handle_timeout(50)
-        assert health["vine-sim"].messages_dropped >= before + 10, (before, health["vine-sim"])
+        # Batches of 10 until 10 are counted, for up to 15 s: with two sweeps beside the suite,
+        # none of a single batch had been counted within 5 s (UDP may drop datagrams before a
+        # starved simulator reads its socket, which also carries its own camera frames). What
+        # is tested is that malformed messages read are counted, not acted on.
+        sent_malformed = 0
+        end = time.time() + 15
+        while time.time() < end and health["vine-sim"].messages_dropped < before + 10:
+            for k in range(10):
+                lc.publish("VINE_JACOBIAN_CALIBRATION", plant.sign("VINE_JACOBIAN_CALIBRATION", os.urandom(60)))
+            sent_malformed += 10
+            batch_end = time.time() + 1.5
+            while time.time() < batch_end and health["vine-sim"].messages_dropped < before + 10:
+                lc.handle_timeout(50)
+        dropped = health["vine-sim"].messages_dropped - before
+        assert dropped >= 10, (before, sent_malformed, health["vine-sim"])
         assert health["vine-sim"].status == "scenario held", "a malformed calibration releases nothing"
     finally:
         sim.send_signal(signal.SIGTERM)

@@ -64,13 +64,16 @@ void TrackerNode::onDesignation(const vine_lcm::designation_t& d) {
   } else {
     // The object this tracker follows: relabel the track, or (another kind of target) start
     // the right tracker, which acquires without a pixel (a dot: the largest bright region).
-    target_id_ = d.target_id;
-    const TrackerKind kind = kindFor(d.target_id);
-    if (kind != tracker_->kind()) {
-      tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
-      key_.reset();  // no pixel to take a colour from
+    // Another target's colour is not known without a pixel: no key (vine evaluate 0156: the
+    // red marker just reached, relabelled as the green one next, kept its red key and held
+    // the track on red for 122 frames).
+    if (d.target_id != target_id_) {
+      key_.reset();
       key_designation_.reset();
     }
+    target_id_ = d.target_id;
+    const TrackerKind kind = kindFor(d.target_id);
+    if (kind != tracker_->kind()) tracker_ = makeFeatureTracker(withKind(options_.tracker, kind));
   }
 }
 
