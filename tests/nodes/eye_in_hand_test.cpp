@@ -324,6 +324,7 @@ TEST(TrackerProcess, BadSourcesAndTrackersExitTwoNamingThem) {
       {binary("vine-tracker") + " --source v4l2:/dev/nonexistent_video --lcm-url memq://", "no such device"},
       {binary("vine-tracker") + " --tracker sift --lcm-url memq://", "tracker: 'sift' is not one of dot, klt, template"},
       {binary("vine-tracker") + " --designate 10 --lcm-url memq://", "--designate: expected a pixel U,V, got '10'"},
+      {binary("vine-tracker") + " --no-colour-key=maybe --lcm-url memq://", "--no-colour-key = maybe"},
       {binary("vine-servo") + " --source images:nopattern.png --lcm-url memq://", "printf field"},
       {binary("vine-servo") + " --display --lcm-url memq://", "--display: needs the servo's own camera"},
   };
