@@ -166,21 +166,19 @@ TEST(TrackerNode, KeysAMarkerDesignationOnItsColour) {
   ASSERT_TRUE(send(grey));
   EXPECT_FALSE(node.colourKey()) << "a grey source";
 
-  TrackerNodeOptions dot;  // the dot tracker: lights are white
-  TrackerNode dot_node(dot, fisheye(), bus);
-  dot_node.designate(visp::Designation{{300.0, 240.0}, 48}, 0);
-  bus::publish(bus, bus::channels::kCamera, frame(30, 400));
-  bus.dispatch(0);
-  ASSERT_TRUE(dot_node.step(30));
-  EXPECT_FALSE(dot_node.colourKey());
-
+  // A new node designated on the green marker: whether its first frame gives it a key.
+  const auto keyedOnGreen = [&](const TrackerNodeOptions& o, std::int64_t utime) {
+    TrackerNode fresh(o, fisheye(), bus);
+    fresh.designate(visp::Designation{{300.0, 240.0}, 48}, 1);
+    bus::publish(bus, bus::channels::kCamera, frame(utime, 400));
+    bus.dispatch(0);
+    EXPECT_TRUE(fresh.step(utime));
+    return fresh.colourKey().has_value();
+  };
+  EXPECT_TRUE(keyedOnGreen(options, 30));
+  EXPECT_FALSE(keyedOnGreen(TrackerNodeOptions{}, 31)) << "the dot tracker: lights are white";
   options.colour_key = false;
-  TrackerNode off(options, fisheye(), bus);
-  off.designate(visp::Designation{{300.0, 240.0}, 48}, 1);
-  bus::publish(bus, bus::channels::kCamera, frame(31, 400));
-  bus.dispatch(0);
-  ASSERT_TRUE(off.step(31));
-  EXPECT_FALSE(off.colourKey());
+  EXPECT_FALSE(keyedOnGreen(options, 32)) << "colour_key off";
 }
 
 TEST(TrackerNode, MalformedFramesAreCountedAndIgnored) {

@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "image_view.hpp"
 #include "vine/demand.hpp"
 
 namespace vine::visp {
@@ -16,11 +17,6 @@ namespace {
 /// Extents as pixel counts or as max - min (vpDot2): one pixel of slack.
 bool floodsTheFrame(double width_px, double height_px, const vpImage<unsigned char>& image) {
   return width_px + 1.0 >= image.getWidth() || height_px + 1.0 >= image.getHeight();
-}
-
-cv::Mat greyView(const vpImage<unsigned char>& image) {  // no copy
-  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
-                 const_cast<unsigned char*>(image.bitmap));
 }
 
 }  // namespace
@@ -57,7 +53,7 @@ bool BlobTracker::similarArea(double area_px) const {
 
 std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image, double radius_px) {
   BrightRegions& regions = frame_regions_;
-  regions.label(greyView(image), options_.min_grey_level);
+  regions.label(asMat(image), options_.min_grey_level);
   int best = -1;
   double best_score = 0.0;  // area, or minus the distance to the designation
   for (int label = 1; label < regions.count; ++label) {
@@ -149,7 +145,7 @@ std::optional<double> BlobTracker::regionAreaAt(const vpImage<unsigned char>& im
   const cv::Rect window = cv::Rect(at_px - cv::Point(half.width, half.height), cv::Size(2 * half.width + 1, 2 * half.height + 1)) & frame;
   if (window.empty()) return std::nullopt;
   BrightRegions& regions = window_regions_;
-  regions.label(greyView(image)(window), options_.min_grey_level);
+  regions.label(asMat(image)(window), options_.min_grey_level);
   const cv::Point in_window = at_px - window.tl();
   int region = window.contains(at_px) ? regions.labels.at<int>(in_window) : 0;
   double nearest_px = 0.0;

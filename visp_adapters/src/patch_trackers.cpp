@@ -8,11 +8,6 @@
 
 namespace vine::visp {
 
-cv::Mat asMat(const vpImage<unsigned char>& image) {
-  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
-                 const_cast<unsigned char*>(image.bitmap));
-}
-
 namespace {
 
 /// The integer corner of the box of side box_px centred at uv.

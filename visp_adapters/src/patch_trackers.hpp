@@ -10,12 +10,11 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "image_view.hpp"
 #include "vine/visp/feature_tracker.hpp"
 
 namespace vine::visp {
 
-/// vpImage<unsigned char> as a cv::Mat header (no copy).
-cv::Mat asMat(const vpImage<unsigned char>& image);
 
 class PatchTracker : public FeatureTracker {
  public:
