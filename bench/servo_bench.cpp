@@ -99,6 +99,37 @@ void BM_ServoStepModelJacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_ServoStepModelJacobian);
 
+// One IMU sample into the spin estimate: the estimator in use alone (bend-checked, the
+// dearest), against the three side by side that the servo runs (VINE_SPIN_ESTIMATES).
+template <typename Estimator>
+void spinUpdates(benchmark::State& state, Estimator& estimator) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  const std::vector<ServoInputs> inputs = benchInputs();
+  std::vector<Eigen::Matrix3d> R_BaseTip;
+  for (const ServoInputs& in : inputs) R_BaseTip.push_back(model.tipPose(in.growth.alpha, in.pressure.measured_kpa).R_BaseTip);
+  estimator.setReference(gravityReferenceAt(R_BaseTip[0], inputs[0].imu.gravity_Cam));
+  std::int64_t n = 0;
+  for (auto _ : state) {
+    const int k = n++ & (kInputs - 1);
+    estimator.update(inputs[k].imu.gravity_Cam, R_BaseTip[k]);
+    benchmark::DoNotOptimize(estimator);
+  }
+}
+
+void BM_SpinUpdateBendCheckedAlone(benchmark::State& state) {
+  SpinOptions options;
+  options.estimator = SpinEstimatorKind::kBendChecked;
+  SpinEstimator estimator(options);
+  spinUpdates(state, estimator);
+}
+BENCHMARK(BM_SpinUpdateBendCheckedAlone);
+
+void BM_SpinUpdateAllThreeSideBySide(benchmark::State& state) {
+  SpinEstimators estimators;
+  spinUpdates(state, estimators);
+}
+BENCHMARK(BM_SpinUpdateAllThreeSideBySide);
+
 // The Eq. 44 problems the servo actually solved, recorded from the same run.
 const std::vector<BoxLeastSquaresProblem>& recordedProblems() {
   static const std::vector<BoxLeastSquaresProblem> problems = [] {

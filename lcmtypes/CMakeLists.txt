@@ -20,6 +20,7 @@ set(vine_lcm_files
   servo_status_t.lcm
   sim_body_t.lcm
   sim_truth_t.lcm
+  spin_estimates_t.lcm
   valve_output_t.lcm
   waypoint_list_t.lcm
 )

@@ -124,6 +124,11 @@ bool isWellFormed(const vine_lcm::sim_truth_t& m) {
          allFinite({m.alpha, m.beta_rad, m.target_off_axis_deg, m.target_distance_m});
 }
 
+bool isWellFormed(const vine_lcm::spin_estimates_t& m) {
+  return allFinite(m.beta_rad) && allFinite({m.bend_scale, m.elevation_residual_rad}) && m.in_use >= 0 &&
+         m.in_use <= 3;  // servo_status_t.beta_estimator's values
+}
+
 bool isWellFormed(const vine_lcm::sim_body_t& m) {
   if (m.node_count < 0 || m.node_count > vine_lcm::sim_body_t::MAX_NODES || m.contact_count < 0 ||
       m.contact_count > vine_lcm::sim_body_t::MAX_CONTACTS || m.contacts_omitted < 0) {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -164,6 +166,10 @@ void readSummary(const nlohmann::json& j, RunResult& r) {
   r.calibration_status = loop.value("calibration_status", std::string());
   r.beta_rms_error_deg = jsonNumber(loop, "beta_rms_error_deg", -1.0);
   r.beta_max_error_deg = jsonNumber(loop, "beta_max_error_deg", -1.0);
+  const nlohmann::json by_estimator = loop.value("beta_rms_error_deg_by_estimator", nlohmann::json::object());
+  for (int k = 0; k < servo::SpinEstimators::kCount; ++k) {
+    r.beta_rms_by_estimator_deg[k] = jsonNumber(by_estimator, servo::kSpinEstimatorNames[k], -1.0);
+  }
   r.final_servo_state = loop.value("final_servo_state", std::string());
   r.target_lost_s = jsonNumber(loop, "target_lost_s", 0.0);
   const nlohmann::json targets = j.value("targets", nlohmann::json::array());
@@ -289,6 +295,67 @@ std::string csvField(const std::string& text) {
 std::string csvNumber(double v, bool unknown_below_zero = false) {
   if (!std::isfinite(v) || (unknown_below_zero && v < 0.0)) return "";
   return formatNumber(v);
+}
+
+double factorOf(const RunResult& r, const std::string& name) {
+  for (const auto& [factor, value] : r.factors) {
+    if (factor == name) return value;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return sum / v.size();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string rounded2(double v) { return formatNumber(std::round(v * 100) / 100); }
+
+/// Every spin estimator's beta RMS on the same closed loops (VINE_SPIN_ESTIMATES), by class
+/// of run: mean and median per estimator, so that the estimator to use on a robot like
+/// these is read off one sweep (issue 12's bar: no worse than the better of Eq. 50 and
+/// model-aided, per class).
+std::string spinEstimatorSection(const std::vector<RunResult>& results) {
+  struct RunClass {
+    std::string name;
+    std::function<bool(const RunResult&)> member;
+  };
+  const std::vector<RunClass> classes = {
+      {"all runs", [](const RunResult&) { return true; }},
+      {"start alpha < 0.4", [](const RunResult& r) { return factorOf(r, "start_alpha") < 0.4; }},
+      {"start alpha >= 0.4", [](const RunResult& r) { return factorOf(r, "start_alpha") >= 0.4; }},
+      {"spin < 3 deg/s", [](const RunResult& r) { return factorOf(r, "spin_speed_deg_per_s") < 3.0; }},
+      {"spin >= 3 deg/s", [](const RunResult& r) { return factorOf(r, "spin_speed_deg_per_s") >= 3.0; }}};
+  std::string table =
+      "\n## Spin estimators on the same runs\n\n"
+      "beta RMS error per run [deg], mean / median, each estimator on the same closed loop (the loop steers "
+      "with servo.yaml's spin.estimator; the others run beside it on the same IMU samples).\n\n| runs | n";
+  std::string rule = "|---|---";
+  for (const char* name : servo::kSpinEstimatorNames) {
+    table += std::string(" | ") + name;
+    rule += "|---";
+  }
+  table += " |\n" + rule + "|\n";
+  for (const RunClass& c : classes) {
+    std::array<std::vector<double>, servo::SpinEstimators::kCount> rms;
+    for (const RunResult& r : results) {
+      const auto& by = r.beta_rms_by_estimator_deg;
+      if (!c.member(r) || std::any_of(by.begin(), by.end(), [](double v) { return v < 0.0; })) continue;
+      for (int k = 0; k < servo::SpinEstimators::kCount; ++k) rms[k].push_back(by[k]);
+    }
+    if (rms[0].empty()) continue;
+    table += "| " + c.name + " | " + std::to_string(rms[0].size());
+    for (const auto& v : rms) table += " | " + rounded2(mean(v)) + " / " + rounded2(median(v));
+    table += " |\n";
+  }
+  return table;
 }
 
 }  // namespace
@@ -440,7 +507,9 @@ std::string resultsCsv(const std::vector<RunResult>& results) {
       out += t + c;
     }
   }
-  out += ",calibration_ok,calibration_status,calibration_s,beta_rms_error_deg,beta_max_error_deg,max_pressure_kpa,"
+  out += ",calibration_ok,calibration_status,calibration_s,beta_rms_error_deg,beta_max_error_deg";
+  for (const char* name : servo::kSpinEstimatorNames) out += std::string(",beta_rms_") + name + "_deg";
+  out += ",max_pressure_kpa,"
          "final_servo_state,target_lost_s,process,wall_s,success,cause,cause_detail\n";
   for (const RunResult& r : results) {
     out += csvField(r.id) + "," + csvField(r.scenario_path) + "," + std::to_string(r.seed);
@@ -459,7 +528,9 @@ std::string resultsCsv(const std::vector<RunResult>& results) {
     }
     out += "," + std::string(r.has_summary ? (r.calibration_ok ? "1" : "0") : "") + "," + csvField(r.calibration_status) +
            "," + (r.has_summary ? csvNumber(r.calibration_s) : "") + "," + csvNumber(r.beta_rms_error_deg, true) + "," +
-           csvNumber(r.beta_max_error_deg, true) + "," + (r.has_summary ? csvNumber(r.max_pressure_kpa) : "") + "," +
+           csvNumber(r.beta_max_error_deg, true);
+    for (double rms : r.beta_rms_by_estimator_deg) out += "," + csvNumber(rms, true);
+    out += "," + (r.has_summary ? csvNumber(r.max_pressure_kpa) : "") + "," +
            csvField(r.final_servo_state) + "," + (r.has_summary ? csvNumber(r.target_lost_s) : "") + "," +
            csvField(r.process) + "," + csvNumber(r.wall_s, true) + "," + (r.success() ? "1" : "0") + "," +
            csvField(r.cause) + "," + csvField(r.cause_detail) + "\n";
@@ -519,6 +590,7 @@ std::string summaryMarkdown(const std::vector<RunResult>& results, const std::st
     out << "- closed-loop beta RMS error per run: median " << formatNumber(std::round(betas[betas.size() / 2] * 100) / 100)
         << " deg, worst " << formatNumber(std::round(betas.back() * 100) / 100) << " deg\n";
   }
+  out << spinEstimatorSection(results);
   out << "\nOne row a run in results.csv; each run's folder is runs/ID (rerun: the command in jobs.txt).\n";
   return out.str();
 }

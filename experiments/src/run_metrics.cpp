@@ -1,7 +1,10 @@
 #include "vine/experiments/run_metrics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "vine/angles.hpp"
 #include "vine/bus/typed_channel.hpp"
@@ -14,6 +17,16 @@ namespace ch = bus::channels;
 using Status = vine_lcm::servo_status_t;
 
 double wrappedRad(double angle_rad) { return std::remainder(angle_rad, 2.0 * kPi); }
+
+struct RmsAccumulator {
+  void add(double x) {
+    sum_sq += x * x;
+    ++n;
+  }
+  double rmsDeg() const { return n > 0 ? std::sqrt(sum_sq / n) : std::numeric_limits<double>::quiet_NaN(); }
+  double sum_sq = 0.0;
+  int n = 0;
+};
 
 struct Accumulator {
   explicit Accumulator(const sim::Scenario& s) : scenario(s) {
@@ -54,11 +67,21 @@ struct Accumulator {
     metrics.final_servo_state = servoStateName(m.state);
     last_state = m.state;
     last_status_us = m.utime;
-    if (!calibrated || m.beta_estimator == 0 || allReached()) return;
-    const double error_deg = std::abs(wrappedRad(m.beta_rad - (last_truth_beta_rad - truth_beta_at_calibration_rad))) * kDegPerRad;
+    if (!calibrated || allReached()) return;
+    // Every estimator on the steps the one in use is measured on (the same samples).
+    if (last_estimates && last_estimates->utime == m.utime) {
+      for (int k = 0; k < servo::SpinEstimators::kCount; ++k) estimator_beta[k].add(betaErrorDeg(last_estimates->beta_rad[k]));
+    }
+    if (m.beta_estimator == 0) return;
+    const double error_deg = betaErrorDeg(m.beta_rad);
     beta_sum_sq += error_deg * error_deg;
     metrics.beta_max_error_deg = metrics.beta_samples == 0 ? error_deg : std::max(metrics.beta_max_error_deg, error_deg);
     ++metrics.beta_samples;
+  }
+
+  /// |beta - the true spin since the calibration| [deg] (beta = 0 there by definition).
+  double betaErrorDeg(double beta_rad) const {
+    return std::abs(wrappedRad(beta_rad - (last_truth_beta_rad - truth_beta_at_calibration_rad))) * kDegPerRad;
   }
 
   /// One trace row per valid feature of a scenario target (StepMetrics' input).
@@ -86,6 +109,8 @@ struct Accumulator {
       if (auto m = bus::decodeChecked<Status>(data, size, counters)) status(*m);
     } else if (r.channel == ch::kJacobianCalibration) {
       if (auto m = bus::decodeChecked<vine_lcm::jacobian_calibration_t>(data, size, counters)) calibration(*m);
+    } else if (r.channel == ch::kSpinEstimates) {
+      last_estimates = bus::decodeChecked<vine_lcm::spin_estimates_t>(data, size, counters);
     } else if (r.channel == ch::kFeature) {
       if (auto m = bus::decodeChecked<vine_lcm::image_feature_t>(data, size, counters)) feature(*m);
     }
@@ -94,6 +119,7 @@ struct Accumulator {
   /// StepMetrics of each target's own rows (it takes the last target engaged: the only one).
   void finish() {
     if (metrics.beta_samples > 0) metrics.beta_rms_error_deg = std::sqrt(beta_sum_sq / metrics.beta_samples);
+    for (int k = 0; k < servo::SpinEstimators::kCount; ++k) metrics.beta_rms_error_deg_by_estimator[k] = estimator_beta[k].rmsDeg();
     for (std::size_t k = 0; k < scenario.targets.size(); ++k) {
       ClosedLoopTrace rows;
       for (std::size_t i = 0; i < trace.t_s.size(); ++i) {
@@ -119,6 +145,8 @@ struct Accumulator {
   int truth_target = -1;
   double truth_off_axis_deg = 0.0;
   double last_truth_beta_rad = 0.0, truth_beta_at_calibration_rad = 0.0, beta_sum_sq = 0.0;
+  std::optional<vine_lcm::spin_estimates_t> last_estimates;
+  std::array<RmsAccumulator, servo::SpinEstimators::kCount> estimator_beta;
   int last_state = -1;
   std::int64_t last_status_us = 0;
 };

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "support/run_command.hpp"
 #include "vine/experiments/evaluate.hpp"
@@ -143,6 +144,54 @@ TEST(SweepResults, CsvHasOneRowARunAndSummaryCountsCauses) {
   const std::string md = summaryMarkdown(results, "test", 12.0);
   EXPECT_NE(md.find("| near miss (within 2 reach radii) | 1 | 0001 |"), std::string::npos) << md;
   EXPECT_NE(md.find("start-up calibrations accepted (runs with a summary) | 1 of 1 | 100.0 %"), std::string::npos) << md;
+}
+
+// Each spin estimator's beta RMS on the same run (summary.json's loop) goes into its own
+// results.csv column and into summary.md's table by class of run; a run from before these
+// measures (no such key) leaves them empty and out of the table.
+TEST(SweepResults, SpinEstimatorsSideBySideByClassOfRun) {
+  FakeSweep sweep;
+  sweep.write("run.json", R"j({"kind": "exited", "exit_status": 0, "process": "exit status 0", "wall_s": 20.0})j");
+  std::string summary = summaryJson(true, "ok", true, 0.01);
+  summary.insert(summary.find("\"beta_rms_error_deg\""),
+                 R"j("beta_rms_error_deg_by_estimator": {"eq50": 2.25, "model_aided": 4.5, "bend_checked": 0.75}, )j");
+  sweep.write("summary.json", summary);
+  const std::vector<RunResult> results = collectResults(sweep.jobs);
+  const std::array<double, 3> expected{2.25, 4.5, 0.75};
+  EXPECT_EQ(results[0].beta_rms_by_estimator_deg, expected);
+  // A successful run's row has no quoted commas: split at every comma.
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream csv(resultsCsv(results));
+  for (std::string line; std::getline(csv, line);) {
+    rows.emplace_back();
+    std::istringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) rows.back().push_back(field);
+  }
+  ASSERT_EQ(rows.size(), 2u);
+  const auto column = [&](const std::string& name) {
+    const auto at = std::find(rows[0].begin(), rows[0].end(), name);
+    EXPECT_NE(at, rows[0].end()) << name;
+    return at == rows[0].end() ? std::string() : rows[1].at(at - rows[0].begin());
+  };
+  EXPECT_EQ(column("beta_rms_eq50_deg"), "2.25");
+  EXPECT_EQ(column("beta_rms_model_aided_deg"), "4.5");
+  EXPECT_EQ(column("beta_rms_bend_checked_deg"), "0.75");
+  const std::string md = summaryMarkdown(results, "test", 12.0);
+  EXPECT_NE(md.find("| runs | n | eq50 | model_aided | bend_checked |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| all runs | 1 | 2.25 / 2.25 | 4.5 / 4.5 | 0.75 / 0.75 |"), std::string::npos) << md;
+  double start_alpha = -1.0;
+  for (const auto& [name, value] : results[0].factors) {
+    if (name == "start_alpha") start_alpha = value;
+  }
+  const std::string in_class = start_alpha < 0.4 ? "| start alpha < 0.4 | 1 |" : "| start alpha >= 0.4 | 1 |";
+  const std::string other_class = start_alpha < 0.4 ? "| start alpha >= 0.4 |" : "| start alpha < 0.4 |";
+  EXPECT_NE(md.find(in_class), std::string::npos) << md;
+  EXPECT_EQ(md.find(other_class), std::string::npos) << md;  // an empty class has no row
+
+  sweep.write("summary.json", summaryJson(true, "ok", true, 0.01));  // no per-estimator measures
+  const std::vector<RunResult> old = collectResults(sweep.jobs);
+  EXPECT_EQ(old[0].beta_rms_by_estimator_deg[0], -1.0);
+  EXPECT_EQ(summaryMarkdown(old, "test", 12.0).find("| all runs |"), std::string::npos);
 }
 
 }  // namespace

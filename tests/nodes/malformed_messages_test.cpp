@@ -350,6 +350,21 @@ MessageKind simTruthKind() {
           {}};
 }
 
+MessageKind spinEstimatesKind() {
+  vine_lcm::spin_estimates_t m{};
+  m.in_use = 3;
+  m.bend_scale = 1.0;
+  std::vector<Garbage> invalid = nonFinite(m, [](auto& e) {
+    std::vector<double*> f{&e.bend_scale, &e.elevation_residual_rad};
+    addAll(f, e.beta_rad);
+    return f;
+  });
+  vine_lcm::spin_estimates_t bad = m;
+  bad.in_use = 4;
+  invalid.push_back({"unknown in_use", encoded(bad)});
+  return {"spin_estimates_t", encoded(m), invalid, {}};
+}
+
 MessageKind simBodyKind() {
   vine_lcm::sim_body_t m{};
   m.alpha = 0.5;
@@ -387,7 +402,8 @@ std::optional<MessageKind> kindOf(const std::string& channel) {
       {ch::kManual, manualKind},                   {ch::kServoStatus, servoStatusKind},
       {ch::kJacobianCalibration, jacobianCalibrationKind}, {ch::kHealth, healthKind},
       {ch::kSimTruth, simTruthKind},               {ch::kSimImuRaw, imuKind},
-      {ch::kOperator, operatorCommandKind},        {ch::kSimBody, simBodyKind}};
+      {ch::kOperator, operatorCommandKind},        {ch::kSimBody, simBodyKind},
+      {ch::kSpinEstimates, spinEstimatesKind}};
   const auto it = kinds.find(channel);
   if (it == kinds.end()) return std::nullopt;
   return it->second();

@@ -5,6 +5,7 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <vector>
 
 #include "support/test_helpers.hpp"
 #include "vine/demand.hpp"
@@ -167,25 +168,67 @@ BendCheck bendCheck(double model_theta_deg, double true_fraction, double phi_deg
   const Eigen::Matrix3d R_true = scaledBend(R_model, true_fraction);
   const GravityReference reference =
       gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base));
-  SpinOptions eq50_options, model_options, checked_options;
-  eq50_options.estimator = SpinEstimatorKind::kEq50;
-  model_options.estimator = SpinEstimatorKind::kModelAided;
-  checked_options.estimator = SpinEstimatorKind::kBendChecked;
-  SpinEstimator eq50(eq50_options), aided(model_options), checked(checked_options);
-  eq50.setReference(reference);
-  aided.setReference(reference);
-  checked.setReference(reference);
+  SpinEstimators estimators;  // all three on the same samples
+  estimators.setReference(reference);
   Sampler noise(81);
   const double beta = beta_deg * kDeg;
   for (int k = 0; k < samples; ++k) {
     Eigen::Vector3d g_Cam = imuReading(R_true, beta, g_Base);
     for (int i = 0; i < 3; ++i) g_Cam[i] += noise.uniform(-0.05, 0.05);  // m/s^2
-    eq50.update(g_Cam, R_model);
-    aided.update(g_Cam, R_model);
-    checked.update(g_Cam, R_model);
+    estimators.update(g_Cam, R_model);
   }
-  return {wrap(eq50.estimate().beta_rad - beta) / kDeg, wrap(aided.estimate().beta_rad - beta) / kDeg,
-          wrap(checked.estimate().beta_rad - beta) / kDeg, checked.estimate().bend_scale};
+  const auto errorDeg = [&](SpinEstimatorKind kind) {
+    return wrap(estimators.all()[SpinEstimators::kindIndex(kind)].beta_rad - beta) / kDeg;
+  };
+  return {errorDeg(SpinEstimatorKind::kEq50), errorDeg(SpinEstimatorKind::kModelAided),
+          errorDeg(SpinEstimatorKind::kBendChecked),
+          estimators.all()[SpinEstimators::kindIndex(SpinEstimatorKind::kBendChecked)].bend_scale};
+}
+
+// The estimators run side by side (VINE_SPIN_ESTIMATES) are each exactly the estimator of its
+// kind run alone on the same samples; the one in use is servo.yaml's, and with none in use
+// beta stays 0 and held while the others still estimate.
+TEST(Spin, EstimatorsSideBySideAreEachTheEstimatorAlone) {
+  const KinematicsModel model(RobotParameters::paperDefault());
+  const Eigen::Matrix3d R_straight = model.tipPose(0.5, Pressures::Zero()).R_BaseTip;
+  const Eigen::Matrix3d R_bent = model.tipPose(0.5, bendToward(model, 35 * kDeg, 50 * kDeg)).R_BaseTip;
+  const GravityReference reference =
+      gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, Eigen::Vector3d::UnitY()));
+  for (const SpinEstimatorKind in_use : {SpinEstimatorKind::kNone, SpinEstimatorKind::kEq50,
+                                         SpinEstimatorKind::kModelAided, SpinEstimatorKind::kBendChecked}) {
+    SpinOptions options;
+    options.estimator = in_use;
+    SpinEstimators together(options);
+    together.setReference(reference);
+    std::vector<SpinEstimator> alone;
+    for (const SpinEstimatorKind kind : {SpinEstimatorKind::kEq50, SpinEstimatorKind::kModelAided,
+                                         SpinEstimatorKind::kBendChecked}) {
+      SpinOptions own;
+      own.estimator = kind;
+      alone.emplace_back(own).setReference(reference);
+    }
+    Sampler noise(3);
+    for (int k = 0; k < 50; ++k) {
+      // The robot bends only 60 % of the model's bend, the camera turned by 20 deg.
+      Eigen::Vector3d g_Cam = imuReading(scaledBend(R_bent, 0.6), 20 * kDeg, Eigen::Vector3d::UnitY());
+      for (int i = 0; i < 3; ++i) g_Cam[i] += noise.uniform(-0.05, 0.05);
+      together.update(g_Cam, R_bent);
+      for (SpinEstimator& e : alone) e.update(g_Cam, R_bent);
+    }
+    for (int k = 0; k < SpinEstimators::kCount; ++k) {
+      EXPECT_EQ(together.all()[k].beta_rad, alone[k].estimate().beta_rad) << kSpinEstimatorNames[k];
+      EXPECT_EQ(together.all()[k].bend_scale, alone[k].estimate().bend_scale) << kSpinEstimatorNames[k];
+      EXPECT_FALSE(together.all()[k].held);
+    }
+    EXPECT_NE(together.all()[0].beta_rad, together.all()[1].beta_rad);  // they do differ here
+    EXPECT_EQ(together.inUse().estimator, in_use);
+    if (in_use == SpinEstimatorKind::kNone) {
+      EXPECT_EQ(together.inUse().beta_rad, 0.0);
+      EXPECT_TRUE(together.inUse().held);
+    } else {
+      EXPECT_EQ(together.inUse().beta_rad, together.all()[SpinEstimators::kindIndex(in_use)].beta_rad);
+    }
+  }
 }
 
 // The model says 40 deg of bend, the robot does not bend at all (a stuck robot, a model far

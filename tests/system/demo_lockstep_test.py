@@ -4,6 +4,7 @@ summary.json with the documented fields, plots, and an LCM log that LCM's own re
 the same seed gives the same summary (determinism). Usage: demo_lockstep_test.py BUILD SOURCE"""
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -19,6 +20,18 @@ def run_demo(vine, source, out):
     assert r.returncode == 0, (r.returncode, r.stdout[-2000:], r.stderr[-2000:])
     with open(os.path.join(out, "summary.json")) as f:
         return json.load(f)
+
+
+def check_spin_estimators(source, summary, channels):
+    """Every spin estimator runs beside the one in use (VINE_SPIN_ESTIMATES, one a servo step);
+    the one in use measures as the loop's beta."""
+    assert channels["VINE_SPIN_ESTIMATES"] == channels["VINE_SERVO_STATUS"], channels
+    with open(os.path.join(source, "config/servo.yaml")) as f:
+        in_use = re.search(r"^\s+estimator:\s*(\w+)", f.read(), re.M).group(1)
+    loop = summary["loop"]
+    by = loop["beta_rms_error_deg_by_estimator"]
+    assert set(by) == {"eq50", "model_aided", "bend_checked"}, by
+    assert by[in_use] == loop["beta_rms_error_deg"], (in_use, by, loop["beta_rms_error_deg"])
 
 
 def main():
@@ -39,6 +52,7 @@ def main():
         for event in lcm.EventLog(os.path.join(tmp, "a", "vine.lcmlog"), "r"):
             channels[event.channel] = channels.get(event.channel, 0) + 1
         assert channels["VINE_PRESSURE_CMD"] == a["messages"]["VINE_PRESSURE_CMD"], channels
+        check_spin_estimators(source, a, channels)
         b = run_demo(vine, source, os.path.join(tmp, "b"))
         for key in ("targets", "final_angular_error_deg", "max_pressure_kpa", "messages"):
             assert a[key] == b[key], (key, a[key], b[key])

@@ -79,8 +79,13 @@ nlohmann::json loopJson(const std::vector<nodes::RecordedMessage>& messages, con
   auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   nlohmann::json overshoot = nlohmann::json::array();
   for (double v : m.overshoot_percent) overshoot.push_back(number(v));
+  nlohmann::json by_estimator = nlohmann::json::object();
+  for (int k = 0; k < servo::SpinEstimators::kCount; ++k) {
+    by_estimator[servo::kSpinEstimatorNames[k]] = number(m.beta_rms_error_deg_by_estimator[k]);
+  }
   return {{"calibration_status", m.calibration_status},
           {"beta_rms_error_deg", number(m.beta_rms_error_deg)},
+          {"beta_rms_error_deg_by_estimator", by_estimator},
           {"beta_max_error_deg", number(m.beta_max_error_deg)},
           {"beta_samples", m.beta_samples},
           {"overshoot_percent", overshoot},

@@ -112,7 +112,7 @@ void ServoController::setDesiredFeaturePx(const Eigen::Vector2d& uv_px) {
 void ServoController::useCalibration(const CalibratedJacobian& calibration) {
   calibration_ = calibration;
   online_jacobian_.reset(calibration.D_p_s, calibration.alpha);
-  spin_ = SpinEstimator(options_.spin);
+  spin_ = SpinEstimators(options_.spin);
   if (calibration.gravity_Cam) {
     const TipPose pose = model_.tipPose(calibration.alpha, calibration.pressures_kpa);
     spin_.setReference(gravityReferenceAt(pose.R_BaseTip, *calibration.gravity_Cam));
@@ -235,7 +235,7 @@ void ServoController::begin(std::int64_t now_us, const Joints& joints, bool targ
 // Strokes sized from the model at this length (bend and pressure limits, expected response).
 void ServoController::startCalibration(std::int64_t now_us, const Joints& joints) {
   calibration_.reset();
-  spin_ = SpinEstimator(options_.spin);
+  spin_ = SpinEstimators(options_.spin);
   ++calibration_attempts_;
   calibrator_.start(now_us, joints.alpha,
                     planStrokes(model_, joints.alpha, options_.calibration, model_.robot().limits.max_pressure_kpa));
@@ -357,7 +357,7 @@ void ServoController::stepSearch(std::int64_t now_us) {
 
 ImageJacobian ServoController::currentJacobian(const Eigen::Vector2d& s,
                                                const Joints& joints) const {
-  const double beta_rad = spin_.estimate().beta_rad;
+  const double beta_rad = spin_.inUse().beta_rad;
   if (options_.law.jacobian == JacobianSource::kModel) return modelJacobianAt(s, joints);
   return compensateSpin(calibratedJacobian(), beta_rad);  // Eq. 51
 }
@@ -382,7 +382,7 @@ void ServoController::updateOnlineJacobian(const FeatureInput& feature, const Jo
   OnlineJacobianSample sample;
   sample.utime_us = feature.frame_utime_us;
   sample.s = feature.s;
-  sample.beta_rad = spin_.estimate().beta_rad;
+  sample.beta_rad = spin_.inUse().beta_rad;
   sample.pressures_kpa = joints.pressures_kpa;
   sample.alpha = joints.alpha;
   online_jacobian_.update(sample);
@@ -394,7 +394,7 @@ ImageJacobian ServoController::modelJacobianAt(const Eigen::Vector2d& s, const J
   at.pressures_kpa = joints.pressures_kpa;
   at.s = s;
   at.inverse_depth_per_m = options_.law.target_inverse_depth_per_m;
-  at.beta_rad = spin_.estimate().beta_rad;
+  at.beta_rad = spin_.inUse().beta_rad;
   return modelImageJacobian(model_, at);  // Eq. 34 with cV_f(beta)
 }
 
@@ -469,7 +469,7 @@ void ServoController::stepManual(std::int64_t now_us, const ManualInput& manual,
   const bool fresh = manual.heading_rate_per_s.allFinite() &&
                      secondsBetween(manual.utime_us, now_us) <= options_.manual_timeout_s;
   const Eigen::Vector2d rate = fresh ? manual.heading_rate_per_s : Eigen::Vector2d::Zero();
-  const ImageJacobian J = calibration_ ? compensateSpin(calibratedJacobian(), spin_.estimate().beta_rad)
+  const ImageJacobian J = calibration_ ? compensateSpin(calibratedJacobian(), spin_.inUse().beta_rad)
                                        : modelJacobianAt(s_desired_, joints);
   const LawStep& result = law_.stepRate(J, rate, setpoint_kpa_, dt_s);
   setpoint_kpa_ = result.setpoint_kpa;
@@ -494,7 +494,8 @@ void ServoController::finishOutput(std::int64_t now_us) {
   status.calibration_sentence = calibrator_.failureSentence();
   status.online_jacobian_updates = options_.online_jacobian.enabled ? online_jacobian_.updates() : 0;
   status.jacobian_source = options_.law.jacobian;
-  status.beta = spin_.estimate();
+  status.beta = spin_.inUse();
+  status.beta_by_estimator = spin_.all();
   status.setpoint_kpa = setpoint_kpa_;
   status.searching = state_ == ServoState::kTargetLost && options_.search.enabled &&
                      steady_setpoint_kpa_.has_value();

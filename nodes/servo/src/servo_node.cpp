@@ -238,6 +238,7 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
     bus::publish(bus_, bus::channels::kPressureCommand, c);
   }
   const servo::ServoStatus& s = out.status;
+  publishSpinEstimates(now_us, s);
   vine_lcm::servo_status_t m{};
   m.utime = now_us;
   // A search is TargetLost in the controller, STATE_SEARCHING on the bus.
@@ -267,6 +268,24 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   m.target_id = s.target_id;
   if (s.state == servo::ServoState::kCalibrationFailed) m.calibration_status = s.calibration_sentence;
   bus::publish(bus_, bus::channels::kServoStatus, m);
+}
+
+// Every estimator's beta, the one in use and those beside it (spin_estimates_t), just before
+// the step's status and with its utime.
+void ServoNode::publishSpinEstimates(std::int64_t now_us, const servo::ServoStatus& s) {
+  vine_lcm::spin_estimates_t m{};
+  m.utime = now_us;
+  m.in_use = static_cast<std::int8_t>(s.beta.estimator);
+  for (int k = 0; k < servo::SpinEstimators::kCount; ++k) {
+    m.beta_rad[k] = s.beta_by_estimator[k].beta_rad;
+    m.observable[k] = s.beta_by_estimator[k].observable;
+    m.held[k] = s.beta_by_estimator[k].held;
+  }
+  const servo::SpinEstimate& bend_checked =
+      s.beta_by_estimator[servo::SpinEstimators::kindIndex(servo::SpinEstimatorKind::kBendChecked)];
+  m.bend_scale = bend_checked.bend_scale;
+  m.elevation_residual_rad = bend_checked.elevation_residual_rad;
+  bus::publish(bus_, bus::channels::kSpinEstimates, m);
 }
 
 // Each attempt's outcome once on VINE_JACOBIAN_CALIBRATION: the Jacobian, or ok = false with

@@ -22,6 +22,7 @@
 #include "vine_lcm/sensor_pressures_t.hpp"
 #include "vine_lcm/servo_status_t.hpp"
 #include "vine_lcm/sim_body_t.hpp"
+#include "vine_lcm/spin_estimates_t.hpp"
 #include "vine_lcm/sim_truth_t.hpp"
 #include "vine_lcm/valve_output_t.hpp"
 #include "vine_lcm/waypoint_list_t.hpp"
@@ -47,6 +48,7 @@ bool isWellFormed(const vine_lcm::jacobian_calibration_t& m);
 bool isWellFormed(const vine_lcm::process_health_t& m);
 bool isWellFormed(const vine_lcm::sim_truth_t& m);
 bool isWellFormed(const vine_lcm::sim_body_t& m);
+bool isWellFormed(const vine_lcm::spin_estimates_t& m);
 
 /// Before decoding a type with a variable-length array or a string: is the declared length
 /// within the documented maximum and the bytes present? (LCM's generated decode allocates

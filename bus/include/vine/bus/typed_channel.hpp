@@ -109,12 +109,13 @@ inline constexpr const char* kHealth = "VINE_HEALTH";
 inline constexpr const char* kSimTruth = "VINE_SIM_TRUTH";
 inline constexpr const char* kSimImuRaw = "VINE_SIM_IMU_RAW";
 inline constexpr const char* kSimBody = "VINE_SIM_BODY";
+inline constexpr const char* kSpinEstimates = "VINE_SPIN_ESTIMATES";
 /// Every name above (tests iterate over it so that no channel is forgotten).
-inline constexpr std::array<const char*, 20> kAll = {
+inline constexpr std::array<const char*, 21> kAll = {
     kPressureCommand, kPressureState, kValveOutput, kSensorPressures, kGrowthCommand, kGrowthState,
     kImu,             kFeature,       kCamera,      kDesignation,     kWaypoints,     kEmergencyVent,
     kManual,          kServoStatus,   kJacobianCalibration, kHealth,  kSimTruth,      kSimImuRaw,
-    kOperator,        kSimBody};
+    kOperator,        kSimBody,       kSpinEstimates};
 }  // namespace channels
 
 }  // namespace vine::bus

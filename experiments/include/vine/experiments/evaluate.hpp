@@ -13,6 +13,7 @@
 // DIR/runs/NNNN ...`), so the same runs can go to a Slurm array or GNU parallel; a run is
 // finished when its folder holds run.json or summary.json, and `--resume` collects such
 // folders without running them again.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -21,6 +22,7 @@
 
 #include "vine/experiments/process_pool.hpp"
 #include "vine/experiments/scenario_generator.hpp"
+#include "vine/servo/spin_estimator.hpp"
 
 namespace vine::experiments {
 
@@ -86,6 +88,8 @@ struct RunResult {
   std::string calibration_status;
   double calibration_s = 0.0;
   double beta_rms_error_deg = -1.0, beta_max_error_deg = -1.0;
+  /// Each estimator's beta RMS on the same closed loop (servo::kSpinEstimatorNames; -1: unknown).
+  std::array<double, servo::SpinEstimators::kCount> beta_rms_by_estimator_deg{-1.0, -1.0, -1.0};
   double max_pressure_kpa = 0.0;
   std::string final_servo_state;
   double target_lost_s = 0.0;

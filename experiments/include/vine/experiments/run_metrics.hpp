@@ -2,11 +2,13 @@
 // Closed-loop measures of one run from its recorded messages (a lockstep run's recording or
 // a multi-process run's LCM log), beyond nodes::RunSummary: what `vine evaluate` reports per
 // run and `vine demo` adds to summary.json as "loop".
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "vine/nodes/lockstep_system.hpp"
+#include "vine/servo/spin_estimator.hpp"
 #include "vine/sim/scenario.hpp"
 
 namespace vine::experiments {
@@ -24,6 +26,12 @@ struct LoopMetrics {
   double beta_rms_error_deg = std::numeric_limits<double>::quiet_NaN();
   double beta_max_error_deg = std::numeric_limits<double>::quiet_NaN();
   int beta_samples = 0;
+  /// The same, for each estimator on the same steps (VINE_SPIN_ESTIMATES: the one in use
+  /// and those run beside it on the same closed loop), index as servo::kSpinEstimatorNames; NaN
+  /// without such messages (a log from before them).
+  std::array<double, servo::SpinEstimators::kCount> beta_rms_error_deg_by_estimator{
+      std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN(),
+      std::numeric_limits<double>::quiet_NaN()};
   /// Per scenario target: the tracked feature's overshoot past s* = 0 along the direction it
   /// started from when the target was engaged, until the tip passed it (as StepMetrics, on
   /// the tracker's features), in percent of that start; NaN if never tracked.

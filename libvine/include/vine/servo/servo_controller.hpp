@@ -190,7 +190,8 @@ struct ServoStatus {
   Eigen::Vector2d error_rate = Eigen::Vector2d::Zero();     // e (Eq. 43)
   ImageJacobian image_jacobian = ImageJacobian::Zero();     // J_s used [1/kPa]
   JacobianSource jacobian_source = JacobianSource::kCalibrated;
-  SpinEstimate beta;
+  SpinEstimate beta;  // the estimator in use
+  std::array<SpinEstimate, SpinEstimators::kCount> beta_by_estimator;  // all, SpinEstimators::kindIndex
   Gains gains;
   Eigen::Vector3d q_dot_kpa_per_s = Eigen::Vector3d::Zero();
   Pressures setpoint_kpa = Pressures::Zero();
@@ -281,7 +282,7 @@ class ServoController {
   FeatureRateEstimator rate_;
   JacobianCalibrator calibrator_;
   OnlineJacobian online_jacobian_;
-  SpinEstimator spin_;
+  SpinEstimators spin_;
   WaypointQueue waypoints_;
   AlignmentDetector alignment_;
   std::optional<CalibratedJacobian> calibration_;

@@ -44,6 +44,7 @@
 // Observability: when gravity is within `unobservable_cone_rad` of the optical axis (either
 // way), its image-plane direction is noise; beta is then held at its last value and flagged.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 
 namespace vine::servo {
@@ -143,6 +144,41 @@ class SpinEstimator {
   bool has_reference_ = false;
   SpinEstimate estimate_;
   double bend_scale_information_ = 0.0;  // sum of forgotten (dg_z/dk)^2
+};
+
+/// The estimators SpinEstimators runs, in its order (spin_estimates_t.beta_rad's), named as
+/// servo.yaml's spin.estimator.
+inline constexpr std::array<const char*, 3> kSpinEstimatorNames = {"eq50", "model_aided", "bend_checked"};
+
+/// Every estimator on the same IMU samples and reference. The one in use
+/// (SpinOptions::estimator) drives the loop; the others run beside it, so that a run tells
+/// which would have done best on this robot (VINE_SPIN_ESTIMATES, `vine evaluate`). A few
+/// microseconds per IMU sample (bench/servo_bench.cpp, BM_SpinUpdate*).
+class SpinEstimators {
+ public:
+  static constexpr int kCount = static_cast<int>(kSpinEstimatorNames.size());
+
+  explicit SpinEstimators(const SpinOptions& options = {});
+
+  void setReference(const GravityReference& reference);
+  bool hasReference() const { return estimators_[0].hasReference(); }
+  void update(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip);
+  void hold();
+
+  /// The estimate in use: options.estimator's (kNone: beta 0, always held).
+  const SpinEstimate& inUse() const;
+  /// Each estimator's estimate, index kindIndex(kind).
+  const std::array<SpinEstimate, kCount>& all() const { return estimates_; }
+  /// 0 for Eq. 50, 1 model-aided, 2 bend-checked (kind must not be kNone).
+  static int kindIndex(SpinEstimatorKind kind);
+
+ private:
+  void collect();
+
+  SpinEstimatorKind in_use_;
+  std::array<SpinEstimator, kCount> estimators_;
+  std::array<SpinEstimate, kCount> estimates_;
+  SpinEstimate none_;
 };
 
 }  // namespace vine::servo

@@ -2,7 +2,8 @@
 // The servo process's node: the newest message of each input channel into
 // servo::ServoController::step(now), its command out on VINE_PRESSURE_CMD (with the main-tube
 // set-point that keeps the robot pressurised; growth itself is the operator's), its status on
-// VINE_SERVO_STATUS every step (with the step's inputs, for replay), and the start-up
+// VINE_SERVO_STATUS every step (with the step's inputs, for replay; just before it, every spin
+// estimator's beta on VINE_SPIN_ESTIMATES), and the start-up
 // calibration's result on VINE_JACOBIAN_CALIBRATION (every attempt's: the Jacobian, or the
 // refusal's sentence, also in the status while refused). With calibration.hold_growth it holds
 // growth (VINE_GROWTH_CMD, KIND_HOLD) from the first stroke of every attempt and releases it
@@ -66,6 +67,7 @@ class ServoNode {
   void loadPersistedCalibration();
   void persistCalibration();
   void publishCalibration(std::int64_t now_us);
+  void publishSpinEstimates(std::int64_t now_us, const servo::ServoStatus& status);
   void publishGrowth(std::int64_t now_us, std::int8_t kind, double rate_per_s);
   void holdGrowthWhileCalibrating(std::int64_t now_us);
   void stopGrowthOnLoss(std::int64_t now_us);
