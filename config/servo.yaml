@@ -65,6 +65,10 @@ spin:
   bend_scale_forgetting: 0.995  # bend_checked: per IMU sample (100 Hz: ~2 s memory)
   max_bend_scale: 1.5           # bend_checked: k in [0, this]
   bend_scale_prior_weight: 0.002 # bend_checked: pull toward k = 1 where the elevation says nothing
+  bend_check_droop: true        # bend_checked: also estimate the tube's sag (c alpha^3), which
+                                #   moves the elevation but not beta (docs/servo.md)
+  max_droop_deg: 30.0           # bend_checked: |c| <= this
+  droop_prior_weight: 0.002     # bend_checked: pull toward c = 0
 waypoints:
   aligned_threshold_deg: 1.0    # aligned: angular error below this ...
   aligned_dwell_s: 1.0          # ... for this long

@@ -125,7 +125,7 @@ bool isWellFormed(const vine_lcm::sim_truth_t& m) {
 }
 
 bool isWellFormed(const vine_lcm::spin_estimates_t& m) {
-  return allFinite(m.beta_rad) && allFinite({m.bend_scale, m.elevation_residual_rad}) && m.in_use >= 0 &&
+  return allFinite(m.beta_rad) && allFinite({m.bend_scale, m.droop_coefficient_rad, m.elevation_residual_rad}) && m.in_use >= 0 &&
          m.in_use <= 3;  // servo_status_t.beta_estimator's values
 }
 

@@ -89,6 +89,9 @@ void describe(Archive& a, SpinOptions& x) {
   a.field("bend_scale_forgetting", x.bend_scale_forgetting);
   a.field("max_bend_scale", x.max_bend_scale);
   a.field("bend_scale_prior_weight", x.bend_scale_prior_weight);
+  a.field("bend_check_droop", x.bend_check_droop);
+  a.field("max_droop_deg", io::Degrees{x.max_droop_rad});
+  a.field("droop_prior_weight", x.droop_prior_weight);
 }
 
 template <typename Archive>

@@ -355,7 +355,7 @@ MessageKind spinEstimatesKind() {
   m.in_use = 3;
   m.bend_scale = 1.0;
   std::vector<Garbage> invalid = nonFinite(m, [](auto& e) {
-    std::vector<double*> f{&e.bend_scale, &e.elevation_residual_rad};
+    std::vector<double*> f{&e.bend_scale, &e.droop_coefficient_rad, &e.elevation_residual_rad};
     addAll(f, e.beta_rad);
     return f;
   });

@@ -56,6 +56,12 @@ void expectSameOptions(const servo::ServoOptions& a, const servo::ServoOptions& 
   EXPECT_EQ(a.spin.estimator, b.spin.estimator);
   EXPECT_DOUBLE_EQ(a.spin.unobservable_cone_rad, b.spin.unobservable_cone_rad);
   EXPECT_DOUBLE_EQ(a.spin.imu_timeout_s, b.spin.imu_timeout_s);
+  EXPECT_DOUBLE_EQ(a.spin.bend_scale_forgetting, b.spin.bend_scale_forgetting);
+  EXPECT_DOUBLE_EQ(a.spin.max_bend_scale, b.spin.max_bend_scale);
+  EXPECT_DOUBLE_EQ(a.spin.bend_scale_prior_weight, b.spin.bend_scale_prior_weight);
+  EXPECT_EQ(a.spin.bend_check_droop, b.spin.bend_check_droop);
+  EXPECT_DOUBLE_EQ(a.spin.max_droop_rad, b.spin.max_droop_rad);
+  EXPECT_DOUBLE_EQ(a.spin.droop_prior_weight, b.spin.droop_prior_weight);
   EXPECT_DOUBLE_EQ(a.waypoints.aligned_threshold_rad, b.waypoints.aligned_threshold_rad);
   EXPECT_DOUBLE_EQ(a.waypoints.aligned_dwell_s, b.waypoints.aligned_dwell_s);
   EXPECT_EQ(a.waypoints.advance_when_aligned, b.waypoints.advance_when_aligned);
@@ -106,6 +112,12 @@ TEST(ServoYaml, ErrorsNameFileLineAndKey) {
             std::string::npos);
   const std::string cone = errorOf("spin:\n  unobservable_cone_deg: 95\n");
   EXPECT_EQ(cone.rfind("servo.yaml:2: spin.unobservable_cone_deg:", 0), 0u) << cone;
+  const std::string droop = errorOf("spin:\n  bend_check_droop: true\n  max_droop_deg: 95\n");
+  EXPECT_EQ(droop.rfind("servo.yaml:3: spin.max_droop_deg:", 0), 0u) << droop;
+  const std::string droop_prior = errorOf("spin:\n  droop_prior_weight: 0\n");
+  EXPECT_EQ(droop_prior.rfind("servo.yaml:2: spin.droop_prior_weight:", 0), 0u) << droop_prior;
+  EXPECT_NE(errorOf("spin:\n  bend_check_droop: maybe\n").find("spin.bend_check_droop"), std::string::npos)
+      << errorOf("spin:\n  bend_check_droop: maybe\n");
   EXPECT_NE(errorOf("calibration:\n  delta_kpa: 50\n").find("calibration.delta_kpa:"),
             std::string::npos);
   EXPECT_NE(errorOf("desired_feature_px: [1, 2, 3]\n").find("desired_feature_px"),

@@ -3,8 +3,11 @@
 // model-aided estimate is right, and the unobservable case (gravity on the optical axis).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "support/test_helpers.hpp"
@@ -150,39 +153,65 @@ TEST(Spin, GravityOnTheOpticalAxisHoldsBeta) {
   EXPECT_EQ(eq50.estimate().beta_rad, 0.0);
 }
 
-// The bend-checked estimate (the default) on a robot whose true bend is true_fraction of
-// the model's, in the vertical plane through the optical axis (where the elevation from
-// gravity sees the bend), with the camera turned by beta. Returns the errors [deg] of Eq. 50,
-// model-aided and bend-checked after `samples` IMU samples, and the bend scale k.
+// The bend-checked estimate (the default) on a robot growing from alpha_start to full length
+// at fixed pressures, whose true bend is true_fraction of the model's (bending toward phi;
+// phi = 90 deg is in the vertical plane through the optical axis, where the elevation from
+// gravity sees the bend) and which sags as a cantilever, pitched down by true_droop_deg
+// alpha^3 |z x g| (the model has no gravity), with the camera turned by beta. Returns the
+// errors [deg] of Eq. 50, model-aided and bend-checked after `samples` IMU samples, and the
+// bend scale k and droop coefficient c [deg].
 struct BendCheck {
-  double eq50_deg, model_deg, checked_deg, k;
+  double eq50_deg, model_deg, checked_deg, k, droop_deg;
 };
 
-BendCheck bendCheck(double model_theta_deg, double true_fraction, double phi_deg, double beta_deg,
-                    int samples = 300) {
+struct GrowingRobot {
+  double model_theta_deg = 40.0;  // the model's bend at full length
+  double true_fraction = 1.0;
+  double true_droop_deg = 0.0;
+  double phi_deg = 60.0;
+  double beta_deg = 25.0;
+  double alpha_start = 0.4;
+  int samples = 600;
+  bool estimate_droop = true;
+};
+
+BendCheck bendCheck(const GrowingRobot& robot) {
   const KinematicsModel model(RobotParameters::paperDefault());
   const Eigen::Vector3d g_Base = Eigen::Vector3d::UnitY();  // horizontal base, image down
-  const Eigen::Matrix3d R_straight = model.tipPose(1.0, Pressures::Zero()).R_BaseTip;
-  const Pressures p = bendToward(model, model_theta_deg * kDeg, phi_deg * kDeg);
-  const Eigen::Matrix3d R_model = model.tipPose(1.0, p).R_BaseTip;
-  const Eigen::Matrix3d R_true = scaledBend(R_model, true_fraction);
+  const Eigen::Matrix3d R_straight = model.tipPose(robot.alpha_start, Pressures::Zero()).R_BaseTip;
+  const Pressures p = bendToward(model, robot.model_theta_deg * kDeg, robot.phi_deg * kDeg);
   const GravityReference reference =
       gravityReferenceAt(R_straight, imuReading(R_straight, 0.0, g_Base));
-  SpinEstimators estimators;  // all three on the same samples
+  SpinOptions options;
+  options.bend_check_droop = robot.estimate_droop;
+  SpinEstimators estimators(options);  // all three on the same samples
   estimators.setReference(reference);
   Sampler noise(81);
-  const double beta = beta_deg * kDeg;
-  for (int k = 0; k < samples; ++k) {
+  const double beta = robot.beta_deg * kDeg;
+  for (int k = 0; k < robot.samples; ++k) {
+    const double alpha = robot.alpha_start + (1.0 - robot.alpha_start) * k / (robot.samples - 1);
+    const Eigen::Matrix3d R_model = model.tipPose(alpha, p).R_BaseTip;
+    const Eigen::Matrix3d R_bent = scaledBend(R_model, robot.true_fraction);
+    const Eigen::Vector3d across = R_bent.col(2).cross(g_Base);  // turning z toward g: down
+    const double droop_rad = robot.true_droop_deg * kDeg * alpha * alpha * alpha * across.norm();
+    const Eigen::Matrix3d R_true = Eigen::AngleAxisd(droop_rad, across.normalized()) * R_bent;
     Eigen::Vector3d g_Cam = imuReading(R_true, beta, g_Base);
     for (int i = 0; i < 3; ++i) g_Cam[i] += noise.uniform(-0.05, 0.05);  // m/s^2
-    estimators.update(g_Cam, R_model);
+    estimators.update(g_Cam, R_model, alpha);
   }
+  const auto& all = estimators.all();
   const auto errorDeg = [&](SpinEstimatorKind kind) {
-    return wrap(estimators.all()[SpinEstimators::kindIndex(kind)].beta_rad - beta) / kDeg;
+    return wrap(all[SpinEstimators::kindIndex(kind)].beta_rad - beta) / kDeg;
   };
+  const SpinEstimate& checked = all[SpinEstimators::kindIndex(SpinEstimatorKind::kBendChecked)];
   return {errorDeg(SpinEstimatorKind::kEq50), errorDeg(SpinEstimatorKind::kModelAided),
-          errorDeg(SpinEstimatorKind::kBendChecked),
-          estimators.all()[SpinEstimators::kindIndex(SpinEstimatorKind::kBendChecked)].bend_scale};
+          errorDeg(SpinEstimatorKind::kBendChecked), checked.bend_scale,
+          checked.droop_coefficient_rad / kDeg};
+}
+
+void print(const char* what, const BendCheck& c) {
+  std::printf("%s: Eq. 50 %.2f, model-aided %.2f, bend-checked %.2f deg, k %.3f, c %.2f deg\n", what,
+              c.eq50_deg, c.model_deg, c.checked_deg, c.k, c.droop_deg);
 }
 
 // The estimators run side by side (VINE_SPIN_ESTIMATES) are each exactly the estimator of its
@@ -232,41 +261,87 @@ TEST(Spin, EstimatorsSideBySideAreEachTheEstimatorAlone) {
 }
 
 // The model says 40 deg of bend, the robot does not bend at all (a stuck robot, a model far
-// off): the elevation from gravity shows it, k goes toward 0 and the estimate is Eq. 50's
+// off): the elevation from gravity shows it, k goes toward 0 and the estimate is near Eq. 50's
 // (here exact, the robot being straight). Bent obliquely, the model-aided estimate is then
 // off by degrees (bent in the vertical plane, phi = 90, the bend does not turn gravity in the
-// image and all three agree).
+// image and all three agree). Bent slightly upward (phi = -20) the bend moves the elevation
+// little and the sag term takes part of it (k 0.44): within 1 deg, where model-aided is 4.4
+// off.
 TEST(Spin, BendCheckFallsBackToEq50WhenTheModelsBendIsWrong) {
   for (const double phi_deg : {90.0, 60.0, -20.0}) {  // toward gravity, oblique, slightly up
-    const BendCheck c = bendCheck(40.0, 0.0, phi_deg, 25.0);
-    std::printf("model 40 deg, robot straight, phi %.0f: Eq. 50 %.2f, model-aided %.2f, "
-                "bend-checked %.2f deg, k %.3f\n", phi_deg, c.eq50_deg, c.model_deg, c.checked_deg, c.k);
+    GrowingRobot robot;
+    robot.true_fraction = 0.0;
+    robot.phi_deg = phi_deg;
+    const BendCheck c = bendCheck(robot);
+    print(("model 40 deg, robot straight, phi " + std::to_string(static_cast<int>(phi_deg))).c_str(), c);
     if (phi_deg != 90.0) EXPECT_GT(std::fabs(c.model_deg), 4.0);
-    EXPECT_LT(c.k, 0.1);
-    EXPECT_NEAR(c.checked_deg, c.eq50_deg, 0.3);
-    EXPECT_LT(std::fabs(c.checked_deg), 0.3);
+    EXPECT_LT(c.k, phi_deg < 0.0 ? 0.5 : 0.15);
+    EXPECT_LT(std::fabs(c.checked_deg), phi_deg < 0.0 ? 1.0 : 0.3);
+    EXPECT_LT(std::fabs(c.checked_deg), 0.25 * std::max(std::fabs(c.model_deg), 1.0));
   }
 }
 
 // The model right: k stays at 1 and the estimate is the model-aided one (where Eq. 50 is off).
 // The model's bend 40 % too large (as in Fig. 19): k ~ 0.7 and the estimate beats both.
 TEST(Spin, BendCheckKeepsARightModelAndScalesAWrongOne) {
-  const BendCheck right = bendCheck(45.0, 1.0, 60.0, -40.0);
+  GrowingRobot robot;
+  robot.model_theta_deg = 45.0;
+  robot.beta_deg = -40.0;
+  const BendCheck right = bendCheck(robot);
+  print("model 45 deg, robot 45 deg", right);
   EXPECT_NEAR(right.k, 1.0, 0.03);
   EXPECT_NEAR(right.checked_deg, right.model_deg, 0.3);
   EXPECT_GT(std::fabs(right.eq50_deg), 3.0);
-  const BendCheck wrong = bendCheck(45.0, 0.7, 60.0, -40.0);
-  std::printf("model 45 deg, robot 31.5 deg: Eq. 50 %.2f, model-aided %.2f, bend-checked %.2f deg, "
-              "k %.3f\n", wrong.eq50_deg, wrong.model_deg, wrong.checked_deg, wrong.k);
-  EXPECT_NEAR(wrong.k, 0.7, 0.03);
+  robot.true_fraction = 0.7;
+  const BendCheck wrong = bendCheck(robot);
+  print("model 45 deg, robot 31.5 deg", wrong);
+  EXPECT_NEAR(wrong.k, 0.7, 0.05);
   EXPECT_LT(std::fabs(wrong.checked_deg), 0.5 * std::min(std::fabs(wrong.eq50_deg), std::fabs(wrong.model_deg)));
+}
+
+// A robot that bends as the model says but sags as it grows (10 deg at full length, as a
+// cantilever): the sag lowers the optical axis without turning gravity in the image, so beta
+// is the model-aided one. Read as bend (the droop term off), the sag drives k away from 1 and
+// beta off by degrees; with it, c takes the sag and k and beta stay right. The sag beside a
+// wrong bend (k 0.7): both are found, growth telling them apart (the bend grows with alpha,
+// the sag with alpha^3), partly: over the 2 s memory the robot grows from 0.8 to 1, where the
+// two still look alike (k 0.77, c 7.7 deg; beta 0.8 deg off where Eq. 50 is 3.5 and
+// model-aided 4.0).
+TEST(Spin, BendCheckTellsASagFromAWrongBend) {
+  GrowingRobot robot;
+  robot.true_droop_deg = 10.0;
+  robot.phi_deg = 45.0;
+  robot.estimate_droop = false;
+  const BendCheck read_as_bend = bendCheck(robot);
+  print("sag 10 deg, droop term off", read_as_bend);
+  EXPECT_GT(std::fabs(read_as_bend.k - 1.0), 0.1);
+  EXPECT_GT(std::fabs(read_as_bend.checked_deg), 1.0);
+  robot.estimate_droop = true;
+  const BendCheck sag = bendCheck(robot);
+  print("sag 10 deg", sag);
+  EXPECT_NEAR(sag.droop_deg, 10.0, 1.5);
+  EXPECT_NEAR(sag.k, 1.0, 0.05);
+  EXPECT_LT(std::fabs(sag.checked_deg), 0.3);
+  EXPECT_LT(std::fabs(sag.model_deg), 0.3);  // the sag does not turn beta
+  robot.true_fraction = 0.7;
+  const BendCheck both = bendCheck(robot);
+  print("sag 10 deg, bend 0.7 of the model's", both);
+  EXPECT_NEAR(both.k, 0.7, 0.1);
+  EXPECT_NEAR(both.droop_deg, 10.0, 3.0);
+  EXPECT_LT(std::fabs(both.checked_deg), 0.5 * std::min(std::fabs(both.eq50_deg), std::fabs(both.model_deg)));
 }
 
 // Bending across gravity (phi = 0: the bend turns the optical axis sideways, its elevation
 // unchanged to first order) the elevation says nothing about k: it stays near its prior, the
 // model (k = 1), instead of following noise.
 TEST(Spin, BendCheckHoldsWhereTheElevationSaysNothing) {
-  const BendCheck c = bendCheck(30.0, 1.0, 0.0, 10.0, 100);
+  GrowingRobot robot;
+  robot.model_theta_deg = 30.0;
+  robot.phi_deg = 0.0;
+  robot.beta_deg = 10.0;
+  robot.samples = 100;
+  const BendCheck c = bendCheck(robot);
+  print("bend across gravity", c);
   EXPECT_NEAR(c.k, 1.0, 0.1);
   EXPECT_NEAR(c.checked_deg, c.model_deg, 1.0);
 }

@@ -208,7 +208,7 @@ void ServoController::updateSpin(std::int64_t now_us, const ImuInput& imu, const
   if (!new_sample || !has_context) return;
   const Eigen::Matrix3d R_BaseTip = model_.tipPose(joints.alpha, joints.pressures_kpa).R_BaseTip;
   if (!spin_.hasReference()) spin_.setReference(gravityReferenceAt(R_BaseTip, imu.gravity_Cam));
-  spin_.update(imu.gravity_Cam, R_BaseTip);
+  spin_.update(imu.gravity_Cam, R_BaseTip, joints.alpha);
 }
 
 // A new, valid frame of the current waypoint's target. Any other new frame interrupts the

@@ -1,5 +1,6 @@
 #include "vine/servo/spin_estimator.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -37,6 +38,12 @@ void SpinOptions::validate() const {
   if (!std::isfinite(bend_scale_prior_weight) || bend_scale_prior_weight <= 0.0) {
     throw ConfigError("spin.bend_scale_prior_weight", "must be finite and > 0");
   }
+  if (!std::isfinite(max_droop_rad) || max_droop_rad < 0.0 || max_droop_rad >= 0.5 * kPi) {
+    throw ConfigError("spin.max_droop_deg", "must be in [0, 90)");
+  }
+  if (!std::isfinite(droop_prior_weight) || droop_prior_weight <= 0.0) {
+    throw ConfigError("spin.droop_prior_weight", "must be finite and > 0");
+  }
 }
 
 GravityReference gravityReferenceAt(const Eigen::Matrix3d& R_BaseTip_calibration,
@@ -72,6 +79,17 @@ Eigen::Matrix3d scaledBend(const Eigen::Matrix3d& R_BaseTip, double k) {
   return Eigen::AngleAxisd(k * bend.angle(), bend.axis()).toRotationMatrix();
 }
 
+Eigen::Vector3d predictedGravityBentAndDrooped(const Eigen::Vector3d& g_Base,
+                                               const Eigen::Matrix3d& R_BaseTip, double k,
+                                               double droop_coefficient_rad, double alpha) {
+  const Eigen::Matrix3d R_bent = scaledBend(R_BaseTip, k);
+  const Eigen::Vector3d across = R_bent.col(2).cross(g_Base);  // h, |h| = cos(elevation)
+  const double droop_rad = droop_coefficient_rad * alpha * alpha * alpha * across.norm();
+  if (droop_rad == 0.0) return predictedGravityTip(g_Base, R_bent);
+  // Turning z about z x g moves it toward g: a positive droop pitches the optical axis down.
+  return predictedGravityTip(g_Base, Eigen::AngleAxisd(droop_rad, across.normalized()) * R_bent);
+}
+
 double opticalAxisElevationRad(const Eigen::Vector3d& g) {
   VINE_DEMAND(g.norm() > 0.0);
   return std::asin(std::clamp(-g.z() / g.norm(), -1.0, 1.0));
@@ -90,46 +108,52 @@ SpinEstimator::SpinEstimator(const SpinOptions& options) : options_(options) {
 void SpinEstimator::setReference(const GravityReference& reference) {
   reference_ = reference;
   has_reference_ = true;
-  bend_scale_information_ = 0.0;
+  bend_information_.setZero();
   estimate_ = SpinEstimate{};
   estimate_.estimator = options_.estimator;
   estimate_.held = false;
 }
 
-// The bend scale k (see the header): one Newton step on g_Tip(k)_z = g_Cam,z from the
-// current k, weighed by (dg_z/dk)^2 in a recursive mean with forgetting and a weak prior at
-// k = 1 (the model, where the elevation says nothing).
+// The bend scale k and the droop coefficient c (see the header): one Gauss-Newton step on
+// g_Tip(k, c)_z = g_Cam,z from the current (k, c), as a recursive least squares with
+// forgetting and weak priors at k = 1, c = 0 (the model, where the elevation says nothing):
+//   (lambda A + J^T J + P) x_new = (lambda A + J^T J) x + J^T r + P x_prior,  A <- lambda A + J^T J,
+// J = (dg_z/dk, dg_z/dc) by central differences, r the measured minus predicted g_z. Without
+// the droop term c stays 0 and this is the scalar recursive mean of k alone.
 void SpinEstimator::updateBendScale(const Eigen::Vector3d& gravity_Cam,
-                                    const Eigen::Matrix3d& R_BaseTip) {
-  constexpr double kStep = 0.02;  // central difference in k
-  const auto predicted_z = [&](double k) {
-    return (scaledBend(R_BaseTip, k).transpose() * reference_.g_Base).z();
+                                    const Eigen::Matrix3d& R_BaseTip, double alpha) {
+  constexpr double kStep = 0.02;  // central differences in k and in c [rad]
+  const auto predicted_z = [&](double k, double c) {
+    return predictedGravityBentAndDrooped(reference_.g_Base, R_BaseTip, k, c, alpha).z();
   };
-  const double measured_z = gravity_Cam.normalized().z();
-  const double k = estimate_.bend_scale;
-  const double slope = (predicted_z(k + kStep) - predicted_z(k - kStep)) / (2.0 * kStep);
+  const Eigen::Vector2d x(estimate_.bend_scale, estimate_.droop_coefficient_rad);
+  const bool droop = options_.bend_check_droop;
+  const double predicted = predicted_z(x[0], x[1]);
+  Eigen::Vector2d J((predicted_z(x[0] + kStep, x[1]) - predicted_z(x[0] - kStep, x[1])) / (2.0 * kStep), 0.0);
+  if (droop) J[1] = (predicted_z(x[0], x[1] + kStep) - predicted_z(x[0], x[1] - kStep)) / (2.0 * kStep);
   estimate_.elevation_residual_rad =
       opticalAxisElevationRad(gravity_Cam) -
       opticalAxisElevationRad(predictedGravityTip(reference_.g_Base, R_BaseTip));
-  const double weight = slope * slope;
-  const double k_sample =
-      weight > 1e-12 ? std::clamp(k + (measured_z - predicted_z(k)) / slope, 0.0,
-                                  options_.max_bend_scale)
-                     : k;
-  const double prior = options_.bend_scale_prior_weight;
-  const double remembered = options_.bend_scale_forgetting * bend_scale_information_;
-  estimate_.bend_scale = (remembered * k + weight * k_sample + prior * 1.0) /
-                         (remembered + weight + prior);
-  bend_scale_information_ = remembered + weight;
+  const double residual = gravity_Cam.normalized().z() - predicted;
+  const Eigen::Matrix2d prior = Eigen::Vector2d(options_.bend_scale_prior_weight, options_.droop_prior_weight).asDiagonal();
+  const Eigen::Vector2d x_prior(1.0, 0.0);
+  const Eigen::Matrix2d information = options_.bend_scale_forgetting * bend_information_ + J * J.transpose();
+  Eigen::Vector2d x_new = (information + prior).ldlt().solve(information * x + J * residual + prior * x_prior);
+  x_new[0] = std::clamp(x_new[0], 0.0, options_.max_bend_scale);
+  x_new[1] = droop ? std::clamp(x_new[1], -options_.max_droop_rad, options_.max_droop_rad) : 0.0;
+  estimate_.bend_scale = x_new[0];
+  estimate_.droop_coefficient_rad = x_new[1];
+  bend_information_ = information;
 }
 
 Eigen::Vector3d SpinEstimator::predictedGravity(const Eigen::Vector3d& gravity_Cam,
-                                                const Eigen::Matrix3d& R_BaseTip) {
+                                                const Eigen::Matrix3d& R_BaseTip, double alpha) {
   switch (options_.estimator) {
     case SpinEstimatorKind::kModelAided: return predictedGravityTip(reference_.g_Base, R_BaseTip);
     case SpinEstimatorKind::kBendChecked:
-      updateBendScale(gravity_Cam, R_BaseTip);
-      return predictedGravityTip(reference_.g_Base, scaledBend(R_BaseTip, estimate_.bend_scale));
+      updateBendScale(gravity_Cam, R_BaseTip, alpha);
+      return predictedGravityBentAndDrooped(reference_.g_Base, R_BaseTip, estimate_.bend_scale,
+                                            estimate_.droop_coefficient_rad, alpha);
     case SpinEstimatorKind::kEq50:
     case SpinEstimatorKind::kNone: break;
   }
@@ -137,13 +161,13 @@ Eigen::Vector3d SpinEstimator::predictedGravity(const Eigen::Vector3d& gravity_C
 }
 
 const SpinEstimate& SpinEstimator::update(const Eigen::Vector3d& gravity_Cam,
-                                          const Eigen::Matrix3d& R_BaseTip) {
+                                          const Eigen::Matrix3d& R_BaseTip, double alpha) {
   if (options_.estimator == SpinEstimatorKind::kNone || !has_reference_ ||
       !gravity_Cam.allFinite() || !(gravity_Cam.norm() > 0.0)) {
     hold();
     return estimate_;
   }
-  const Eigen::Vector3d predicted_Tip = predictedGravity(gravity_Cam, R_BaseTip);
+  const Eigen::Vector3d predicted_Tip = predictedGravity(gravity_Cam, R_BaseTip, alpha);
   estimate_.observable = gravityObservable(gravity_Cam, options_.unobservable_cone_rad) &&
                          gravityObservable(predicted_Tip, options_.unobservable_cone_rad);
   estimate_.held = !estimate_.observable;
@@ -189,8 +213,8 @@ void SpinEstimators::setReference(const GravityReference& reference) {
   collect();
 }
 
-void SpinEstimators::update(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip) {
-  for (SpinEstimator& e : estimators_) e.update(gravity_Cam, R_BaseTip);
+void SpinEstimators::update(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip, double alpha) {
+  for (SpinEstimator& e : estimators_) e.update(gravity_Cam, R_BaseTip, alpha);
   collect();
 }
 

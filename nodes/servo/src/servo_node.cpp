@@ -284,6 +284,7 @@ void ServoNode::publishSpinEstimates(std::int64_t now_us, const servo::ServoStat
   const servo::SpinEstimate& bend_checked =
       s.beta_by_estimator[servo::SpinEstimators::kindIndex(servo::SpinEstimatorKind::kBendChecked)];
   m.bend_scale = bend_checked.bend_scale;
+  m.droop_coefficient_rad = bend_checked.droop_coefficient_rad;
   m.elevation_residual_rad = bend_checked.elevation_residual_rad;
   bus::publish(bus_, bus::channels::kSpinEstimates, m);
 }

@@ -41,9 +41,21 @@
 // recursive mean with forgetting; the k so filtered carries over those samples, and the model
 // error it stands for changes slowly. beta = the spin between g_Tip(k) and g_Cam.
 //
+// Droop (spin.bend_check_droop): the controller's model has no gravity, and a real (and the
+// simulated) tube sags: its tip pitches down about the horizontal axis across the optical
+// axis, h = z_Base x g_Base. That pitch moves the elevation but not beta (gravity stays in the
+// plane of z and the image direction across h, so its image-plane angle is unchanged), so a
+// sag read as too much bend (k > 1) turns beta the wrong way (the sweep's short robots: k 1.13
+// while the robot grew, beta 9 deg off where model-aided was 4.5). The droop is modelled as a
+// cantilever's, delta = c alpha^3 |z_Base x g_Base| (it grows with length cubed and with how
+// horizontal the tip is), and c is estimated with k: x = (k, c), a 2x2 recursive least
+// squares with the same forgetting, priors k = 1 and c = 0. Length decorrelates the two: k
+// explains a residual that follows the bend, c one that follows alpha^3.
+//
 // Observability: when gravity is within `unobservable_cone_rad` of the optical axis (either
 // way), its image-plane direction is noise; beta is then held at its last value and flagged.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 
@@ -65,6 +77,9 @@ struct SpinOptions {
   double bend_scale_forgetting = 0.995;  // per IMU sample (100 Hz: a memory of ~2 s)
   double max_bend_scale = 1.5;           // k in [0, this]
   double bend_scale_prior_weight = 0.002; // the prior k = 1's weight, in (dg_z/dk)^2 units
+  bool bend_check_droop = true;           // also estimate the droop coefficient c (above)
+  double max_droop_rad = 0.5235987755982988;  // |c| <= this (30 deg at full length, horizontal)
+  double droop_prior_weight = 0.002;      // the prior c = 0's weight, in (dg_z/dc)^2 units
 
   /// Throws vine::InvalidInput naming the field ("spin.unobservable_cone_deg").
   void validate() const;
@@ -112,6 +127,7 @@ struct SpinEstimate {
   bool observable = false;  // this update's gravity was usable
   bool held = true;         // beta is a previous value (unobservable, stale or no reference)
   double bend_scale = 1.0;  // bend-checked: k (0: Eq. 50, 1: model-aided)
+  double droop_coefficient_rad = 0.0;   // bend-checked with droop: c (delta = c alpha^3 |z x g|)
   double elevation_residual_rad = 0.0;  // measured - model-predicted optical-axis elevation
 };
 
@@ -125,9 +141,9 @@ class SpinEstimator {
   const GravityReference& reference() const { return reference_; }
 
   /// Re-estimates beta from one IMU reading and the current R_BaseTip (model-aided and
-  /// bend-checked).
+  /// bend-checked) at growth alpha (the droop's length; bend-checked with droop only).
   const SpinEstimate& update(const Eigen::Vector3d& gravity_Cam,
-                             const Eigen::Matrix3d& R_BaseTip);
+                             const Eigen::Matrix3d& R_BaseTip, double alpha = 1.0);
 
   /// Marks beta as held (no fresh IMU data) without changing it.
   void hold();
@@ -137,14 +153,21 @@ class SpinEstimator {
  private:
   SpinOptions options_;
   Eigen::Vector3d predictedGravity(const Eigen::Vector3d& gravity_Cam,
-                                   const Eigen::Matrix3d& R_BaseTip);
-  void updateBendScale(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip);
+                                   const Eigen::Matrix3d& R_BaseTip, double alpha);
+  void updateBendScale(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip,
+                       double alpha);
 
   GravityReference reference_;
   bool has_reference_ = false;
   SpinEstimate estimate_;
-  double bend_scale_information_ = 0.0;  // sum of forgotten (dg_z/dk)^2
+  Eigen::Matrix2d bend_information_ = Eigen::Matrix2d::Zero();  // forgotten sum of J^T J, x = (k, c)
 };
+
+/// g_Tip for the model's bend scaled by k and the tip pitched down by the droop
+/// delta = droop_coefficient_rad alpha^3 |z_Base x g_Base| (see the header's comment).
+Eigen::Vector3d predictedGravityBentAndDrooped(const Eigen::Vector3d& g_Base,
+                                               const Eigen::Matrix3d& R_BaseTip, double k,
+                                               double droop_coefficient_rad, double alpha);
 
 /// The estimators SpinEstimators runs, in its order (spin_estimates_t.beta_rad's), named as
 /// servo.yaml's spin.estimator.
@@ -162,7 +185,7 @@ class SpinEstimators {
 
   void setReference(const GravityReference& reference);
   bool hasReference() const { return estimators_[0].hasReference(); }
-  void update(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip);
+  void update(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip, double alpha = 1.0);
   void hold();
 
   /// The estimate in use: options.estimator's (kNone: beta 0, always held).
