@@ -56,17 +56,18 @@ online_jacobian:                # refine J_hat while servoing (RLS with forgetti
   max_covariance_per_kpa2: 100.0     # cap on P's diagonal (no wind-up)
   alpha_scale: 0.05             # the growth regressor's unit of alpha
 spin:
-  estimator: model_aided        # none | eq50 (paper baseline) | model_aided (DESIGN.md sec. 3)
+  estimator: bend_checked       # none | eq50 (paper baseline) | model_aided (DESIGN.md sec. 3)
                                 # | bend_checked: the model's bend scaled by k so that the
                                 #   optical axis's elevation from gravity (beta-free) matches
-                                #   the IMU's; k = 0 is Eq. 50, k = 1 model-aided
+                                #   the IMU's; k = 0 is Eq. 50, k = 1 model-aided (docs/servo.md:
+                                #   the best of the three on vine evaluate's 200 runs)
   unobservable_cone_deg: 10.0   # gravity this close to the optical axis: hold beta, flag it
   imu_timeout_s: 0.5            # older IMU data: hold beta, flag it
   bend_scale_forgetting: 0.995  # bend_checked: per IMU sample (100 Hz: ~2 s memory)
   max_bend_scale: 1.5           # bend_checked: k in [0, this]
   bend_scale_prior_weight: 0.002 # bend_checked: pull toward k = 1 where the elevation says nothing
-  bend_check_droop: true        # bend_checked: also estimate the tube's sag (c alpha^3), which
-                                #   moves the elevation but not beta (docs/servo.md)
+  bend_check_droop: false       # bend_checked: also estimate the tube's sag (c alpha^3), which
+                                #   moves the elevation but not beta (opt-in: docs/servo.md)
   max_droop_deg: 30.0           # bend_checked: |c| <= this
   droop_prior_weight: 0.002     # bend_checked: pull toward c = 0
 waypoints:

@@ -172,7 +172,7 @@ struct GrowingRobot {
   double beta_deg = 25.0;
   double alpha_start = 0.4;
   int samples = 600;
-  bool estimate_droop = true;
+  bool estimate_droop = false;  // spin.bend_check_droop (off by default)
 };
 
 BendCheck bendCheck(const GrowingRobot& robot) {
@@ -264,9 +264,7 @@ TEST(Spin, EstimatorsSideBySideAreEachTheEstimatorAlone) {
 // off): the elevation from gravity shows it, k goes toward 0 and the estimate is near Eq. 50's
 // (here exact, the robot being straight). Bent obliquely, the model-aided estimate is then
 // off by degrees (bent in the vertical plane, phi = 90, the bend does not turn gravity in the
-// image and all three agree). Bent slightly upward (phi = -20) the bend moves the elevation
-// little and the sag term takes part of it (k 0.44): within 1 deg, where model-aided is 4.4
-// off.
+// image and all three agree).
 TEST(Spin, BendCheckFallsBackToEq50WhenTheModelsBendIsWrong) {
   for (const double phi_deg : {90.0, 60.0, -20.0}) {  // toward gravity, oblique, slightly up
     GrowingRobot robot;
@@ -275,9 +273,9 @@ TEST(Spin, BendCheckFallsBackToEq50WhenTheModelsBendIsWrong) {
     const BendCheck c = bendCheck(robot);
     print(("model 40 deg, robot straight, phi " + std::to_string(static_cast<int>(phi_deg))).c_str(), c);
     if (phi_deg != 90.0) EXPECT_GT(std::fabs(c.model_deg), 4.0);
-    EXPECT_LT(c.k, phi_deg < 0.0 ? 0.5 : 0.15);
-    EXPECT_LT(std::fabs(c.checked_deg), phi_deg < 0.0 ? 1.0 : 0.3);
-    EXPECT_LT(std::fabs(c.checked_deg), 0.25 * std::max(std::fabs(c.model_deg), 1.0));
+    EXPECT_LT(c.k, 0.1);
+    EXPECT_NEAR(c.checked_deg, c.eq50_deg, 0.3);
+    EXPECT_LT(std::fabs(c.checked_deg), 0.3);
   }
 }
 
@@ -295,11 +293,11 @@ TEST(Spin, BendCheckKeepsARightModelAndScalesAWrongOne) {
   robot.true_fraction = 0.7;
   const BendCheck wrong = bendCheck(robot);
   print("model 45 deg, robot 31.5 deg", wrong);
-  EXPECT_NEAR(wrong.k, 0.7, 0.05);
+  EXPECT_NEAR(wrong.k, 0.7, 0.03);
   EXPECT_LT(std::fabs(wrong.checked_deg), 0.5 * std::min(std::fabs(wrong.eq50_deg), std::fabs(wrong.model_deg)));
 }
 
-// A robot that bends as the model says but sags as it grows (10 deg at full length, as a
+// spin.bend_check_droop (opt-in). A robot that bends as the model says but sags as it grows (10 deg at full length, as a
 // cantilever): the sag lowers the optical axis without turning gravity in the image, so beta
 // is the model-aided one. Read as bend (the droop term off), the sag drives k away from 1 and
 // beta off by degrees; with it, c takes the sag and k and beta stay right. The sag beside a
@@ -311,8 +309,7 @@ TEST(Spin, BendCheckTellsASagFromAWrongBend) {
   GrowingRobot robot;
   robot.true_droop_deg = 10.0;
   robot.phi_deg = 45.0;
-  robot.estimate_droop = false;
-  const BendCheck read_as_bend = bendCheck(robot);
+  const BendCheck read_as_bend = bendCheck(robot);  // the default: no droop term
   print("sag 10 deg, droop term off", read_as_bend);
   EXPECT_GT(std::fabs(read_as_bend.k - 1.0), 0.1);
   EXPECT_GT(std::fabs(read_as_bend.checked_deg), 1.0);

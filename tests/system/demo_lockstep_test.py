@@ -24,7 +24,8 @@ def run_demo(vine, source, out):
 
 def check_spin_estimators(source, summary, channels):
     """Every spin estimator runs beside the one in use (VINE_SPIN_ESTIMATES, one a servo step);
-    the one in use measures as the loop's beta."""
+    the one in use measures as the loop's beta, and on Fig. 19 the default (bend-checked) is
+    the best of the three (issue 12: no worse than the better of Eq. 50 and model-aided)."""
     assert channels["VINE_SPIN_ESTIMATES"] == channels["VINE_SERVO_STATUS"], channels
     with open(os.path.join(source, "config/servo.yaml")) as f:
         in_use = re.search(r"^\s+estimator:\s*(\w+)", f.read(), re.M).group(1)
@@ -32,6 +33,8 @@ def check_spin_estimators(source, summary, channels):
     by = loop["beta_rms_error_deg_by_estimator"]
     assert set(by) == {"eq50", "model_aided", "bend_checked"}, by
     assert by[in_use] == loop["beta_rms_error_deg"], (in_use, by, loop["beta_rms_error_deg"])
+    assert in_use == "bend_checked", in_use
+    assert by[in_use] <= min(by.values()), (in_use, by)
 
 
 def main():

@@ -452,8 +452,9 @@ std::string closedLoopSpin(Report& r, nlohmann::json& j) {
     md += std::string("| ") + name + " | " + fixed(run.beta.rms_deg, 2) + " | " + fixed(run.beta.max_deg, 2) +
           " | " + (run.summary.allReached() ? "yes" : "no") + " |\n";
   }
-  return md + "\nbend_checked (opt-in: spin.estimator) scales the model's bend so that the optical axis's elevation from "
-              "gravity, which a spin does not change, matches the IMU's (docs/servo.md).\n";
+  return md + "\nbend_checked (the default spin.estimator) scales the model's bend so that the optical axis's elevation "
+              "from gravity, which a spin does not change, matches the IMU's, with the tube's sag as a second "
+              "explanation (a pitch that does not turn beta; docs/servo.md).\n";
 }
 
 void spinSection(Report& r) {

@@ -11,6 +11,8 @@
 namespace vine::servo {
 namespace {
 
+constexpr double kDifferenceStep = 0.02;  // central differences in k and in c [rad]
+
 double wrapAngle(double angle_rad) {
   const double wrapped = std::remainder(angle_rad, 2.0 * kPi);
   return wrapped <= -kPi ? wrapped + 2.0 * kPi : wrapped;
@@ -114,35 +116,57 @@ void SpinEstimator::setReference(const GravityReference& reference) {
   estimate_.held = false;
 }
 
-// The bend scale k and the droop coefficient c (see the header): one Gauss-Newton step on
-// g_Tip(k, c)_z = g_Cam,z from the current (k, c), as a recursive least squares with
-// forgetting and weak priors at k = 1, c = 0 (the model, where the elevation says nothing):
-//   (lambda A + J^T J + P) x_new = (lambda A + J^T J) x + J^T r + P x_prior,  A <- lambda A + J^T J,
-// J = (dg_z/dk, dg_z/dc) by central differences, r the measured minus predicted g_z. Without
-// the droop term c stays 0 and this is the scalar recursive mean of k alone.
+// The bend scale k alone (see the header): one Newton step on g_Tip(k)_z = g_Cam,z from the
+// current k, weighed by (dg_z/dk)^2 in a recursive mean with forgetting and a weak prior at
+// k = 1 (the model, where the elevation says nothing).
 void SpinEstimator::updateBendScale(const Eigen::Vector3d& gravity_Cam,
                                     const Eigen::Matrix3d& R_BaseTip, double alpha) {
-  constexpr double kStep = 0.02;  // central differences in k and in c [rad]
+  estimate_.elevation_residual_rad =
+      opticalAxisElevationRad(gravity_Cam) -
+      opticalAxisElevationRad(predictedGravityTip(reference_.g_Base, R_BaseTip));
+  if (options_.bend_check_droop) {
+    updateBendScaleAndDroop(gravity_Cam, R_BaseTip, alpha);
+    return;
+  }
+  const auto predicted_z = [&](double k) {
+    return (scaledBend(R_BaseTip, k).transpose() * reference_.g_Base).z();
+  };
+  const double measured_z = gravity_Cam.normalized().z();
+  const double k = estimate_.bend_scale;
+  const double slope = (predicted_z(k + kDifferenceStep) - predicted_z(k - kDifferenceStep)) / (2.0 * kDifferenceStep);
+  const double weight = slope * slope;
+  const double k_sample =
+      weight > 1e-12 ? std::clamp(k + (measured_z - predicted_z(k)) / slope, 0.0,
+                                  options_.max_bend_scale)
+                     : k;
+  const double prior = options_.bend_scale_prior_weight;
+  const double remembered = options_.bend_scale_forgetting * bend_information_(0, 0);
+  estimate_.bend_scale = (remembered * k + weight * k_sample + prior * 1.0) /
+                         (remembered + weight + prior);
+  bend_information_(0, 0) = remembered + weight;
+}
+
+// With the droop coefficient c (spin.bend_check_droop): one Gauss-Newton step on
+// g_Tip(k, c)_z = g_Cam,z from the current (k, c), as a recursive least squares with
+// forgetting and weak priors at k = 1, c = 0:
+//   (lambda A + J^T J + P) x_new = (lambda A + J^T J) x + J^T r + P x_prior,  A <- lambda A + J^T J,
+// J = (dg_z/dk, dg_z/dc) by central differences, r the measured minus predicted g_z.
+void SpinEstimator::updateBendScaleAndDroop(const Eigen::Vector3d& gravity_Cam,
+                                            const Eigen::Matrix3d& R_BaseTip, double alpha) {
   const auto predicted_z = [&](double k, double c) {
     return predictedGravityBentAndDrooped(reference_.g_Base, R_BaseTip, k, c, alpha).z();
   };
   const Eigen::Vector2d x(estimate_.bend_scale, estimate_.droop_coefficient_rad);
-  const bool droop = options_.bend_check_droop;
-  const double predicted = predicted_z(x[0], x[1]);
-  Eigen::Vector2d J((predicted_z(x[0] + kStep, x[1]) - predicted_z(x[0] - kStep, x[1])) / (2.0 * kStep), 0.0);
-  if (droop) J[1] = (predicted_z(x[0], x[1] + kStep) - predicted_z(x[0], x[1] - kStep)) / (2.0 * kStep);
-  estimate_.elevation_residual_rad =
-      opticalAxisElevationRad(gravity_Cam) -
-      opticalAxisElevationRad(predictedGravityTip(reference_.g_Base, R_BaseTip));
-  const double residual = gravity_Cam.normalized().z() - predicted;
+  constexpr double h = kDifferenceStep;
+  const Eigen::Vector2d J((predicted_z(x[0] + h, x[1]) - predicted_z(x[0] - h, x[1])) / (2.0 * h),
+                          (predicted_z(x[0], x[1] + h) - predicted_z(x[0], x[1] - h)) / (2.0 * h));
+  const double residual = gravity_Cam.normalized().z() - predicted_z(x[0], x[1]);
   const Eigen::Matrix2d prior = Eigen::Vector2d(options_.bend_scale_prior_weight, options_.droop_prior_weight).asDiagonal();
-  const Eigen::Vector2d x_prior(1.0, 0.0);
   const Eigen::Matrix2d information = options_.bend_scale_forgetting * bend_information_ + J * J.transpose();
-  Eigen::Vector2d x_new = (information + prior).ldlt().solve(information * x + J * residual + prior * x_prior);
-  x_new[0] = std::clamp(x_new[0], 0.0, options_.max_bend_scale);
-  x_new[1] = droop ? std::clamp(x_new[1], -options_.max_droop_rad, options_.max_droop_rad) : 0.0;
-  estimate_.bend_scale = x_new[0];
-  estimate_.droop_coefficient_rad = x_new[1];
+  const Eigen::Vector2d x_new =
+      (information + prior).ldlt().solve(information * x + J * residual + prior * Eigen::Vector2d(1.0, 0.0));
+  estimate_.bend_scale = std::clamp(x_new[0], 0.0, options_.max_bend_scale);
+  estimate_.droop_coefficient_rad = std::clamp(x_new[1], -options_.max_droop_rad, options_.max_droop_rad);
   bend_information_ = information;
 }
 

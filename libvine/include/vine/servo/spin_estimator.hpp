@@ -24,7 +24,7 @@
 //     g_Tip = R_BaseTip(q)^T g_Base      (libvine kinematics at the current alpha, pressures)
 //     beta  = atan2(g_Tip,y, g_Tip,x) - atan2(g_Cam,y, g_Cam,x).
 //
-// Bend-checked (issue 12; opt-in, spin.estimator: bend_checked): the model's bend may be wrong (parameters, gravity
+// Bend-checked (issue 12; the default, spin.estimator: bend_checked): the model's bend may be wrong (parameters, gravity
 // droop, saturation, hysteresis: Fig. 19's model bends 31-49 deg where the robot bends
 // 24-31 deg), and the model-aided beta is then worse than Eq. 50. The IMU tells without
 // beta: a spin about the optical axis leaves gravity's z component unchanged, so
@@ -41,7 +41,7 @@
 // recursive mean with forgetting; the k so filtered carries over those samples, and the model
 // error it stands for changes slowly. beta = the spin between g_Tip(k) and g_Cam.
 //
-// Droop (spin.bend_check_droop): the controller's model has no gravity, and a real (and the
+// Droop (opt-in, spin.bend_check_droop: true): the controller's model has no gravity, and a real (and the
 // simulated) tube sags: its tip pitches down about the horizontal axis across the optical
 // axis, h = z_Base x g_Base. That pitch moves the elevation but not beta (gravity stays in the
 // plane of z and the image direction across h, so its image-plane angle is unchanged), so a
@@ -70,14 +70,14 @@ enum class SpinEstimatorKind : std::uint8_t {
 };
 
 struct SpinOptions {
-  SpinEstimatorKind estimator = SpinEstimatorKind::kModelAided;
+  SpinEstimatorKind estimator = SpinEstimatorKind::kBendChecked;
   double unobservable_cone_rad = 0.17453292519943295;  // 10 deg
   double imu_timeout_s = 0.5;  // older IMU data: beta held and flagged
   // Bend-checked only:
   double bend_scale_forgetting = 0.995;  // per IMU sample (100 Hz: a memory of ~2 s)
   double max_bend_scale = 1.5;           // k in [0, this]
   double bend_scale_prior_weight = 0.002; // the prior k = 1's weight, in (dg_z/dk)^2 units
-  bool bend_check_droop = true;           // also estimate the droop coefficient c (above)
+  bool bend_check_droop = false;          // also estimate the droop coefficient c (above; opt-in)
   double max_droop_rad = 0.5235987755982988;  // |c| <= this (30 deg at full length, horizontal)
   double droop_prior_weight = 0.002;      // the prior c = 0's weight, in (dg_z/dc)^2 units
 
@@ -156,6 +156,8 @@ class SpinEstimator {
                                    const Eigen::Matrix3d& R_BaseTip, double alpha);
   void updateBendScale(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip,
                        double alpha);
+  void updateBendScaleAndDroop(const Eigen::Vector3d& gravity_Cam,
+                               const Eigen::Matrix3d& R_BaseTip, double alpha);
 
   GravityReference reference_;
   bool has_reference_ = false;
