@@ -453,8 +453,8 @@ std::string closedLoopSpin(Report& r, nlohmann::json& j) {
           " | " + (run.summary.allReached() ? "yes" : "no") + " |\n";
   }
   return md + "\nbend_checked (the default spin.estimator) scales the model's bend so that the optical axis's elevation "
-              "from gravity, which a spin does not change, matches the IMU's, with the tube's sag as a second "
-              "explanation (a pitch that does not turn beta; docs/servo.md).\n";
+              "from gravity, which a spin does not change, matches the IMU's (docs/servo.md; the tube's sag as a second "
+              "explanation is opt-in, spin.bend_check_droop).\n";
 }
 
 void spinSection(Report& r) {
