@@ -2,7 +2,7 @@
 """The one plotting path as a user meets it: `vine plot LOG --out DIR` writes each figure's
 data (NAME.json) and vine_tools.figures draws NAME.png and NAME.pdf from it; the error plots
 shade the calibration period (no error drawn through it) and mark where the tip passed the
-target; series carry legend labels, not colours named in titles; every figure has a title
+target (on a log written here, where it does); series carry legend labels, not colours named in titles; every figure has a title
 that fits and units on its axes (vine_tools.figures --check, which finds a missing unit, a
 missing title and a title too wide for its panel); the camera view is drawn over its frame, a PNG
 beside its data, in image axes, and a lost frame is named; two views of one quantity share a
@@ -18,7 +18,11 @@ import unittest
 sys.path.insert(0, os.path.join(os.path.abspath(sys.argv[2]), "python"))
 from vine_tools import figures  # noqa: E402
 
+import lcm  # noqa: E402
+
 BUILD, SOURCE = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+sys.path.insert(0, os.path.join(BUILD, "lcmtypes", "python"))
+from vine_lcm import servo_status_t, sim_truth_t  # noqa: E402
 VINE = os.path.join(BUILD, "bin", "vine")
 LOG = os.path.join(SOURCE, "data", "logs", "fig19_grow_to_light.lcmlog")
 PYTHON = os.path.join(SOURCE, ".venv", "bin", "python")
@@ -62,18 +66,35 @@ class FiguresTest(unittest.TestCase):
         self.assertTrue(during and all(y is None for y in during), "no error value inside the calibration period")
 
     def test_the_tip_passing_the_target_is_marked(self):
+        # Fig. 19's log: the tip closes on the light to 1.6 cm and growth ends there, so it
+        # never passes it and nothing is marked.
         panel = self.spec("angular_error")["panels"][0]
+        self.assertEqual([s for s in panel["series"] if s["kind"] == "vline"], [])
+        # A run whose tip closes to 2 cm 2 s into the log and then grows past the target: one mark
+        # there, naming the target and the closest approach.
+        with tempfile.TemporaryDirectory() as tmp:
+            log_path = os.path.join(tmp, "passing.lcmlog")
+            log = lcm.EventLog(log_path, "w", overwrite=True)
+            for k in range(60):
+                t_us = 1_000_000 + k * 100_000
+                truth = sim_truth_t()
+                truth.utime, truth.alpha, truth.target_index = t_us, 0.5, 0
+                truth.target_distance_m = 0.02 + 0.01 * abs(k - 20)
+                log.write_event(t_us, "VINE_SIM_TRUTH", truth.encode())
+                status = servo_status_t()
+                status.utime, status.state = t_us, servo_status_t.STATE_SERVOING
+                status.angular_error_deg = 5.0 + abs(k - 20)
+                status.designations_received, status.waypoint_lists_received, status.target_id = 1, 0, 0
+                log.write_event(t_us, "VINE_SERVO_STATUS", status.encode())
+            log.close()
+            r = subprocess.run([VINE, "plot", log_path, "--out", tmp], capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, (r.stdout, r.stderr))
+            with open(os.path.join(tmp, "angular_error.json")) as f:
+                panel = json.load(f)["panels"][0]
         marks = [s for s in panel["series"] if s["kind"] == "vline"]
         self.assertEqual(len(marks), 1, marks)
-        self.assertIn("tip passed target", marks[0]["label"])
-        # After the mark the target falls behind the tip: the error grows past anything in the
-        # last second before it (Fig. 19's log: about 0.3 deg before, 6.1 deg after).
-        error = next(s for s in panel["series"] if s["kind"] == "line")
-        mark = marks[0]["x"][0]
-        points = [(x, y) for x, y in zip(error["x"], error["y"]) if y is not None]
-        before = [y for x, y in points if mark - 1.0 < x <= mark]
-        after = [y for x, y in points if x > mark]
-        self.assertGreater(max(after), 3 * max(before) + 1.0)
+        self.assertIn("tip passed target 0 (closest 2.0 cm)", marks[0]["label"])
+        self.assertAlmostEqual(marks[0]["x"][0], 2.0, delta=0.05)  # seconds from the log's start
 
     def test_legends_not_colours_in_titles(self):
         for name in FIGURES:
