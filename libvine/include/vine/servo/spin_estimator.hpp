@@ -177,8 +177,8 @@ inline constexpr std::array<const char*, 3> kSpinEstimatorNames = {"eq50", "mode
 
 /// Every estimator on the same IMU samples and reference. The one in use
 /// (SpinOptions::estimator) drives the loop; the others run beside it, so that a run tells
-/// which would have done best on this robot (VINE_SPIN_ESTIMATES, `vine evaluate`). A few
-/// microseconds per IMU sample (bench/servo_bench.cpp, BM_SpinUpdate*).
+/// which would have done best on this robot (VINE_SPIN_ESTIMATES, `vine evaluate`). About
+/// 0.5 us per IMU sample, 1.4 times bend-checked alone (bench/servo_bench.cpp, BM_SpinUpdate*).
 class SpinEstimators {
  public:
   static constexpr int kCount = static_cast<int>(kSpinEstimatorNames.size());
