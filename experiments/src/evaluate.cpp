@@ -19,6 +19,7 @@
 #include "vine/experiments/run_metrics.hpp"
 #include "vine/nodes/recorded_run.hpp"
 #include "vine/number_text.hpp"
+#include "vine/sample_statistics.hpp"
 #include "vine/servo/jacobian_calibration.hpp"
 
 namespace vine::experiments {
@@ -304,18 +305,6 @@ double factorOf(const RunResult& r, const std::string& name) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-double mean(const std::vector<double>& v) {
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  return sum / v.size();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string rounded2(double v) { return formatNumber(std::round(v * 100) / 100); }
 
 /// Every spin estimator's beta RMS on the same closed loops (VINE_SPIN_ESTIMATES), by class
@@ -352,7 +341,7 @@ std::string spinEstimatorSection(const std::vector<RunResult>& results) {
     }
     if (rms[0].empty()) continue;
     table += "| " + c.name + " | " + std::to_string(rms[0].size());
-    for (const auto& v : rms) table += " | " + rounded2(mean(v)) + " / " + rounded2(median(v));
+    for (const auto& v : rms) table += " | " + rounded2(meanOf(v)) + " / " + rounded2(medianOf(v));
     table += " |\n";
   }
   return table;

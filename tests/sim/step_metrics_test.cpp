@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vine/experiments/closed_loop.hpp"
+#include "vine/sample_statistics.hpp"
 #include "vine/settling_time.hpp"
 
 namespace vine::experiments {
@@ -95,6 +96,15 @@ TEST(StepMetrics, TargetPassesAreTheClosestApproachesOfThePassedTargets) {
   EXPECT_NEAR(passes[0].distance_m, 0.03, 0.034);
   for (auto& e : t.error_deg) e = std::min(e, 30.0);  // never far off the axis: not passed
   EXPECT_TRUE(targetPasses(t).empty());
+}
+
+// The one mean and median of the sweep summaries, calibration figures and camera checks.
+TEST(SampleStatistics, MeanAndMedianOfOddEvenAndEmptySamples) {
+  EXPECT_DOUBLE_EQ(meanOf({1.0, 2.0, 6.0}), 3.0);
+  EXPECT_DOUBLE_EQ(medianOf({6.0, 1.0, 2.0}), 2.0);
+  EXPECT_DOUBLE_EQ(medianOf({4.0, 1.0, 3.0, 2.0}), 2.5);  // the two middle values' mean
+  EXPECT_DOUBLE_EQ(meanOf({}), 0.0);
+  EXPECT_DOUBLE_EQ(medianOf({}), 0.0);
 }
 
 TEST(SettlingTime, StaysBelowToTheEnd) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "vine/plot/figure.hpp"
+#include "vine/sample_statistics.hpp"
 #include "vine/workspace.hpp"
 
 namespace vine::tools {
@@ -17,11 +18,6 @@ std::string shortNumber(double value) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.3g", value);
   return buf;
-}
-
-double medianOf(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values.empty() ? 0.0 : values[values.size() / 2];
 }
 
 // The top of the error scale [m]: the largest error, but at most 4 median errors, so that a

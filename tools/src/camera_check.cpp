@@ -6,18 +6,10 @@
 #include <vector>
 
 #include "vine/app/process_loop.hpp"
+#include "vine/sample_statistics.hpp"
 #include "vine/visp/camera_file.hpp"
 
 namespace vine::tools {
-namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
-
-}  // namespace
 
 bool checkCamera(CameraCheckOptions o, std::FILE* report) {
   if (!o.camera.empty()) {
@@ -57,7 +49,7 @@ bool checkCamera(CameraCheckOptions o, std::FILE* report) {
   const double fps = mean > 0 ? 1e3 / mean : 0.0;
   std::fprintf(report, "frames: %zu, measured %.3f fps (mean interval %.3f ms)\n", stamps.size(), fps, mean);
   std::fprintf(report, "timestamp jitter: std %.3f ms, max |deviation| %.3f ms\n", std::sqrt(sq / std::max<std::size_t>(1, intervals_ms.size())), worst);
-  std::fprintf(report, "capture to dequeue: median %.3f ms\n", median(delays_ms));
+  std::fprintf(report, "capture to dequeue: median %.3f ms\n", medianOf(delays_ms));
   std::fprintf(report, "corrupt frames: %lld\n", static_cast<long long>(camera.corruptFrames()));
   const bool rate_ok = std::abs(fps - s.fps) <= 0.05 * s.fps;
   std::fprintf(report, "%s  frame rate %.3f fps against the %.3f set\n", rate_ok ? "PASS" : "FAIL", fps, s.fps);

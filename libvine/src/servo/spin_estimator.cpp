@@ -219,36 +219,33 @@ SpinEstimators::SpinEstimators(const SpinOptions& options)
     : in_use_(options.estimator),
       estimators_{SpinEstimator(withEstimator(options, SpinEstimatorKind::kEq50)),
                   SpinEstimator(withEstimator(options, SpinEstimatorKind::kModelAided)),
-                  SpinEstimator(withEstimator(options, SpinEstimatorKind::kBendChecked))} {
-  collect();
-}
+                  SpinEstimator(withEstimator(options, SpinEstimatorKind::kBendChecked))} {}
 
 int SpinEstimators::kindIndex(SpinEstimatorKind kind) {
   VINE_DEMAND(kind != SpinEstimatorKind::kNone);
   return static_cast<int>(kind) - static_cast<int>(SpinEstimatorKind::kEq50);
 }
 
-void SpinEstimators::collect() {
-  for (int k = 0; k < kCount; ++k) estimates_[k] = estimators_[k].estimate();
+std::array<SpinEstimate, SpinEstimators::kCount> SpinEstimators::all() const {
+  std::array<SpinEstimate, kCount> estimates;
+  for (int k = 0; k < kCount; ++k) estimates[k] = estimators_[k].estimate();
+  return estimates;
 }
 
 void SpinEstimators::setReference(const GravityReference& reference) {
   for (SpinEstimator& e : estimators_) e.setReference(reference);
-  collect();
 }
 
 void SpinEstimators::update(const Eigen::Vector3d& gravity_Cam, const Eigen::Matrix3d& R_BaseTip, double alpha) {
   for (SpinEstimator& e : estimators_) e.update(gravity_Cam, R_BaseTip, alpha);
-  collect();
 }
 
 void SpinEstimators::hold() {
   for (SpinEstimator& e : estimators_) e.hold();
-  collect();
 }
 
 const SpinEstimate& SpinEstimators::inUse() const {
-  return in_use_ == SpinEstimatorKind::kNone ? none_ : estimates_[kindIndex(in_use_)];
+  return in_use_ == SpinEstimatorKind::kNone ? none_ : estimators_[kindIndex(in_use_)].estimate();
 }
 
 }  // namespace vine::servo

@@ -55,7 +55,6 @@
 // Observability: when gravity is within `unobservable_cone_rad` of the optical axis (either
 // way), its image-plane direction is noise; beta is then held at its last value and flagged.
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
 
@@ -193,16 +192,13 @@ class SpinEstimators {
   /// The estimate in use: options.estimator's (kNone: beta 0, always held).
   const SpinEstimate& inUse() const;
   /// Each estimator's estimate, index kindIndex(kind).
-  const std::array<SpinEstimate, kCount>& all() const { return estimates_; }
+  std::array<SpinEstimate, kCount> all() const;
   /// 0 for Eq. 50, 1 model-aided, 2 bend-checked (kind must not be kNone).
   static int kindIndex(SpinEstimatorKind kind);
 
  private:
-  void collect();
-
   SpinEstimatorKind in_use_;
   std::array<SpinEstimator, kCount> estimators_;
-  std::array<SpinEstimate, kCount> estimates_;
   SpinEstimate none_;
 };
 
