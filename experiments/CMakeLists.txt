@@ -8,10 +8,13 @@ add_library(vine_experiments
   src/model_accuracy.cpp
   src/spin_run.cpp
   src/scenario_generator.cpp
+  src/scenario_family.cpp
+  src/family_draws.cpp
+  src/clutter_draws.cpp
   src/run_metrics.cpp
   src/process_pool.cpp
   src/evaluate.cpp
 )
 add_library(vine::experiments ALIAS vine_experiments)
 target_include_directories(vine_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vine_experiments PUBLIC vine::vine vine::sim vine::system PRIVATE nlohmann_json::nlohmann_json vine_warnings)
+target_link_libraries(vine_experiments PUBLIC vine::vine vine::sim vine::system PRIVATE vine::io vine::scenario_yaml vine::visp nlohmann_json::nlohmann_json vine_warnings)

@@ -23,9 +23,13 @@ void addEvaluateCommands(CLI::App& app) {
       ->capture_default_str();
   evaluate->add_option("--scenarios", o->sweep.scenarios_dir, "Run every *.yaml scenario in this folder instead of generating");
   evaluate->add_option("--servo-config", o->sweep.servo_config, "Servo YAML for every run")->capture_default_str();
-  evaluate->add_option("--base-scenario", o->sweep.base_scenario, "Generated scenarios take the model robot, physics, "
-                                                                   "camera, base pose, scene planes and noise from this one")
+  evaluate->add_option("--family", o->sweep.family, "What generated scenarios draw from: a family file, or paper "
+                                                     "(the paper's robot) or wide (robots, cameras, rooms, clutter) of "
+                                                     "config/families/")
       ->capture_default_str();
+  evaluate->add_option("--base-scenario", o->sweep.base_scenario, "Generated scenarios take the model robot, physics, "
+                                                                   "camera, base pose, scene planes and noise from this "
+                                                                   "one instead of the family's base_scenario");
   evaluate->add_option("--timeout-s", o->sweep.timeout_s, "Wall-time limit per run (0: 120 s + 20 x (duration + "
                                                           "--max-calibration-s))")->capture_default_str();
   evaluate->add_option("--max-calibration-s", o->sweep.max_calibration_s, "Passed to each run")->capture_default_str();

@@ -21,6 +21,7 @@
 #include "vine/number_text.hpp"
 #include "vine/sample_statistics.hpp"
 #include "vine/servo/jacobian_calibration.hpp"
+#include "vine/visp/camera_file.hpp"
 
 namespace vine::experiments {
 namespace {
@@ -47,11 +48,37 @@ std::string copySupportFile(const std::string& from, const std::string& dir, std
   return name;
 }
 
+/// The drawn model robot, physics and camera of one scenario in files of its own; what was not
+/// drawn keeps the base scenario's copy.
+ScenarioFileNames supportFilesOf(const GeneratedScenario& g, const std::string& dir, const std::string& id,
+                                 ScenarioFileNames files) {
+  if (g.drew_model_robot) {
+    files.robot_file = "files/" + id + "_model.yaml";
+    io::writeTextFileAtomically(dir + "/" + id + "_model.yaml", io::robotYamlText(g.scenario.robot));
+    files.physics_file = "files/" + id + "_physics.yaml";
+    io::writeTextFileAtomically(dir + "/" + id + "_physics.yaml", sim::physicsYamlText(g.scenario.physics));
+  }
+  if (g.drew_camera) {
+    files.camera_file = "files/" + id + "_camera.yaml";
+    io::writeTextFileAtomically(dir + "/" + id + "_camera.yaml",
+                                visp::cameraYamlText(g.scenario.camera, "Drawn by vine evaluate for scenario " + id));
+  }
+  files.truth_file = "files/" + id + "_truth.yaml";
+  io::writeTextFileAtomically(dir + "/" + id + "_truth.yaml", io::robotYamlText(g.scenario.truth));
+  return files;
+}
+
+std::string classesPath(const std::string& scenario_path) {
+  return (fs::path(scenario_path).parent_path() / (fs::path(scenario_path).stem().string() + ".classes.json")).string();
+}
+
 /// Generates scenarios 1..count of the seed into DIR/scenarios (their robot, physics and
-/// camera files in DIR/scenarios/files, so the folder stands alone).
+/// camera files in DIR/scenarios/files, so the folder stands alone), and beside each the
+/// classes its family drew (ID.classes.json).
 std::vector<std::string> writeGeneratedScenarios(const SweepOptions& o) {
-  const sim::Scenario base = sim::loadScenarioYaml(o.base_scenario);
-  const std::string base_text = io::readTextFile(o.base_scenario);
+  const ScenarioFamily family = o.loadFamily();
+  const sim::Scenario base = sim::loadScenarioYaml(family.base_scenario);
+  const std::string base_text = io::readTextFile(family.base_scenario);
   const std::string dir = supportDir(o);
   fs::create_directories(dir);
   ScenarioFileNames files;
@@ -61,16 +88,16 @@ std::vector<std::string> writeGeneratedScenarios(const SweepOptions& o) {
   std::vector<std::string> paths;
   for (int index = 1; index <= o.count; ++index) {
     const std::string id = indexId(index);
-    const std::string existing = o.out_dir + "/scenarios/" + id + ".yaml";
-    if (o.keep_existing_scenarios && fs::exists(existing)) {
-      paths.push_back(existing);
+    const std::string path = o.out_dir + "/scenarios/" + id + ".yaml";
+    if (o.keep_existing_scenarios && fs::exists(path)) {
+      paths.push_back(path);
       continue;
     }
-    const GeneratedScenario g = generateScenario(base, o.generator, o.seed, index);
-    files.truth_file = "files/" + id + "_truth.yaml";
-    io::writeTextFileAtomically(o.out_dir + "/scenarios/" + files.truth_file, io::robotYamlText(g.scenario.truth));
-    const std::string path = o.out_dir + "/scenarios/" + id + ".yaml";
-    io::writeTextFileAtomically(path, generatedScenarioYaml(g, base_text, files));
+    const GeneratedScenario g = generateScenario(base, family, o.seed, index);
+    io::writeTextFileAtomically(path, generatedScenarioYaml(g, base_text, supportFilesOf(g, dir, id, files)));
+    nlohmann::json classes = nlohmann::json::object();
+    for (const auto& [key, label] : g.classes) classes[key] = label;
+    io::writeTextFileAtomically(classesPath(path), nlohmann::json{{"family", family.name}, {"classes", classes}}.dump(2) + "\n");
     paths.push_back(path);
   }
   return paths;
@@ -307,6 +334,66 @@ double factorOf(const RunResult& r, const std::string& name) {
 
 std::string rounded2(double v) { return formatNumber(std::round(v * 100) / 100); }
 
+/// The classes a family drew for the scenario (ID.classes.json beside it; none for a user's
+/// scenario or a family without blocks).
+FamilyClasses classesOf(const std::string& scenario_path) {
+  FamilyClasses classes;
+  const std::string path = classesPath(scenario_path);
+  if (!fs::exists(path)) return classes;
+  const nlohmann::json j = readJson(path);
+  if (!j.contains("classes") || !j["classes"].is_object()) throw InvalidInput(path + ": classes: must be an object");
+  for (const auto& [key, label] : j["classes"].items()) {
+    if (!label.is_string()) throw InvalidInput(path + ": classes." + key + ": must be a string");
+    classes.push_back({key, label.get<std::string>()});
+  }
+  return classes;
+}
+
+/// Targets reached, runs with every target reached and calibrations accepted, by each class
+/// the family drew (one table a class, its labels sorted), with 95 % Wilson intervals.
+std::string classRatesSection(const std::vector<RunResult>& results) {
+  std::map<std::string, std::map<std::string, std::vector<const RunResult*>>> by_class;
+  for (const RunResult& r : results) {
+    for (const auto& [key, label] : r.classes) by_class[key][label].push_back(&r);
+  }
+  if (by_class.empty()) return "";
+  std::ostringstream out;
+  out << "\n## Rates by class of run\n\n"
+      << "| class | runs | targets reached | rate (95 % Wilson) | runs all reached | calibrations accepted |\n"
+      << "|---|---|---|---|---|---|\n";
+  for (const auto& [key, labels] : by_class) {
+    for (const auto& [label, runs] : labels) {
+      std::vector<RunResult> members;
+      for (const RunResult* r : runs) members.push_back(*r);
+      const SweepTotals t = sweepTotals(members);
+      const double rate = t.targets > 0 ? static_cast<double>(t.targets_reached) / t.targets : 0.0;
+      out << "| " << key << ": " << label << " | " << t.runs << " | " << t.targets_reached << " of " << t.targets << " | "
+          << (t.targets > 0 ? percent(rate) + " (" + percent(wilsonBound(t.targets_reached, t.targets, -1.0)) + " - " +
+                                  percent(wilsonBound(t.targets_reached, t.targets, 1.0)) + ")"
+                            : std::string("-"))
+          << " | " << t.successes << " | " << t.calibrations_accepted << " of " << t.calibrations << " |\n";
+    }
+  }
+  return out.str();
+}
+
+/// Every failed run with its named cause, what it shows and its classes.
+std::string failedRunsSection(const std::vector<RunResult>& results) {
+  std::ostringstream out;
+  bool any = false;
+  for (const RunResult& r : results) {
+    if (r.success()) continue;
+    if (!any) out << "\n## Every failed run\n\n| run | cause | detail | classes |\n|---|---|---|---|\n";
+    any = true;
+    std::string classes;
+    for (const auto& [key, label] : r.classes) classes += (classes.empty() ? "" : ", ") + key + " " + label;
+    std::string detail = r.cause_detail;
+    std::replace(detail.begin(), detail.end(), '|', '/');
+    out << "| " << r.id << " | " << r.cause << " | " << detail << " | " << classes << " |\n";
+  }
+  return out.str();
+}
+
 /// Every spin estimator's beta RMS on the same closed loops (VINE_SPIN_ESTIMATES), by class
 /// of run: mean and median per estimator, so that the estimator to use on a robot like
 /// these is read off one sweep (issue 12's bar: no worse than the better of Eq. 50 and
@@ -356,7 +443,12 @@ void SweepOptions::validate() const {
   if (!(std::isfinite(max_calibration_s) && max_calibration_s > 0.0)) throw InvalidInput("--max-calibration-s: must be > 0");
   if (vine_executable.empty()) throw InvalidInput("the vine executable is unknown");
   if (!fs::is_regular_file(servo_config)) throw InvalidInput("--servo-config: '" + servo_config + "' is not a file");
-  generator.validate();
+}
+
+ScenarioFamily SweepOptions::loadFamily() const {
+  ScenarioFamily loaded = loadScenarioFamily(familyPath(family, config_dir));
+  if (!base_scenario.empty()) loaded.base_scenario = base_scenario;
+  return loaded;
 }
 
 std::vector<SweepJob> prepareSweep(const SweepOptions& o) {
@@ -364,7 +456,7 @@ std::vector<SweepJob> prepareSweep(const SweepOptions& o) {
   // Every input is checked before anything is written.
   std::vector<std::string> user_paths;
   if (o.scenarios_dir.empty()) {
-    sim::loadScenarioYaml(o.base_scenario);
+    sim::loadScenarioYaml(o.loadFamily().base_scenario);
   } else {
     user_paths = userScenarios(o.scenarios_dir);
   }
@@ -456,6 +548,7 @@ std::vector<RunResult> collectResults(const std::vector<SweepJob>& jobs) {
     const sim::Scenario scenario = sim::loadScenarioYaml(job.scenario_path);
     r.seed = scenario.seed;
     r.factors = scenarioFactors(scenario);
+    r.classes = classesOf(job.scenario_path);
     r.targets = targetFactors(scenario);
     nlohmann::json run = nlohmann::json::object();
     if (fs::exists(job.run_dir + "/run.json")) {
@@ -579,6 +672,7 @@ std::string summaryMarkdown(const std::vector<RunResult>& results, const std::st
     out << "- closed-loop beta RMS error per run: median " << formatNumber(std::round(betas[betas.size() / 2] * 100) / 100)
         << " deg, worst " << formatNumber(std::round(betas.back() * 100) / 100) << " deg\n";
   }
+  out << classRatesSection(results) << failedRunsSection(results);
   out << spinEstimatorSection(results);
   out << "\nOne row a run in results.csv; each run's folder is runs/ID (rerun: the command in jobs.txt).\n";
   return out.str();

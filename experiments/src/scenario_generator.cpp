@@ -1,4 +1,5 @@
 #include "vine/experiments/scenario_generator.hpp"
+#include "vine/experiments/scenario_family.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,8 +10,10 @@
 #include "vine/angles.hpp"
 #include "vine/demand.hpp"
 #include "vine/number_text.hpp"
-#include "vine/sim/random.hpp"
 #include "vine/sim/backbone_load.hpp"
+#include "vine/sim/scenario_yaml.hpp"
+#include "family_draws.hpp"
+#include "scenario_draw.hpp"
 
 namespace vine::experiments {
 namespace {
@@ -22,30 +25,6 @@ void require(bool ok, const std::string& field, const std::string& problem) {
 void requireRange(double lo, double hi, const std::string& field) {
   require(std::isfinite(lo) && std::isfinite(hi) && lo >= 0.0 && lo <= hi, field, "must be a finite range 0 <= min <= max");
 }
-
-/// splitmix64's finaliser: one well-mixed 64-bit value per (sweep seed, index), so that
-/// scenario streams of neighbouring indices are unrelated.
-std::uint64_t mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-class Draw {
- public:
-  Draw(std::uint64_t sweep_seed, int index)
-      : stream_(mix(mix(sweep_seed) + 0x9e3779b97f4a7c15ULL * (static_cast<std::uint64_t>(index) + 1))) {}
-  double uniform(double lo, double hi) { return lo + (hi - lo) * stream_.uniform(); }
-  double spread(double s) { return uniform(1.0 - s, 1.0 + s); }
-  bool chance(double probability) { return stream_.uniform() < probability; }
-  int integer(int lo, int hi) {  // in [lo, hi]
-    return std::min(hi, lo + static_cast<int>(std::floor(stream_.uniform() * (hi - lo + 1))));
-  }
-  std::uint64_t raw() { return stream_.nextU64(); }
-
- private:
-  sim::RandomStream stream_;
-};
 
 DrawnRobot drawRobot(Draw& draw, const GeneratorOptions& o, const RobotParameters& model, RobotParameters& truth) {
   DrawnRobot d;
@@ -293,13 +272,26 @@ double offAxisDeg(const TipPose& pose, const Eigen::Vector3d& p_Base) {
 
 GeneratedScenario generateScenario(const sim::Scenario& base, const GeneratorOptions& o, std::uint64_t sweep_seed,
                                    int index) {
-  o.validate();
-  Draw draw(sweep_seed, index);
-  GeneratedScenario g;
-  g.sweep_seed = sweep_seed;
-  g.index = index;
-  sim::Scenario& s = g.scenario;
-  s = base;
+  ScenarioFamily family;
+  family.generator = o;
+  return generateScenario(base, family, sweep_seed, index);
+}
+
+namespace {
+
+/// The generator's options for the drawn model and camera: targets within the camera's view
+/// (view_margin of its in-view half angle) and reach radii of at least
+/// reach_radius_per_length of the model's length.
+GeneratorOptions optionsFor(const GeneratorOptions& o, const sim::Scenario& s) {
+  GeneratorOptions fitted = o;
+  fitted.max_off_axis_deg = std::min(o.max_off_axis_deg, o.view_margin * inViewHalfAngleDeg(s.camera));
+  fitted.min_off_axis_deg = std::min(o.min_off_axis_deg, 0.5 * fitted.max_off_axis_deg);
+  fitted.reach_radius_m = std::max(o.reach_radius_m, o.reach_radius_per_length * s.robot.backbone.equilibrium_length_m);
+  return fitted;
+}
+
+/// The base scenario without what the generator draws: targets, clutter, open loop.
+void clearDrawnParts(sim::Scenario& s, std::uint64_t sweep_seed, int index) {
   s.name = "evaluate_" + std::to_string(sweep_seed) + "_" + std::to_string(index);
   s.targets.clear();
   s.scene.boxes.clear();
@@ -309,8 +301,9 @@ GeneratedScenario generateScenario(const sim::Scenario& base, const GeneratorOpt
   s.open_loop = sim::OpenLoopSpec{};
   s.initial_spam_pressures_kpa = Pressures::Zero();
   s.effects = sim::Effects{true, true, true, true};
-  g.robot = drawRobot(draw, o, base.robot, s.truth);
-  s.seed = draw.raw() % 1'000'000'000ULL;
+}
+
+void drawGrowthAndSpin(Draw& draw, const GeneratorOptions& o, sim::Scenario& s) {
   const double alpha_lo = std::max(o.start_alpha_min, s.truth.limits.alpha_min);
   const double alpha_hi = std::min(o.start_alpha_max, s.truth.limits.alpha_max - o.min_alpha_step);
   s.growth.initial_alpha = draw.uniform(alpha_lo, std::max(alpha_lo, alpha_hi));
@@ -319,8 +312,44 @@ GeneratedScenario generateScenario(const sim::Scenario& base, const GeneratorOpt
   s.spin = sim::SpinModel{};
   s.spin.rate_deg_per_s = (draw.chance(0.5) ? 1.0 : -1.0) * draw.uniform(0.0, o.spin_rate_max_deg_per_s);
   s.spin.random_walk_deg_per_sqrt_s = draw.uniform(0.0, o.spin_random_walk_max_deg_per_sqrt_s);
+}
+
+/// Target appearances for the drawn room and robot: lights as bright as the lighting class
+/// says, markers as large relative to the robot as on the base robot.
+void fitTargetAppearance(sim::Scenario& s, double light_factor, double marker_scale) {
+  for (sim::TargetSpec& t : s.targets) {
+    t.light.intensity *= light_factor;
+    t.marker.radius_m *= marker_scale;
+  }
+}
+
+}  // namespace
+
+GeneratedScenario generateScenario(const sim::Scenario& base, const ScenarioFamily& family, std::uint64_t sweep_seed,
+                                   int index) {
+  family.validate();
+  Draw draw(sweep_seed, index), family_draw(sweep_seed, index, DrawStream::kFamily);
+  GeneratedScenario g;
+  g.sweep_seed = sweep_seed;
+  g.index = index;
+  g.drew_model_robot = family.draws_model_robot;
+  g.drew_camera = family.draws_camera;
+  g.drew_room = family.draws_room;
+  g.drew_clutter = family.draws_clutter;
+  sim::Scenario& s = g.scenario;
+  s = base;
+  clearDrawnParts(s, sweep_seed, index);
+  if (family.draws_model_robot) drawModelRobot(family_draw, family.model_robot, s, g.classes);
+  if (family.draws_camera) drawCamera(family_draw, family.camera, s.physics_step_us, s.camera, g.classes);
+  const double light_factor = family.draws_room ? drawRoom(family_draw, family.room, s, g.classes) : 1.0;
+  const GeneratorOptions o = optionsFor(family.generator, s);
+  g.robot = drawRobot(draw, o, s.robot, s.truth);
+  s.seed = draw.raw() % 1'000'000'000ULL;
+  drawGrowthAndSpin(draw, o, s);
   drawTargets(draw, o, g);
   dressTargets(draw, o, base, g);
+  fitTargetAppearance(s, light_factor, s.robot.backbone.equilibrium_length_m / base.robot.backbone.equilibrium_length_m);
+  if (family.draws_clutter) drawClutter(family_draw, family.clutter, g, g.classes);
   const double alpha_end = std::min(g.targets.back().alpha + o.overgrow_alpha, s.truth.limits.alpha_max);
   s.growth.stop_s = o.growth_start_s + (alpha_end - s.growth.initial_alpha) / s.growth.rate_per_s;
   s.duration_s = s.growth.stop_s + o.settle_s;
@@ -344,6 +373,11 @@ std::string generatedScenarioYaml(const GeneratedScenario& g, const std::string&
         << number(t.off_axis_deg) << " deg off the axis, " << number(t.distance_m) << " m from the tip, expected at "
         << number(t.expected_time_s) << " s\n";
   }
+  if (!g.classes.empty()) {
+    out << "# Drawn from the family:";
+    for (const auto& [key, label] : g.classes) out << " " << key << " " << label << ";";
+    out << "\n";
+  }
   out << "name: " << s.name << "\n"
       << "robot: " << files.robot_file << "\n"
       << "truth: " << files.truth_file << "\n"
@@ -351,7 +385,7 @@ std::string generatedScenarioYaml(const GeneratedScenario& g, const std::string&
       << "camera: " << files.camera_file << "\n"
       << "duration_s: " << number(s.duration_s) << "\n"
       << "seed: " << s.seed << "\n"
-      << copiedBlock(base, "base_pose")
+      << (g.drew_room ? sim::scenarioBlockYaml(s.base_pose) : copiedBlock(base, "base_pose"))
       << "growth: {initial_alpha: " << number(s.growth.initial_alpha) << ", rate_per_s: " << number(s.growth.rate_per_s)
       << ", start_s: " << number(s.growth.start_s) << ", stop_s: " << number(s.growth.stop_s)
       << ", main_tube_kpa: " << number(s.growth.main_tube_kpa) << "}\n"
@@ -359,12 +393,15 @@ std::string generatedScenarioYaml(const GeneratedScenario& g, const std::string&
       << ", random_walk_deg_per_sqrt_s: " << number(s.spin.random_walk_deg_per_sqrt_s) << "}\n"
       << "targets:                               # Base frame\n";
   for (const sim::TargetSpec& t : s.targets) out << targetYaml(t);
-  if (base["scene"]) {
+  if (g.drew_room || g.drew_clutter) {
+    out << sim::scenarioBlockYaml(s.scene);
+  } else if (base["scene"]) {
     YAML::Node scene_only;
     scene_only["scene"] = planesOnlyScene(base);
     out << copiedBlock(scene_only, "scene");
   }
-  out << copiedBlock(base, "noise")
+  if (g.drew_clutter) out << sim::scenarioBlockYaml(s.contact);
+  out << (g.drew_room ? sim::scenarioBlockYaml(s.noise) : copiedBlock(base, "noise"))
       << "effects: {gravity: true, tip_mass: true, spam_saturation: true, hysteresis: true}\n"
       << copiedBlock(base, "imu_mount_rpy_deg");
   for (const char* key : {"physics_step_us", "shape_period_us", "imu_rate_hz"}) out << copiedBlock(base, key);

@@ -1,6 +1,7 @@
 #include "vine/sim/scenario.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -258,6 +259,13 @@ Eigen::Matrix3d rotationFromRpyDeg(const Eigen::Vector3d& rpy_deg) {
           Eigen::AngleAxisd(r[1], Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(r[0], Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+Eigen::Vector3d rpyDegFromRotation(const Eigen::Matrix3d& R) {
+  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return Eigen::Vector3d(roll, pitch, yaw) * (180.0 / kPi);
 }
 
 }  // namespace vine::sim

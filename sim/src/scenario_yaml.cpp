@@ -1,5 +1,6 @@
 #include "vine/sim/scenario_yaml.hpp"
 
+#include <cmath>
 #include <filesystem>
 
 #include "vine/io/csv.hpp"
@@ -20,6 +21,12 @@ void readScalar(StrictYamlMap& m, const std::string& key, Rgb& v) {
   io::readScalar(m, key, rgb);
   v = Rgb{static_cast<float>(rgb[0]), static_cast<float>(rgb[1]), static_cast<float>(rgb[2])};
 }
+/// Three decimals: a colour's float written as its double expansion would not read better.
+std::string writeScalar(const Rgb& v) {
+  const double channels[3] = {std::round(v.r * 1000.0) / 1000.0, std::round(v.g * 1000.0) / 1000.0,
+                              std::round(v.b * 1000.0) / 1000.0};
+  return io::numberList(channels, 3);
+}
 
 /// A rotation given as roll, pitch, yaw in degrees (rotationFromRpyDeg).
 struct RpyDegrees {
@@ -29,6 +36,10 @@ void readScalar(StrictYamlMap& m, const std::string& key, RpyDegrees v) {
   Eigen::Vector3d rpy_deg;
   io::readScalar(m, key, rpy_deg);
   v.R = rotationFromRpyDeg(rpy_deg);
+}
+std::string writeScalar(const RpyDegrees& v) {
+  const Eigen::Vector3d rpy_deg = rpyDegFromRotation(v.R);
+  return io::numberList(rpy_deg.data(), 3);
 }
 
 /// Two sPAM numbers, 1-based in the file, 0-based in the struct.
@@ -132,7 +143,7 @@ void describe(Archive& a, PlaneSpec& p) {
   a.required("point_world_m", p.point_world_m);
   a.required("normal_world", p.normal_world);
   a.field("axis_world", p.axis_world);
-  a.field("half_size_m", p.half_size_m);  // absent: an infinite plane
+  if (Archive::kReading || p.half_size_m.allFinite()) a.field("half_size_m", p.half_size_m);  // absent: infinite
   a.field("rgb", p.rgb);
   if constexpr (Archive::kReading) p.checker_rgb = p.rgb;
   a.field("checker_rgb", p.checker_rgb);
@@ -351,6 +362,31 @@ RobotPhysics parsePhysicsYaml(const std::string& text, const std::string& source
   document.validateWithLines([&] { physics.validate(); });
   return physics;
 }
+
+std::string physicsYamlText(const RobotPhysics& physics) { return io::yamlText(physics); }
+
+namespace {
+/// One block of a scenario file under its key, written by the block's description.
+template <typename T>
+struct ScenarioBlock {
+  const char* key;
+  T& value;
+};
+template <typename Archive, typename T>
+void describe(Archive& a, ScenarioBlock<T>& b) {
+  a.field(b.key, b.value);
+}
+template <typename T>
+std::string blockText(const char* key, const T& value) {
+  ScenarioBlock<T> block{key, const_cast<T&>(value)};  // the writer only reads
+  return io::yamlText(block);
+}
+}  // namespace
+
+std::string scenarioBlockYaml(const SceneSpec& scene) { return blockText("scene", scene); }
+std::string scenarioBlockYaml(const BasePose& base_pose) { return blockText("base_pose", base_pose); }
+std::string scenarioBlockYaml(const NoiseOptions& noise) { return blockText("noise", noise); }
+std::string scenarioBlockYaml(const ContactOptions& contact) { return blockText("contact", contact); }
 
 RobotPhysics loadPhysicsYaml(const std::string& path) { return parsePhysicsYaml(io::readTextFile(path), path); }
 

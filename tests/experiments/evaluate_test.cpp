@@ -66,7 +66,7 @@ struct FakeSweep {
   FakeSweep() {
     options.out_dir = testing::makeTemporaryDirectory("fake_sweep");
     options.count = 1;
-    options.base_scenario = kSource + "/config/scenarios/fig19_grow_to_light.yaml";
+    options.config_dir = kSource + "/config";
     options.servo_config = kSource + "/config/servo.yaml";
     options.vine_executable = "/bin/true";
     jobs = prepareSweep(options);

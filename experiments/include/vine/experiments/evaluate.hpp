@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "vine/experiments/process_pool.hpp"
+#include "vine/experiments/scenario_family.hpp"
 #include "vine/experiments/scenario_generator.hpp"
 #include "vine/servo/spin_estimator.hpp"
 
@@ -31,15 +32,18 @@ struct SweepOptions {
   std::uint64_t seed = 1;
   std::string out_dir = "out/evaluate";
   std::string scenarios_dir;      // set: run every *.yaml in it (sorted) instead
-  std::string base_scenario = "config/scenarios/fig19_grow_to_light.yaml";  // model, scene, camera
+  std::string family = "paper";   // a family file, or a name of config_dir/families/ (scenario_family.hpp)
+  std::string config_dir = "config";  // where the shipped families are
+  std::string base_scenario;      // set: model, scene, camera from this instead of the family's
   std::string servo_config = "config/servo.yaml";
   std::string vine_executable;    // the `vine` tool that runs each scenario
   double timeout_s = 0.0;         // per run; 0: 120 s + 20 x (scenario duration + calibration limit)
   double max_calibration_s = 90.0;  // passed to every run (vine demo --max-calibration-s)
-  GeneratorOptions generator;
   bool keep_existing_scenarios = false;  // --resume, --collect: the folder's scenario files stand
 
   void validate() const;          // throws vine::InvalidInput naming the option
+  /// The family the scenarios are drawn from (its file read strictly), base_scenario applied.
+  ScenarioFamily loadFamily() const;
 };
 
 struct SweepJob {
@@ -81,6 +85,7 @@ struct TargetResult {
 struct RunResult {
   std::string id, scenario_path;
   std::vector<std::pair<std::string, double>> factors;  // scenarioFactors()
+  FamilyClasses classes;          // the family's draws (scenarios/ID.classes.json), and derived ones
   std::string process;            // "exit status 0", "timed out after 300 s", ...
   double wall_s = -1.0;           // -1: unknown (a run made outside this sweep)
   bool has_summary = false;

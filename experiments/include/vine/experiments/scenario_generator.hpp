@@ -44,10 +44,12 @@ struct GeneratorOptions {
   double hidden_min_s = 0.5, hidden_max_s = 2.0;
   double min_off_axis_deg = 10.0;          // where the target is designated
   double max_off_axis_deg = 50.0;          // in view of the 170 deg camera, with a margin
+  double view_margin = 0.8;                // and at most this x the camera's in-view half angle
   double max_pressure_fraction = 0.7;      // of limits.max_pressure_kpa, per sPAM
   double min_alpha_step = 0.08;            // growth from one target (or the start) to the next
   double min_target_distance_radii = 2.0;  // target from the designation tip, in reach radii
   double reach_radius_m = 0.05;
+  double reach_radius_per_length = 0.0;    // at least this x the model's l_eq (0: reach_radius_m)
   double plane_clearance_m = 0.05;         // targets this far in front of every scene plane
   double growth_start_s = 1.0;
   double overgrow_alpha = 0.10;            // growth continues this far past the last target
@@ -76,6 +78,9 @@ struct DrawnRobot {
   std::array<double, kNumSpams> spam_length_ratio{1.0, 1.0, 1.0};
 };
 
+/// What a family drew, as classes of run (key, label): "robot_length" -> "0.6-1.2 m", ...
+using FamilyClasses = std::vector<std::pair<std::string, std::string>>;
+
 struct GeneratedScenario {
   std::uint64_t sweep_seed = 0;
   int index = 0;
@@ -84,7 +89,14 @@ struct GeneratedScenario {
   int targets_drawn = 0;            // before a sequence that could not be continued ended
   std::vector<DrawnTarget> targets;  // as scenario.targets
   int hidden_target = -1;           // the target with a hidden interval (-1: none)
+  FamilyClasses classes;            // the family's draws (empty for a family without blocks)
+  bool drew_model_robot = false;    // scenario.robot and .physics are drawn (files of their own)
+  bool drew_camera = false;         // scenario.camera is drawn (a file of its own)
+  bool drew_room = false;           // noise, lighting and base pose are drawn
+  bool drew_clutter = false;        // scene lights, markers, boxes, tunnels are drawn
 };
+
+struct ScenarioFamily;
 
 /// Draws scenario `index` of `sweep_seed` around `base` (its robot is the controller's model;
 /// its physics, camera, base pose, scene planes, noise and main-tube pressure are kept; its
@@ -94,12 +106,20 @@ struct GeneratedScenario {
 GeneratedScenario generateScenario(const sim::Scenario& base, const GeneratorOptions& options,
                                    std::uint64_t sweep_seed, int index);
 
+/// The same, drawn from a family (scenario_family.hpp): its optional blocks draw the model
+/// robot, camera, room and clutter first (the clutter after the targets) on a stream of their
+/// own; the generator's draws follow as above around the drawn model.
+GeneratedScenario generateScenario(const sim::Scenario& base, const ScenarioFamily& family, std::uint64_t sweep_seed,
+                                   int index);
+
 /// The true robot's static shape as the simulator solves it (gravity and tip mass as
 /// scenario.effects say, saturation too), for drawing and checking targets.
 class TrueRobotShape {
  public:
   explicit TrueRobotShape(const sim::Scenario& scenario);
   TipPose tipPose(double alpha, const Pressures& pressures_kpa);
+  /// The body's nodes (base frame) of the last tipPose.
+  const std::vector<Eigen::Vector3d>& bodyNodes() const { return backbone_.p_BaseNode_Base(); }
 
  private:
   sim::DiscreteBackbone backbone_;

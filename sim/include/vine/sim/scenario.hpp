@@ -295,5 +295,7 @@ struct Scenario {
 
 /// R = Rz(yaw) Ry(pitch) Rx(roll), angles in degrees.
 Eigen::Matrix3d rotationFromRpyDeg(const Eigen::Vector3d& rpy_deg);
+/// Its inverse (pitch in [-90, 90] deg; away from pitch +-90 deg, where roll and yaw merge).
+Eigen::Vector3d rpyDegFromRotation(const Eigen::Matrix3d& R);
 
 }  // namespace vine::sim

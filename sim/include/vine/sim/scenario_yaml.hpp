@@ -25,6 +25,15 @@ sim::Scenario parseScenarioYaml(const std::string& text, const std::string& sour
                                 const std::string& base_dir);
 
 sim::RobotPhysics loadPhysicsYaml(const std::string& path);
+/// A physics file's text that loadPhysicsYaml reads back to the same struct.
+std::string physicsYamlText(const sim::RobotPhysics& physics);
+
+/// A block of a scenario file ("scene:", "base_pose:", "noise:", "contact:" and its keys) as
+/// the loader reads it, for files written by programs (vine evaluate's generator).
+std::string scenarioBlockYaml(const sim::SceneSpec& scene);
+std::string scenarioBlockYaml(const sim::BasePose& base_pose);
+std::string scenarioBlockYaml(const sim::NoiseOptions& noise);
+std::string scenarioBlockYaml(const sim::ContactOptions& contact);
 sim::RobotPhysics parsePhysicsYaml(const std::string& text, const std::string& source_name);
 
 }  // namespace vine::sim
