@@ -11,7 +11,7 @@ generator:
 model_robot:
   length_m: [0.3, 2.0]
   diameter_m: [0.03, 0.07]
-  stiffness_factor: [0.5, 2.0]      # log-uniform, each of K, kappa, k_i
+  stiffness_factor: [0.5, 2.0]      # log-uniform: K, kappa, the three sPAMs together
   max_bend_deg: [60, 140]           # one sPAM at the limit, alpha = 1 (sets the sPAM strain)
   max_sag_deg: [5, 25]              # gravity alone, horizontal, alpha = 1 (stiffens the tube)
   spacing_error_max_deg: 15.0

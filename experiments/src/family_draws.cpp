@@ -121,7 +121,8 @@ void drawModelRobot(Draw& draw, const ModelRobotDraw& o, sim::Scenario& s, Famil
   robot.backbone.axial_stiffness_n_per_m *= length_ratio * draw.logUniformIn(o.stiffness_factor);
   robot.backbone.bending_stiffness_nm_per_rad *=
       length_ratio * std::pow(diameter_ratio, 3) * draw.logUniformIn(o.stiffness_factor);
-  for (SpamParameters& spam : robot.spams) spam.stiffness_per_kpa_n_per_m *= length_ratio * draw.logUniformIn(o.stiffness_factor);
+  const double spam_factor = draw.logUniformIn(o.stiffness_factor);  // three sPAMs built alike
+  for (SpamParameters& spam : robot.spams) spam.stiffness_per_kpa_n_per_m *= length_ratio * spam_factor;
   drawLayout(draw, o.spacing_error_max_deg, robot, classes);
   setContractionForBend(robot, draw.uniformIn(o.max_bend_deg));
   // The physics of a tube of this size: mass with the membrane's circumference, chamber

@@ -142,6 +142,43 @@ TEST(CliEvaluate, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
   expectBad("--scenarios " + broken, "x.yaml");
   const std::string empty = testing::makeTemporaryDirectory("evaluate_empty");
   expectBad("--scenarios " + empty, "no *.yaml scenario");
+  expectBad("--family narrow", "--family: 'narrow' is neither a file nor a family of config/families/");
+  const std::string families = testing::makeTemporaryDirectory("evaluate_families");
+  testing::writeFile(families + "/f.yaml", "name: f\nbase_scenario: " + kSource +
+                                               "/config/scenarios/fig19_grow_to_light.yaml\ncamera:\n  rate_hz: [60, 15]\n");
+  expectBad("--family " + families + "/f.yaml", families + "/f.yaml:4: camera.rate_hz: must be [min, max]");
+}
+
+/// A small sweep of the wide family: the files a sweep writes, each run's classes and, for each
+/// failure, a named cause (whether the runs succeed is the sweep's result, not this test's).
+TEST(CliEvaluate, WideFamilySweepWritesClassesAndNamesEveryFailure) {
+  const std::string out = testing::makeTemporaryDirectory("evaluate") + "/wide";
+  const CommandResult r = vine("evaluate --family wide --count 2 --seed 1 --jobs 2 --max-calibration-s 20 --timeout-s 150 "
+                               "--out " + out);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  for (const char* id : {"0001", "0002"}) {
+    const nlohmann::json classes = nlohmann::json::parse(testing::readFile(out + "/scenarios/" + id + ".classes.json"));
+    EXPECT_EQ(classes["family"], "wide");
+    for (const char* key : {"robot_length", "spam_layout", "camera", "resolution", "frame_rate", "noise", "lighting",
+                            "base_pitch", "clutter"}) {
+      EXPECT_TRUE(classes["classes"].contains(key)) << id << " has no class " << key;
+    }
+    EXPECT_TRUE(std::filesystem::exists(out + "/scenarios/files/" + std::string(id) + "_camera.yaml"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/runs/" + std::string(id) + "/run.json"));
+  }
+  const std::string summary = testing::readFile(out + "/summary.md");
+  EXPECT_NE(summary.find("## Rates by class of run"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("| camera: "), std::string::npos) << summary;
+  EXPECT_EQ(lines(testing::readFile(out + "/results.csv")).size(), 3u);
+  std::smatch successes;
+  ASSERT_TRUE(std::regex_search(summary, successes, std::regex("\\| runs with every target reached \\| ([0-9]) of 2 \\|")))
+      << summary;
+  const std::size_t failed_section = summary.find("## Every failed run");
+  int failures_listed = 0;
+  for (const std::string& line : lines(failed_section == std::string::npos ? "" : summary.substr(failed_section))) {
+    if (std::regex_search(line, std::regex("^\\| 000[12] \\| [a-z]"))) ++failures_listed;  // a named cause
+  }
+  EXPECT_EQ(failures_listed, 2 - std::stoi(successes[1])) << summary;
 }
 
 }  // namespace

@@ -106,9 +106,18 @@ class TemplateTracker final : public PatchTracker {
     int box() const { return box_px_; }
 
    private:
+    /// Copies the window of `image` about `centre_uv` into window_ and returns its corner.
+    /// ViSP's tracker blurs, builds a pyramid of and scans the zone over the whole image it
+    /// is given; the window (the box and twice its side on every side, so the motion a
+    /// frame allows and the filters at every pyramid level stay inside) costs a fraction of
+    /// a large frame.
+    Eigen::Vector2i cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv);
+
     vpTemplateTrackerWarpTranslation warp_;
     vpTemplateTrackerSSDInverseCompositional tracker_;
     Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
+    Eigen::Vector2i take_corner_px_ = Eigen::Vector2i::Zero();  // window_'s corner at take()
+    vpImage<unsigned char> window_;
     int box_px_ = 0;
     cv::Mat patch_f_, tracked_f_;
   };

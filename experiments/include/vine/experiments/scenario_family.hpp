@@ -32,7 +32,9 @@ using Range = std::array<double, 2>;  // [min, max]
 /// The controller's model robot, drawn. Stiffnesses start from the base model's, scaled to
 /// the drawn length as Eqs. 21-23 scale them with growth (K, kappa, k_i times l_base / l) and
 /// kappa with the cube of the diameter (a pressurised tube's bending stiffness), then:
-///   1. each of K, kappa, k_i times a log-uniform factor in stiffness_factor;
+///   1. K, kappa and the sPAMs' k_i each times a log-uniform factor in stiffness_factor (one
+///      factor for the three sPAMs: a robot's sPAMs are built alike, and the true robot's
+///      differ from the model's by the generator's stiffness_spread);
 ///   2. the sPAMs' contraction l_i_eq / l_eq set so that sPAM 1 alone at the pressure limit
 ///      bends the model max_bend_deg (drawn) at alpha = 1;
 ///   3. every stiffness (and the sPAMs' saturation tension) times one common factor, the
@@ -44,7 +46,7 @@ using Range = std::array<double, 2>;  // [min, max]
 struct ModelRobotDraw {
   Range length_m{0.3, 2.0};
   Range diameter_m{0.03, 0.07};
-  Range stiffness_factor{0.5, 2.0};  // log-uniform, each stiffness on its own
+  Range stiffness_factor{0.5, 2.0};  // log-uniform: K, kappa, the sPAMs' k_i
   Range max_bend_deg{60.0, 140.0};
   Range max_sag_deg{5.0, 25.0};
   double spacing_error_max_deg = 15.0;
