@@ -42,8 +42,9 @@ class Sampler {
     r.backbone.equilibrium_length_m = uniform(0.2, 2.0);
     r.backbone.axial_stiffness_n_per_m = uniform(100, 2000);
     r.backbone.bending_stiffness_nm_per_rad = uniform(0.01, 0.2);
+    const double layout_offset_deg = uniform(0.0, 360.0);  // any layout: the sPAMs anywhere round the tube
     for (int i = 0; i < 3; ++i) {
-      r.spams[i].angle_rad = (90.0 + 120.0 * i + uniform(-20, 20)) * M_PI / 180.0;
+      r.spams[i].angle_rad = (layout_offset_deg + 120.0 * i + uniform(-20, 20)) * M_PI / 180.0;
       r.spams[i].equilibrium_length_m = r.backbone.equilibrium_length_m * uniform(0.75, 0.98);
       r.spams[i].stiffness_per_kpa_n_per_m = uniform(2, 40);
     }

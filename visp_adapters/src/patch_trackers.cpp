@@ -221,7 +221,8 @@ TemplateTracker::Reference::Reference(const TemplateOptions& options) : tracker_
 
 Eigen::Vector2i TemplateTracker::Reference::cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv) {
   const int width = static_cast<int>(image.getWidth()), height = static_cast<int>(image.getHeight());
-  const int side = 5 * box_px_;
+  constexpr int kFilterMarginPx = 16;  // the blur and pyramid filters' reach at every level
+  const int side = 3 * box_px_ + 2 * kFilterMarginPx;
   const int w = std::min(side, width), h = std::min(side, height);
   const int u0 = std::clamp(static_cast<int>(std::lround(centre_uv.x())) - side / 2, 0, width - w);
   const int v0 = std::clamp(static_cast<int>(std::lround(centre_uv.y())) - side / 2, 0, height - h);

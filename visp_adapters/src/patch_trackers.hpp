@@ -108,9 +108,8 @@ class TemplateTracker final : public PatchTracker {
    private:
     /// Copies the window of `image` about `centre_uv` into window_ and returns its corner.
     /// ViSP's tracker blurs, builds a pyramid of and scans the zone over the whole image it
-    /// is given; the window (the box and twice its side on every side, so the motion a
-    /// frame allows and the filters at every pyramid level stay inside) costs a fraction of
-    /// a large frame.
+    /// is given; the window (the box, the one-box motion a frame allows on every side, and
+    /// the filters' reach) costs a fraction of a large frame.
     Eigen::Vector2i cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv);
 
     vpTemplateTrackerWarpTranslation warp_;
