@@ -47,6 +47,24 @@ cv::Rect BlobTracker::BrightRegions::box(int label) const {
           stats.at<int>(label, cv::CC_STAT_HEIGHT)};
 }
 
+int BlobTracker::BrightRegions::regionAt(const Eigen::Vector2d& uv_px, int min_area_px) const {
+  const cv::Point at_px(static_cast<int>(uv_px.x()), static_cast<int>(uv_px.y()));
+  if (at_px.x >= 0 && at_px.y >= 0 && at_px.x < labels.cols && at_px.y < labels.rows) {
+    if (const int label = labels.at<int>(at_px)) return label;
+  }
+  int nearest = 0;
+  double nearest_px = 0.0;
+  for (int label = 1; label < count; ++label) {
+    if (area(label) < min_area_px) continue;
+    const double distance_px = (centre(label) - uv_px).norm();
+    if (nearest == 0 || distance_px < nearest_px) {
+      nearest = label;
+      nearest_px = distance_px;
+    }
+  }
+  return nearest;
+}
+
 bool BlobTracker::similarArea(double area_px) const {
   return area_px <= options_.max_area_ratio * region_area_px_ && region_area_px_ <= options_.max_area_ratio * area_px;
 }
@@ -81,9 +99,16 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
     return std::nullopt;
   }
   if (floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) return std::nullopt;  // vpDot2 grew over the glare
+  const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
+  // vpDot2 seeded on a region need not stay on it: initTracking runs vpDot2's track(), which,
+  // where the dot at the seed fails its ellipse test (a ring around it that is not all dark),
+  // takes another dot in a window about the seed. On mire-2 (frame 171) a small dot near the
+  // target's edge came back as a piece of the large dot 47 px away, with the small dot's area
+  // recorded as its own. The position is vpDot2's only where its dot is the seeded region.
+  if (regions.regionAt(uv, options_.min_area_px) != best) return std::nullopt;
   tracking_ = true;
   ++acquisitions_;
-  last_uv_px_ = Eigen::Vector2d(dot_.getCog().get_u(), dot_.getCog().get_v());
+  last_uv_px_ = uv;
   region_area_px_ = regions.area(best);
   region_box_px_ = regions.box(best);
   return last_uv_px_;
@@ -146,20 +171,7 @@ std::optional<double> BlobTracker::regionAreaAt(const vpImage<unsigned char>& im
   if (window.empty()) return std::nullopt;
   BrightRegions& regions = window_regions_;
   regions.label(asMat(image)(window), options_.min_grey_level);
-  const cv::Point in_window = at_px - window.tl();
-  int region = window.contains(at_px) ? regions.labels.at<int>(in_window) : 0;
-  double nearest_px = 0.0;
-  if (region == 0) {
-    const Eigen::Vector2d in_window_px(in_window.x, in_window.y);
-    for (int label = 1; label < regions.count; ++label) {
-      if (regions.area(label) < options_.min_area_px) continue;
-      const double distance_px = (regions.centre(label) - in_window_px).norm();
-      if (region == 0 || distance_px < nearest_px) {
-        region = label;
-        nearest_px = distance_px;
-      }
-    }
-  }
+  const int region = regions.regionAt(uv_px - Eigen::Vector2d(window.x, window.y), options_.min_area_px);
   if (region == 0) return std::nullopt;
   region_box_px_ = regions.box(region) + window.tl();
   return static_cast<double>(regions.area(region));

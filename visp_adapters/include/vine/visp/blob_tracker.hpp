@@ -13,6 +13,9 @@
 // min_grey_level (measured in a window about the last region) must have the last frame's
 // area within max_area_ratio, or that frame is a loss (vpDot2 can wander onto another light);
 // a region found again after a loss must have the area last seen within the same ratio.
+// An acquisition reports vpDot2's centre only where vpDot2's dot is the region it was seeded
+// on: vpDot2 seeded on one region can settle on another (blob_tracker.cpp, acquire), and the
+// frame is then a loss.
 // vpDot2's own area does not tell two lights apart (it takes a grey-level band of the glare:
 // 6200 px on the near light of vine evaluate's 0121, 4300 px on the far one), the regions do:
 // in 0057, 0075, 0121, 0137 and 0162 the designated near light covered 8900-13600 px, the
@@ -72,6 +75,10 @@ class BlobTracker {
     int area(int label) const;
     cv::Rect box(int label) const;
     Eigen::Vector2d centre(int label) const { return {centroids.at<double>(label, 0), centroids.at<double>(label, 1)}; }
+    /// The region under uv_px, or where uv_px lies on none (vpDot2's centre of a glare's
+    /// grey-level band can lie outside the region above min_grey_level) the one of at least
+    /// min_area_px whose centre is nearest; 0 if there is none.
+    int regionAt(const Eigen::Vector2d& uv_px, int min_area_px) const;
   };
   BrightRegions frame_regions_;   // the whole frame (acquisition)
   BrightRegions window_regions_;  // a window about the tracked blob (its identity)
