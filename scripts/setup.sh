@@ -2,8 +2,9 @@
 # Installs every dependency of Vine on a fresh Debian 12 machine. Idempotent: packages
 # already present are not reinstalled, an existing virtual environment is reused.
 #   Debian packages: compilers, CMake, Ninja, ViSP, Ceres, OpenCV, Eigen, GoogleTest,
-#                    Google Benchmark, yaml-cpp, CLI11, nlohmann-json, libsodium, Xvfb, iproute2, and a
-#                    headless JDK (the build makes a jar of the LCM types for lcm-spy).
+#                    Google Benchmark, yaml-cpp, CLI11, nlohmann-json, libsodium, Xvfb, iproute2, a
+#                    headless JDK (the build makes a jar of the LCM types for lcm-spy), and ViSP's
+#                    real image sequences (visp-images-data: the real-image tracker tests).
 #   Into .venv/ from PyPI, pinned in python/requirements.txt: LCM 1.5.3 (Debian's LCM is
 #   1.3.1 from 2016: not used), numpy, pandas, matplotlib, mcap, foxglove-sdk, websockets;
 #   then the repository's own Python package python/vine_tools (editable).
@@ -14,7 +15,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake ninja-build pkg-config python3 python3-venv
   libvisp-dev libceres-dev libopencv-dev libeigen3-dev libgtest-dev libgmock-dev
   libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsodium-dev xvfb iproute2
-  openjdk-17-jdk-headless)
+  openjdk-17-jdk-headless visp-images-data)
 for option in "$@"; do
   case $option in
     --sanitizers) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;  # libomp: ViSP builds with OpenMP

@@ -250,3 +250,6 @@ endif()
 if(TARGET vine_experiments)
   add_subdirectory(experiments)
 endif()
+if(TARGET vine_tracker_node)
+  add_subdirectory(real_images)  # the trackers on ViSP's real image sequences
+endif()
