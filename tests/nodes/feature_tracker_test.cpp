@@ -541,6 +541,29 @@ TEST(DotTracker, ADesignationPicksTheLightNearIt) {
   EXPECT_FALSE(designated->track(image));
 }
 
+// vpDot2 seeded on a light need not stay on it: a small light with a dimmer halo ring around it
+// (below min_grey_level, within vpDot2's grey-level band) fails vpDot2's ellipse test, and vpDot2
+// takes another dot in a window about the seed, here part of a larger light 40 px away (35 px
+// from the designation, as reported without the check; mire-2's image.0171.pgm: a small dot came
+// back as a piece of the large one, 47 px away). That frame is a loss.
+TEST(DotTracker, ALightVpDot2CannotTakeIsALossNotItsNeighbour) {
+  vpImage<unsigned char> image(480, 640, 30);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  cv::circle(view, {300, 240}, 9, 180, 3);             // the halo ring, 8-10 px out
+  cv::circle(view, {300, 240}, 4, 255, cv::FILLED);    // the designated light
+  cv::circle(view, {340, 240}, 12, 255, cv::FILLED);   // its larger neighbour
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{300.0, 240.0}, 48});
+  const std::optional<TrackedPoint> p = tracker->track(image);
+  if (p) {
+    EXPECT_LT((p->uv_px - Eigen::Vector2d(300.0, 240.0)).norm(), 1.0) << "reported at " << p->uv_px.transpose();
+  }
+  cv::circle(view, {300, 240}, 9, 30, 3);              // the halo gone: vpDot2 takes the light
+  const std::optional<TrackedPoint> again = tracker->track(image);
+  ASSERT_TRUE(again);
+  EXPECT_LT((again->uv_px - Eigen::Vector2d(300.0, 240.0)).norm(), 0.5);
+}
+
 // The tip passing a light floods the sensor (vine evaluate runs 0005, 0014: 51-89 % of the
 // frame at grey >= 200, reaching every edge, the next light designated within it): the glare's
 // centre is the principal point whatever the direction of any light, so a dot tracker that took
