@@ -12,11 +12,6 @@
 namespace vine::testing {
 namespace {
 
-cv::Mat asMat(const vpImage<unsigned char>& image) {
-  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
-                 const_cast<unsigned char*>(image.bitmap));
-}
-
 double quantile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return std::numeric_limits<double>::quiet_NaN();
   const std::size_t k = std::min(sorted.size() - 1, static_cast<std::size_t>(q * static_cast<double>(sorted.size())));
@@ -48,6 +43,13 @@ bool SequenceReader::next(vpImage<unsigned char>& grey) {
   if (!source_->next(std::numeric_limits<std::int64_t>::max() / 2, grey, utime_us)) return false;
   ++index_;
   return true;
+}
+
+vpImage<unsigned char> SequenceReader::first(const Sequence& sequence) {
+  SequenceReader reader(sequence);
+  vpImage<unsigned char> frame;
+  if (!reader.next(frame)) throw InvalidInput(missingDataMessage(vispImagesDir() + "/" + sequence.folder + ": no frames"));
+  return frame;
 }
 
 std::vector<BrightBlob> brightBlobs(const cv::Mat& grey, int grey_level) {

@@ -47,12 +47,20 @@ class SequenceReader {
   explicit SequenceReader(const Sequence& sequence);
   /// The next frame into `grey`; false after the last.
   bool next(vpImage<unsigned char>& grey);
+  /// The sequence's first frame (vine::InvalidInput if it has none).
+  static vpImage<unsigned char> first(const Sequence& sequence);
   int index() const { return index_; }  // frames read so far
 
  private:
   std::unique_ptr<visp::FrameSource> source_;
   int index_ = 0;
 };
+
+/// A ViSP grey image as a cv::Mat header on its pixels (no copy).
+inline cv::Mat asMat(const vpImage<unsigned char>& image) {
+  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
+                 const_cast<unsigned char*>(image.bitmap));
+}
 
 /// A bright region: its centre from its outer contour's moments [px], area [px^2], box.
 struct BrightBlob {

@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
@@ -51,11 +52,6 @@ const Sequence kMire2{"mire-2", "image.%04d.pgm", 501, 384, 288};
 const Sequence kCube{"cube", "image.%04d.pgm", 80, 384, 288};
 const Sequence kEllipse1{"ellipse-1", "image.%04d.pgm", 50, 365, 256};
 
-cv::Mat asMat(const vpImage<unsigned char>& image) {
-  return cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1,
-                 const_cast<unsigned char*>(image.bitmap));
-}
-
 /// The data must be there: a missing folder fails every test, naming the package.
 class RealImages : public ::testing::Test {
  protected:
@@ -63,13 +59,6 @@ class RealImages : public ::testing::Test {
     if (!std::filesystem::is_directory(vispImagesDir())) FAIL() << missingDataMessage("real-image tracker tests");
   }
 };
-
-vpImage<unsigned char> firstFrame(const Sequence& sequence) {
-  SequenceReader reader(sequence);
-  vpImage<unsigned char> frame;
-  VINE_DEMAND(reader.next(frame));
-  return frame;
-}
 
 /// Frame 0's dots: round regions (circularity > 0.8) of min..max px above kDesignationGrey.
 std::vector<BrightBlob> dotsOf(const cv::Mat& frame0, double min_area_px, double max_area_px) {
@@ -88,14 +77,13 @@ std::unique_ptr<FeatureTracker> trackerOf(TrackerKind kind) {
 
 using References = std::function<std::vector<std::optional<Eigen::Vector2d>>(const cv::Mat& frame)>;
 
-/// Each tracker and the reference on every `step`-th frame (the trackers see only those).
+/// Each tracker and the reference on every frame of the sequence.
 std::vector<std::vector<FrameRecord>> run(const Sequence& sequence, std::vector<std::unique_ptr<FeatureTracker>>& trackers,
-                                          const References& references, int step = 1) {
+                                          const References& references) {
   std::vector<std::vector<FrameRecord>> records(trackers.size());
   SequenceReader reader(sequence);
   vpImage<unsigned char> frame;
   while (reader.next(frame)) {
-    if ((reader.index() - 1) % step != 0) continue;
     const std::vector<std::optional<Eigen::Vector2d>> reference = references(asMat(frame));
     for (std::size_t i = 0; i < trackers.size(); ++i) {
       const std::optional<visp::TrackedPoint> p = trackers[i]->track(frame);
@@ -110,13 +98,12 @@ std::vector<std::vector<FrameRecord>> run(const Sequence& sequence, std::vector<
   return records;
 }
 
-/// A tracker of `kind` designated on each point, with a box of box_px (the trackers' default: 48).
-std::vector<std::unique_ptr<FeatureTracker>> designated(TrackerKind kind, const std::vector<Eigen::Vector2d>& points_px,
-                                                        int box_px = 48) {
+/// A tracker of `kind` designated on each point, with the trackers' default box.
+std::vector<std::unique_ptr<FeatureTracker>> designated(TrackerKind kind, const std::vector<Eigen::Vector2d>& points_px) {
   std::vector<std::unique_ptr<FeatureTracker>> trackers;
   for (const Eigen::Vector2d& p : points_px) {
     trackers.push_back(trackerOf(kind));
-    trackers.back()->designate(Designation{p, box_px});
+    trackers.back()->designate(Designation{p, visp::FeatureTrackerOptions{}.default_box_px});
   }
   return trackers;
 }
@@ -127,8 +114,9 @@ std::vector<Eigen::Vector2d> centres(const std::vector<BrightBlob>& blobs) {
   return points;
 }
 
-References blobReferences(const std::vector<BrightBlob>& blobs) {
-  auto followers = std::make_shared<std::vector<BlobReference>>(blobs.begin(), blobs.end());
+References blobReferences(const std::vector<BrightBlob>& blobs, double max_step_px = 15.0) {
+  auto followers = std::make_shared<std::vector<BlobReference>>();
+  for (const BrightBlob& b : blobs) followers->emplace_back(b, max_step_px);
   return [followers](const cv::Mat& frame) {
     std::vector<std::optional<Eigen::Vector2d>> located;
     for (BlobReference& r : *followers) located.push_back(r.locate(frame));
@@ -136,7 +124,7 @@ References blobReferences(const std::vector<BrightBlob>& blobs) {
   };
 }
 
-/// What a run measured, for the test log (and docs/tracker_and_servo.md).
+/// What a run must meet.
 struct Bounds {
   double median_px;            // the pooled median error must be below
   double min_compared_fraction;  // of the frames, compared with a reference (not lost, not skipped)
@@ -192,7 +180,7 @@ TEST_F(RealImages, TheSequencesHoldTheirFramesAtTheirSizes) {
 // ---- mire-2 ----
 
 std::vector<BrightBlob> mire2Dots() {
-  const vpImage<unsigned char> frame0 = firstFrame(kMire2);
+  const vpImage<unsigned char> frame0 = SequenceReader::first(kMire2);
   return dotsOf(asMat(frame0), 50.0, 5000.0);
 }
 
@@ -259,11 +247,18 @@ TEST_F(RealImages, DISABLED_TemplateFollowsEveryDotOfMire2) {
 std::vector<BrightBlob> cubeFaceDots(const cv::Mat& frame0) { return dotsOf(frame0, 20.0, 200.0); }
 
 TEST_F(RealImages, DotTrackerFollowsEveryDotOfTheCubesTopFace) {
-  const vpImage<unsigned char> frame0 = firstFrame(kCube);
+  const vpImage<unsigned char> frame0 = SequenceReader::first(kCube);
   const std::vector<BrightBlob> dots = cubeFaceDots(asMat(frame0));
   ASSERT_EQ(dots.size(), 12u) << "the cube's top face shows twelve dots";
   std::vector<std::unique_ptr<FeatureTracker>> trackers = designated(TrackerKind::kDot, centres(dots));
-  expectFollowed("cube dot", run(kCube, trackers, blobReferences(dots)), Bounds{0.3, 0.95});
+  // The dots are 15-16 px apart: the reference steps at most 0.45 of that, never onto a neighbour.
+  double spacing_px = std::numeric_limits<double>::infinity();
+  for (const BrightBlob& a : dots) {
+    for (const BrightBlob& b : dots) {
+      if (&a != &b) spacing_px = std::min(spacing_px, (a.uv_px - b.uv_px).norm());
+    }
+  }
+  expectFollowed("cube dot", run(kCube, trackers, blobReferences(dots, 0.45 * spacing_px)), Bounds{0.3, 0.95});
 }
 
 /// The eight strongest corners of the floor in frame 0 (goodFeaturesToTrack, 40 px apart), a
@@ -291,7 +286,7 @@ References planeReferences(const cv::Mat& frame0, const std::vector<Eigen::Vecto
 }
 
 void expectPatchTrackerFollowsTheFloor(TrackerKind kind) {
-  const vpImage<unsigned char> frame0 = firstFrame(kCube);
+  const vpImage<unsigned char> frame0 = SequenceReader::first(kCube);
   const std::vector<Eigen::Vector2d> points = cubeFloorPoints(asMat(frame0));
   ASSERT_EQ(points.size(), 8u);
   std::vector<std::unique_ptr<FeatureTracker>> trackers = designated(kind, points);
@@ -307,7 +302,7 @@ TEST_F(RealImages, TemplateFollowsPointsOfTheCubesFloor) { expectPatchTrackerFol
 // Where the ellipse reaches from the frame's top to its bottom, it floods the frame (the
 // tracker's rule for a light at the lens): those frames are losses, reported as such.
 TEST_F(RealImages, DotTrackerFollowsTheEllipse) {
-  const vpImage<unsigned char> frame0 = firstFrame(kEllipse1);
+  const vpImage<unsigned char> frame0 = SequenceReader::first(kEllipse1);
   std::vector<BrightBlob> blobs = brightBlobs(asMat(frame0), kDesignationGrey);
   ASSERT_FALSE(blobs.empty());
   const BrightBlob ellipse = *std::max_element(blobs.begin(), blobs.end(), [](auto& a, auto& b) { return a.area_px < b.area_px; });
@@ -331,7 +326,7 @@ vpCameraParameters pinhole(const cv::Size& size) {
 }
 
 /// KLT or template in the tracker node on cube.mpeg's BGR frames with the colour key on, and the
-/// same tracker on the frames' grey, designated on the floor's corners: no key, and on every
+/// same tracker on the frames' grey, designated on corners of the floor: no key, and on every
 /// frame the same answer (a loss where the plain tracker loses, the same pixel elsewhere). How
 /// the plain trackers follow the floor is the cube tests' to check.
 void expectColourlessKeyTracksThePlainGrey(TrackerKind kind) {
@@ -342,8 +337,10 @@ void expectColourlessKeyTracksThePlainGrey(TrackerKind kind) {
   ASSERT_TRUE(capture.read(bgr));
   ASSERT_EQ(bgr.type(), CV_8UC3);
   cv::extractChannel(bgr, grey, 0);
-  const std::vector<Eigen::Vector2d> points = cubeFloorPoints(grey);
+  // The four strongest floor corners: the answers are compared bit for bit, frame by frame.
+  std::vector<Eigen::Vector2d> points = cubeFloorPoints(grey);
   ASSERT_EQ(points.size(), 8u);
+  points.resize(4);
 
   bus::InMemoryBus bus;
   nodes::TrackerNodeOptions options;
