@@ -102,9 +102,10 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
   const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
   // vpDot2 seeded on a region need not stay on it: initTracking runs vpDot2's track(), which,
   // where the dot at the seed fails its ellipse test (grey levels sampled on an ellipse inside
-  // the dot and on one around it), takes another dot in a window about the seed. On mire-2 (frame 171) a small dot near the
-  // target's edge came back as a piece of the large dot 47 px away, with the small dot's area
-  // recorded as its own. The position is vpDot2's only where its dot is the seeded region.
+  // the dot and on one around it), takes another dot in a window about the seed. On ViSP's
+  // mire-2 (image.0171.pgm) a small dot near the target's edge came back as a piece of the
+  // large dot 47 px away, with the small dot's area recorded as its own. The position is
+  // vpDot2's only where its dot is the seeded region.
   if (regions.regionAt(uv, options_.min_area_px) != best) return std::nullopt;
   tracking_ = true;
   ++acquisitions_;
