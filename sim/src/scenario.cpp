@@ -194,6 +194,28 @@ void NoiseOptions::validate() const {
   requireNonNegative(camera_shot_dn, "noise.camera_shot_dn");
 }
 
+void CameraEffects::validate(double frame_period_s) const {
+  const auto within = [](double value, double lo, double hi) { return std::isfinite(value) && value >= lo && value <= hi; };
+  if (!within(exposure_s, 0.0, frame_period_s)) {
+    fail("camera_effects.exposure_s", "must be in [0, 1 / camera rate_hz] s (a camera exposes at most a frame period)");
+  }
+  if (motion_blur_samples < 1 || motion_blur_samples > kMaxMotionBlurSamples) {
+    fail("camera_effects.motion_blur_samples", "must be in 1.." + std::to_string(kMaxMotionBlurSamples));
+  }
+  if (motionBlur() && !(exposure_s > 0.0)) {
+    fail("camera_effects.motion_blur_samples", "must be 1 when exposure_s is 0 (nothing moves during no exposure)");
+  }
+  if (!(std::isfinite(vignetting) && vignetting >= 0.0 && vignetting < 1.0)) fail("camera_effects.vignetting", "must be in [0, 1)");
+  requirePositive(auto_exposure_time_constant_s, "camera_effects.auto_exposure_time_constant_s");
+  if (!(std::isfinite(auto_exposure_target_dn) && auto_exposure_target_dn > 0.0 && auto_exposure_target_dn < 255.0)) {
+    fail("camera_effects.auto_exposure_target_dn", "must be in (0, 255) DN");
+  }
+  if (jpeg_quality < 0 || jpeg_quality > 100) fail("camera_effects.jpeg_quality", "must be in 0..100 (0: no compression)");
+  if (!within(rolling_shutter_readout_s, 0.0, frame_period_s)) {
+    fail("camera_effects.rolling_shutter_readout_s", "must be in [0, 1 / camera rate_hz] s (a frame is read out within its period)");
+  }
+}
+
 void Scenario::validate() const {
   if (name.empty()) fail("name", "must not be empty");
   try {
@@ -230,6 +252,7 @@ void Scenario::validate() const {
   noise.validate();
   validateOpenLoop(open_loop, truth);
   contact.validate();
+  camera_effects.validate(1.0 / camera.rate_hz);
   for (int i = 0; i < kNumSpams; ++i) {
     const double p = initial_spam_pressures_kpa[i];
     if (!std::isfinite(p) || p < 0.0 || p > truth.limits.max_pressure_kpa) {

@@ -286,6 +286,19 @@ void describe(Archive& a, ContactOptions& c) {
   a.field("samples_per_segment", c.samples_per_segment);
 }
 
+// Camera effects (sim/camera_effects.hpp): every key optional, all off by default.
+template <typename Archive>
+void describe(Archive& a, CameraEffects& c) {
+  a.field("exposure_s", c.exposure_s);
+  a.field("motion_blur_samples", c.motion_blur_samples);
+  a.field("vignetting", c.vignetting);
+  a.field("auto_exposure", c.auto_exposure);
+  a.field("auto_exposure_time_constant_s", c.auto_exposure_time_constant_s);
+  a.field("auto_exposure_target_dn", c.auto_exposure_target_dn);
+  a.field("jpeg_quality", c.jpeg_quality);
+  a.field("rolling_shutter_readout_s", c.rolling_shutter_readout_s);
+}
+
 template <typename Archive>
 void describe(Archive& a, BasePose& p) {
   a.field("position_m", p.p_WorldBase_World);
@@ -307,6 +320,7 @@ void describe(Archive& a, Scenario& s) {
   a.field("effects", s.effects);
   a.field("open_loop", io::flagged(s.open_loop, s.open_loop.enabled));
   a.field("contact", s.contact);
+  a.field("camera_effects", s.camera_effects);
   a.field("initial_spam_pressures_kpa", s.initial_spam_pressures_kpa);
   a.field("imu_mount_rpy_deg", RpyDegrees{s.R_CameraImu});
   a.field("physics_step_us", s.physics_step_us);
@@ -315,6 +329,15 @@ void describe(Archive& a, Scenario& s) {
 }
 
 namespace {
+
+/// The scenario's `camera_effects:` key alone, for writing that block.
+struct CameraEffectsBlock {
+  CameraEffects effects;
+};
+template <typename Archive>
+void describe(Archive& a, CameraEffectsBlock& b) {
+  a.field("camera_effects", b.effects);
+}
 
 /// A file named by the scenario (path relative to the scenario's folder), loaded by `load`;
 /// its own errors keep their file name and get the scenario's file, line and key in front.
@@ -360,6 +383,8 @@ Scenario parseScenarioYaml(const std::string& text, const std::string& source, c
   document.validateWithLines([&] { scenario.validate(); });
   return scenario;
 }
+
+std::string cameraEffectsYamlText(const CameraEffects& effects) { return io::yamlText(CameraEffectsBlock{effects}); }
 
 Scenario loadScenarioYaml(const std::string& path) {
   return parseScenarioYaml(io::readTextFile(path), path, std::filesystem::path(path).parent_path().string());

@@ -127,6 +127,54 @@ TEST_F(BadScenario, ContactKeysAreChecked) {
   expectError(base() + "contact: {enabled: maybe}\n", "contact.enabled", "");
 }
 
+// The camera_effects block: absent is all off; written by cameraEffectsYamlText, it reads
+// back to the same struct; each key is validated with file, line and key.
+TEST_F(BadScenario, CameraEffectsRoundTripAndAreChecked) {
+  const CameraEffects off = sim::loadScenarioYaml(configPath("scenarios/fig17_step_15deg.yaml")).camera_effects;
+  EXPECT_EQ(off.exposure_s, 0.0);
+  EXPECT_EQ(off.motion_blur_samples, 1);
+  EXPECT_EQ(off.vignetting, 0.0);
+  EXPECT_FALSE(off.auto_exposure);
+  EXPECT_EQ(off.jpeg_quality, 0);
+  EXPECT_EQ(off.rolling_shutter_readout_s, 0.0);
+  CameraEffects on;
+  on.exposure_s = 0.0125;
+  on.motion_blur_samples = 6;
+  on.vignetting = 0.35;
+  on.auto_exposure = true;
+  on.auto_exposure_time_constant_s = 0.3;
+  on.auto_exposure_target_dn = 96.5;
+  on.jpeg_quality = 70;
+  on.rolling_shutter_readout_s = 1.0 / 45.0;  // not a short decimal: round-trip precision
+  const std::string text = sim::cameraEffectsYamlText(on);
+  EXPECT_EQ(text.rfind("camera_effects:\n", 0), 0u) << text;
+  const CameraEffects back = sim::loadScenarioYaml(write(base() + text)).camera_effects;
+  EXPECT_EQ(back.exposure_s, on.exposure_s);
+  EXPECT_EQ(back.motion_blur_samples, on.motion_blur_samples);
+  EXPECT_EQ(back.vignetting, on.vignetting);
+  EXPECT_EQ(back.auto_exposure, on.auto_exposure);
+  EXPECT_EQ(back.auto_exposure_time_constant_s, on.auto_exposure_time_constant_s);
+  EXPECT_EQ(back.auto_exposure_target_dn, on.auto_exposure_target_dn);
+  EXPECT_EQ(back.jpeg_quality, on.jpeg_quality);
+  EXPECT_EQ(back.rolling_shutter_readout_s, on.rolling_shutter_readout_s);
+  EXPECT_EQ(sim::cameraEffectsYamlText(back), text);
+
+  const auto block = [](const std::string& keys) { return base() + "camera_effects: {" + keys + "}\n"; };
+  expectError(block("exposure: 0.01"), "camera_effects.exposure", "unknown key");
+  expectError(block("exposure_s: -0.001"), "camera_effects.exposure_s", "[0, 1 / camera rate_hz]");
+  expectError(block("exposure_s: 0.05"), "camera_effects.exposure_s", "frame period");  // the camera runs at 30 Hz
+  expectError(block("motion_blur_samples: 0"), "camera_effects.motion_blur_samples", "1..64");
+  expectError(block("motion_blur_samples: 2.5, exposure_s: 0.01"), "camera_effects.motion_blur_samples", "integer");
+  expectError(block("motion_blur_samples: 8"), "camera_effects.motion_blur_samples", "when exposure_s is 0");
+  expectError(block("vignetting: 1.0"), "camera_effects.vignetting", "[0, 1)");
+  expectError(block("vignetting: .nan"), "camera_effects.vignetting", "finite");
+  expectError(block("auto_exposure: yes please"), "camera_effects.auto_exposure", "");
+  expectError(block("auto_exposure_time_constant_s: 0"), "camera_effects.auto_exposure_time_constant_s", "> 0");
+  expectError(block("auto_exposure_target_dn: 255"), "camera_effects.auto_exposure_target_dn", "(0, 255)");
+  expectError(block("jpeg_quality: 101"), "camera_effects.jpeg_quality", "0..100");
+  expectError(block("rolling_shutter_readout_s: 0.04"), "camera_effects.rolling_shutter_readout_s", "[0, 1 / camera rate_hz]");
+}
+
 // A point of the scene (Fig. 18's tunnel entrance): nothing of its own is drawn, so it has no
 // appearance keys and cannot be hidden.
 TEST_F(BadScenario, APointTargetHasNoAppearanceAndCannotBeHidden) {

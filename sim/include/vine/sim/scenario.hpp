@@ -21,6 +21,7 @@
 #include "vine/kannala_brandt_camera.hpp"
 #include "vine/kinematics.hpp"  // Pressures
 #include "vine/robot_parameters.hpp"
+#include "vine/sim/camera_effects.hpp"
 #include "vine/sim/contact_options.hpp"
 
 namespace vine::sim {
@@ -281,6 +282,7 @@ struct Scenario {
   Effects effects;
   OpenLoopSpec open_loop;
   ContactOptions contact;      // the `contact:` block (contact_options.hpp)
+  CameraEffects camera_effects;  // the `camera_effects:` block (camera_effects.hpp)
   Pressures initial_spam_pressures_kpa = Pressures::Zero();  // chambers at t = 0
   std::int64_t physics_step_us = 1000;  // lockstep tick (pneumatics, growth, spin, sensors)
   std::int64_t shape_period_us = 5000;  // shape solves (a multiple of the tick): 200 Hz, far

@@ -24,6 +24,10 @@ sim::Scenario loadScenarioYaml(const std::string& path);
 sim::Scenario parseScenarioYaml(const std::string& text, const std::string& source_name,
                                 const std::string& base_dir);
 
+/// The `camera_effects:` block as scenario YAML text (every key, a block map at the top
+/// level), to append to a scenario file; it reads back to the same struct.
+std::string cameraEffectsYamlText(const CameraEffects& effects);
+
 sim::RobotPhysics loadPhysicsYaml(const std::string& path);
 sim::RobotPhysics parsePhysicsYaml(const std::string& text, const std::string& source_name);
 
