@@ -33,6 +33,7 @@ if(VINE_BUILD_APPS)
   include(${LCM_USE_FILE})
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(sodium REQUIRED IMPORTED_TARGET libsodium)  # the bus's message authentication
+  pkg_check_modules(turbojpeg REQUIRED IMPORTED_TARGET libturbojpeg)  # the simulated camera's JPEG
   add_subdirectory(lcmtypes)
   add_subdirectory(io)
   find_package(VISP REQUIRED)

@@ -2,7 +2,8 @@
 # Installs every dependency of Vine on a fresh Debian 12 machine. Idempotent: packages
 # already present are not reinstalled, an existing virtual environment is reused.
 #   Debian packages: compilers, CMake, Ninja, ViSP, Ceres, OpenCV, Eigen, GoogleTest,
-#                    Google Benchmark, yaml-cpp, CLI11, nlohmann-json, libsodium, Xvfb, iproute2, and a
+#                    Google Benchmark, yaml-cpp, CLI11, nlohmann-json, libsodium, TurboJPEG
+#                    (libjpeg-turbo: the simulated camera's JPEG), Xvfb, iproute2, and a
 #                    headless JDK (the build makes a jar of the LCM types for lcm-spy).
 #   Into .venv/ from PyPI, pinned in python/requirements.txt: LCM 1.5.3 (Debian's LCM is
 #   1.3.1 from 2016: not used), numpy, pandas, matplotlib, mcap, foxglove-sdk, websockets;
@@ -13,8 +14,8 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake ninja-build pkg-config python3 python3-venv
   libvisp-dev libceres-dev libopencv-dev libeigen3-dev libgtest-dev libgmock-dev
-  libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsodium-dev xvfb iproute2
-  openjdk-17-jdk-headless)
+  libbenchmark-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libsodium-dev libturbojpeg0-dev
+  xvfb iproute2 openjdk-17-jdk-headless)
 for option in "$@"; do
   case $option in
     --sanitizers) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;  # libomp: ViSP builds with OpenMP

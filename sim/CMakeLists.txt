@@ -2,9 +2,11 @@
 # lockstep library: no clock, no LCM, no files. On libvine, Eigen and ViSP's camera model
 # (vine::visp converts the one camera model, vine::KannalaBrandtCamera).
 add_library(vine_sim
+  src/camera_pose_history.cpp
   src/chessboard_view.cpp
   src/contact.cpp
   src/discrete_backbone.cpp
+  src/jpeg_round_trip.cpp
   src/pneumatics.cpp
   src/renderer.cpp
   src/scenario.cpp
@@ -15,6 +17,8 @@ add_library(vine::sim ALIAS vine_sim)
 target_include_directories(vine_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vine_sim SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(vine_sim PUBLIC vine::vine vine::visp visp_core PRIVATE vine_warnings)
+# The camera's JPEG (MJPG) artefacts: libjpeg-turbo's TurboJPEG (an encoder, not an image library).
+target_link_libraries(vine_sim PRIVATE PkgConfig::turbojpeg)
 
 # vine::scenario_yaml: the scenario and physics files (config/scenarios, config/robots/*_physics)
 # into vine::sim's structs; beside the simulator, on the configuration layer (vine::io) and the

@@ -7,6 +7,7 @@
 #include <limits>
 #include <mutex>
 
+#include "jpeg_round_trip.hpp"
 #include "vine/angles.hpp"
 #include "vine/demand.hpp"
 
@@ -236,6 +237,8 @@ bool coneMeetsBound(const Cone& cone, const Bound& b) {
 // ---- the renderer's private state --------------------------------------------------------
 
 /// Every pixel's ray (tile-major, kN per tile) and each tile's bounding cone, for one camera.
+/// Tiles are tile_width x tile_height pixels (kN in all): square 16 x 16 for the tightest
+/// cones, or one row of 256 so that every tile has a single exposure time (rolling shutter).
 struct RayTable {
   struct Tile {
     int x0, y0;
@@ -243,29 +246,48 @@ struct RayTable {
     Cone cone;
   };
   int width = 0, height = 0, tiles_x = 0;
+  int tile_width = 0, tile_height = 0;
   std::vector<Tile> tiles;
   std::vector<float> dx, dy, dz;  // unit rays in the camera frame
   std::vector<float> valid;       // 1 inside the field of view, else 0
 };
 
 struct Renderer::Impl {
-  std::shared_ptr<const RayTable> rays;  // shared by renderers of the same camera
-  std::vector<float> noise_table;        // N(0, 1) samples
+  std::shared_ptr<const RayTable> rays;      // square tiles; shared by renderers of the same camera
+  std::shared_ptr<const RayTable> row_rays;  // one row per tile, for a rolling shutter (else null)
+  std::vector<float> noise_table;            // N(0, 1) samples
   FrameGeometry frame, query;
   std::vector<int> cand_planes, cand_boxes, cand_spheres, cand_tunnels, cand_lights;
   float dn_per_radiance = 255.0f, read_variance = 0.0f, shot_gain = 0.0f;
+
+  // The camera's effects (camera_effects.hpp), each sized once at construction.
+  CameraEffects effects;
+  std::vector<float> pixel_gain;           // the effects' tiles: in the field x vignetting (empty: none)
+  std::vector<float> accumulation;         // motion blur: the tiles' radiance, 3 x kN per tile
+  std::vector<std::uint8_t> in_circle;     // auto-exposure: 1 in the field of view, image layout
+  std::size_t in_circle_count = 0;
+  double exposure_gain = 1.0;              // auto-exposure's g
+  bool has_previous_frame = false;
+  std::int64_t previous_frame_us = 0;
+  double previous_mean_dn = 0.0;
+  std::unique_ptr<JpegRoundTrip> jpeg;     // when jpeg_quality > 0
+
+  const RayTable& effectRays() const { return row_rays ? *row_rays : *rays; }
 };
 
 namespace {
 
-constexpr int kTile = Renderer::kTileSize;
+/// The two tile shapes of a RayTable.
+enum class TileShape { kSquare, kRow };
 
-RayTable buildRayTable(const visp::FisheyeCamera& camera) {
+RayTable buildRayTable(const visp::FisheyeCamera& camera, TileShape shape) {
   RayTable m;
   m.width = static_cast<int>(camera.intrinsics().width);
   m.height = static_cast<int>(camera.intrinsics().height);
-  m.tiles_x = (m.width + kTile - 1) / kTile;
-  const int tiles_y = (m.height + kTile - 1) / kTile;
+  m.tile_width = shape == TileShape::kSquare ? Renderer::kTileSize : kN;
+  m.tile_height = kN / m.tile_width;
+  m.tiles_x = (m.width + m.tile_width - 1) / m.tile_width;
+  const int tiles_y = (m.height + m.tile_height - 1) / m.tile_height;
   const std::size_t n = static_cast<std::size_t>(m.tiles_x) * tiles_y * kN;
   m.dx.assign(n, 0.0f);
   m.dy.assign(n, 0.0f);
@@ -276,11 +298,11 @@ RayTable buildRayTable(const visp::FisheyeCamera& camera) {
     for (int tx = 0; tx < m.tiles_x; ++tx) {
       const std::size_t index = static_cast<std::size_t>(ty) * m.tiles_x + tx;
       RayTable::Tile& tile = m.tiles[index];
-      tile.x0 = tx * kTile;
-      tile.y0 = ty * kTile;
+      tile.x0 = tx * m.tile_width;
+      tile.y0 = ty * m.tile_height;
       Eigen::Vector3d sum = Eigen::Vector3d::Zero();
       for (int k = 0; k < kN; ++k) {
-        const int u = tile.x0 + k % kTile, v = tile.y0 + k / kTile;
+        const int u = tile.x0 + k % m.tile_width, v = tile.y0 + k / m.tile_width;
         Eigen::Vector3d ray;
         if (u >= m.width || v >= m.height || !camera.unproject(u, v, ray)) continue;
         const std::size_t i = index * kN + k;
@@ -308,20 +330,21 @@ RayTable buildRayTable(const visp::FisheyeCamera& camera) {
   return m;
 }
 
-/// The ray table of `camera`, computed once per process for each distinct camera model (a
-/// 640x480 table takes ~0.2 s of ViSP unprojections and 5 MB).
-std::shared_ptr<const RayTable> rayTableFor(const visp::FisheyeCamera& camera) {
+/// The ray table of `camera` in tiles of `shape`, computed once per process for each distinct
+/// camera model and shape (a 640x480 table takes ~0.2 s of ViSP unprojections and 5 MB).
+std::shared_ptr<const RayTable> rayTableFor(const visp::FisheyeCamera& camera, TileShape shape) {
   const KannalaBrandtCamera& c = camera.intrinsics();
-  const std::array<double, 11> key{double(c.width), double(c.height), c.px, c.py, c.u0, c.v0, c.kb_coefficients[0],
-                                   c.kb_coefficients[1], c.kb_coefficients[2], c.kb_coefficients[3], c.fov_deg};
+  const std::array<double, 12> key{double(c.width), double(c.height), c.px, c.py, c.u0, c.v0, c.kb_coefficients[0],
+                                   c.kb_coefficients[1], c.kb_coefficients[2], c.kb_coefficients[3], c.fov_deg,
+                                   double(static_cast<int>(shape))};
   static std::mutex mutex;
-  static std::vector<std::pair<std::array<double, 11>, std::shared_ptr<const RayTable>>> cache;
+  static std::vector<std::pair<std::array<double, 12>, std::shared_ptr<const RayTable>>> cache;
   const std::lock_guard<std::mutex> lock(mutex);
   for (const auto& entry : cache) {
     if (entry.first == key) return entry.second;
   }
   if (cache.size() >= 8) cache.erase(cache.begin());
-  cache.emplace_back(key, std::make_shared<const RayTable>(buildRayTable(camera)));
+  cache.emplace_back(key, std::make_shared<const RayTable>(buildRayTable(camera, shape)));
   return cache.back().second;
 }
 
@@ -557,10 +580,17 @@ void addLights(const FrameGeometry& g, const std::vector<int>& lights, const flo
   }
 }
 
-/// Exposure, shot and read noise (table samples from a per-tile random offset), 8-bit BGR.
+/// A tile's radiance: kN values per channel.
+struct TileRadiance {
+  const float *b, *g, *r;
+};
+
+/// Exposure: `dn` per unit radiance times each pixel's `gain` (0 outside the field of view,
+/// the vignetting inside it); shot and read noise (table samples from a per-tile random
+/// offset); 8-bit BGR.
 VINE_RENDER_CLONES
-void writeTile(const Renderer::Impl& m, const RayTable& rays, const RayTable::Tile& tile, const float* valid,
-               const TileBuffers& t, std::uint64_t offsets, std::uint8_t* bgr) {
+void writeTile(const Renderer::Impl& m, const RayTable& rays, const RayTable::Tile& tile, const float* gain, float dn,
+               const TileRadiance& t, std::uint64_t offsets, std::uint8_t* bgr) {
   const float* channel[3] = {t.b, t.g, t.r};
   alignas(64) float out[3][kN];
   for (int c = 0; c < 3; ++c) {
@@ -569,16 +599,16 @@ void writeTile(const Renderer::Impl& m, const RayTable& rays, const RayTable::Ti
     const float* __restrict noise = m.noise_table.data() + start;
     const float* __restrict in = channel[c];
     for (int k = 0; k < kN; ++k) {
-      const float signal = in[k] * valid[k] * m.dn_per_radiance;
+      const float signal = in[k] * gain[k] * dn;
       const float sigma = std::sqrt(m.read_variance + m.shot_gain * std::max(signal, 0.0f));
       out[c][k] = std::min(std::max(signal + sigma * noise[k], 0.0f), 255.0f) + 0.5f;
     }
   }
-  const int w = std::min(kTile, rays.width - tile.x0), h = std::min(kTile, rays.height - tile.y0);
+  const int w = std::min(rays.tile_width, rays.width - tile.x0), h = std::min(rays.tile_height, rays.height - tile.y0);
   for (int row = 0; row < h; ++row) {
     std::uint8_t* dst = bgr + (static_cast<std::size_t>(tile.y0 + row) * rays.width + tile.x0) * 3;
     for (int col = 0; col < w; ++col) {
-      const int k = row * kTile + col;
+      const int k = row * rays.tile_width + col;
       dst[3 * col + 0] = static_cast<std::uint8_t>(out[0][k]);
       dst[3 * col + 1] = static_cast<std::uint8_t>(out[1][k]);
       dst[3 * col + 2] = static_cast<std::uint8_t>(out[2][k]);
@@ -598,6 +628,138 @@ void collectCandidates(const FrameGeometry& g, const Cone& cone, Renderer::Impl&
   collect(g.sphere_bounds, m.cand_spheres);
   collect(g.tunnel_bounds, m.cand_tunnels);
   collect(g.light_bounds, m.cand_lights);
+}
+
+TileCodes tileCodes(const RenderScene& scene) {
+  return {static_cast<int>(scene.planes.size()), static_cast<int>(scene.planes.size() + scene.boxes.size()),
+          static_cast<int>(scene.planes.size() + scene.boxes.size() + scene.spheres.size())};
+}
+
+/// The radiance of tile `index` seen through the frame geometry (m.frame).
+void shadeTile(const RenderScene& scene, const TileCodes& codes, const RayTable& rays, std::size_t index,
+               Renderer::Impl& m, TileBuffers& buffers) {
+  const RayTable::Tile& tile = rays.tiles[index];
+  const std::size_t first = index * kN;
+  const float *dx = &rays.dx[first], *dy = &rays.dy[first], *dz = &rays.dz[first];
+  if (tile.any_valid) {
+    collectCandidates(m.frame, tile.cone, m);
+  } else {
+    for (std::vector<int>* v : {&m.cand_planes, &m.cand_boxes, &m.cand_spheres, &m.cand_tunnels, &m.cand_lights}) v->clear();
+  }
+  geometryAndShading(m.frame, m, codes, scene.background, dx, dy, dz, buffers);
+  addLights(m.frame, m.cand_lights, dx, dy, dz, buffers);
+}
+
+/// Adds weight x the tile's radiance into `sum` (b, g, r: kN each), or sets it (`first`).
+void accumulate(const TileBuffers& t, float weight, bool first, float* __restrict sum) {
+  const float* channel[3] = {t.b, t.g, t.r};
+  for (int c = 0; c < 3; ++c) {
+    const float* __restrict in = channel[c];
+    float* __restrict out = sum + c * kN;
+    for (int k = 0; k < kN; ++k) out[k] = (first ? 0.0f : out[k]) + weight * in[k];
+  }
+}
+
+/// When the rows of a frame are exposed (camera_effects.hpp): sample s of row r at
+/// t_f - T_r + (r / H) T_r - T_e + (s + 1/2) T_e / N. All zero: every sample at t_f.
+struct ExposureTimes {
+  double frame_end_us = 0.0, readout_us = 0.0, exposure_us = 0.0;
+  int rows = 1, samples = 1;
+  double sampleUs(int row, int sample) const {
+    return frame_end_us - readout_us + readout_us * row / rows - exposure_us + (sample + 0.5) * exposure_us / samples;
+  }
+};
+
+/// Renders a frame exposed at `times` with the camera at poseAt(t_us) into bgr: the scene is
+/// moved into the camera frame once per distinct sample time (once per frame for a global
+/// shutter; once per row and sample for a rolling one), several samples are averaged per
+/// pixel, then exposure and noise are applied once.
+template <typename PoseAt>
+void renderExposure(const RenderScene& scene, double px, const RayTable& rays, const ExposureTimes& times,
+                    PoseAt poseAt, const float* gain, float dn, Renderer::Impl& m, RandomStream& noise,
+                    std::uint8_t* bgr) {
+  const TileCodes codes = tileCodes(scene);
+  TileBuffers buffers;
+  double built_us = std::numeric_limits<double>::quiet_NaN();
+  for (int s = 0; s < times.samples; ++s) {
+    for (std::size_t index = 0; index < rays.tiles.size(); ++index) {
+      const RayTable::Tile& tile = rays.tiles[index];
+      const double t_us = times.sampleUs(tile.y0, s);
+      if (!(t_us == built_us)) {
+        const CameraPose pose = poseAt(t_us);
+        buildFrameGeometry(scene, pose.R_BaseCamera, pose.p_BaseCamera_Base, px, m.frame);
+        built_us = t_us;
+      }
+      shadeTile(scene, codes, rays, index, m, buffers);
+      if (times.samples == 1) {
+        writeTile(m, rays, tile, gain + index * kN, dn, {buffers.b, buffers.g, buffers.r}, noise.nextU64(), bgr);
+      } else {
+        accumulate(buffers, 1.0f / static_cast<float>(times.samples), s == 0, &m.accumulation[index * 3 * kN]);
+      }
+    }
+  }
+  if (times.samples == 1) return;
+  for (std::size_t index = 0; index < rays.tiles.size(); ++index) {
+    const float* sum = &m.accumulation[index * 3 * kN];
+    writeTile(m, rays, rays.tiles[index], gain + index * kN, dn, {sum, sum + kN, sum + 2 * kN}, noise.nextU64(), bgr);
+  }
+}
+
+/// Vignetting (camera_effects.hpp) times the field of view, per pixel of `rays`' tiles.
+std::vector<float> vignettedGains(const RayTable& rays, const KannalaBrandtCamera& c, double vignetting) {
+  double corner_px = 0.0;
+  for (const double u : {0.0, c.width - 1.0}) {
+    for (const double v : {0.0, c.height - 1.0}) corner_px = std::max(corner_px, std::hypot(u - c.u0, v - c.v0));
+  }
+  const double a = 1.0 / std::sqrt(1.0 - vignetting) - 1.0;
+  std::vector<float> gain(rays.valid.size());
+  for (std::size_t index = 0; index < rays.tiles.size(); ++index) {
+    const RayTable::Tile& tile = rays.tiles[index];
+    for (int k = 0; k < kN; ++k) {
+      const double u = tile.x0 + k % rays.tile_width, v = tile.y0 + k / rays.tile_width;
+      const double rho2 = (std::pow(u - c.u0, 2) + std::pow(v - c.v0, 2)) / (corner_px * corner_px);
+      const double falloff = 1.0 / std::pow(1.0 + a * rho2, 2);
+      gain[index * kN + k] = rays.valid[index * kN + k] * static_cast<float>(falloff);
+    }
+  }
+  return gain;
+}
+
+/// 1 for the pixels within the field of view, in image layout (row-major).
+std::vector<std::uint8_t> fieldOfViewMask(const RayTable& rays) {
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(rays.width) * rays.height, 0);
+  for (std::size_t index = 0; index < rays.tiles.size(); ++index) {
+    const RayTable::Tile& tile = rays.tiles[index];
+    for (int k = 0; k < kN; ++k) {
+      const int u = tile.x0 + k % rays.tile_width, v = tile.y0 + k / rays.tile_width;
+      if (u < rays.width && v < rays.height && rays.valid[index * kN + k] != 0.0f) {
+        mask[static_cast<std::size_t>(v) * rays.width + u] = 1;
+      }
+    }
+  }
+  return mask;
+}
+
+/// The mean DN (over the three channels) of the pixels within the field of view.
+double meanDnInField(const std::vector<std::uint8_t>& in_field, std::size_t count, const std::vector<std::uint8_t>& bgr) {
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < in_field.size(); ++i) {
+    sum += in_field[i] * static_cast<std::uint32_t>(bgr[3 * i] + bgr[3 * i + 1] + bgr[3 * i + 2]);
+  }
+  return count > 0 ? static_cast<double>(sum) / (3.0 * static_cast<double>(count)) : 0.0;
+}
+
+// Auto-exposure's range of gains (the sensor's exposure times and analogue gains) and the
+// darkest mean it trusts (below it, a black scene would ask for an unbounded gain).
+constexpr double kMinExposureGain = 1.0 / 64.0, kMaxExposureGain = 64.0, kMinMeanDn = 0.5;
+
+/// The first-order step of auto-exposure's gain to the frame at frame_us (camera_effects.hpp).
+void updateExposureGain(Renderer::Impl& m, std::int64_t frame_us) {
+  if (!m.effects.auto_exposure || !m.has_previous_frame) return;
+  const double dt_s = std::max<double>(0.0, static_cast<double>(frame_us - m.previous_frame_us) * 1e-6);
+  const double ideal = std::clamp(m.exposure_gain * m.effects.auto_exposure_target_dn / std::max(m.previous_mean_dn, kMinMeanDn),
+                                  kMinExposureGain, kMaxExposureGain);
+  m.exposure_gain = ideal + (m.exposure_gain - ideal) * std::exp(-dt_s / m.effects.auto_exposure_time_constant_s);
 }
 
 Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& n) {
@@ -655,10 +817,11 @@ RenderScene makeRenderScene(const SceneSpec& spec, const std::vector<TargetSpec>
 }
 
 Renderer::Renderer(const visp::FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
-                   std::uint64_t noise_table_seed)
+                   std::uint64_t noise_table_seed, const CameraEffects& effects)
     : camera_(camera), scene_(std::move(scene)), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.rays = rayTableFor(camera_);
+  m.rays = rayTableFor(camera_, TileShape::kSquare);
+  setUpEffects(effects);
   sizeFrameGeometry(scene_, m.frame);
   sizeFrameGeometry(scene_, m.query);
   const std::size_t primitives = scene_.planes.size() + scene_.boxes.size() + scene_.spheres.size() +
@@ -676,30 +839,55 @@ Renderer::Renderer(const visp::FisheyeCamera& camera, RenderScene scene, const N
 
 Renderer::~Renderer() = default;
 
+void Renderer::setUpEffects(const CameraEffects& effects) {
+  Impl& m = *impl_;
+  effects.validate(1.0 / camera_.intrinsics().rate_hz);
+  m.effects = effects;
+  if (effects.rollingShutter()) m.row_rays = rayTableFor(camera_, TileShape::kRow);
+  const RayTable& rays = m.effectRays();
+  if (effects.vignetting > 0.0) m.pixel_gain = vignettedGains(rays, camera_.intrinsics(), effects.vignetting);
+  if (effects.motionBlur()) m.accumulation.resize(rays.tiles.size() * 3 * kN);
+  if (effects.auto_exposure) {
+    m.in_circle = fieldOfViewMask(rays);
+    m.in_circle_count = static_cast<std::size_t>(std::count(m.in_circle.begin(), m.in_circle.end(), 1));
+  }
+  if (effects.jpeg_quality > 0) m.jpeg = std::make_unique<JpegRoundTrip>(rays.width, rays.height, effects.jpeg_quality);
+}
+
 void Renderer::render(const Eigen::Matrix3d& R_BaseCamera, const Eigen::Vector3d& p_BaseCamera_Base,
                       RandomStream& noise, std::vector<std::uint8_t>& bgr) {
   Impl& m = *impl_;
   const RayTable& rays = *m.rays;
   bgr.resize(static_cast<std::size_t>(rays.width) * rays.height * 3);
-  buildFrameGeometry(scene_, R_BaseCamera, p_BaseCamera_Base, camera_.intrinsics().px, m.frame);
-  const TileCodes codes{static_cast<int>(scene_.planes.size()),
-                        static_cast<int>(scene_.planes.size() + scene_.boxes.size()),
-                        static_cast<int>(scene_.planes.size() + scene_.boxes.size() + scene_.spheres.size())};
-  TileBuffers buffers;
-  for (std::size_t index = 0; index < rays.tiles.size(); ++index) {
-    const RayTable::Tile& tile = rays.tiles[index];
-    const std::size_t first = index * kN;
-    const float *dx = &rays.dx[first], *dy = &rays.dy[first], *dz = &rays.dz[first];
-    if (tile.any_valid) {
-      collectCandidates(m.frame, tile.cone, m);
-    } else {
-      for (std::vector<int>* v : {&m.cand_planes, &m.cand_boxes, &m.cand_spheres, &m.cand_tunnels, &m.cand_lights}) v->clear();
-    }
-    geometryAndShading(m.frame, m, codes, scene_.background, dx, dy, dz, buffers);
-    addLights(m.frame, m.cand_lights, dx, dy, dz, buffers);
-    writeTile(m, rays, tile, &rays.valid[first], buffers, noise.nextU64(), bgr.data());
-  }
+  const CameraPose pose{R_BaseCamera, p_BaseCamera_Base};
+  renderExposure(scene_, camera_.intrinsics().px, rays, ExposureTimes{}, [&pose](double) { return pose; },
+                 rays.valid.data(), m.dn_per_radiance, m, noise, bgr.data());
 }
+
+void Renderer::render(const CameraPoseHistory& poses, std::int64_t frame_us, RandomStream& noise,
+                      std::vector<std::uint8_t>& bgr) {
+  Impl& m = *impl_;
+  const CameraEffects& e = m.effects;
+  const RayTable& rays = m.effectRays();
+  bgr.resize(static_cast<std::size_t>(rays.width) * rays.height * 3);
+  updateExposureGain(m, frame_us);
+  const ExposureTimes times{static_cast<double>(frame_us), e.rolling_shutter_readout_s * 1e6, e.exposure_s * 1e6,
+                            rays.height, e.motion_blur_samples};
+  const float* gain = m.pixel_gain.empty() ? rays.valid.data() : m.pixel_gain.data();
+  const float dn = m.dn_per_radiance * static_cast<float>(m.exposure_gain);
+  renderExposure(scene_, camera_.intrinsics().px, rays, times, [&poses](double t_us) { return poses.at(t_us); }, gain, dn,
+                 m, noise, bgr.data());
+  if (e.auto_exposure) {
+    m.previous_mean_dn = meanDnInField(m.in_circle, m.in_circle_count, bgr);
+    m.previous_frame_us = frame_us;
+    m.has_previous_frame = true;
+  }
+  if (m.jpeg) m.jpeg->apply(bgr);
+}
+
+double Renderer::exposureGain() const { return impl_->exposure_gain; }
+
+const CameraEffects& Renderer::effects() const { return impl_->effects; }
 
 double Renderer::castRay(const Eigen::Vector3d& origin_Base, const Eigen::Vector3d& direction_Base) {
   Impl& m = *impl_;

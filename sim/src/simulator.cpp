@@ -32,6 +32,12 @@ double scriptedBetaRad(const std::vector<SpinKeyframe>& script, double t_s) {
   return script.back().beta_deg * kRadPerDeg;
 }
 
+/// Ticks of camera poses a frame needs: its exposure and readout, and one on either side.
+std::size_t cameraPoseCapacity(const Scenario& scenario) {
+  const double span_us = scenario.camera_effects.frameSpanS() * 1e6;
+  return static_cast<std::size_t>(std::ceil(span_us / static_cast<double>(scenario.physics_step_us))) + 2;
+}
+
 void requireFinite(double value, const std::string& name) {
   if (!std::isfinite(value)) throw InvalidInput(name + ": must be finite");
 }
@@ -56,7 +62,8 @@ Simulator::Simulator(const Scenario& scenario)
       pneumatics_(scenario.physics.pneumatics, scenario.truth.backbone.equilibrium_length_m),
       backbone_(scenario.truth, scenario.physics, scenario.effects.spam_saturation),
       renderer_(visp::FisheyeCamera(scenario.camera), makeRenderScene(scenario.scene, scenario.targets, scenario.base_pose),
-                scenario.noise, RandomStream(scenario.seed, StreamId::kCamera).nextU64()),
+                scenario.noise, RandomStream(scenario.seed, StreamId::kCamera).nextU64(), scenario.camera_effects),
+      camera_poses_(cameraPoseCapacity(scenario)),
       alpha_(scenario.growth.initial_alpha),
       beta_rad_(scenario.spin.initial_deg * kRadPerDeg),
       pressure_noise_(scenario.seed, StreamId::kPressureSensors),
@@ -237,6 +244,7 @@ void Simulator::updateTruth() {
   // Eq. 36: the camera is the tip frame turned by beta about the optical axis.
   truth_.R_BaseCamera = truth_.tip.R_BaseTip * rotationAboutZ(beta_rad_);
   truth_.p_BaseCamera_Base = truth_.tip.p_BaseTip_Base;
+  camera_poses_.record(now_us_, truth_.R_BaseCamera, truth_.p_BaseCamera_Base);
   truth_.p_BaseNode_Base = backbone_.p_BaseNode_Base();
   const std::array<double, kNumChambers>& p = pneumatics_.pressures_kpa();
   truth_.spam_pressure_kpa = Pressures(p[0], p[1], p[2]);
@@ -257,7 +265,7 @@ void Simulator::updateHiddenTargets() {
 
 void Simulator::renderFrame(CameraFrame& frame) {
   updateHiddenTargets();
-  renderer_.render(truth_.R_BaseCamera, truth_.p_BaseCamera_Base, camera_noise_, frame.bgr);
+  renderer_.render(camera_poses_, now_us_, camera_noise_, frame.bgr);
   frame.utime = now_us_;
   frame.sequence = ++frame_count_;
   frame.width = scenario_.camera.width;

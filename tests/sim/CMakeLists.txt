@@ -6,6 +6,7 @@ add_executable(vine_sim_tests
   allocation_test.cpp
   backbone_test.cpp
   bode_test.cpp
+  camera_effects_test.cpp
   contact_test.cpp
   imu_test.cpp
   pneumatics_test.cpp

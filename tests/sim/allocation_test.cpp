@@ -62,5 +62,29 @@ TEST(Allocation, NoneWhileSteppingAndRendering) {
   EXPECT_GT(allocationsDuring([] { escaped = std::string(200, 'x'); }), 0);
 }
 
+// The same with every camera effect on: the pose history, the sub-exposure renders, the
+// row-tiled rolling shutter, auto-exposure and JPEG allocate nothing once running (libjpeg's
+// own working memory is malloc'ed inside each encode and decode, not counted here).
+TEST(Allocation, NoneWhileRenderingWithCameraEffects) {
+  Scenario s = testing::shippedScenario("fig1_two_targets.yaml");
+  s.camera_effects.exposure_s = 0.01;
+  s.camera_effects.motion_blur_samples = 4;
+  s.camera_effects.vignetting = 0.4;
+  s.camera_effects.auto_exposure = true;
+  s.camera_effects.jpeg_quality = 80;
+  s.camera_effects.rolling_shutter_readout_s = 0.02;
+  Simulator sim(s);
+  CameraFrame frame;
+  sim.renderFrame(frame);
+  const long count = allocationsDuring([&] {
+    for (int k = 0; k < 10; ++k) {
+      sim.setPressureSetpoints({Pressures(0.2 * k, 1.0, 0.5), 13.8});
+      sim.step(1.0 / 30.0);
+      sim.renderFrame(frame);
+    }
+  });
+  EXPECT_EQ(count, 0);
+}
+
 }  // namespace
 }  // namespace vine::sim

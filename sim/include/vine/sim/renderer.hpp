@@ -14,12 +14,25 @@
 // bounding sphere; the per-tile loops are branch-free so that the compiler vectorises them
 // (with AVX-512 and AVX2 clones, chosen at load time). Nothing is allocated per frame;
 // the per-pixel rays are computed once per camera model and shared.
+//
+// Camera effects (camera_effects.hpp: motion blur, rolling shutter, vignetting,
+// auto-exposure, JPEG), fixed at construction, apply to render(poses, frame_us, ...), which
+// takes the camera's pose over the frame from a CameraPoseHistory (the simulator records one
+// pose per physics tick). Motion blur renders N sub-exposure poses and averages their
+// radiance before noise (N times the work); a rolling shutter renders with tiles of one row
+// (256 x 1) so that every tile has one exposure time, and moves the scene into the camera
+// frame once per row and sample. Vignetting is a per-pixel gain on the radiance, computed
+// once; auto-exposure scales the exposure by its gain and measures each frame's mean; JPEG
+// encodes and decodes the finished frame (jpeg_round_trip.hpp). Every buffer is sized at
+// construction. render(R, p, ...) is the ideal camera at one instant, without effects.
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "vine/visp/fisheye_camera.hpp"
+#include "vine/sim/camera_effects.hpp"
+#include "vine/sim/camera_pose_history.hpp"
 #include "vine/sim/random.hpp"
 #include "vine/sim/scenario.hpp"
 
@@ -82,16 +95,28 @@ class Renderer {
   static constexpr int kTileSize = 16;
   static constexpr int kTilePixels = kTileSize * kTileSize;
 
+  /// Throws vine::ConfigError naming the camera_effects key of effects out of range.
   Renderer(const visp::FisheyeCamera& camera, RenderScene scene, const NoiseOptions& noise,
-           std::uint64_t noise_table_seed);
+           std::uint64_t noise_table_seed, const CameraEffects& effects = {});
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
   /// Renders the view of a camera at p_BaseCamera_Base with orientation R_BaseCamera into
-  /// `bgr` (width * height * 3 bytes, resized once). `noise` draws the per-frame offsets.
+  /// `bgr` (width * height * 3 bytes, resized once), without camera effects. `noise` draws
+  /// the per-frame offsets.
   void render(const Eigen::Matrix3d& R_BaseCamera, const Eigen::Vector3d& p_BaseCamera_Base,
               RandomStream& noise, std::vector<std::uint8_t>& bgr);
+
+  /// Renders the frame whose readout ends at frame_us with the camera effects, the camera
+  /// posed as `poses` says at each row's sub-exposure times (camera_effects.hpp). Frames are
+  /// rendered in time order (auto-exposure steps from one to the next). With every effect
+  /// off it is render(R, p) of poses.at(frame_us), bit for bit.
+  void render(const CameraPoseHistory& poses, std::int64_t frame_us, RandomStream& noise,
+              std::vector<std::uint8_t>& bgr);
+  /// Auto-exposure's gain on the camera's exposure for the latest frame (1 without it).
+  double exposureGain() const;
+  const CameraEffects& effects() const;
 
   /// Distance along the ray from origin_Base in direction_Base (unit) to the first surface
   /// (lights are not surfaces); infinity if none. Same intersection code as render().
@@ -107,6 +132,8 @@ class Renderer {
   struct Impl;  // tile data, per-frame geometry and kernels (renderer.cpp)
 
  private:
+  void setUpEffects(const CameraEffects& effects);
+
   visp::FisheyeCamera camera_;
   RenderScene scene_;
   std::unique_ptr<Impl> impl_;

@@ -15,7 +15,10 @@
 //      Newton) under gravity and tip mass, and contact with the scene when enabled
 //      (contact.hpp);
 //   6. sensors: pressure readings every tick; an IMU sample on the imu_rate_hz grid.
-// Camera frames are rendered on request (renderFrame), of the state at nowUs().
+// Camera frames are rendered on request (renderFrame), of the state at nowUs(): their readout
+// ends then. With camera effects that expose over time (motion blur, rolling shutter:
+// camera_effects.hpp) the camera pose of every tick is kept, as far back as a frame's
+// exposure and readout reach, and the renderer interpolates between ticks.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
@@ -147,7 +150,8 @@ class Simulator {
   std::uint64_t imuSampleCount() const { return imu_count_; }
   /// Appends the samples with sequence > after_sequence still held (the last 64) to `out`.
   std::size_t imuSamplesSince(std::uint64_t after_sequence, std::vector<ImuSample>& out) const;
-  /// Renders the tip camera's view now (camera noise from the camera's own stream).
+  /// Renders the tip camera's view now, with the scenario's camera effects (camera noise from
+  /// the camera's own stream).
   void renderFrame(CameraFrame& frame);
   const GroundTruth& groundTruth() const { return truth_; }
   /// True bearing and pixel of scenario target `index` (computed on demand).
@@ -184,6 +188,7 @@ class Simulator {
   Pneumatics pneumatics_;
   DiscreteBackbone backbone_;
   Renderer renderer_;
+  CameraPoseHistory camera_poses_;  // one per tick, as far back as camera_effects reach
   BackboneLoad load_;
   Eigen::Vector3d gravity_World_mps2_{0.0, 0.0, -kStandardGravityMps2};
 
