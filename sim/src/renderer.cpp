@@ -604,11 +604,13 @@ void writeTile(const Renderer::Impl& m, const RayTable& rays, const RayTable::Ti
       out[c][k] = std::min(std::max(signal + sigma * noise[k], 0.0f), 255.0f) + 0.5f;
     }
   }
-  const int w = std::min(rays.tile_width, rays.width - tile.x0), h = std::min(rays.tile_height, rays.height - tile.y0);
+  // Locals: the byte stores below may alias anything the loop would otherwise reread.
+  const int tile_width = rays.tile_width, image_width = rays.width;
+  const int w = std::min(tile_width, image_width - tile.x0), h = std::min(rays.tile_height, rays.height - tile.y0);
   for (int row = 0; row < h; ++row) {
-    std::uint8_t* dst = bgr + (static_cast<std::size_t>(tile.y0 + row) * rays.width + tile.x0) * 3;
+    std::uint8_t* dst = bgr + (static_cast<std::size_t>(tile.y0 + row) * image_width + tile.x0) * 3;
     for (int col = 0; col < w; ++col) {
-      const int k = row * rays.tile_width + col;
+      const int k = row * tile_width + col;
       dst[3 * col + 0] = static_cast<std::uint8_t>(out[0][k]);
       dst[3 * col + 1] = static_cast<std::uint8_t>(out[1][k]);
       dst[3 * col + 2] = static_cast<std::uint8_t>(out[2][k]);
