@@ -1,6 +1,7 @@
 // Speed of the simulator (issue 5). Targets on one core of the shared 2-core machine:
 // BM_RenderFrame >= 300 frames/s at 640x480 for the grow-to-light scene (so that a simulated
-// minute of 30 Hz video takes seconds); a physics tick (1 ms of simulated time) well under
+// minute of 30 Hz video takes seconds), without camera effects; each effect's cost per frame
+// beside it (BM_RenderFrameCameraEffect); a physics tick (1 ms of simulated time) well under
 // 1 ms, with gravity (warm-started Newton on 16 segments) and without (uniform segments).
 #include <benchmark/benchmark.h>
 
@@ -31,6 +32,46 @@ void BM_RenderFrame(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderFrame)->Unit(benchmark::kMillisecond);
+
+// The cost of each camera effect (sim/camera_effects.hpp): the same frame as BM_RenderFrame
+// with one effect on, or all of them (argument 6); argument 0 is the plain frame, the
+// baseline of the ratios, measured in the same run. The robot grows and bends, so that
+// motion blur and the rolling shutter see the camera move.
+enum class CameraEffectCase { kNone, kMotionBlur, kVignetting, kAutoExposure, kJpeg, kRollingShutter, kAll };
+
+CameraEffects cameraEffectsFor(CameraEffectCase c) {
+  CameraEffects e;
+  const bool all = c == CameraEffectCase::kAll;
+  if (all || c == CameraEffectCase::kMotionBlur) {
+    e.exposure_s = 1.0 / 60.0;
+    e.motion_blur_samples = 8;
+  }
+  if (all || c == CameraEffectCase::kVignetting) e.vignetting = 0.4;
+  if (all || c == CameraEffectCase::kAutoExposure) e.auto_exposure = true;
+  if (all || c == CameraEffectCase::kJpeg) e.jpeg_quality = 75;
+  if (all || c == CameraEffectCase::kRollingShutter) e.rolling_shutter_readout_s = 0.025;
+  return e;
+}
+
+void BM_RenderFrameCameraEffect(benchmark::State& state) {
+  static const char* const kNames[] = {"plain", "motion_blur_8", "vignetting", "auto_exposure", "jpeg_q75",
+                                       "rolling_shutter", "all"};
+  Scenario scenario = scenarioFile("fig19_grow_to_light.yaml");
+  scenario.camera_effects = cameraEffectsFor(static_cast<CameraEffectCase>(state.range(0)));
+  Simulator sim(scenario);
+  sim.setGrowthRate(0.04);
+  sim.setPressureSetpoints({Pressures(3.0, 0.0, 1.0), 13.8});
+  sim.step(0.5);  // moving: growing and bending
+  CameraFrame frame;
+  sim.renderFrame(frame);  // sizes the buffer
+  for (auto _ : state) {
+    sim.renderFrame(frame);
+    benchmark::DoNotOptimize(frame.bgr.data());
+  }
+  state.SetLabel(kNames[state.range(0)]);
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderFrameCameraEffect)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
 
 // One physics tick (1 ms) while growing under gravity with moving set-points: pneumatics,
 // growth, spin, hysteresis, the 16-segment shape (warm-started Newton), sensors.
