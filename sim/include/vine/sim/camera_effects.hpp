@@ -49,8 +49,6 @@ struct CameraEffects {
 
   bool motionBlur() const { return motion_blur_samples > 1; }
   bool rollingShutter() const { return rolling_shutter_readout_s > 0.0; }
-  /// The camera's poses over the frame matter: the renderer needs a pose history.
-  bool timed() const { return exposure_s > 0.0 || rollingShutter(); }
   /// How far back of the frame's time its earliest exposure begins [s].
   double frameSpanS() const { return exposure_s + rolling_shutter_readout_s; }
 
