@@ -26,6 +26,19 @@ camera:
     - {width_px: 1280, height_px: 720}
   rate_hz: [15, 60]
   exposure: [0.7, 1.4]
+  effects:                          # each on with its probability (sim camera_effects:)
+    motion_blur_probability: 0.3
+    motion_blur_samples: 3
+    exposure_fraction: [0.2, 0.8]   # of the frame period
+    vignetting_probability: 0.5
+    vignetting: [0.1, 0.5]          # brightness lost at the image corner
+    auto_exposure_probability: 0.5
+    auto_exposure_time_constant_s: [0.2, 1.0]
+    auto_exposure_target_dn: [90, 130]
+    jpeg_probability: 0.3
+    jpeg_quality: [40, 90]
+    rolling_shutter_probability: 0.3
+    rolling_shutter_readout_fraction: [0.3, 0.9]   # of the frame period
 room:
   noise_scale: [0.5, 3.0]           # log-uniform, every sensor noise of the base scenario
   lighting:

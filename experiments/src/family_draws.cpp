@@ -169,8 +169,37 @@ std::array<double, 5> pinholeCoefficients(double theta_max_rad) {
 
 }  // namespace
 
-void drawCamera(Draw& draw, const CameraDraw& o, std::int64_t physics_step_us, KannalaBrandtCamera& camera,
-                FamilyClasses& classes) {
+namespace {
+
+void drawCameraEffects(Draw& draw, const CameraEffectsDraw& o, double frame_period_s, sim::CameraEffects& effects,
+                       FamilyClasses& classes) {
+  auto effect = [&](const char* name, double probability) {
+    const bool on = draw.chance(probability);
+    classes.push_back({name, on ? "on" : "off"});
+    return on;
+  };
+  if (effect("motion_blur", o.motion_blur_probability)) {
+    effects.motion_blur_samples = o.motion_blur_samples;
+    effects.exposure_s = draw.uniformIn(o.exposure_fraction) * frame_period_s;
+  }
+  if (effect("vignetting", o.vignetting_probability)) effects.vignetting = draw.uniformIn(o.vignetting);
+  if (effect("auto_exposure", o.auto_exposure_probability)) {
+    effects.auto_exposure = true;
+    effects.auto_exposure_time_constant_s = draw.uniformIn(o.auto_exposure_time_constant_s);
+    effects.auto_exposure_target_dn = draw.uniformIn(o.auto_exposure_target_dn);
+  }
+  if (effect("jpeg", o.jpeg_probability)) effects.jpeg_quality = static_cast<int>(std::lround(draw.uniformIn(o.jpeg_quality)));
+  if (effect("rolling_shutter", o.rolling_shutter_probability)) {
+    effects.rolling_shutter_readout_s = draw.uniformIn(o.rolling_shutter_readout_fraction) * frame_period_s;
+  }
+  effects.validate(frame_period_s);
+}
+
+}  // namespace
+
+void drawCamera(Draw& draw, const CameraDraw& o, sim::Scenario& s, FamilyClasses& classes) {
+  KannalaBrandtCamera& camera = s.camera;
+  const std::int64_t physics_step_us = s.physics_step_us;
   const Resolution& r = o.resolutions[static_cast<std::size_t>(draw.integer(0, static_cast<int>(o.resolutions.size()) - 1))];
   camera.width = static_cast<unsigned>(r.width_px);
   camera.height = static_cast<unsigned>(r.height_px);
@@ -203,6 +232,7 @@ void drawCamera(Draw& draw, const CameraDraw& o, std::int64_t physics_step_us, K
   classes.push_back({"camera", fisheye ? "fisheye" : "pinhole"});
   classes.push_back({"resolution", rangeLabel(r.width_px, {640, 1280}, " px wide")});
   classes.push_back({"frame_rate", rangeLabel(camera.rate_hz, {25.0, 45.0}, " Hz")});
+  if (o.draws_effects) drawCameraEffects(draw, o.effects, 1.0 / camera.rate_hz, s.camera_effects, classes);
 }
 
 double inViewHalfAngleDeg(const KannalaBrandtCamera& camera) {

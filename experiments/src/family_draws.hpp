@@ -13,9 +13,9 @@ namespace vine::experiments {
 /// The model robot (and the physics that goes with its size) drawn into s.robot, s.physics.
 void drawModelRobot(Draw& draw, const ModelRobotDraw& options, sim::Scenario& s, FamilyClasses& classes);
 
-/// The tip camera drawn into s.camera.
-void drawCamera(Draw& draw, const CameraDraw& options, std::int64_t physics_step_us, KannalaBrandtCamera& camera,
-                FamilyClasses& classes);
+/// The tip camera drawn into s.camera, and with options.draws_effects what it does to the
+/// image into s.camera_effects.
+void drawCamera(Draw& draw, const CameraDraw& options, sim::Scenario& s, FamilyClasses& classes);
 
 /// Noise, lighting and base pose drawn into s; the factor on the target lights' intensity.
 double drawRoom(Draw& draw, const RoomDraw& options, sim::Scenario& s, FamilyClasses& classes);

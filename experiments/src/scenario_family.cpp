@@ -60,6 +60,22 @@ void describe(Archive& a, Resolution& r) {
 }
 
 template <typename Archive>
+void describe(Archive& a, CameraEffectsDraw& e) {
+  a.field("motion_blur_probability", e.motion_blur_probability);
+  a.field("motion_blur_samples", e.motion_blur_samples);
+  a.field("exposure_fraction", e.exposure_fraction);
+  a.field("vignetting_probability", e.vignetting_probability);
+  a.field("vignetting", e.vignetting);
+  a.field("auto_exposure_probability", e.auto_exposure_probability);
+  a.field("auto_exposure_time_constant_s", e.auto_exposure_time_constant_s);
+  a.field("auto_exposure_target_dn", e.auto_exposure_target_dn);
+  a.field("jpeg_probability", e.jpeg_probability);
+  a.field("jpeg_quality", e.jpeg_quality);
+  a.field("rolling_shutter_probability", e.rolling_shutter_probability);
+  a.field("rolling_shutter_readout_fraction", e.rolling_shutter_readout_fraction);
+}
+
+template <typename Archive>
 void describe(Archive& a, CameraDraw& c) {
   a.field("fisheye_probability", c.fisheye_probability);
   a.field("fisheye_fov_deg", c.fisheye_fov_deg);
@@ -67,6 +83,7 @@ void describe(Archive& a, CameraDraw& c) {
   a.field("resolutions", io::listed(c.resolutions, "resolutions"));
   a.field("rate_hz", c.rate_hz);
   a.field("exposure", c.exposure);
+  a.optional("effects", io::flagged(c.effects, c.draws_effects));
 }
 
 template <typename Archive>
@@ -143,6 +160,26 @@ void ModelRobotDraw::validate() const {
   requireIn(spacing_error_max_deg, "model_robot.spacing_error_max_deg", 0.0, 45.0);
 }
 
+void CameraEffectsDraw::validate() const {
+  for (const auto& [value, key] : {std::pair{motion_blur_probability, "motion_blur_probability"},
+                                   {vignetting_probability, "vignetting_probability"},
+                                   {auto_exposure_probability, "auto_exposure_probability"},
+                                   {jpeg_probability, "jpeg_probability"},
+                                   {rolling_shutter_probability, "rolling_shutter_probability"}}) {
+    requireIn(value, std::string("camera.effects.") + key, 0.0, 1.0);
+  }
+  if (motion_blur_samples < 2 || motion_blur_samples > sim::CameraEffects::kMaxMotionBlurSamples) {
+    throw ConfigError("camera.effects.motion_blur_samples",
+                      "must be in [2, " + std::to_string(sim::CameraEffects::kMaxMotionBlurSamples) + "]");
+  }
+  requireRange(exposure_fraction, "camera.effects.exposure_fraction", 0.0, 1.0, true);
+  requireRange(vignetting, "camera.effects.vignetting", 0.0, 0.95);
+  requireRange(auto_exposure_time_constant_s, "camera.effects.auto_exposure_time_constant_s", 0.0, 60.0, true);
+  requireRange(auto_exposure_target_dn, "camera.effects.auto_exposure_target_dn", 0.0, 254.0, true);
+  requireRange(jpeg_quality, "camera.effects.jpeg_quality", 1.0, 100.0);
+  requireRange(rolling_shutter_readout_fraction, "camera.effects.rolling_shutter_readout_fraction", 0.0, 1.0, true);
+}
+
 void CameraDraw::validate() const {
   requireIn(fisheye_probability, "camera.fisheye_probability", 0.0, 1.0);
   requireRange(fisheye_fov_deg, "camera.fisheye_fov_deg", 20.0, 178.0);
@@ -156,6 +193,7 @@ void CameraDraw::validate() const {
   }
   requireRange(rate_hz, "camera.rate_hz", 1.0, 500.0);
   requireRange(exposure, "camera.exposure", 0.0, 20.0, true);
+  if (draws_effects) effects.validate();
 }
 
 void RoomDraw::validate() const {

@@ -340,7 +340,7 @@ GeneratedScenario generateScenario(const sim::Scenario& base, const ScenarioFami
   s = base;
   clearDrawnParts(s, sweep_seed, index);
   if (family.draws_model_robot) drawModelRobot(family_draw, family.model_robot, s, g.classes);
-  if (family.draws_camera) drawCamera(family_draw, family.camera, s.physics_step_us, s.camera, g.classes);
+  if (family.draws_camera) drawCamera(family_draw, family.camera, s, g.classes);
   const double light_factor = family.draws_room ? drawRoom(family_draw, family.room, s, g.classes) : 1.0;
   const GeneratorOptions o = optionsFor(family.generator, s);
   g.robot = drawRobot(draw, o, s.robot, s.truth);
@@ -401,6 +401,7 @@ std::string generatedScenarioYaml(const GeneratedScenario& g, const std::string&
     out << copiedBlock(scene_only, "scene");
   }
   if (g.drew_clutter) out << sim::scenarioBlockYaml(s.contact);
+  out << (g.drew_camera ? sim::scenarioBlockYaml(s.camera_effects) : copiedBlock(base, "camera_effects"));
   out << (g.drew_room ? sim::scenarioBlockYaml(s.noise) : copiedBlock(base, "noise"))
       << "effects: {gravity: true, tip_mass: true, spam_saturation: true, hysteresis: true}\n"
       << copiedBlock(base, "imu_mount_rpy_deg");

@@ -341,15 +341,6 @@ void describe(Archive& a, Scenario& s) {
 
 namespace {
 
-/// The scenario's `camera_effects:` key alone, for writing that block.
-struct CameraEffectsBlock {
-  CameraEffects effects;
-};
-template <typename Archive>
-void describe(Archive& a, CameraEffectsBlock& b) {
-  a.field("camera_effects", b.effects);
-}
-
 /// A file named by the scenario (path relative to the scenario's folder), loaded by `load`;
 /// its own errors keep their file name and get the scenario's file, line and key in front.
 template <typename T, typename Load>
@@ -410,6 +401,7 @@ std::string scenarioBlockYaml(const SceneSpec& scene) { return blockText("scene"
 std::string scenarioBlockYaml(const BasePose& base_pose) { return blockText("base_pose", base_pose); }
 std::string scenarioBlockYaml(const NoiseOptions& noise) { return blockText("noise", noise); }
 std::string scenarioBlockYaml(const ContactOptions& contact) { return blockText("contact", contact); }
+std::string scenarioBlockYaml(const CameraEffects& effects) { return blockText("camera_effects", effects); }
 
 RobotPhysics loadPhysicsYaml(const std::string& path) { return parsePhysicsYaml(io::readTextFile(path), path); }
 
@@ -419,8 +411,6 @@ Scenario parseScenarioYaml(const std::string& text, const std::string& source, c
   document.validateWithLines([&] { scenario.validate(); });
   return scenario;
 }
-
-std::string cameraEffectsYamlText(const CameraEffects& effects) { return io::yamlText(CameraEffectsBlock{effects}); }
 
 Scenario loadScenarioYaml(const std::string& path) {
   return parseScenarioYaml(io::readTextFile(path), path, std::filesystem::path(path).parent_path().string());

@@ -127,10 +127,12 @@ TEST(ScenarioFamily, WideFamilyDrawsRobotsCamerasAndRoomsWithinItsRanges) {
     EXPECT_GE(c.rate_hz, 14.9);
     EXPECT_LE(c.rate_hz, 62.6);  // a whole number of 1 ms ticks a frame
     EXPECT_LE(s.targets.front().reach_radius_m, std::max(0.05, 0.06 * length_m) + 1e-12);
+    EXPECT_NO_THROW(s.camera_effects.validate(1.0 / c.rate_hz));
     for (const auto& [key, label] : g.classes) labels.insert(key + ": " + label);
   }
   for (const char* expected : {"robot_length: < 0.6 m", "robot_length: >= 1.2 m", "camera: fisheye", "camera: pinhole",
-                               "lighting: dim", "base_pitch: +30 deg", "base_pitch: -30 deg", "clutter: distractors"}) {
+                               "lighting: dim", "base_pitch: +30 deg", "base_pitch: -30 deg", "clutter: distractors",
+                               "motion_blur: on", "jpeg: on", "rolling_shutter: on", "auto_exposure: on", "vignetting: on"}) {
     EXPECT_TRUE(labels.count(expected)) << "no scenario of " << kWideScenarios << " is " << expected;
   }
 }

@@ -127,7 +127,7 @@ TEST_F(BadScenario, ContactKeysAreChecked) {
   expectError(base() + "contact: {enabled: maybe}\n", "contact.enabled", "");
 }
 
-// The camera_effects block: absent is all off; written by cameraEffectsYamlText, it reads
+// The camera_effects block: absent is all off; written by scenarioBlockYaml, it reads
 // back to the same struct; each key is validated with file, line and key.
 TEST_F(BadScenario, CameraEffectsRoundTripAndAreChecked) {
   const CameraEffects off = sim::loadScenarioYaml(configPath("scenarios/fig17_step_15deg.yaml")).camera_effects;
@@ -146,7 +146,7 @@ TEST_F(BadScenario, CameraEffectsRoundTripAndAreChecked) {
   on.auto_exposure_target_dn = 96.5;
   on.jpeg_quality = 70;
   on.rolling_shutter_readout_s = 1.0 / 45.0;  // not a short decimal: round-trip precision
-  const std::string text = sim::cameraEffectsYamlText(on);
+  const std::string text = sim::scenarioBlockYaml(on);
   EXPECT_EQ(text.rfind("camera_effects:\n", 0), 0u) << text;
   const CameraEffects back = sim::loadScenarioYaml(write(base() + text)).camera_effects;
   EXPECT_EQ(back.exposure_s, on.exposure_s);
@@ -157,7 +157,7 @@ TEST_F(BadScenario, CameraEffectsRoundTripAndAreChecked) {
   EXPECT_EQ(back.auto_exposure_target_dn, on.auto_exposure_target_dn);
   EXPECT_EQ(back.jpeg_quality, on.jpeg_quality);
   EXPECT_EQ(back.rolling_shutter_readout_s, on.rolling_shutter_readout_s);
-  EXPECT_EQ(sim::cameraEffectsYamlText(back), text);
+  EXPECT_EQ(sim::scenarioBlockYaml(back), text);
 
   const auto block = [](const std::string& keys) { return base() + "camera_effects: {" + keys + "}\n"; };
   expectError(block("exposure: 0.01"), "camera_effects.exposure", "unknown key");

@@ -65,6 +65,27 @@ struct Resolution {
 /// simulator's ticks, exposure (the rendering's gain) uniform.
 /// The Kannala-Brandt model images rays up to 90 deg off the axis only (theta = atan(r)), so
 /// a fisheye's field is at most 178 deg here.
+/// What the camera does to the image (sim::CameraEffects), each effect on with its own
+/// probability: motion blur (motion_blur_samples poses over an exposure of a drawn share of
+/// the frame period), vignetting, auto-exposure, JPEG and a rolling shutter (its readout a
+/// drawn share of the frame period).
+struct CameraEffectsDraw {
+  double motion_blur_probability = 0.3;
+  int motion_blur_samples = 3;
+  Range exposure_fraction{0.2, 0.8};
+  double vignetting_probability = 0.5;
+  Range vignetting{0.1, 0.5};
+  double auto_exposure_probability = 0.5;
+  Range auto_exposure_time_constant_s{0.2, 1.0};
+  Range auto_exposure_target_dn{90.0, 130.0};
+  double jpeg_probability = 0.3;
+  Range jpeg_quality{40.0, 90.0};
+  double rolling_shutter_probability = 0.3;
+  Range rolling_shutter_readout_fraction{0.3, 0.9};
+
+  void validate() const;  // "camera.effects.KEY"
+};
+
 struct CameraDraw {
   double fisheye_probability = 0.5;
   Range fisheye_fov_deg{120.0, 178.0};
@@ -72,6 +93,8 @@ struct CameraDraw {
   std::vector<Resolution> resolutions{{320, 240}, {640, 480}, {800, 600}, {1280, 720}};
   Range rate_hz{15.0, 60.0};
   Range exposure{0.6, 1.4};
+  bool draws_effects = false;
+  CameraEffectsDraw effects;
 
   void validate() const;  // "camera.KEY"
 };

@@ -24,20 +24,19 @@ sim::Scenario loadScenarioYaml(const std::string& path);
 sim::Scenario parseScenarioYaml(const std::string& text, const std::string& source_name,
                                 const std::string& base_dir);
 
-/// The `camera_effects:` block as scenario YAML text (every key, a block map at the top
-/// level), to append to a scenario file; it reads back to the same struct.
-std::string cameraEffectsYamlText(const CameraEffects& effects);
 
 sim::RobotPhysics loadPhysicsYaml(const std::string& path);
 /// A physics file's text that loadPhysicsYaml reads back to the same struct.
 std::string physicsYamlText(const sim::RobotPhysics& physics);
 
-/// A block of a scenario file ("scene:", "base_pose:", "noise:", "contact:" and its keys) as
-/// the loader reads it, for files written by programs (vine evaluate's generator).
+/// A block of a scenario file ("scene:", "base_pose:", "noise:", "contact:", "camera_effects:"
+/// and its keys) as the loader reads it back, for files written by programs (vine evaluate's
+/// generator).
 std::string scenarioBlockYaml(const sim::SceneSpec& scene);
 std::string scenarioBlockYaml(const sim::BasePose& base_pose);
 std::string scenarioBlockYaml(const sim::NoiseOptions& noise);
 std::string scenarioBlockYaml(const sim::ContactOptions& contact);
+std::string scenarioBlockYaml(const sim::CameraEffects& effects);
 sim::RobotPhysics parsePhysicsYaml(const std::string& text, const std::string& source_name);
 
 }  // namespace vine::sim
