@@ -99,24 +99,27 @@ class TemplateTracker final : public PatchTracker {
     explicit Reference(const TemplateOptions& options);
     /// The box of `at` in `image` as the reference; false if ViSP cannot initialise on it.
     bool take(const vpImage<unsigned char>& image, const Designation& at);
-    /// The reference's pixel in `image`, aligned from `guess`; nullopt if ViSP fails.
+    /// The reference's pixel in `image`, aligned from `guess`; nullopt if ViSP fails or no
+    /// reference is taken.
     std::optional<Eigen::Vector2d> align(const vpImage<unsigned char>& image, const Eigen::Vector2d& guess);
     /// RMS grey difference of the reference and the box centred at uv.
     double residual(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv);
     int box() const { return box_px_; }
 
    private:
-    /// Copies the window of `image` about `centre_uv` into window_ and returns its corner.
+    /// Copies the window of `image` about `centre_uv` for a box of box_px into window_ and
+    /// returns its corner.
     /// ViSP's tracker blurs, builds a pyramid of and scans the zone over the whole image it
     /// is given; the window (the box, the one-box motion a frame allows on every side, and
     /// the filters' reach) costs a fraction of a large frame.
-    Eigen::Vector2i cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv);
+    Eigen::Vector2i cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv, int box_px);
 
     vpTemplateTrackerWarpTranslation warp_;
     vpTemplateTrackerSSDInverseCompositional tracker_;
     Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
     Eigen::Vector2i take_corner_px_ = Eigen::Vector2i::Zero();  // window_'s corner at take()
     vpImage<unsigned char> window_;
+    bool taken_ = false;  // a reference to align (the last take() succeeded)
     int box_px_ = 0;
     cv::Mat patch_f_, tracked_f_;
   };
