@@ -150,10 +150,11 @@ TEST(CliEvaluate, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
 }
 
 /// A small sweep of the wide family: the files a sweep writes, each run's classes and, for each
-/// failure, a named cause (whether the runs succeed is the sweep's result, not this test's).
+/// failure, a named cause (whether the runs succeed is the sweep's result, not this test's; a run past
+/// 60 s is a failure named "timed out", which keeps the test short on a loaded machine).
 TEST(CliEvaluate, WideFamilySweepWritesClassesAndNamesEveryFailure) {
   const std::string out = testing::makeTemporaryDirectory("evaluate") + "/wide";
-  const CommandResult r = vine("evaluate --family wide --count 2 --seed 1 --jobs 2 --max-calibration-s 20 --timeout-s 150 "
+  const CommandResult r = vine("evaluate --family wide --count 2 --seed 1 --jobs 2 --max-calibration-s 20 --timeout-s 60 "
                                "--out " + out);
   ASSERT_EQ(r.exit_status, 0) << r.err;
   for (const char* id : {"0001", "0002"}) {
