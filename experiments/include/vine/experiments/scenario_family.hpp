@@ -36,10 +36,11 @@ using Range = std::array<double, 2>;  // [min, max]
 ///      factor for the three sPAMs: a robot's sPAMs are built alike, and the true robot's
 ///      differ from the model's by the generator's stiffness_spread);
 ///   2. the sPAMs' contraction l_i_eq / l_eq set so that sPAM 1 alone at the pressure limit
-///      bends the model max_bend_deg (drawn) at alpha = 1;
-///   3. every stiffness (and the sPAMs' saturation tension) times one common factor, the
-///      smallest >= 1 that keeps the true robot's sag under gravity alone, straight out
-///      horizontally at alpha = 1, within max_sag_deg (drawn). A common factor leaves the
+///      bends the model max_bend_deg (drawn) at alpha = 1 (a strain of at least 6 %, so the
+///      true robot's sPAMs still contract; softer sPAMs give the bend where that is too much);
+///   3. every stiffness (and the sPAMs' saturation tension) times a common factor >= 1,
+///      raised step by step until the model's sag under gravity alone, straight out
+///      horizontally at alpha = 1, is within max_sag_deg (drawn). A common factor leaves the
 ///      kinematics without gravity unchanged (DESIGN.md's first gauge).
 /// The sPAMs sit at psi_1 = U(0, 360) deg, psi_2 = psi_1 + 120 + e_1, psi_3 = psi_2 + 120 + e_2,
 /// e_k = U(-spacing_error_max_deg, +spacing_error_max_deg).
