@@ -219,40 +219,21 @@ TemplateTracker::Reference::Reference(const TemplateOptions& options) : tracker_
   tracker_.setPyramidal(static_cast<unsigned>(options.pyramid_levels), 0);
 }
 
-Eigen::Vector2i TemplateTracker::Reference::cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv,
-                                                       int box_px) {
-  const int width = static_cast<int>(image.getWidth()), height = static_cast<int>(image.getHeight());
-  constexpr int kFilterMarginPx = 16;  // the blur and pyramid filters' reach at every level
-  const int side = 3 * box_px + 2 * kFilterMarginPx;
-  const int w = std::min(side, width), h = std::min(side, height);
-  const int u0 = std::clamp(static_cast<int>(std::lround(centre_uv.x())) - side / 2, 0, width - w);
-  const int v0 = std::clamp(static_cast<int>(std::lround(centre_uv.y())) - side / 2, 0, height - h);
-  if (window_.getWidth() != static_cast<unsigned>(w) || window_.getHeight() != static_cast<unsigned>(h)) {
-    window_.resize(static_cast<unsigned>(h), static_cast<unsigned>(w));
-  }
-  for (int v = 0; v < h; ++v) std::copy_n(image[v0 + v] + u0, w, window_[v]);
-  return {u0, v0};
-}
-
 bool TemplateTracker::Reference::take(const vpImage<unsigned char>& image, const Designation& at) {
-  // A reference that cannot be taken keeps its box, patch and corner: residual() compares
-  // patches of one size.
-  const Eigen::Vector2i corner_px = cropAround(image, at.uv_px, at.box_px);
-  const cv::Point c = boxCorner(at.uv_px, at.box_px) - cv::Point(corner_px.x(), corner_px.y());
+  const cv::Point c = boxCorner(at.uv_px, at.box_px);
   const double u0 = c.x, v0 = c.y, u1 = c.x + at.box_px - 1, v1 = c.y + at.box_px - 1;
-  // Two triangles covering the box, in the window; vpImagePoint is (i = v, j = u).
+  // Two triangles covering the box; vpImagePoint is (i = v, j = u).
   const std::vector<vpImagePoint> corners{{v0, u0}, {v0, u1}, {v1, u1}, {v0, u0}, {v1, u1}, {v1, u0}};
   taken_ = false;  // ViSP's tracker holds no zone from here until initFromPoints succeeds
   try {
     tracker_.resetTracker();
-    tracker_.initFromPoints(window_, corners, false);
+    tracker_.initFromPoints(image, corners, false);
   } catch (const vpException&) {
-    return false;
+    return false;  // the box and patch stay those of the last reference: residual() compares one size
   }
   taken_ = true;
-  take_corner_px_ = corner_px;
-  box_px_ = at.box_px;
   start_uv_px_ = at.uv_px;
+  box_px_ = at.box_px;
   cv::getRectSubPix(asMat(image), cv::Size(box_px_, box_px_), cv::Point2f(float(at.uv_px.x()), float(at.uv_px.y())),
                     patch_f_, CV_32F);
   return true;
@@ -261,20 +242,17 @@ bool TemplateTracker::Reference::take(const vpImage<unsigned char>& image, const
 std::optional<Eigen::Vector2d> TemplateTracker::Reference::align(const vpImage<unsigned char>& image,
                                                                  const Eigen::Vector2d& guess) {
   if (!taken_) return std::nullopt;
-  // The warp's translation is of the zone as taken, in window coordinates: the box's motion
-  // since take() plus the shift between the window at take() and this one.
-  const Eigen::Vector2d corner_shift = (take_corner_px_ - cropAround(image, guess, box_px_)).cast<double>();
   vpColVector p(2);
-  p[0] = guess.x() - start_uv_px_.x() + corner_shift.x();
-  p[1] = guess.y() - start_uv_px_.y() + corner_shift.y();
+  p[0] = guess.x() - start_uv_px_.x();
+  p[1] = guess.y() - start_uv_px_.y();
   tracker_.setp(p);
   try {
-    tracker_.track(window_);
+    tracker_.track(image);
   } catch (const vpException&) {
     return std::nullopt;
   }
-  const vpColVector q = tracker_.getp();
-  const Eigen::Vector2d uv = start_uv_px_ + Eigen::Vector2d(q[0], q[1]) - corner_shift;
+  const vpColVector q = tracker_.getp();  // translation (u, v) of the box since take()
+  const Eigen::Vector2d uv = start_uv_px_ + Eigen::Vector2d(q[0], q[1]);
   if (!uv.allFinite()) return std::nullopt;
   return uv;
 }

@@ -107,18 +107,9 @@ class TemplateTracker final : public PatchTracker {
     int box() const { return box_px_; }
 
    private:
-    /// Copies the window of `image` about `centre_uv` for a box of box_px into window_ and
-    /// returns its corner.
-    /// ViSP's tracker blurs, builds a pyramid of and scans the zone over the whole image it
-    /// is given; the window (the box, the one-box motion a frame allows on every side, and
-    /// the filters' reach) costs a fraction of a large frame.
-    Eigen::Vector2i cropAround(const vpImage<unsigned char>& image, const Eigen::Vector2d& centre_uv, int box_px);
-
     vpTemplateTrackerWarpTranslation warp_;
     vpTemplateTrackerSSDInverseCompositional tracker_;
     Eigen::Vector2d start_uv_px_ = Eigen::Vector2d::Zero();
-    Eigen::Vector2i take_corner_px_ = Eigen::Vector2i::Zero();  // window_'s corner at take()
-    vpImage<unsigned char> window_;
     bool taken_ = false;  // a reference to align (the last take() succeeded)
     int box_px_ = 0;
     cv::Mat patch_f_, tracked_f_;
