@@ -322,7 +322,7 @@ TEST(TrackerProcess, BadSourcesAndTrackersExitTwoNamingThem) {
       {binary("vine-tracker") + " --source webcam --lcm-url memq://", "--source: 'webcam' is not one of"},
       {binary("vine-tracker") + " --source video:/nonexistent.avi --lcm-url memq://", "video:/nonexistent.avi: no such file"},
       {binary("vine-tracker") + " --source v4l2:/dev/nonexistent_video --lcm-url memq://", "no such device"},
-      {binary("vine-tracker") + " --tracker sift --lcm-url memq://", "tracker: 'sift' is not one of dot, klt, template"},
+      {binary("vine-tracker") + " --tracker sift --lcm-url memq://", "tracker: 'sift' is not one of dot, klt, template, colour"},
       {binary("vine-tracker") + " --designate 10 --lcm-url memq://", "--designate: expected a pixel U,V, got '10'"},
       {binary("vine-tracker") + " --no-colour-key=maybe --lcm-url memq://", "--no-colour-key = maybe"},
       {binary("vine-servo") + " --source images:nopattern.png --lcm-url memq://", "printf field"},

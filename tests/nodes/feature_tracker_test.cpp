@@ -306,6 +306,29 @@ TEST(ColourKey, KeepsOnlyTheDesignatedColour) {
   EXPECT_EQ(keyed[45][105], 0);                      // dark
   keyedGrey(floor, *green, options, keyed);
   EXPECT_EQ(keyed[5][5], 0);  // the grey floor
+
+  cv::Mat averaged;
+  keyedMask(bgr, *green, options, averaged, keyed);  // the colour tracker's image: one level on the colour
+  EXPECT_EQ(keyed[30][15], 255);
+  EXPECT_EQ(keyed[10][110], 255);  // in shadow too
+  EXPECT_EQ(keyed[30][45], 0);
+  EXPECT_EQ(keyed[30][75], 0);
+  EXPECT_EQ(keyed[45][105], 0);
+  keyedMask(floor, *green, options, averaged, keyed);
+  EXPECT_EQ(keyed[5][5], 0);
+  cv::Mat dim_red(10, 10, CV_8UC3, cv::Scalar(4, 4, 35));  // a red marker in a dim room: R + G + B 43
+  const std::optional<ColourKey> red = sampleColourKey(dim_red, {5.0, 5.0}, options);
+  ASSERT_TRUE(red) << "a dim marker keeps its colour";
+  keyedMask(dim_red, *red, options, averaged, keyed);
+  EXPECT_EQ(keyed[5][5], 255);
+  cv::Mat specks(20, 20, CV_8UC3, cv::Scalar(8, 8, 9));  // a dark floor with specks of the key's colour
+  specks.at<cv::Vec3b>(3, 3) = cv::Vec3b(4, 4, 35);
+  specks(cv::Rect(10, 3, 2, 1)).setTo(cv::Scalar(4, 4, 35));
+  specks(cv::Rect(10, 10, 5, 5)).setTo(cv::Scalar(4, 4, 35));  // a small marker
+  keyedMask(specks, *red, options, averaged, keyed);
+  EXPECT_EQ(keyed[3][3], 0) << "a speck";
+  EXPECT_EQ(keyed[3][10], 0) << "a pair";
+  EXPECT_EQ(keyed[12][12], 255) << "a 5 px marker";
 }
 
 TEST(ColourKey, BadOptionsNameTheField) {
@@ -564,6 +587,28 @@ TEST(DotTracker, ALightVpDot2CannotTakeIsALossNotItsNeighbour) {
   EXPECT_LT((again->uv_px - Eigen::Vector2d(300.0, 240.0)).norm(), 0.5);
 }
 
+// The colour tracker's region is its marker; across the whole frame it is that marker filling
+// the view at the end of an approach (wide run 0008), and followed; the dot tracker's is a
+// light flooding the sensor, and lost.
+TEST(ColourTracker, FollowsAMarkerThatFillsTheView) {
+  vpImage<unsigned char> mask(480, 640, 0);
+  cv::Mat view(480, 640, CV_8UC1, mask.bitmap);
+  cv::circle(view, {330, 250}, 200, 255, cv::FILLED);
+  std::unique_ptr<FeatureTracker> colour = trackerOf(TrackerKind::kColour);
+  colour->designate(Designation{{330.0, 250.0}, 48});
+  ASSERT_TRUE(colour->track(mask));
+  for (int radius_px = 260; radius_px <= 500; radius_px += 60) {  // the robot grows into it
+    cv::circle(view, {330, 250}, radius_px, 255, cv::FILLED);
+    const std::optional<TrackedPoint> p = colour->track(mask);
+    ASSERT_TRUE(p) << "radius " << radius_px;
+    const cv::Moments m = cv::moments(view, true);
+    EXPECT_LT((p->uv_px - Eigen::Vector2d(m.m10 / m.m00, m.m01 / m.m00)).norm(), 0.01);
+  }
+  std::unique_ptr<FeatureTracker> dot = trackerOf(TrackerKind::kDot);
+  dot->designate(Designation{{330.0, 250.0}, 48});
+  EXPECT_FALSE(dot->track(mask));
+}
+
 // The tip passing a light floods the sensor (vine evaluate runs 0005, 0014: 51-89 % of the
 // frame at grey >= 200, reaching every edge, the next light designated within it): the glare's
 // centre is the principal point whatever the direction of any light, so a dot tracker that took
@@ -675,7 +720,7 @@ TEST(FeatureTrackerOptions, BadValuesNameTheField) {
   try {
     parseTrackerKind("sift");
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("'sift' is not one of dot, klt, template"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("'sift' is not one of dot, klt, template, colour"), std::string::npos);
   }
   FeatureTrackerOptions o;
   o.klt.min_points = 0;

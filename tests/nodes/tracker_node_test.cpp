@@ -4,9 +4,12 @@
 
 #include <visp3/core/vpPixelMeterConversion.h>
 
+#include <cmath>
+#include <iostream>
 #include <opencv2/imgproc.hpp>
 
 #include "support/camera_frames.hpp"
+#include "vine/demand.hpp"
 #include "vine/nodes/tracker_node.hpp"
 
 namespace vine::nodes {
@@ -179,6 +182,107 @@ TEST(TrackerNode, KeysAMarkerDesignationOnItsColour) {
   EXPECT_FALSE(keyedOnGreen(TrackerNodeOptions{}, 31)) << "the dot tracker: lights are white";
   options.colour_key = false;
   EXPECT_FALSE(keyedOnGreen(options, 32)) << "colour_key off";
+}
+
+// A red marker close to the tip of a long robot in a dim room (vine evaluate's wide family,
+// run 0002: a 9.6 cm marker 21 cm away, a 330 px disc of R + G + B about 43, sliding off the
+// frame as a calibration stroke bends the robot), over a floor as dark as 0022's (R + G + B
+// about 25, where noise gives pixels of any chromaticity). The colour tracker holds the
+// centre of the visible part on every frame until a tenth of it is left, and once the disc
+// is gone reports a loss on every frame (0022 followed noise on the floor for 600 frames);
+// the template tracker, whose box cannot grow past max_box_px inside a disc with no texture,
+// lost it (printed beside).
+TEST(TrackerNode, TheColourTrackerFollowsALargeDimMarkerOffTheFrame) {
+  cv::RNG noise(7);
+  const auto disc = [](int u) {
+    cv::Mat mask(480, 640, CV_8UC1, cv::Scalar(0));
+    cv::circle(mask, {u, 260}, 165, cv::Scalar(255), cv::FILLED);
+    return mask;
+  };
+  const auto frame = [&](std::int64_t utime, int u) {
+    cv::Mat image(480, 640, CV_8UC3, cv::Scalar(25, 27, 29));               // a dim wall
+    image(cv::Rect(0, 300, 640, 180)).setTo(cv::Scalar(8, 8, 9));            // a dark floor
+    image.setTo(cv::Scalar(4, 4, 35), disc(u));
+    cv::Mat read_noise(image.size(), CV_16SC3);
+    noise.fill(read_noise, cv::RNG::NORMAL, 0.0, 2.0);
+    cv::Mat noisy;
+    cv::add(image, read_noise, noisy, cv::noArray(), CV_8UC3);
+    return testing::bgrCameraImage(noisy, utime);
+  };
+  const double disc_area = M_PI * 165.0 * 165.0;
+  struct Run {
+    int tracked_with_a_tenth = 0, frames_with_a_tenth = 0, valid_when_gone = 0;
+    double worst_px = 0.0;
+  };
+  const auto runWith = [&](TrackerKind kind) {
+    TrackerNodeOptions options;
+    options.tracker.kind = kind;
+    bus::InMemoryBus bus;
+    TrackerNode node(options, fisheye(), bus);
+    node.designate(visp::Designation{{320.0, 260.0}, 48}, 0);
+    Run run;
+    for (int k = 0; k < 55; ++k) {
+      const int u = 320 + 12 * k;  // the disc's left edge leaves the frame at k = 40
+      const cv::Moments visible = cv::moments(disc(u), true);
+      bus::publish(bus, bus::channels::kCamera, frame(k + 1, u));
+      bus.dispatch(0);
+      EXPECT_TRUE(node.step(k + 1));
+      const vine_lcm::image_feature_t& f = node.lastFeature();
+      if (visible.m00 == 0.0) run.valid_when_gone += f.valid;
+      if (visible.m00 < 0.1 * disc_area) continue;
+      ++run.frames_with_a_tenth;
+      if (!f.valid) continue;
+      ++run.tracked_with_a_tenth;
+      const double centre_u = visible.m10 / visible.m00, centre_v = visible.m01 / visible.m00;
+      run.worst_px = std::max(run.worst_px, std::hypot(f.pixel_uv[0] - centre_u, f.pixel_uv[1] - centre_v));
+    }
+    std::cout << trackerKindName(kind) << ": " << run.tracked_with_a_tenth << " of " << run.frames_with_a_tenth
+              << " frames with a tenth in view, worst " << run.worst_px << " px off the visible centre; "
+              << run.valid_when_gone << " positions once it was gone\n";
+    return run;
+  };
+  const Run colour = runWith(TrackerKind::kColour);
+  runWith(TrackerKind::kTemplate);
+  EXPECT_GE(colour.frames_with_a_tenth, 30);
+  EXPECT_EQ(colour.tracked_with_a_tenth, colour.frames_with_a_tenth);
+  EXPECT_LT(colour.worst_px, 1.5);
+  EXPECT_EQ(colour.valid_when_gone, 0);
+}
+
+// Without a key the colour tracker sees nothing: a designation on a colourless pixel, or on
+// a colour too washed out to keep the walls out of its mask, is a lost target, not a bright
+// region; colour_key off is refused.
+TEST(TrackerNode, TheColourTrackerWithoutAKeyReportsTheTargetLost) {
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  cv::circle(image, {300, 240}, 40, cv::Scalar(255, 255, 255), cv::FILLED);  // white: no colour
+  TrackerNodeOptions options;
+  options.tracker.kind = TrackerKind::kColour;
+  bus::InMemoryBus bus;
+  TrackerNode node(options, fisheye(), bus);
+  node.designate(visp::Designation{{300.0, 240.0}, 48}, 0);
+  for (int k = 1; k <= 3; ++k) {
+    bus::publish(bus, bus::channels::kCamera, testing::bgrCameraImage(image, k));
+    bus.dispatch(0);
+    ASSERT_TRUE(node.step(k));
+    EXPECT_FALSE(node.lastFeature().valid);
+  }
+  // A green marker sampled where a light's glare washes it: chromaticity (0.28, 0.41), 0.10
+  // from neutral, a key whose mask would hold the grey walls (vine evaluate's wide 0022).
+  cv::Mat washed(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
+  cv::circle(washed, {300, 240}, 40, cv::Scalar(77, 115, 78), cv::FILLED);
+  node.designate(visp::Designation{{300.0, 240.0}, 48}, 0);
+  bus::publish(bus, bus::channels::kCamera, testing::bgrCameraImage(washed, 10));
+  bus.dispatch(0);
+  ASSERT_TRUE(node.step(10));
+  EXPECT_FALSE(node.lastFeature().valid) << "a washed-out key";
+  EXPECT_FALSE(node.colourKey());
+  options.colour_key = false;
+  try {
+    TrackerNode refused(options, fisheye(), bus);
+    FAIL() << "colour tracker with colour_key off";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("colour_key is off"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TrackerNode, MalformedFramesAreCountedAndIgnored) {

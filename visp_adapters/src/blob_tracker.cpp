@@ -21,6 +21,12 @@ bool floodsTheFrame(double width_px, double height_px, const vpImage<unsigned ch
 
 }  // namespace
 
+// The colour tracker's region across the frame is its marker filling the view at the end of
+// an approach (wide run 0008: a 4.3 cm marker reached within 5 cm of its centre), not a glare.
+bool BlobTracker::regionFloodsTheFrame(const cv::Rect& box, const vpImage<unsigned char>& image) const {
+  return !options_.region_centre_only && floodsTheFrame(box.width, box.height, image);
+}
+
 void BlobTrackerOptions::validate() const {
   if (min_grey_level < 1 || min_grey_level > 255) throw InvalidInput("min_grey_level: must be in [1, 255]");
   if (min_area_px < 1) throw InvalidInput("min_area_px: must be >= 1");
@@ -72,14 +78,61 @@ bool BlobTracker::similarArea(double area_px) const {
 std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image, double radius_px) {
   BrightRegions& regions = frame_regions_;
   regions.label(asMat(image), options_.min_grey_level);
+  return seedOn(image, chooseRegion(image, radius_px));
+}
+
+int BlobTracker::chooseRegion(const vpImage<unsigned char>& image, double radius_px) const {
+  const int under = designated_uv_px_ ? regionUnder(*designated_uv_px_, image) : 0;
+  return under > 0 ? under : bestRegion(image, radius_px);
+}
+
+// region_centre_only: every frame the region under the last centre (or nearest it within
+// max_jump_px) of the area last seen within max_area_ratio, at the region's centre.
+std::optional<Eigen::Vector2d> BlobTracker::followRegion(const vpImage<unsigned char>& image) {
+  frame_regions_.label(asMat(image), options_.min_grey_level);
+  const int region = chooseRegion(image, knowsTheBlob() ? options_.max_jump_px : designation_radius_px_);
+  if (region <= 0) {
+    lost_track_ = knowsTheBlob();
+    tracking_ = false;
+    return std::nullopt;
+  }
+  if (!tracking_) ++acquisitions_;
+  tracking_ = true;
+  takeRegion(region);
+  if (designated_uv_px_) designated_uv_px_ = last_uv_px_;
+  return last_uv_px_;
+}
+
+void BlobTracker::takeRegion(int label) {
+  last_uv_px_ = frame_regions_.centre(label);
+  region_area_px_ = frame_regions_.area(label);
+  region_box_px_ = frame_regions_.box(label);
+}
+
+// The region under the designated pixel (a click on a marker's disc, however large and
+// however far its centre from the click where the frame's edge cuts it), if it is a blob
+// that could be the one designated or lost; 0 if none.
+int BlobTracker::regionUnder(const Eigen::Vector2d& uv_px, const vpImage<unsigned char>& image) const {
+  const BrightRegions& regions = frame_regions_;
+  const cv::Point at_px(static_cast<int>(uv_px.x()), static_cast<int>(uv_px.y()));
+  if (at_px.x < 0 || at_px.y < 0 || at_px.x >= regions.labels.cols || at_px.y >= regions.labels.rows) return 0;
+  const int label = regions.labels.at<int>(at_px);
+  if (label == 0 || regions.area(label) < options_.min_area_px) return 0;
+  if (regionFloodsTheFrame(regions.box(label), image)) return 0;
+  if (knowsTheBlob() && !similarArea(regions.area(label))) return 0;
+  return label;
+}
+
+// The largest region, or with a designation the one nearest it within radius_px; -1 if none.
+int BlobTracker::bestRegion(const vpImage<unsigned char>& image, double radius_px) const {
+  const BrightRegions& regions = frame_regions_;
   int best = -1;
   double best_score = 0.0;  // area, or minus the distance to the designation
   for (int label = 1; label < regions.count; ++label) {
     const int area = regions.area(label);
     if (area < options_.min_area_px) continue;
-    const cv::Rect box = regions.box(label);
-    if (floodsTheFrame(box.width, box.height, image)) continue;
-    if (lost_track_ && !similarArea(area)) continue;  // another light, not the lost one
+    if (regionFloodsTheFrame(regions.box(label), image)) continue;
+    if (knowsTheBlob() && !similarArea(area)) continue;  // another light, not the lost one
     double score = area;
     if (designated_uv_px_) {
       const double distance = (regions.centre(label) - *designated_uv_px_).norm();
@@ -91,8 +144,14 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
       best_score = score;
     }
   }
+  return best;
+}
+
+std::optional<Eigen::Vector2d> BlobTracker::seedOn(const vpImage<unsigned char>& image, int best) {
+  const BrightRegions& regions = frame_regions_;
   if (best < 0) return std::nullopt;
-  const vpImagePoint seed(regions.centre(best).y(), regions.centre(best).x());  // (i = v, j = u)
+  const Eigen::Vector2d seed_uv = pixelOn(best);
+  const vpImagePoint seed(seed_uv.y(), seed_uv.x());  // (i = v, j = u)
   try {
     dot_.initTracking(image, seed);
   } catch (const vpException&) {
@@ -115,6 +174,23 @@ std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>
   return last_uv_px_;
 }
 
+// A pixel of region `label`: its centre where that lies on it, else (a crescent, a disc cut
+// by what hides it) the region's first pixel in its box's middle row, else its top row.
+Eigen::Vector2d BlobTracker::pixelOn(int label) const {
+  const BrightRegions& regions = frame_regions_;
+  const Eigen::Vector2d centre = regions.centre(label);
+  const cv::Point centre_px(static_cast<int>(centre.x()), static_cast<int>(centre.y()));
+  if (regions.labels.at<int>(centre_px) == label) return centre;
+  const cv::Rect box = regions.box(label);
+  for (const int row : {box.y + box.height / 2, box.y}) {
+    const int* labels = regions.labels.ptr<int>(row);
+    for (int col = box.x; col < box.x + box.width; ++col) {
+      if (labels[col] == label) return Eigen::Vector2d(col, row);
+    }
+  }
+  return centre;
+}
+
 void BlobTracker::designate(const Eigen::Vector2d& uv_px, double radius_px) {
   designated_uv_px_ = uv_px;
   designation_radius_px_ = radius_px;
@@ -132,6 +208,7 @@ double BlobTracker::acquisitionRadiusPx() const {
 }
 
 std::optional<Eigen::Vector2d> BlobTracker::track(const vpImage<unsigned char>& image) {
+  if (options_.region_centre_only) return followRegion(image);
   if (tracking_) {
     if (const std::optional<Eigen::Vector2d> uv = followDot(image)) return uv;
     tracking_ = false;

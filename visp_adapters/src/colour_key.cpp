@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "vine/demand.hpp"
 
 namespace vine::visp {
@@ -48,7 +50,17 @@ std::optional<ColourKey> sampleColourKey(const cv::Mat& bgr, const Eigen::Vector
   return key;
 }
 
-void keyedGrey(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, vpImage<unsigned char>& out) {
+bool separatesFromColourless(const ColourKey& key, const ColourKeyOptions& options) {
+  return (key.chroma_rg - kNeutral).norm() > options.tolerance;
+}
+
+namespace {
+
+/// Each pixel of bgr through value(grey, weight) into out (resized and reused); 0 where
+/// the pixel is glare or too dark for a colour, or its weight (the key's falloff) is <= 0.
+template <typename Value>
+void keyEachPixel(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, vpImage<unsigned char>& out,
+                  Value value) {
   VINE_DEMAND(bgr.type() == CV_8UC3);
   out.resize(static_cast<unsigned>(bgr.rows), static_cast<unsigned>(bgr.cols));
   const double inverse_tolerance_sq = 1.0 / (options.tolerance * options.tolerance);
@@ -62,10 +74,32 @@ void keyedGrey(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions&
         keyed[x] = 0;  // a light's glare, or too dark: no colour
       } else {
         const double weight = 1.0 - (chromaOf(p, sum) - key.chroma_rg).squaredNorm() * inverse_tolerance_sq;
-        keyed[x] = weight > 0.0 ? static_cast<unsigned char>(grey * weight + 0.5) : 0;
+        keyed[x] = weight > 0.0 ? value(grey, weight) : 0;
       }
     }
   }
+}
+
+}  // namespace
+
+void keyedGrey(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, vpImage<unsigned char>& out) {
+  keyEachPixel(bgr, key, options, out,
+               [](int grey, double weight) { return static_cast<unsigned char>(grey * weight + 0.5); });
+}
+
+// Averaged over 5 x 5 pixels first: a red marker in a dim room with a noisy camera (vine
+// evaluate's wide run 0008: R, G, B about 46, 5, 5 with read noise of 2-3 grey levels) has a
+// chromaticity 0.07 from its own median at the median pixel and 0.17 at the 95th percentile,
+// so the unaveraged mask held 71 % of the disc in fragments, the region under the track
+// changed from frame to frame and the track wandered 100 px over a still marker. Then opened
+// with a 3 x 3 square: on a dim room's floor (R + G + B about 25) noise gives single pixels
+// and pairs the key's chromaticity (0022 followed them for 600 frames after its marker left).
+void keyedMask(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, cv::Mat& averaged_bgr,
+               vpImage<unsigned char>& out) {
+  cv::blur(bgr, averaged_bgr, cv::Size(5, 5));
+  keyEachPixel(averaged_bgr, key, options, out, [](int, double) { return static_cast<unsigned char>(255); });
+  cv::Mat mask(bgr.rows, bgr.cols, CV_8UC1, out.bitmap);
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
 }
 
 }  // namespace vine::visp

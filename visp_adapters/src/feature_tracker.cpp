@@ -9,10 +9,11 @@
 namespace vine::visp {
 namespace {
 
-/// vpDot2 behind the interface; a designation picks the bright region near it.
+/// vpDot2 behind the interface; a designation picks the bright region near it. The colour
+/// tracker is the same on the colour key's mask (the tracker node keys the frames).
 class DotTracker final : public FeatureTracker {
  public:
-  explicit DotTracker(const BlobTrackerOptions& options) : blob_(options) {}
+  DotTracker(const BlobTrackerOptions& options, TrackerKind kind) : blob_(options), kind_(kind) {}
   void designate(const Designation& d) override { blob_.designate(d.uv_px, 0.5 * d.box_px); }
   std::optional<TrackedPoint> track(const vpImage<unsigned char>& image) override {
     if (const std::optional<Eigen::Vector2d> uv = blob_.track(image)) return TrackedPoint{*uv, 1.0};
@@ -20,11 +21,18 @@ class DotTracker final : public FeatureTracker {
   }
   bool tracking() const override { return blob_.tracking(); }
   int acquisitions() const override { return blob_.acquisitions(); }
-  TrackerKind kind() const override { return TrackerKind::kDot; }
+  TrackerKind kind() const override { return kind_; }
 
  private:
   BlobTracker blob_;
+  TrackerKind kind_;
 };
+
+BlobTrackerOptions blobOptionsFor(const FeatureTrackerOptions& options) {
+  BlobTrackerOptions blob = options.blob;
+  if (options.kind == TrackerKind::kColour) blob.region_centre_only = true;
+  return blob;
+}
 
 }  // namespace
 
@@ -32,7 +40,8 @@ TrackerKind parseTrackerKind(const std::string& text) {
   if (text == "dot") return TrackerKind::kDot;
   if (text == "klt") return TrackerKind::kKlt;
   if (text == "template") return TrackerKind::kTemplate;
-  throw InvalidInput("tracker: '" + text + "' is not one of dot, klt, template");
+  if (text == "colour") return TrackerKind::kColour;
+  throw InvalidInput("tracker: '" + text + "' is not one of dot, klt, template, colour");
 }
 
 const char* trackerKindName(TrackerKind kind) {
@@ -40,6 +49,7 @@ const char* trackerKindName(TrackerKind kind) {
     case TrackerKind::kDot: return "dot";
     case TrackerKind::kKlt: return "klt";
     case TrackerKind::kTemplate: return "template";
+    case TrackerKind::kColour: return "colour";
   }
   return "unknown";
 }
@@ -82,7 +92,8 @@ void FeatureTrackerOptions::validate() const {
 std::unique_ptr<FeatureTracker> makeFeatureTracker(const FeatureTrackerOptions& options) {
   options.validate();
   switch (options.kind) {
-    case TrackerKind::kDot: return std::make_unique<DotTracker>(options.blob);
+    case TrackerKind::kDot:
+    case TrackerKind::kColour: return std::make_unique<DotTracker>(blobOptionsFor(options), options.kind);
     case TrackerKind::kKlt: return std::make_unique<KltTracker>(options);
     case TrackerKind::kTemplate: return std::make_unique<TemplateTracker>(options);
   }

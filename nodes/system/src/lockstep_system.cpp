@@ -31,13 +31,21 @@ ImuNodeOptions imuOptions(const sim::Scenario& scenario) {
   return o;
 }
 
-// Sec. IV-B: a dot tracker on a light, the marker tracker on a coloured marker or a point of the
-// scene (a tunnel's mouth).
+// Sec. IV-B: a dot tracker on a light, the marker tracker on a coloured marker, the template
+// tracker on a point of the scene (a tunnel's mouth: texture, no colour of its own).
+visp::TrackerKind trackerFor(sim::TargetKind kind, const LockstepOptions& o) {
+  switch (kind) {
+    case sim::TargetKind::kLight: return visp::TrackerKind::kDot;
+    case sim::TargetKind::kMarker: return o.marker_tracker;
+    case sim::TargetKind::kPoint: return visp::TrackerKind::kTemplate;
+  }
+  return visp::TrackerKind::kTemplate;
+}
+
 TrackerNodeOptions trackerOptions(const sim::Scenario& scenario, const LockstepOptions& o) {
   TrackerNodeOptions t;
   for (std::size_t i = 0; i < scenario.targets.size(); ++i) {
-    t.kind_per_target[static_cast<int>(i)] =
-        scenario.targets[i].kind == sim::TargetKind::kLight ? visp::TrackerKind::kDot : o.marker_tracker;
+    t.kind_per_target[static_cast<int>(i)] = trackerFor(scenario.targets[i].kind, o);
   }
   return t;
 }

@@ -2,7 +2,10 @@
 
 #include <visp3/core/vpPixelMeterConversion.h>
 
+#include <algorithm>
 #include <cmath>
+
+#include "vine/demand.hpp"
 
 namespace vine::nodes {
 
@@ -35,7 +38,16 @@ TrackerNode::TrackerNode(const TrackerNodeOptions& options, const vpCameraParame
       target_id_(options.target_id),
       designations_(bus, bus::channels::kDesignation, [this](const vine_lcm::designation_t& d) { onDesignation(d); }) {
   options_.colour.validate();
+  if (!options_.colour_key && usesColourTracker()) {
+    throw InvalidInput("tracker: 'colour' follows the colour key's mask, and colour_key is off");
+  }
   if (options_.designation) designateTracker(*options_.designation);
+}
+
+bool TrackerNode::usesColourTracker() const {
+  if (options_.tracker.kind == TrackerKind::kColour) return true;
+  return std::any_of(options_.kind_per_target.begin(), options_.kind_per_target.end(),
+                     [](const auto& entry) { return entry.second == TrackerKind::kColour; });
 }
 
 void TrackerNode::designateTracker(const Designation& designation) {
@@ -84,15 +96,30 @@ bool TrackerNode::step(std::int64_t now_us) {
   return true;
 }
 
+// Lights (dot) on the plain grey: a light's glare is colourless, and a click on it beside a
+// coloured wall would key the wall.
 const vpImage<unsigned char>& TrackerNode::trackedImage() {
   const cv::Mat* colour = source_->colourFrame();
-  if (!options_.colour_key || colour == nullptr || tracker_->kind() == TrackerKind::kDot) return grey_;
-  if (key_designation_) {
+  const TrackerKind kind = tracker_->kind();
+  if (kind == TrackerKind::kDot) return grey_;
+  if (options_.colour_key && colour != nullptr && key_designation_) {
     key_ = visp::sampleColourKey(*colour, key_designation_->uv_px, options_.colour);
     key_designation_.reset();
   }
-  if (!key_) return grey_;
+  if (kind == TrackerKind::kColour) {
+    if (key_ && !visp::separatesFromColourless(*key_, options_.colour)) key_.reset();  // a washed-out sample
+    if (!key_ || colour == nullptr || !options_.colour_key) return noColour();
+    visp::keyedMask(*colour, *key_, options_.colour, averaged_bgr_, keyed_);
+    return keyed_;
+  }
+  if (!options_.colour_key || colour == nullptr || !key_) return grey_;
   visp::keyedGrey(*colour, *key_, options_.colour, keyed_);
+  return keyed_;
+}
+
+// The colour tracker without a key sees nothing: a black frame of the grey frame's size.
+const vpImage<unsigned char>& TrackerNode::noColour() {
+  keyed_.resize(grey_.getHeight(), grey_.getWidth(), 0);
   return keyed_;
 }
 

@@ -35,6 +35,13 @@ struct BlobTrackerOptions {
   int min_area_px = 3;            // smaller bright regions are noise
   double max_jump_px = 120.0;     // a track that jumps further between frames is a loss
   double max_area_ratio = 2.5;    // a region whose area changed by more (either way) is another blob
+  // Follow the connected region's own centre every frame instead of vpDot2 (the colour
+  // tracker's mask). vpDot2 traces a contour from its seed: on a mask speckled with holes
+  // (chromaticity noise on a marker in a dim room) it traced a hole's and came back with a
+  // dot of a few pixels off the marker's centre by up to 150 px; a connected region holds
+  // its holes, and its centre is the disc's. A region reaching across the frame is then the
+  // marker filling the view, not a light flooding the sensor, and is followed.
+  bool region_centre_only = false;
   void validate() const;          // vine::InvalidInput naming the field
 };
 
@@ -51,7 +58,18 @@ class BlobTracker {
 
  private:
   std::optional<Eigen::Vector2d> acquire(const vpImage<unsigned char>& image, double radius_px);
+  int regionUnder(const Eigen::Vector2d& uv_px, const vpImage<unsigned char>& image) const;
+  void takeRegion(int label);
+  bool regionFloodsTheFrame(const cv::Rect& region_box, const vpImage<unsigned char>& image) const;
+  int bestRegion(const vpImage<unsigned char>& image, double radius_px) const;
+  /// vpDot2 initialised on frame region `best` (-1: none): its centre, or nullopt.
+  std::optional<Eigen::Vector2d> seedOn(const vpImage<unsigned char>& image, int best);
+  Eigen::Vector2d pixelOn(int label) const;
   std::optional<Eigen::Vector2d> followDot(const vpImage<unsigned char>& image);
+  std::optional<Eigen::Vector2d> followRegion(const vpImage<unsigned char>& image);
+  /// The region under the designation, else the best one within radius_px; <= 0 if none.
+  int chooseRegion(const vpImage<unsigned char>& image, double radius_px) const;
+  bool knowsTheBlob() const { return tracking_ || lost_track_; }
   /// The region above min_grey_level under (or nearest) uv_px, labelled in a window about
   /// the last region's box; its area, and its box in region_box_px_. nullopt: none there.
   std::optional<double> regionAreaAt(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv_px);

@@ -32,7 +32,9 @@ inline int greyOfBgr(int b, int g, int r) { return (29 * b + 150 * g + 77 * r) >
 struct ColourKeyOptions {
   double min_chroma = 0.08;   // chromaticity distance from neutral (1/3, 1/3) for a key
   double tolerance = 0.12;    // chromaticity distance at which the keyed weight reaches 0
-  int min_sum = 45;           // R + G + B below this: too dark for a colour (camera noise)
+  // R + G + B below this: too dark for a colour (camera noise). A red marker in a dim room
+  // (ambient 0.15 of the wide family) sums 33-50 inside its disc.
+  int min_sum = 24;
   int saturated_grey = 250;   // grey at or above: black (a light's glare; no key sampled there)
   int sample_half_px = 2;     // the key is the median over a (2 h + 1)^2 square at the click
   void validate() const;      // vine::InvalidInput naming the field
@@ -50,7 +52,21 @@ struct ColourKey {
 /// whose colour would be the key of a false lock.
 std::optional<ColourKey> sampleColourKey(const cv::Mat& bgr, const Eigen::Vector2d& uv_px, const ColourKeyOptions& options);
 
+/// True when no colourless pixel (a wall, the floor, a light's halo) can be in the key's
+/// mask: the key's chromaticity is farther than tolerance from neutral. A marker sampled
+/// where a light's glare washes it is not: in vine evaluate's wide run 0022 a green marker
+/// (g 0.71) sampled at the glare's edge keyed (0.28, 0.41), 0.10 from neutral, and its mask
+/// held 25 000 pixels of walls and floor.
+bool separatesFromColourless(const ColourKey& key, const ColourKeyOptions& options);
+
 /// The keyed grey image of a BGR frame (out resized and reused).
 void keyedGrey(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, vpImage<unsigned char>& out);
+
+/// The key's mask of a BGR frame for the colour tracker: the frame averaged over 5 x 5
+/// pixels (into averaged_bgr, reused), 255 wherever that has a keyed weight (chromaticity
+/// within tolerance of the key, neither glare nor too dark), else 0, then opened with a
+/// 3 x 3 square (specks of noise in the key's colour removed).
+void keyedMask(const cv::Mat& bgr, const ColourKey& key, const ColourKeyOptions& options, cv::Mat& averaged_bgr,
+               vpImage<unsigned char>& out);
 
 }  // namespace vine::visp

@@ -15,6 +15,13 @@
 //             image, which a translation warp cannot follow. Against the drift such updates
 //             add up to, the patch taken at acquisition is aligned too and fixes the
 //             position wherever it still describes the target (anchor_agreement_px).
+//   colour    the blob tracker on the colour key's mask (colour_key.hpp, keyedMask): the region
+//             of the designated pixel's colour, a marker's whole visible disc, followed as a
+//             connected region (blob_tracker.hpp, region_centre_only: vpDot2 traces the
+//             contour of the mask's noise holes). Its position is the region's centre whatever the disc's size in the image
+//             (a marker filling a third of the frame leaves no texture to a patch), its shading
+//             or the room's light. The tracker node keys the frames; without a key (a grey
+//             source, a colourless designation) the mask is empty and the target lost.
 //
 // A designation (pixel and box) comes from a click, an LCM designation_t or the config.
 // KLT and template grow the designated box until its texture fixes a translation in every
@@ -37,9 +44,9 @@
 
 namespace vine::visp {
 
-enum class TrackerKind { kDot, kKlt, kTemplate };
+enum class TrackerKind { kDot, kKlt, kTemplate, kColour };
 
-/// "dot" | "klt" | "template"; vine::InvalidInput naming the value otherwise.
+/// "dot" | "klt" | "template" | "colour"; vine::InvalidInput naming the value otherwise.
 TrackerKind parseTrackerKind(const std::string& text);
 const char* trackerKindName(TrackerKind kind);
 

@@ -64,8 +64,9 @@ struct LockstepOptions {
   /// Sec. IV-D: calibrate the image Jacobian at start-up with growth held, then run the
   /// scenario's duration. 0 disables the phase (the servo calibrates inside the scenario).
   double max_calibration_s = 90.0;
-  /// The tracker for coloured-marker targets (lights get the dot tracker).
-  visp::TrackerKind marker_tracker = visp::TrackerKind::kTemplate;
+  /// The tracker for coloured-marker targets (lights get the dot tracker, points of the
+  /// scene the template tracker).
+  visp::TrackerKind marker_tracker = visp::TrackerKind::kColour;
   /// A lossy bus between every node (bus/lossy_bus.hpp); the log records what was delivered.
   bus::LossOptions loss;
   /// Every feature reaches the servo this long after the tracker published it, as over the

@@ -12,7 +12,10 @@
 // Colour key (vine/visp/colour_key.hpp): with a source that has colour (the bus's BGR
 // frames), KLT and template track a keyed grey image that keeps only the designated
 // pixel's colour, sampled on the first frame after each pixel designation; a colourless
-// designation (or colour_key off, or a grey source) tracks the plain grey.
+// designation (or colour_key off, or a grey source) tracks the plain grey. The colour
+// tracker follows the key's mask (keyedMask); without a key it sees a black frame and
+// reports the target lost until a pixel designation on a coloured pixel. The dot tracker
+// (lights) always tracks the plain grey.
 #include <visp3/core/vpCameraParameters.h>
 
 #include <map>
@@ -33,7 +36,7 @@ struct TrackerNodeOptions {
   std::optional<visp::Designation> designation;  // from the config (--designate U,V)
   /// The tracker for a target id (others: tracker.kind); the start uses target_id's.
   std::map<int, visp::TrackerKind> kind_per_target;
-  bool colour_key = true;  // klt, template on colour frames: track the designated colour's keyed grey
+  bool colour_key = true;  // klt, template, colour on colour frames: track the designated colour
   visp::ColourKeyOptions colour;
 };
 
@@ -77,6 +80,8 @@ class TrackerNode {
   void designateTracker(const visp::Designation& designation);
   /// The image the tracker is given for the frame just read: the keyed grey, or grey_.
   const vpImage<unsigned char>& trackedImage();
+  const vpImage<unsigned char>& noColour();
+  bool usesColourTracker() const;
 
   TrackerNodeOptions options_;
   vpCameraParameters camera_;
@@ -86,6 +91,7 @@ class TrackerNode {
   const LcmFrameSource* lcm_source_;  // source_ when it is the bus's, else nullptr
   vpImage<unsigned char> grey_;
   vpImage<unsigned char> keyed_;
+  cv::Mat averaged_bgr_;  // the colour tracker's averaged frame (keyedMask's buffer)
   std::optional<visp::Designation> key_designation_;  // designated, key not yet sampled
   std::optional<visp::ColourKey> key_;
   vine_lcm::image_feature_t feature_{};
