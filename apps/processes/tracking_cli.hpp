@@ -80,8 +80,12 @@ inline std::unique_ptr<nodes::TrackerNode> makeTrackerNode(const TrackingCli& t,
   file.expected_height = image_height;
   file.v4l2 = t.v4l2;
   const nodes::TrackerNodeOptions options = trackerOptions(t);
-  return std::make_unique<nodes::TrackerNode>(options, camera, bus,
-                                              nodes::openFrameSource(visp::parseSourceSpec(t.source), bus, file));
+  const visp::SourceSpec source = visp::parseSourceSpec(t.source);
+  if (options.tracker.kind == visp::TrackerKind::kColour && source.kind != visp::SourceSpec::Kind::kLcm) {
+    throw InvalidInput("--tracker colour: needs colour frames, which only --source lcm gives (files and "
+                       "devices are read as grey)");
+  }
+  return std::make_unique<nodes::TrackerNode>(options, camera, bus, nodes::openFrameSource(source, bus, file));
 }
 
 }  // namespace vine::app
