@@ -99,7 +99,7 @@ std::optional<Eigen::Vector2d> BlobTracker::followRegion(const vpImage<unsigned 
   if (!tracking_) ++acquisitions_;
   tracking_ = true;
   takeRegion(region);
-  if (designated_uv_px_) designated_uv_px_ = last_uv_px_;
+  designated_uv_px_ = last_uv_px_;  // the search follows its blob (followDot)
   return last_uv_px_;
 }
 
@@ -152,11 +152,7 @@ std::optional<Eigen::Vector2d> BlobTracker::seedOn(const vpImage<unsigned char>&
   if (best < 0) return std::nullopt;
   const Eigen::Vector2d seed_uv = pixelOn(best);
   const vpImagePoint seed(seed_uv.y(), seed_uv.x());  // (i = v, j = u)
-  try {
-    dot_.initTracking(image, seed);
-  } catch (const vpException&) {
-    return std::nullopt;
-  }
+  if (!initDotWithoutShapeTests(image, seed)) return std::nullopt;
   if (floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) return std::nullopt;  // vpDot2 grew over the glare
   const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
   // vpDot2 seeded on a region need not stay on it: initTracking runs vpDot2's track(), which,
@@ -169,6 +165,7 @@ std::optional<Eigen::Vector2d> BlobTracker::seedOn(const vpImage<unsigned char>&
   tracking_ = true;
   ++acquisitions_;
   last_uv_px_ = uv;
+  designated_uv_px_ = uv;
   region_area_px_ = regions.area(best);
   region_box_px_ = regions.box(best);
   return last_uv_px_;
@@ -189,6 +186,26 @@ Eigen::Vector2d BlobTracker::pixelOn(int label) const {
     }
   }
   return centre;
+}
+
+// vpDot2 initialised without its ellipse and size tests, which it keeps for tracking. A seed
+// whose dot fails them sends initTracking to searchDotsInArea, which beside a light's glare
+// ran for seconds a frame (wide runs 0004, 0005: 0.05 times real time) and on mire-2 took
+// another dot 47 px away; without them vpDot2 takes the dot at the seed, and the region
+// checks below judge it.
+bool BlobTracker::initDotWithoutShapeTests(const vpImage<unsigned char>& image, const vpImagePoint& seed) {
+  const double ellipse_precision = dot_.getEllipsoidShapePrecision(), size_precision = dot_.getSizePrecision();
+  dot_.setEllipsoidShapePrecision(0.0);
+  dot_.setSizePrecision(0.0);
+  bool ok = true;
+  try {
+    dot_.initTracking(image, seed);
+  } catch (const vpException&) {
+    ok = false;
+  }
+  dot_.setEllipsoidShapePrecision(ellipse_precision);
+  dot_.setSizePrecision(size_precision);
+  return ok;
 }
 
 void BlobTracker::designate(const Eigen::Vector2d& uv_px, double radius_px) {
@@ -232,7 +249,10 @@ std::optional<Eigen::Vector2d> BlobTracker::followDot(const vpImage<unsigned cha
   if (!area_px || !similarArea(*area_px)) return std::nullopt;  // vpDot2 wandered onto another blob
   region_area_px_ = *area_px;
   last_uv_px_ = uv;
-  if (designated_uv_px_) designated_uv_px_ = uv;  // the designation follows its blob: re-acquire where it was lost
+  // The designation follows its blob, re-acquired where it was lost; so does a blob taken
+  // without one (the largest region, after an object designation): in wide run 0002 such a
+  // light, lost at the frame's edge, was swapped for a distractor light 580 px away.
+  designated_uv_px_ = uv;
   return uv;
 }
 

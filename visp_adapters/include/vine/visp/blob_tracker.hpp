@@ -65,6 +65,7 @@ class BlobTracker {
   /// vpDot2 initialised on frame region `best` (-1: none): its centre, or nullopt.
   std::optional<Eigen::Vector2d> seedOn(const vpImage<unsigned char>& image, int best);
   Eigen::Vector2d pixelOn(int label) const;
+  bool initDotWithoutShapeTests(const vpImage<unsigned char>& image, const vpImagePoint& seed);
   std::optional<Eigen::Vector2d> followDot(const vpImage<unsigned char>& image);
   std::optional<Eigen::Vector2d> followRegion(const vpImage<unsigned char>& image);
   /// The region under the designation, else the best one within radius_px; <= 0 if none.
