@@ -97,8 +97,41 @@ void BM_KeyedGrey640x480(benchmark::State& state) {
   }
 }
 
+// The colour tracker's frame: the key's mask (5 x 5 average, key, 3 x 3 opening) and the
+// connected region followed on it, against keyedGrey above (what the template tracker paid
+// before its own work) in the same run.
+void BM_ColourMask640x480(benchmark::State& state) {
+  const cv::Mat bgr = colourFrame();
+  const ColourKeyOptions options;
+  const ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
+  vpImage<unsigned char> mask;
+  cv::Mat averaged;
+  for (auto _ : state) {
+    keyedMask(bgr, key, options, averaged, mask);
+    benchmark::DoNotOptimize(mask.bitmap);
+  }
+}
+
+void BM_TrackColour640x480(benchmark::State& state) {
+  const cv::Mat bgr = colourFrame();
+  const ColourKeyOptions options;
+  const ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
+  vpImage<unsigned char> mask;
+  cv::Mat averaged;
+  FeatureTrackerOptions o;
+  o.kind = TrackerKind::kColour;
+  std::unique_ptr<FeatureTracker> tracker = makeFeatureTracker(o);
+  tracker->designate(Designation{{300.0, 240.0}, 48});
+  for (auto _ : state) {
+    keyedMask(bgr, key, options, averaged, mask);
+    benchmark::DoNotOptimize(tracker->track(mask));
+  }
+}
+
 BENCHMARK(BM_GreyOfBgr640x480)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KeyedGrey640x480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ColourMask640x480)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TrackColour640x480)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace vine::visp
