@@ -199,7 +199,7 @@ bool BlobTracker::initDotWithoutShapeTests(const vpImage<unsigned char>& image, 
   dot_.setSizePrecision(0.0);
   bool ok = true;
   try {
-    dot_.initTracking(image, seed);
+    dot_.initTracking(image, seed, static_cast<unsigned>(options_.min_grey_level), 255u);
   } catch (const vpException&) {
     ok = false;
   }
