@@ -609,6 +609,25 @@ TEST(ColourTracker, FollowsAMarkerThatFillsTheView) {
   EXPECT_FALSE(dot->track(mask));
 }
 
+// A lamp beside a sunlit floor (wide runs 0004, 0012: the floor at 180-195 grey, touching the
+// glare's halo). vpDot2 seeded with a band about the seed's level (0.7 of 255 and up) took the
+// floor with the lamp, and its centre wandered over the floor from frame to frame; seeded on
+// the levels the regions are judged by (min_grey_level and up), its dot is the lamp's.
+TEST(DotTracker, ALampBesideABrightFloorIsTheLampsRegion) {
+  vpImage<unsigned char> image(480, 640, 60);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  cv::rectangle(view, {0, 260}, {639, 479}, 190, cv::FILLED);   // the sunlit floor
+  cv::circle(view, {300, 240}, 30, 185, cv::FILLED);            // the halo, down to the floor
+  cv::circle(view, {300, 240}, 14, 255, cv::FILLED);            // the lamp
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{300.0, 240.0}, 48});
+  for (int frame = 0; frame < 5; ++frame) {
+    const std::optional<TrackedPoint> p = tracker->track(image);
+    ASSERT_TRUE(p) << "frame " << frame;
+    EXPECT_LT((p->uv_px - Eigen::Vector2d(300.0, 240.0)).norm(), 0.5) << "frame " << frame << ": " << p->uv_px.transpose();
+  }
+}
+
 // The tip passing a light floods the sensor (vine evaluate runs 0005, 0014: 51-89 % of the
 // frame at grey >= 200, reaching every edge, the next light designated within it): the glare's
 // centre is the principal point whatever the direction of any light, so a dot tracker that took

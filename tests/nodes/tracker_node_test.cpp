@@ -61,18 +61,24 @@ TEST(TrackerNode, TracksTheLightAndStampsTheFrameTime) {
   EXPECT_LT(f.normalised_xy[1], 0.0);  // above centre = -y
 }
 
+// A light taken without a designation (the largest bright region), lost, is re-acquired
+// near where it was lost (within max_jump_px, 120 px), not wherever a light appears.
 TEST(TrackerNode, ReportsLossAndReacquires) {
   TrackerRig rig;
   rig.send(frameWithLight(1, 300, 250, true), 1);
   rig.send(frameWithLight(2, 300, 250, false), 2);
   rig.send(frameWithLight(3, 300, 250, false), 3);
-  rig.send(frameWithLight(4, 500, 100, true), 4);
-  ASSERT_EQ(rig.features.size(), 4u);
+  rig.send(frameWithLight(4, 380, 180, true), 4);
+  rig.send(frameWithLight(5, 380, 180, false), 5);
+  rig.send(frameWithLight(6, 560, 60, true), 6);  // 230 px from where it was lost
+  ASSERT_EQ(rig.features.size(), 6u);
   EXPECT_TRUE(rig.features[0].valid);
   EXPECT_FALSE(rig.features[1].valid);
   EXPECT_FALSE(rig.features[2].valid);
   EXPECT_TRUE(rig.features[3].valid);
-  EXPECT_NEAR(rig.features[3].pixel_uv[0], 500.0, 0.5);
+  EXPECT_NEAR(rig.features[3].pixel_uv[0], 380.0, 0.5);
+  EXPECT_FALSE(rig.features[4].valid);
+  EXPECT_FALSE(rig.features[5].valid) << "another light, far from where the tracked one was lost";
   EXPECT_EQ(rig.node.tracker().acquisitions(), 2);
 }
 
