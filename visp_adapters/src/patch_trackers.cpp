@@ -138,6 +138,14 @@ std::optional<Eigen::Vector2d> PatchTracker::findReference(const vpImage<unsigne
   cv::Point at;
   cv::minMaxLoc(scores_, nullptr, &best, nullptr, &at);
   if (!(best >= options_.min_match_score)) return std::nullopt;
+  // A match is the lost feature only where nothing else in the frame matches about as well:
+  // on ViSP's mire-2 the four small dots are alike, and a lost dot's patch re-acquired on
+  // another 50-190 px away (scores within 0.02 of each other) as a position, not a loss.
+  const cv::Rect around(at.x - reference_.cols / 2, at.y - reference_.rows / 2, reference_.cols, reference_.rows);
+  scores_(around & cv::Rect(0, 0, scores_.cols, scores_.rows)).setTo(-1.0f);
+  double second = 0.0;
+  cv::minMaxLoc(scores_, nullptr, &second);
+  if (second > best - kMinMatchLead) return std::nullopt;
   return Eigen::Vector2d(at.x, at.y) + reference_offset_px_;
 }
 

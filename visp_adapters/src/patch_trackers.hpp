@@ -15,6 +15,9 @@
 
 namespace vine::visp {
 
+/// A re-acquisition's best match must lead every other place in the frame (a reference's
+/// size away) by this much normalised cross-correlation, or the frame stays a loss.
+constexpr double kMinMatchLead = 0.05;
 
 class PatchTracker : public FeatureTracker {
  public:
