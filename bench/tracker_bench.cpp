@@ -86,14 +86,20 @@ void BM_GreyOfBgr640x480(benchmark::State& state) {
   }
 }
 
-void BM_KeyedGrey640x480(benchmark::State& state) {
-  const cv::Mat bgr = colourFrame();
-  const ColourKeyOptions options;
-  const ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
+// The colour frame and the key sampled on its green disc, with the output buffers.
+struct KeyedFrame {
+  cv::Mat bgr = colourFrame();
+  ColourKeyOptions options;
+  ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
   vpImage<unsigned char> keyed;
+  cv::Mat averaged;
+};
+
+void BM_KeyedGrey640x480(benchmark::State& state) {
+  KeyedFrame f;
   for (auto _ : state) {
-    keyedGrey(bgr, key, options, keyed);
-    benchmark::DoNotOptimize(keyed.bitmap);
+    keyedGrey(f.bgr, f.key, f.options, f.keyed);
+    benchmark::DoNotOptimize(f.keyed.bitmap);
   }
 }
 
@@ -101,30 +107,22 @@ void BM_KeyedGrey640x480(benchmark::State& state) {
 // connected region followed on it, against keyedGrey above (what the template tracker paid
 // before its own work) in the same run.
 void BM_ColourMask640x480(benchmark::State& state) {
-  const cv::Mat bgr = colourFrame();
-  const ColourKeyOptions options;
-  const ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
-  vpImage<unsigned char> mask;
-  cv::Mat averaged;
+  KeyedFrame f;
   for (auto _ : state) {
-    keyedMask(bgr, key, options, averaged, mask);
-    benchmark::DoNotOptimize(mask.bitmap);
+    keyedMask(f.bgr, f.key, f.options, f.averaged, f.keyed);
+    benchmark::DoNotOptimize(f.keyed.bitmap);
   }
 }
 
 void BM_TrackColour640x480(benchmark::State& state) {
-  const cv::Mat bgr = colourFrame();
-  const ColourKeyOptions options;
-  const ColourKey key = *sampleColourKey(bgr, {300.0, 240.0}, options);
-  vpImage<unsigned char> mask;
-  cv::Mat averaged;
+  KeyedFrame f;
   FeatureTrackerOptions o;
   o.kind = TrackerKind::kColour;
   std::unique_ptr<FeatureTracker> tracker = makeFeatureTracker(o);
   tracker->designate(Designation{{300.0, 240.0}, 48});
   for (auto _ : state) {
-    keyedMask(bgr, key, options, averaged, mask);
-    benchmark::DoNotOptimize(tracker->track(mask));
+    keyedMask(f.bgr, f.key, f.options, f.averaged, f.keyed);
+    benchmark::DoNotOptimize(tracker->track(f.keyed));
   }
 }
 
