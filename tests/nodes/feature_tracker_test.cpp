@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <visp3/io/vpImageIo.h>
 
 #include "marker_scenes.hpp"
 #include "synthetic_frames.hpp"
@@ -626,6 +627,54 @@ TEST(DotTracker, ALampBesideABrightFloorIsTheLampsRegion) {
     ASSERT_TRUE(p) << "frame " << frame;
     EXPECT_LT((p->uv_px - Eigen::Vector2d(300.0, 240.0)).norm(), 0.5) << "frame " << frame << ": " << p->uv_px.transpose();
   }
+}
+
+// A lamp on a sunlit floor of white tiles (wide run 0070: tiles at 230 grey under
+// auto-exposure, touching the glare): above min_grey_level the lamp and the tiles are one
+// region, whose centre was 50 px off the lamp and changed shape from frame to frame. At the
+// lamp's own level (the lowest at which the region under the click is compact) it is the lamp.
+TEST(DotTracker, ALampOnWhiteTilesIsFollowedAtItsOwnLevel) {
+  vpImage<unsigned char> image(480, 640, 60);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  for (int tile = 0; tile < 4; ++tile) {  // the first touches the halo, the second is as large
+    const cv::Point corner(210 + 70 * tile, 240 + 40 * (tile % 2));
+    cv::rectangle(view, corner, corner + cv::Point(60, 60), 232, cv::FILLED);
+  }
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{290.0, 250.0}, 48});
+  for (int step = 0; step < 4; ++step) {
+    const cv::Point lamp(290 + 3 * step, 250);
+    cv::Mat frame = view.clone();
+    cv::circle(frame, lamp, 24, 215, cv::FILLED);  // the halo, onto the tiles
+    cv::circle(frame, lamp, 12, 255, cv::FILLED);
+    vpImage<unsigned char> shown(480, 640);
+    std::copy(frame.data, frame.data + frame.total(), shown.bitmap);
+    const std::optional<TrackedPoint> p = tracker->track(shown);
+    ASSERT_TRUE(p) << "frame " << step;
+    EXPECT_LT((p->uv_px - Eigen::Vector2d(lamp.x, lamp.y)).norm(), 0.5) << "frame " << step << ": " << p->uv_px.transpose();
+  }
+}
+
+// vpDot2 seeded at the centre of a 4800 px lamp's region traced a contour closing on a notch
+// of its rim and came back with a dot of 2 px there, 41 px off (wide run 0014's frame 21,
+// kept in data/frames; one frame in a few, each read by the start-up calibration as noise at
+// rest, which then refused sPAM 1 as moving the feature by only 7 x its noise). A dot that is
+// not its region's area is the region's own centre.
+TEST(DotTracker, ALampWhoseRimVpDot2ClosesOnIsAtItsRegionsCentre) {
+  vpImage<unsigned char> image;
+  vpImageIo::read(image, VINE_SOURCE_DIR "/data/frames/lamp_notched_rim.png");
+  cv::Mat bright, labels, stats, centroids;
+  cv::threshold(cv::Mat(static_cast<int>(image.getHeight()), static_cast<int>(image.getWidth()), CV_8UC1, image.bitmap), bright,
+                199, 255, cv::THRESH_BINARY);
+  cv::connectedComponentsWithStats(bright, labels, stats, centroids);
+  const int lamp = labels.at<int>(80, 80);
+  ASSERT_GT(stats.at<int>(lamp, cv::CC_STAT_AREA), 4000);
+  const Eigen::Vector2d centre(centroids.at<double>(lamp, 0), centroids.at<double>(lamp, 1));
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{centre, 48});
+  const std::optional<TrackedPoint> p = tracker->track(image);
+  ASSERT_TRUE(p);
+  EXPECT_LT((p->uv_px - centre).norm(), 1.0) << p->uv_px.transpose() << " against " << centre.transpose();
 }
 
 // The tip passing a light floods the sensor (vine evaluate runs 0005, 0014: 51-89 % of the

@@ -1,10 +1,12 @@
 #include "vine/visp/blob_tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
 #include "image_view.hpp"
+#include "vine/angles.hpp"
 #include "vine/demand.hpp"
 
 namespace vine::visp {
@@ -18,6 +20,16 @@ namespace {
 bool floodsTheFrame(double width_px, double height_px, const vpImage<unsigned char>& image) {
   return width_px + 1.0 >= image.getWidth() || height_px + 1.0 >= image.getHeight();
 }
+
+/// The share of its bounding box that a blob's region fills at least, to be one blob: a disc
+/// fills pi / 4 (79 %) of its box, a disc cut by the frame's edge or a box's corner somewhat
+/// less.
+constexpr double kMinCompactFill = 0.55;
+/// How far from the click a blob's centre may be, in diameters (of a disc of its area), to be
+/// the blob clicked on: an operator clicks on a lamp, not on its rim.
+constexpr double kMaxClickOffset = 0.25;
+
+bool similarAreas(double a_px, double b_px, double max_ratio) { return a_px <= max_ratio * b_px && b_px <= max_ratio * a_px; }
 
 }  // namespace
 
@@ -34,7 +46,7 @@ void BlobTrackerOptions::validate() const {
   if (!(max_area_ratio > 1.0)) throw InvalidInput("max_area_ratio: must be > 1");
 }
 
-BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options) {
+BlobTracker::BlobTracker(const BlobTrackerOptions& options) : options_(options), grey_level_(options.min_grey_level) {
   options_.validate();
   dot_.setGraphics(false);
   dot_.setComputeMoments(true);
@@ -71,13 +83,12 @@ int BlobTracker::BrightRegions::regionAt(const Eigen::Vector2d& uv_px, int min_a
   return nearest;
 }
 
-bool BlobTracker::similarArea(double area_px) const {
-  return area_px <= options_.max_area_ratio * region_area_px_ && region_area_px_ <= options_.max_area_ratio * area_px;
-}
+bool BlobTracker::similarArea(double area_px) const { return similarAreas(area_px, region_area_px_, options_.max_area_ratio); }
 
 std::optional<Eigen::Vector2d> BlobTracker::acquire(const vpImage<unsigned char>& image, double radius_px) {
+  if (choose_grey_level_) chooseGreyLevel(image, radius_px);
   BrightRegions& regions = frame_regions_;
-  regions.label(asMat(image), options_.min_grey_level);
+  regions.label(asMat(image), grey_level_);
   return seedOn(image, chooseRegion(image, radius_px));
 }
 
@@ -89,7 +100,7 @@ int BlobTracker::chooseRegion(const vpImage<unsigned char>& image, double radius
 // region_centre_only: every frame the region under the last centre (or nearest it within
 // max_jump_px) of the area last seen within max_area_ratio, at the region's centre.
 std::optional<Eigen::Vector2d> BlobTracker::followRegion(const vpImage<unsigned char>& image) {
-  frame_regions_.label(asMat(image), options_.min_grey_level);
+  frame_regions_.label(asMat(image), grey_level_);
   const int region = chooseRegion(image, knowsTheBlob() ? options_.max_jump_px : designation_radius_px_);
   if (region <= 0) {
     lost_track_ = knowsTheBlob();
@@ -154,7 +165,7 @@ std::optional<Eigen::Vector2d> BlobTracker::seedOn(const vpImage<unsigned char>&
   const vpImagePoint seed(seed_uv.y(), seed_uv.x());  // (i = v, j = u)
   if (!initDotWithoutShapeTests(image, seed)) return std::nullopt;
   if (floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) return std::nullopt;  // vpDot2 grew over the glare
-  const Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
+  Eigen::Vector2d uv(dot_.getCog().get_u(), dot_.getCog().get_v());
   // vpDot2 seeded on a region need not stay on it: initTracking runs vpDot2's track(), which,
   // where the dot at the seed fails its ellipse test (grey levels sampled on an ellipse inside
   // the dot and on one around it), takes another dot in a window about the seed. On ViSP's
@@ -162,6 +173,12 @@ std::optional<Eigen::Vector2d> BlobTracker::seedOn(const vpImage<unsigned char>&
   // large dot 47 px away, with the small dot's area recorded as its own. The position is
   // vpDot2's only where its dot is the seeded region.
   if (regions.regionAt(uv, options_.min_area_px) != best) return std::nullopt;
+  // Its contour can also close on a notch of the region's border: seeded at the centre of a
+  // 4800 px lamp, vpDot2 came back with a dot of 2 px on its rim, 41 px off (wide run 0014,
+  // one frame in a few, each read by the calibration as noise at rest). Its grey-level band
+  // is the region's threshold, so its dot is the region, of the region's area, or the
+  // region's own centre is the blob's.
+  if (!similarAreas(dot_.getArea(), regions.area(best), options_.max_area_ratio)) uv = regions.centre(best);
   tracking_ = true;
   ++acquisitions_;
   last_uv_px_ = uv;
@@ -199,7 +216,7 @@ bool BlobTracker::initDotWithoutShapeTests(const vpImage<unsigned char>& image, 
   dot_.setSizePrecision(0.0);
   bool ok = true;
   try {
-    dot_.initTracking(image, seed, static_cast<unsigned>(options_.min_grey_level), 255u);
+    dot_.initTracking(image, seed, static_cast<unsigned>(grey_level_), 255u);
   } catch (const vpException&) {
     ok = false;
   }
@@ -208,7 +225,32 @@ bool BlobTracker::initDotWithoutShapeTests(const vpImage<unsigned char>& image, 
   return ok;
 }
 
+// A light on a bright floor (a sunlit room's white tiles at 230 grey under auto-exposure,
+// wide run 0070) joins the tiles above min_grey_level: the region under the click is the
+// lamp and the tiles round it, its centre 50 px off the lamp, and it changes shape from frame
+// to frame. The lamp's own level is the lowest, from min_grey_level up, at which the region
+// under the click is one blob about the click: compact (a disc fills 79 % of its box) and
+// centred on it (within a quarter of its diameter: the lamp with a tile beside it is as
+// compact, but its centre is off the lamp). Where no level gives one, min_grey_level stays.
+void BlobTracker::chooseGreyLevel(const vpImage<unsigned char>& image, double radius_px) {
+  choose_grey_level_ = false;
+  if (!designated_uv_px_) return;
+  for (int level = options_.min_grey_level; level <= 255; level = level < 250 ? std::min(level + 10, 250) : level + 5) {
+    grey_level_ = std::min(level, 255);
+    frame_regions_.label(asMat(image), grey_level_);
+    const int region = chooseRegion(image, radius_px);
+    if (region <= 0) break;
+    const double area_px = frame_regions_.area(region);
+    const double diameter_px = 2.0 * std::sqrt(area_px / kPi);
+    const bool centred = (frame_regions_.centre(region) - *designated_uv_px_).norm() <= kMaxClickOffset * diameter_px;
+    if (centred && area_px >= kMinCompactFill * frame_regions_.box(region).area()) return;
+  }
+  grey_level_ = options_.min_grey_level;
+}
+
 void BlobTracker::designate(const Eigen::Vector2d& uv_px, double radius_px) {
+  grey_level_ = options_.min_grey_level;
+  choose_grey_level_ = !options_.region_centre_only;
   designated_uv_px_ = uv_px;
   designation_radius_px_ = radius_px;
   tracking_ = false;
@@ -245,8 +287,13 @@ std::optional<Eigen::Vector2d> BlobTracker::followDot(const vpImage<unsigned cha
   if ((uv - last_uv_px_).norm() > options_.max_jump_px || floodsTheFrame(dot_.getWidth(), dot_.getHeight(), image)) {
     return std::nullopt;
   }
-  const std::optional<double> area_px = regionAreaAt(image, uv);
-  if (!area_px || !similarArea(*area_px)) return std::nullopt;  // vpDot2 wandered onto another blob
+  // The blob in this frame is the region where it was; vpDot2's centre must lie in its box.
+  // vpDot2 tracks with a grey-level band of its own and can take another blob of about the
+  // same area (a white tile 70 px away beside a lamp's halo) or, on a lamp labelled at its
+  // own level, the tiles round it; the frame is then acquired again.
+  const std::optional<double> area_px = regionAreaAt(image, last_uv_px_);
+  if (!area_px || !similarArea(*area_px)) return std::nullopt;
+  if (!region_box_px_.contains(cv::Point(static_cast<int>(uv.x()), static_cast<int>(uv.y())))) return std::nullopt;
   region_area_px_ = *area_px;
   last_uv_px_ = uv;
   // The designation follows its blob, re-acquired where it was lost; so does a blob taken
@@ -268,7 +315,7 @@ std::optional<double> BlobTracker::regionAreaAt(const vpImage<unsigned char>& im
   const cv::Rect window = cv::Rect(at_px - cv::Point(half.width, half.height), cv::Size(2 * half.width + 1, 2 * half.height + 1)) & frame;
   if (window.empty()) return std::nullopt;
   BrightRegions& regions = window_regions_;
-  regions.label(asMat(image)(window), options_.min_grey_level);
+  regions.label(asMat(image)(window), grey_level_);
   const int region = regions.regionAt(uv_px - Eigen::Vector2d(window.x, window.y), options_.min_area_px);
   if (region == 0) return std::nullopt;
   region_box_px_ = regions.box(region) + window.tl();

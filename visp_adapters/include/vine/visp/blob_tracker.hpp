@@ -75,6 +75,8 @@ class BlobTracker {
   /// the last region's box; its area, and its box in region_box_px_. nullopt: none there.
   std::optional<double> regionAreaAt(const vpImage<unsigned char>& image, const Eigen::Vector2d& uv_px);
   bool similarArea(double area_px) const;
+  /// grey_level_: the blob's own level under the designation (blob_tracker.cpp).
+  void chooseGreyLevel(const vpImage<unsigned char>& image, double radius_px);
   double acquisitionRadiusPx() const;
   BlobTrackerOptions options_;
   vpDot2 dot_;
@@ -83,6 +85,8 @@ class BlobTracker {
   int acquisitions_ = 0;
   std::optional<Eigen::Vector2d> designated_uv_px_;
   double designation_radius_px_ = 0.0;
+  int grey_level_ = 0;            // the level the blob is labelled at (from min_grey_level up)
+  bool choose_grey_level_ = false;  // at the next acquisition (after a designation)
   bool lost_track_ = false;  // the blob was followed since the designation, then lost
   double region_area_px_ = 0.0;  // the blob's region above min_grey_level when last seen
   cv::Rect region_box_px_;       // and its bounding box
