@@ -33,7 +33,6 @@ Keepout keepoutOf(GeneratedScenario& g) {
   k.body_radius_m = 0.5 * s.truth.backbone.diameter_m;
   double alpha = s.growth.initial_alpha;
   Pressures p = Pressures::Zero();
-  TipPose from = shape.tipPose(alpha, p);
   constexpr int kSteps = 6;
   for (std::size_t t = 0; t < g.targets.size(); ++t) {
     for (int i = 0; i <= kSteps; ++i) {
@@ -44,11 +43,10 @@ Keepout keepoutOf(GeneratedScenario& g) {
       const std::vector<Eigen::Vector3d>& nodes = shape.bodyNodes();
       k.body_Base.insert(k.body_Base.end(), nodes.begin(), nodes.end());
     }
-    k.sights.push_back({from.p_BaseTip_Base, s.targets[t].position_m});
+    k.sights.push_back({g.targets[t].p_DesignationTip_Base, s.targets[t].position_m});
     k.targets_Base.push_back(s.targets[t].position_m);
     alpha = g.targets[t].alpha;
     p = g.targets[t].pressures_kpa;
-    from = shape.tipPose(alpha, p);
   }
   return k;
 }

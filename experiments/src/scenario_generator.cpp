@@ -3,6 +3,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -100,6 +102,7 @@ bool drawTarget(Draw& draw, const GeneratorOptions& o, const sim::Scenario& s, T
   at = shape.tipPose(t.alpha, t.pressures_kpa);
   t.off_axis_deg = offAxisDeg(from, at.p_BaseTip_Base);
   t.distance_m = (at.p_BaseTip_Base - from.p_BaseTip_Base).norm();
+  t.p_DesignationTip_Base = from.p_BaseTip_Base;
   t.expected_time_s = o.growth_start_s + (t.alpha - s.growth.initial_alpha) / s.growth.rate_per_s;
   return t.off_axis_deg >= o.min_off_axis_deg && t.off_axis_deg <= o.max_off_axis_deg &&
          t.distance_m >= o.min_target_distance_radii * o.reach_radius_m &&
@@ -137,7 +140,7 @@ void drawTargets(Draw& draw, const GeneratorOptions& o, GeneratedScenario& g) {
     spec.reach_radius_m = o.reach_radius_m;
     spec.kind = draw.chance(o.light_probability) ? sim::TargetKind::kLight : sim::TargetKind::kMarker;
     g.targets.push_back(t);
-    from = at;
+    from = designationPoseAfter(from.p_BaseTip_Base, at.p_BaseTip_Base, o.reach_radius_m);
     previous_alpha = t.alpha;
   }
   if (g.targets.empty()) {
@@ -268,6 +271,15 @@ double offAxisDeg(const TipPose& pose, const Eigen::Vector3d& p_Base) {
   const Eigen::Vector3d bearing = (p_Base - pose.p_BaseTip_Base).normalized();
   const double cosine = std::clamp(bearing.dot(pose.R_BaseTip.col(2)), -1.0, 1.0);
   return std::acos(cosine) / kRadPerDeg;
+}
+
+TipPose designationPoseAfter(const Eigen::Vector3d& p_DesignatedFrom_Base, const Eigen::Vector3d& p_Reached_Base,
+                             double reach_radius_m) {
+  const Eigen::Vector3d approach_Base = (p_Reached_Base - p_DesignatedFrom_Base).normalized();
+  TipPose pose;
+  pose.p_BaseTip_Base = p_Reached_Base - reach_radius_m * approach_Base;
+  pose.R_BaseTip = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), approach_Base).toRotationMatrix();
+  return pose;
 }
 
 GeneratedScenario generateScenario(const sim::Scenario& base, const GeneratorOptions& o, std::uint64_t sweep_seed,

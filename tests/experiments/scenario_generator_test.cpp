@@ -97,12 +97,24 @@ TEST(ScenarioGenerator, TargetsAreReachedAndSeenOffAxisByTheTrueRobotInTheWritte
     for (std::size_t k = 0; k < g.targets.size(); ++k) {
       const DrawnTarget& t = g.targets[k];
       SCOPED_TRACE("scenario " + std::to_string(i) + ", target " + std::to_string(k + 1));
-      // Seen from where it is designated: in view, at least 10 deg off the camera's axis.
-      const sim::TargetTruth designated = seenFrom(loaded, k, alpha, p);
-      EXPECT_TRUE(designated.in_field);
-      EXPECT_GE(designated.off_axis_deg, o.min_off_axis_deg);
-      EXPECT_LE(designated.off_axis_deg, o.max_off_axis_deg);
-      EXPECT_NEAR(designated.off_axis_deg, t.off_axis_deg, 1e-6);
+      // Seen from where it is designated, at least 10 deg off the camera's axis and in view:
+      // the first from the start (the simulator's camera), each next one as the tip enters
+      // the reach sphere of the one before, coming at it from where that was designated.
+      if (k == 0) {
+        const sim::TargetTruth designated = seenFrom(loaded, k, alpha, p);
+        EXPECT_TRUE(designated.in_field);
+        EXPECT_NEAR(designated.off_axis_deg, t.off_axis_deg, 1e-6);
+      } else {
+        const Eigen::Vector3d reached = loaded.targets[k - 1].position_m;
+        const Eigen::Vector3d axis = reached - t.p_DesignationTip_Base;
+        EXPECT_NEAR(axis.norm(), o.reach_radius_m, 1e-9);
+        const Eigen::Vector3d came = reached - g.targets[k - 1].p_DesignationTip_Base;
+        EXPECT_NEAR(axis.normalized().dot(came.normalized()), 1.0, 1e-9);
+        const Eigen::Vector3d bearing = (loaded.targets[k].position_m - t.p_DesignationTip_Base).normalized();
+        EXPECT_NEAR(std::acos(bearing.dot(axis.normalized())) / kRadPerDeg, t.off_axis_deg, 1e-6);
+      }
+      EXPECT_GE(t.off_axis_deg, o.min_off_axis_deg);
+      EXPECT_LE(t.off_axis_deg, o.max_off_axis_deg);
       // Reached: the true robot (the simulator's, from the file) at the drawn configuration
       // puts its tip on the target, within the limits and the growth the scenario commands.
       EXPECT_LE(t.pressures_kpa.maxCoeff(), loaded.truth.limits.max_pressure_kpa);

@@ -67,6 +67,7 @@ struct DrawnTarget {
   Pressures pressures_kpa = Pressures::Zero();
   double off_axis_deg = 0.0;      // from the camera axis at the designation pose
   double distance_m = 0.0;        // from the tip at the designation pose
+  Eigen::Vector3d p_DesignationTip_Base = Eigen::Vector3d::Zero();  // the tip there
   double expected_time_s = 0.0;   // scenario time at which growth reaches alpha
 };
 
@@ -128,6 +129,16 @@ class TrueRobotShape {
 
 /// Angle [deg] between the camera axis of `pose` (tip z) and the bearing to p_Base.
 double offAxisDeg(const TipPose& pose, const Eigen::Vector3d& p_Base);
+
+/// Where the target after `p_Reached_Base` is designated: the moment the tip enters the
+/// reach sphere of the target just reached, having come at it straight from where that one
+/// was designated (`p_DesignatedFrom_Base`), its camera axis on it. The servo centres its
+/// target and eversion grows the tip along its axis; the true robot's pose at the target
+/// itself is never where a switch happens (with a 5.5 cm reach radius at 13 cm, wide run
+/// 0035's next target was 48 deg off that pose's axis and outside the view at the switch).
+/// Only the axis and the tip of the pose are meaningful.
+TipPose designationPoseAfter(const Eigen::Vector3d& p_DesignatedFrom_Base, const Eigen::Vector3d& p_Reached_Base,
+                             double reach_radius_m);
 
 /// The scenario file text (and the true robot's, written next to it as `truth_file`), in
 /// the format of config/scenarios/*.yaml. `base_yaml_text` is the base scenario's file, whose
