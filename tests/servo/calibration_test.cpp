@@ -194,6 +194,29 @@ TEST(JacobianCalibration, GrowsAStrokeWhosePreloadIsInsideThePlay) {
   }
 }
 
+// A compliant robot whose bend bound (the model's max_bend_deg) is a level inside the play
+// (0.3 kPa against w/2 = 0.35 kPa): the strokes move the feature far less than the model
+// predicts there, so the robot bends less than the bound, which doubles until the pre-loads
+// clear the play; then J is right, and no level passed twice the play.
+TEST(JacobianCalibration, DoublesABendBoundInsideThePlay) {
+  LinearPlant plant;
+  plant.J = columnsAt(95, 200, 335, 0.35);
+  plant.play_kpa = 0.7;
+  StrokePlan plan = pressureLimitedPlan(13.8);
+  plan.max_level_kpa = {0.3, 0.3, 0.3};
+  plan.bend_limited = {true, true, true};
+  for (int i = 0; i < 3; ++i) plan.response_per_kpa[i] = plant.J.col(i).norm();
+  const CalibrationRun run = calibrate(plant, {}, 200.0, plan);
+  ASSERT_EQ(run.calibrator.phase(), CalibrationPhase::kDone) << sentenceOf(run);
+  EXPECT_LT(worstColumnError(run.calibrator.result().D_p_s, plant.J), 0.05);
+  const CalibrationDiagnostics& d = run.calibrator.diagnostics();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(d.bend_bound_doublings[i], 1) << i;
+    EXPECT_GE(d.preload_response[i], CalibrationOptions{}.min_preload_response) << i;
+  }
+  EXPECT_LE(run.max_setpoint, 2.0 * plant.play_kpa);
+}
+
 // The stroke is chosen from what is measured: a weak response against the noise at rest
 // makes the strokes grow until each up-stroke is min_response_to_noise x the noise.
 TEST(JacobianCalibration, GrowsTheStrokeUntilTheResponseIsWellAboveTheNoise) {

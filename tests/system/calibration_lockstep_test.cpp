@@ -232,7 +232,7 @@ TEST(CalibrationLockstep, TheServoHoldsGrowthWhileItStrokes) {
 TEST(CalibrationLockstep, ARefusalKeepsGrowthHeldSaysWhyAndRetriesAfterGrowth) {
   sim::Scenario scenario = shipped("fig19_grow_to_light");
   scenario.truth.spams[1].stiffness_per_kpa_n_per_m = 1e-6;
-  scenario.duration_s = 40.0;
+  scenario.duration_s = 60.0;  // each try doubles the dead sPAM's bend bound up to the pressure limit
   const LockstepOptions options = shippedOptions(scenario);
   LockstepSystem system(scenario, options);
   GrowthWatch watch(system);

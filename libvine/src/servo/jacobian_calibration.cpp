@@ -20,6 +20,8 @@ constexpr double kRadToDeg = 57.29577951308232;
 constexpr double kFirstStrokeMargin = 2.0;
 // A too small stroke grows to this many times what would just pass.
 constexpr double kStrokeGrowthMargin = 1.5;
+// A bend bound inside the play doubles at most this many times (16 x the model's level).
+constexpr int kMaxBendBoundDoublings = 4;
 constexpr int kBendBisections = 40;
 
 void requirePositive(double value, const char* key) {
@@ -457,7 +459,9 @@ bool JacobianCalibrator::firstPairIsGood(int spam) {
   } else {
     return true;
   }
-  if (growStroke(spam, wanted_kpa)) return false;
+  const double top_shift = (top_[spam][0] - zero_).norm();
+  const bool weaker_than_model = top_shift < 0.5 * plan_.response_per_kpa[spam] * 2.0 * stroke_kpa;
+  if (growStroke(spam, wanted_kpa, weaker_than_model)) return false;
   if (up_norm >= needed) return true;  // the pre-load is judged with the columns (finish)
   refuse(CalibrationFailure::kResponseBelowNoise, spam,
          "sPAM %d's largest stroke (%.2f to %.2f kPa, set by %s) moves the feature by %.4f, below "
@@ -469,17 +473,37 @@ bool JacobianCalibrator::firstPairIsGood(int spam) {
 }
 
 // d_i toward wanted_kpa, at most the largest stroke the plan allows; false if already there.
-bool JacobianCalibrator::growStroke(int spam, double wanted_kpa) {
-  const double largest_kpa = 0.5 * plan_.max_level_kpa[spam];
-  if (stroke_kpa_[spam] >= largest_kpa * (1.0 - 1e-9)) return false;
-  stroke_kpa_[spam] = std::min(wanted_kpa, largest_kpa);
+// weaker_than_model: the stroke's top moved the feature from straight by less than half what the
+// model predicts there (the bend bound may double, doubleBendBound).
+bool JacobianCalibrator::growStroke(int spam, double wanted_kpa, bool weaker_than_model) {
+  const bool at_largest = stroke_kpa_[spam] >= 0.5 * plan_.max_level_kpa[spam] * (1.0 - 1e-9);
+  if (at_largest && !(weaker_than_model && doubleBendBound(spam))) return false;
+  stroke_kpa_[spam] = std::min(wanted_kpa, 0.5 * plan_.max_level_kpa[spam]);
   diagnostics_.stroke_kpa = stroke_kpa_;
+  return true;
+}
+
+// max_bend_deg bounds the bend the model predicts at a level. A robot whose stroke top moves the
+// feature from straight by less than half what the model predicts there bends less than half as
+// the model does (a compliant robot whose bound lies inside the sPAM's play moves nothing), so
+// at twice the level it bends about as the model does at the bound: the bound doubles, up to the
+// pressure limit and at most kMaxBendBoundDoublings times; a loss of the target there halves it
+// again (loseTarget). The bound keeps the target in view and the strokes small against the
+// model's linearity; the pressure limits, not it, protect the hardware. A dead sPAM looks the
+// same, and is refused at the pressure limit or the last doubling.
+bool JacobianCalibrator::doubleBendBound(int spam) {
+  int& doublings = diagnostics_.bend_bound_doublings[spam];
+  if (!plan_.bend_limited[spam] || plan_.view_limited[spam] || doublings >= kMaxBendBoundDoublings) return false;
+  if (plan_.max_level_kpa[spam] >= max_pressure_kpa_) return false;
+  plan_.max_level_kpa[spam] = std::min(max_pressure_kpa_, 2.0 * plan_.max_level_kpa[spam]);
+  ++doublings;
   return true;
 }
 
 const char* JacobianCalibrator::strokeLimitName(int spam) const {
   if (plan_.view_limited[spam]) return "the target leaving the view at twice that level";
-  return plan_.bend_limited[spam] ? "calibration.max_bend_deg" : "limits.max_pressure_kpa";
+  if (plan_.bend_limited[spam] && plan_.max_level_kpa[spam] < max_pressure_kpa_) return "calibration.max_bend_deg";
+  return "limits.max_pressure_kpa";
 }
 
 // A pre-load still inside the play at the largest stroke (checked after the columns, so that
@@ -578,7 +602,7 @@ bool JacobianCalibrator::restartWithWeakColumnsGrown(std::int64_t now_us, const 
     const double column = J.col(i).norm();
     if (column >= options_.min_column_ratio * strongest) continue;
     const double factor = kStrokeGrowthMargin * options_.min_column_ratio * strongest / std::max(column, 1e-12);
-    if (!growStroke(i, stroke_kpa_[i] * std::min(options_.max_stroke_growth, factor))) continue;
+    if (!growStroke(i, stroke_kpa_[i] * std::min(options_.max_stroke_growth, factor), false)) continue;
     ++diagnostics_.tries[i];
     grown = true;
   }
