@@ -6,7 +6,7 @@
 # calibrate, vine imu align). Device names are the udev links of docs/bringup.md. On a robot
 # the processes may instead run as systemd units (docs/bringup.md, "systemd"), which
 # supervise vine-valves with systemd's watchdog; use one or the other, not both.
-# Growth is the operator's: `vine op grow RATE` (docs/system.md).
+# Growth is the operator's: `vine op grow --rate RATE` (docs/system.md).
 lcm_url: udpm://239.255.76.67:7667?ttl=0
 log: {enabled: true, directory: runs, channels: "VINE_([^C]|C[^A]).*"}
 stop_timeout_s: 3
