@@ -28,6 +28,15 @@ TEST(Csv, ReadsColumnsInAnyOrderAndSkipsBlankLines) {
   EXPECT_EQ(t.line_numbers[1], 4u);
 }
 
+// Spreadsheets save "CSV UTF-8" with a byte-order mark: it is not part of the first name.
+TEST(Csv, AByteOrderMarkIsNotPartOfTheHeader) {
+  const NumericTable t = parseNumericCsv("\xEF\xBB\xBF" "alpha,p1_kpa\n0.5,2\n", "in.csv", kColumns);
+  ASSERT_EQ(t.rows(), 1u);
+  EXPECT_EQ(t.at(0, 0), 0.5);
+  EXPECT_EQ(errorOf("\xEF\xBB\xBF" "alpha,x\n"), "in.csv:1:2: unknown column 'x' (expected 2 columns)");
+  EXPECT_EQ(errorOf("alpha,p1_kpa\n\xEF\xBB\xBF" "1,2\n"), "in.csv:2:1: alpha: '\xEF\xBB\xBF" "1' is not a finite number");
+}
+
 TEST(Csv, ErrorsNameLineAndColumn) {
   EXPECT_EQ(errorOf("alpha\n1\n"), "in.csv:1: missing column 'p1_kpa'");
   EXPECT_EQ(errorOf("alpha,p1_kpa,x\n"), "in.csv:1:3: unknown column 'x' (expected 2 columns)");

@@ -96,6 +96,11 @@ NumericCsvLineParser::NumericCsvLineParser(std::string source_name, std::vector<
 
 bool NumericCsvLineParser::parseLine(std::string_view line, std::vector<double>& values) {
   ++line_number_;
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first column's name.
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  if (line_number_ == 1 && line.substr(0, kByteOrderMark.size()) == kByteOrderMark) {
+    line.remove_prefix(kByteOrderMark.size());
+  }
   if (trimmed(line).empty()) return false;
   if (slot_of_field_.empty()) {
     if (line_number_ != 1) throw InvalidInput(source_ + ":1: the header row is empty");

@@ -105,7 +105,13 @@ void checkCurvatureSample(const CurvatureSample& s) {
   if (!std::isfinite(s.pressure_kpa) || s.pressure_kpa < 0.0) {
     throw InvalidInput("pressure_kpa: " + formatNumber(s.pressure_kpa) + " must be finite and >= 0");
   }
-  if (!std::isfinite(s.curvature_per_m)) throw InvalidInput("curvature_per_m: must be finite");
+  // Eq. 52's curvature is the bend's magnitude, whatever its direction: a negative one is a
+  // sign convention (or a column) mixed up, and would pull the fit toward no bend at all.
+  if (!std::isfinite(s.curvature_per_m) || s.curvature_per_m < 0.0) {
+    throw InvalidInput("curvature_per_m: " + formatNumber(s.curvature_per_m) +
+                       " must be finite and >= 0 (Eq. 52 fits the curvature's magnitude: a growth trial "
+                       "bending toward -y fits a negative one, give its absolute value)");
+  }
 }
 
 CurvatureFit fitCurvatureCoefficients(const std::vector<CurvatureSample>& samples) {

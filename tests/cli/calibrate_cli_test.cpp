@@ -401,6 +401,10 @@ TEST(CliCalibrateBadInput, CurvatureAndGrowthData) {
   expectBadInput(vine("calibrate curvature --data " + dir + "/neg.csv --plot " + dir + "/f.png"),
                  {"neg.csv:3", "pressure_kpa"});
   EXPECT_FALSE(fileExists(dir + "/f.png"));
+  testing::writeFile(dir + "/negk.csv", "pressure_kpa,curvature_per_m\n1,1\n2,-1.5\n3,2\n");
+  expectBadInput(vine("calibrate curvature --data " + dir + "/negk.csv --plot " + dir + "/f.png"),
+                 {"negk.csv:3", "curvature_per_m", ">= 0"});
+  EXPECT_FALSE(fileExists(dir + "/f.png"));
   testing::writeFile(dir + "/growth.csv", "pressure_kpa,length_m,x_m,y_m\n1,0.04,0.04,0\n1,abc,0.08,0.001\n");
   expectBadInput(vine("calibrate growth --data " + dir + "/growth.csv --output " + dir + "/c.csv"),
                  {"growth.csv:3:2", "length_m"});
