@@ -28,8 +28,8 @@ struct TrackingCli {
 
 inline void addTrackingOptions(CLI::App& cli, TrackingCli& t, const std::string& source_help) {
   cli.add_option("--source", t.source, source_help)->capture_default_str();
-  cli.add_option("--tracker", t.tracker, "dot (vpDot2: a light), klt (vpKltOpencv), template (SSD) or colour (vpDot2 on the "
-                 "region of the designated pixel's colour: a coloured marker; needs colour frames)")
+  cli.add_option("--tracker", t.tracker, "dot (vpDot2: a light), klt (vpKltOpencv), template (SSD) or colour (the centre "
+                 "of the connected region of the designated pixel's colour: a coloured marker; needs colour frames)")
       ->capture_default_str();
   cli.add_option("--designate", t.designate, "Track the object at pixel U,V (klt, template; dot: the light near it)");
   cli.add_option("--box", t.box_px, "Side of the designated box [px]")->capture_default_str();
