@@ -22,7 +22,7 @@ if(TARGET vine_bus)
   target_sources(vine_bench PRIVATE bus_auth_bench.cpp)
   target_link_libraries(vine_bench PRIVATE vine::bus)
 endif()
-# Issue 12's closed-loop comparisons (online Jacobian, spin estimators): a sweep, not a timed
+# Closed-loop comparisons (online Jacobian, spin estimators): a sweep, not a timed
 # benchmark; see the header of adapt_sweep.cpp.
 if(TARGET vine_experiments AND TARGET vine::io)
   add_executable(vine_adapt_sweep adapt_sweep.cpp)

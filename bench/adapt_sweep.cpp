@@ -1,4 +1,4 @@
-// vine_adapt_sweep: issue 12's comparisons for the online Jacobian and the spin estimate, on
+// vine_adapt_sweep: the comparisons for the online Jacobian and the spin estimate, on
 // lockstep runs with the same seeds (not a timed benchmark: a closed-loop sweep, kept out of
 // ctest). Until `vine evaluate` lands, the runs are the shipped closed-loop scenarios and
 // randomized variants of Fig. 19 drawn here:

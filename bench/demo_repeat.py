@@ -6,7 +6,7 @@ target, calibration, wall time. --hog K starts K busy-loop processes (one pinned
 in turn, bench/latency.py's) for the whole series: every core busy with another program.
 Prints one JSON object (counts, closest approaches) and writes OUT/runs.csv.
 Usage: bench/demo_repeat.py BUILD_DIR [--runs N] [--hog K] [--out DIR] [-- vine demo options...]
-(issue 12; docs/system.md, "The main job, repeated")"""
+(docs/system.md, "The main job, repeated")"""
 import csv
 import json
 import os

@@ -1,4 +1,4 @@
-// The bounded solve as it was before issue 12's floating-point refinement (main at 128f2ad:
+// The bounded solve as it was before its floating-point refinement (main at 128f2ad:
 // free-set solve through the Gram matrix A_F^T (A_F A_F^T)^+, one gradient tolerance
 // proportional to the bounds). Kept only as the baseline of BM_ServoBoxLeastSquares_Legacy,
 // so the refined solver's cost is reported as a ratio to it measured in the same run; the

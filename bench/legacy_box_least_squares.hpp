@@ -1,5 +1,5 @@
 #pragma once
-// The former bounded solve (before issue 12), the baseline of the bounded-solve benchmarks;
+// The former bounded solve (before its floating-point refinement), the baseline of the bounded-solve benchmarks;
 // see legacy_box_least_squares.cpp.
 #include "vine/servo/bounded_least_squares.hpp"
 

@@ -1,4 +1,4 @@
-// Speed of the servo step (issue 4). Target on one core of the 2-core CI machine: one control
+// Speed of the servo step. Target on one core of the 2-core CI machine: one control
 // step (model-aided spin estimate, Jacobian compensation (Eq. 51), damped error (Eq. 43),
 // constrained solve (Eq. 44) and the state machine around them) <= 2 us, no allocation.
 // The same constrained problems (recorded from that step) are solved by libvine's BVLS and
@@ -169,7 +169,7 @@ void BM_ServoBoxLeastSquares_Vine(benchmark::State& state) {
 }
 BENCHMARK(BM_ServoBoxLeastSquares_Vine);
 
-// The same problems with the solve as it was before issue 12's floating-point refinement
+// The same problems with the solve as it was before its floating-point refinement
 // (legacy_box_least_squares.cpp): the baseline of the refined solve's cost, in the same run.
 void BM_ServoBoxLeastSquares_Legacy(benchmark::State& state) {
   const std::vector<BoxLeastSquaresProblem>& problems = recordedProblems();

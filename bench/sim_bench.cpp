@@ -1,4 +1,4 @@
-// Speed of the simulator (issue 5). Targets on one core of the shared 2-core machine:
+// Speed of the simulator. Targets on one core of the shared 2-core machine:
 // BM_RenderFrame >= 300 frames/s at 640x480 for the grow-to-light scene (so that a simulated
 // minute of 30 Hz video takes seconds), without camera effects; each effect's cost per frame
 // beside it (BM_RenderFrameCameraEffect); a physics tick (1 ms of simulated time) well under
@@ -141,7 +141,7 @@ void BM_SimMinuteWithVideo(benchmark::State& state) {
 }
 BENCHMARK(BM_SimMinuteWithVideo)->Unit(benchmark::kSecond)->Iterations(1);
 
-// Contact (issue 17): Fig. 18's robot grown into its tunnel and pushed against the wall by a
+// Contact: Fig. 18's robot grown into its tunnel and pushed against the wall by a
 // bend, so that samples touch throughout; argument 0 runs the same with contact off (the
 // baseline of the ratio, measured in the same run).
 Scenario tunnelContactScenario(bool contact) {

@@ -1,4 +1,4 @@
-# vine::sim: the simulator of the robot, its valves, tip camera and IMU (issue 5), as a
+# vine::sim: the simulator of the robot, its valves, tip camera and IMU, as a
 # lockstep library: no clock, no LCM, no files. On libvine, Eigen and ViSP's camera model
 # (vine::visp converts the one camera model, vine::KannalaBrandtCamera).
 add_library(vine_sim

@@ -149,8 +149,8 @@ if(VINE_BUILD_APPS)
   vine_python_test(demo_lockstep_grow_to_light demo_lockstep_test.py PROPERTIES TIMEOUT 600)
   vine_python_test(demo_processes_udpm demo_processes_test.py PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   # The servo killed 3 s after calibration: restarted, it resumes its persisted calibration and
-  # the light is reached (6 of 6 runs with issue 12's servo, 2 of them with the other core busy:
-  # at 11.2-14.6 s; before it, 0 of 3, closest 0.072 m).
+  # the light is reached (6 of 6 runs, 2 of them with the other core busy:
+  # at 11.2-14.6 s; with an earlier servo, 0 of 3, closest 0.072 m).
   vine_python_test(demo_processes_servo_killed demo_processes_test.py ARGS --kill vine-servo
     PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   vine_python_test(tracker_servo_processes_udpm tracker_servo_process_test.py PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
@@ -213,7 +213,7 @@ if(VINE_BUILD_APPS)
   target_compile_definitions(vine_calibration_lockstep_tests PRIVATE VINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(vine_calibration_lockstep_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
-  # The safety processes link neither ViSP, nor OpenCV, nor the simulator (issue 13): checked on
+  # The safety processes link neither ViSP, nor OpenCV, nor the simulator: checked on
   # the libraries CMake gives their linker (cmake/VineLinkClosure.cmake), which --as-needed
   # would hide from ldd.
   include(${PROJECT_SOURCE_DIR}/cmake/VineLinkClosure.cmake)

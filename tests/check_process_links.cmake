@@ -1,5 +1,5 @@
 # ctest ProcessLinks: the safety processes (vine-valves, vine-imu) link neither ViSP, nor
-# OpenCV, nor the simulator (issue 13). Reads the link closures CMake computed at configure
+# OpenCV, nor the simulator. Reads the link closures CMake computed at configure
 # time (cmake/VineLinkClosure.cmake; build/link_closures.txt) and fails naming each
 # forbidden library a process links.
 #   cmake -DCLOSURES=build/link_closures.txt -DTARGETS=process_valves,process_imu -P this

@@ -1,4 +1,4 @@
-# Physics of the paper's robots beyond their robot files (simulator, issue 5): discretisation,
+# Physics of the paper's robots beyond their robot files (the simulator's): discretisation,
 # masses, sPAM force effects and pneumatics. One tube for every length: volumes are per metre
 # of robot, so a longer robot has larger chambers and bends more slowly (Fig. 16).
 segments: 16                      # N of Eqs. 10-12

@@ -1,4 +1,4 @@
-# The "true" paper-like robot for simulation (issue 5): config/robot.yaml as the controller
+# The "true" paper-like robot for simulation: config/robot.yaml as the controller
 # believes it, but off the way a real robot is (each value within about 10 %, sPAM angles off
 # by a few degrees, unequal sPAMs), so that scenarios run the controller on a wrong model.
 backbone:

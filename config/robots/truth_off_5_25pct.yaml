@@ -1,4 +1,4 @@
-# A true robot for an "ordinary set-up" (issue 12): config/robot.yaml as the controller
+# A true robot for an "ordinary set-up": config/robot.yaml as the controller
 # believes it, but every parameter off by 5-25 % (as a robot built from the same drawings, not
 # measured): backbone stiffer axially (+12 %) and in bending (+25 %), sPAM stiffnesses +20 %,
 # -15 % and +8 %, sPAM equilibrium lengths -5 % to +5 % of their strain (l_eq - l_i_eq), angles

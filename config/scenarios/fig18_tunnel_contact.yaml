@@ -1,12 +1,12 @@
-# Fig. 18 with contact (issue 17), as the paper ran it: the operator designates the tunnel's
+# Fig. 18 with contact, as the paper ran it: the operator designates the tunnel's
 # entrance (a point of the scene: the tracker follows the mouth's own appearance, nothing is
 # drawn there), so the servo steers the tip into the tunnel; once the tip is inside (within
 # 3 cm of a point 2 cm inside the mouth) the light is designated, and the robot grows through
 # the tunnel with its body constrained by the wall (3.5 cm inner radius: 11 mm of play for
 # the 48 mm tube) and on to the light, 17 cm beyond the exit and 5 cm to the right. The
 # tunnel is short (12 cm from 14 cm) so that the 42 cm robot has room to bend after it.
-# (Until issue 17's last round the entrance was a marker ball hung on the tunnel's axis; the
-# tip grew into the ball, which then covered the light: no real robot could pass it.)
+# (The entrance is not marked by a ball hung on the tunnel's axis: the tip would grow into
+# the ball, which then covers the light, and no real robot could pass it.)
 name: fig18_tunnel_contact
 robot: ../robot.yaml                   # the controller's model
 truth: ../robots/truth_42cm.yaml       # the robot as it really is

@@ -1,4 +1,4 @@
-# Fig. 20 with contact (issue 17): a box stands right across the straight path and the light
+# Fig. 20 with contact: a box stands right across the straight path and the light
 # is straight behind it (the geometry Fig. 20's contact-free scenario had to give up: no
 # constant-curvature body reaches behind it without passing through the box, test
 # Fig20ContactGeometry). The operator first designates a waypoint to the left of the box;

@@ -1,4 +1,4 @@
-# Sec. VI with contact (issue 17): "the whole body moves when it bends". Fig. 19's robot and
+# Sec. VI with contact: "the whole body moves when it bends". Fig. 19's robot and
 # light, with a low table beyond the length the robot calibrates at (it starts 22 cm out; the
 # tube is 3 mm above its top at the base): the start-up calibration strokes in free space, then
 # the sagging tube grows onto the table and rests on it while the servo steers the tip to the

@@ -1,4 +1,4 @@
-# An ordinary set-up (issue 12), not shaped around the controller: the robot starts short
+# An ordinary set-up, not shaped around the controller: the robot starts short
 # (alpha 0.2, 8.4 cm), a red marker sits about 13 cm beyond the tip and 10 degrees off its axis,
 # and the true robot's parameters are 5-25 % off the controller's model
 # (robots/truth_off_5_25pct.yaml), with gravity, tip mass, saturation and hysteresis on. The

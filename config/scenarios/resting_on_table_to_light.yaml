@@ -1,4 +1,4 @@
-# Sec. VI with contact (issue 17): "the whole body moves when it bends". Fig. 19's robot and
+# Sec. VI with contact: "the whole body moves when it bends". Fig. 19's robot and
 # light, with a low table under the robot: the sagging tube rests on it (3 mm below the tube
 # at the base) while the servo steers the tip to the light, so the body slides on the table,
 # against friction, every time it bends.

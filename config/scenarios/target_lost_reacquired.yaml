@@ -1,4 +1,4 @@
-# A lost-then-reacquired target (issue 7): Fig. 19's light is switched off for 1.5 s while the
+# A lost-then-reacquired target: Fig. 19's light is switched off for 1.5 s while the
 # servo steers to it (scenario time, counted from the end of the start-up calibration, as
 # growth.start_s is): the tracker loses it, the servo holds (TARGET_LOST), and when the light
 # is back it re-acquires it and the robot still reaches it. Otherwise as fig19_grow_to_light.

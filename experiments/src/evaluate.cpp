@@ -396,7 +396,7 @@ std::string failedRunsSection(const std::vector<RunResult>& results) {
 
 /// Every spin estimator's beta RMS on the same closed loops (VINE_SPIN_ESTIMATES), by class
 /// of run: mean and median per estimator, so that the estimator to use on a robot like
-/// these is read off one sweep (issue 12's bar: no worse than the better of Eq. 50 and
+/// these is read off one sweep (the bar: no worse than the better of Eq. 50 and
 /// model-aided, per class).
 std::string spinEstimatorSection(const std::vector<RunResult>& results) {
   struct RunClass {

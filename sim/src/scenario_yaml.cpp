@@ -286,7 +286,7 @@ void describe(Archive& a, OpenLoopSpec& o) {
   a.field("sweep", io::flagged(o.sweep, o.has_sweep));
 }
 
-// Contact (issue 17, sim/contact_options.hpp): every key optional, defaults in the struct.
+// Contact (sim/contact_options.hpp): every key optional, defaults in the struct.
 template <typename Archive>
 void describe(Archive& a, ContactOptions& c) {
   a.field("enabled", c.enabled);

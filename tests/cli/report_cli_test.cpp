@@ -137,7 +137,7 @@ TEST(ReportCli, QuickReportMeetsThePapersClaims) {
   // speeds are measured in bench/.)
 }
 
-// Issue 17: the paper's contact runs in the report, each with the body's shape drawn.
+// The paper's contact runs in the report, each with the body's shape drawn.
 TEST(ReportCli, ContactSectionReachesTheTargetsWithTheBodyDrawn) {
   const std::string dir = testing::makeTemporaryDirectory("vine_report_contact");
   const CommandResult r = report("--no-progress --only contact --out " + dir);

@@ -1,4 +1,4 @@
-// Surviving a crashed process (issue 14, recovery): a restarted servo resumes with the
+// Surviving a crashed process (recovery): a restarted servo resumes with the
 // calibration it persisted (unless asked to recalibrate) and refuses a bad file; in the
 // simulator a growth stop is not latched for ever (the scenario's operator resumes once the
 // servo is aligned again), and the valve board's own watchdog vents when valve outputs stop.

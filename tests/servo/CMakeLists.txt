@@ -1,4 +1,4 @@
-# The servo's tests (issue 4): vine_servo_tests. The ViSP cross-checks and the file tests
+# The servo's tests: vine_servo_tests. The ViSP cross-checks and the file tests
 # need the apps layer (vine::visp, vine::io).
 add_library(vine_servo_test_support STATIC servo_plant.cpp)
 target_include_directories(vine_servo_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

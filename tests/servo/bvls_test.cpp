@@ -194,7 +194,7 @@ TEST(BoxLeastSquares, ZeroMatrixClampsThePreferredPoint) {
   EXPECT_MATRIX_NEAR(result.x, Eigen::Vector3d(-1, 0.5, 1), 0.0);
 }
 
-// Issue 12's example: two nearly parallel columns (det of the first two 7e-5), bounds +-1e4
+// A hard case: two nearly parallel columns (det of the first two 7e-5), bounds +-1e4
 // on them and [0, 1] on the third, preferred 0. The first two columns alone fit b exactly
 // (x = (9285.000, -9285.714, 0)); the Gram-matrix solve returned a residual of 5.6e-8.
 TEST(BoxLeastSquares, NearlyParallelColumnsFitExactly) {

@@ -1,4 +1,4 @@
-# vine_sim_tests: the simulator (issue 5). Kept fast (well under 90 s on the shared CI cores).
+# vine_sim_tests: the simulator. Kept fast (well under 90 s on the shared CI cores).
 if(NOT TARGET vine_sim)
   return()
 endif()

@@ -1,4 +1,4 @@
-// Contact of the backbone with the scene (issue 17, sim/contact.hpp): contact off is exactly
+// Contact of the backbone with the scene (sim/contact.hpp): contact off is exactly
 // the simulator before contact existed; a robot grown against a wall bends along it without
 // penetrating; one grown through a tunnel follows its axis; a resting contact's energy does
 // not grow; material laid along an obstacle stays put while the robot grows (tip eversion).

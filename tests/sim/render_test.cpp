@@ -119,7 +119,7 @@ TEST(Render, LightOnTheAxisLandsAtThePrincipalPointForAnyBeta) {
 }
 
 // A target in one of its hidden intervals is not rendered (and reported hidden); before and
-// after, it is (issue 7: a lost-then-reacquired target).
+// after, it is (a lost-then-reacquired target).
 TEST(Render, TargetsVanishDuringTheirHiddenIntervals) {
   Scenario s = darkScenario();
   Simulator probe(s);

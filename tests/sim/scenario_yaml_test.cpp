@@ -106,7 +106,7 @@ TEST_F(BadScenario, OtherValuesAreCheckedWithTheirKeys) {
   expectError(std::regex_replace(base(), std::regex("seed: 17"), "seed: 1.5"), "seed", "integer");
 }
 
-// The contact block (issue 17): read when present, each key validated with file, line and key.
+// The contact block: read when present, each key validated with file, line and key.
 TEST_F(BadScenario, ContactKeysAreChecked) {
   const std::string file = write(base() + "contact: {enabled: true, friction: 0.2, stiffness_n_per_m: 3000, slip_m: 0.001,\n"
                                           "          tunnel_wall_m: 0.002, samples_per_segment: 3}\n");

@@ -25,7 +25,7 @@ def run_demo(vine, source, out):
 def check_spin_estimators(source, summary, channels):
     """Every spin estimator runs beside the one in use (VINE_SPIN_ESTIMATES, one a servo step);
     the one in use measures as the loop's beta, and on Fig. 19 the default (bend-checked) is
-    the best of the three (issue 12: no worse than the better of Eq. 50 and model-aided)."""
+    the best of the three (no worse than the better of Eq. 50 and model-aided)."""
     assert channels["VINE_SPIN_ESTIMATES"] == channels["VINE_SERVO_STATUS"], channels
     with open(os.path.join(source, "config/servo.yaml")) as f:
         in_use = re.search(r"^\s+estimator:\s*(\w+)", f.read(), re.M).group(1)

@@ -219,7 +219,7 @@ TEST(LockstepScenario, Fig19ReachesTheLightWithTwentyPercentLossOnEveryChannel) 
   }
 }
 
-// Issue 12: on a loaded machine the processes answer frames a median 21 ms and a p99 of
+// On a loaded machine the processes answer frames a median 21 ms and a p99 of
 // 160-280 ms after exposure (docs/system.md, Latency). With 50 ms of delay the former gains
 // (Kp* 8, Kd* 2: Kd = 1, gain margin 1.76 there) missed the light by 10.6 cm; the new ones
 // (gain margin 7.2, docs/servo.md) reach it.
@@ -299,7 +299,7 @@ TEST(Fig20Geometry, TheBoxBlocksTheStraightPathButTheWaypointAndTheLightAreReach
   EXPECT_GT(r.best_clearance_m[1], 0.01);
 }
 
-// ---- the paper's runs with contact (issue 17, sim/contact.hpp) ----------------------------
+// ---- the paper's runs with contact (sim/contact.hpp) ----------------------------
 
 constexpr double kContactPenetrationToleranceM = 5e-4;  // as tests/sim/contact_test.cpp
 

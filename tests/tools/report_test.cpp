@@ -16,7 +16,7 @@ const std::string kSource = VINE_SOURCE_DIR;
 
 TEST(ReportSections, EmptyMeansAllInThePagesOrderAndAListPicksSome) {
   const std::vector<std::string>& all = reportSections();
-  ASSERT_EQ(all.size(), 11u);  // with issue 17's contact
+  ASSERT_EQ(all.size(), 11u);  // with the contact runs
   EXPECT_EQ(all.front(), "workspace");
   EXPECT_EQ(all.back(), "laws");
   EXPECT_EQ(parseReportSections(""), std::set<std::string>(all.begin(), all.end()));

@@ -426,7 +426,7 @@ void calibrationSection(Report& r) {
   r.section("calibration", "Model accuracy after calibration (Sec. V-A)", j, md);
 }
 
-// Closed loop with growth (issue 12): Fig. 19 in lockstep, the servo using each estimator's
+// Closed loop with growth: Fig. 19 in lockstep, the servo using each estimator's
 // beta (its own start-up calibration each), the servo's beta against the true one per frame.
 std::string closedLoopSpin(Report& r, nlohmann::json& j) {
   if (r.quick()) {  // three full lockstep runs: the full report only
@@ -501,7 +501,7 @@ void lawsSection(Report& r) {
   r.section("laws", "The paper's law against Eq. 42 and length-aware gains", j, md);
 }
 
-// ---- contact (issue 17: Figs. 18 and 20 and Sec. VI with the body against the scene) ----
+// ---- contact (Figs. 18 and 20 and Sec. VI with the body against the scene) ----
 
 struct ContactRun {
   std::string file, title, paper;

@@ -1,7 +1,7 @@
 #pragma once
 // A lossy bus: a MessageBus decorator that drops a seeded fraction of the messages published
 // on each channel and delays some of the rest, for closed-loop runs over a bus as bad as UDP
-// multicast under load (issue 14: "loss and load"). Each channel has its own random stream
+// multicast under load ("loss and load"). Each channel has its own random stream
 // (std::mt19937_64, specified exactly by the standard, seeded with the seed mixed with the
 // channel's name), so the same seed drops the same messages of a channel whatever the other
 // channels carry. Delays are in the owner's time: advanceTo(now_us) releases what is due,

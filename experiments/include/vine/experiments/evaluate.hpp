@@ -1,5 +1,5 @@
 #pragma once
-// `vine evaluate` (issue 12, docs/evaluate.md): the closed loop on many robots and scenes.
+// `vine evaluate` (docs/evaluate.md): the closed loop on many robots and scenes.
 // A sweep is a folder:
 //   DIR/scenarios/NNNN.yaml, NNNN.truth.yaml   generated scenarios (with the model robot,
 //                                               physics and camera files they refer to)

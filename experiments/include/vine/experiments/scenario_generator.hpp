@@ -1,5 +1,5 @@
 #pragma once
-// Random scenarios for `vine evaluate` (issue 12): the closed loop on robots and scenes
+// Random scenarios for `vine evaluate`: the closed loop on robots and scenes
 // nobody tuned it for. Each scenario is drawn from (sweep seed, index) alone, so scenario 17
 // of seed 1 is the same whatever the sweep's count, and is written as an ordinary scenario
 // file that `vine demo --lockstep --scenario FILE` runs (docs/evaluate.md).

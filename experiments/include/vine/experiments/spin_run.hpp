@@ -41,7 +41,7 @@ struct SpinRun {
 /// spin of `options`.
 SpinRun runSpinExperiment(const sim::Scenario& scenario, const SpinRunOptions& options);
 
-/// Closed loop (issue 12): the whole system in lockstep on a scenario with growth, the servo
+/// Closed loop: the whole system in lockstep on a scenario with growth, the servo
 /// using `estimator`'s beta; every frame (33 ms) of the scenario phase (after the start-up
 /// calibration) the servo's beta (its status) against the simulator's true beta.
 struct ClosedLoopSpinRun {

@@ -1,5 +1,5 @@
 #pragma once
-// The image Jacobian refined while servoing (issue 12): recursive least squares with
+// The image Jacobian refined while servoing: recursive least squares with
 // forgetting on the feature's motion between frames, started from the calibrated J_hat
 // (Eqs. 45-47) and reset by every recalibration.
 //

@@ -24,7 +24,7 @@
 //     g_Tip = R_BaseTip(q)^T g_Base      (libvine kinematics at the current alpha, pressures)
 //     beta  = atan2(g_Tip,y, g_Tip,x) - atan2(g_Cam,y, g_Cam,x).
 //
-// Bend-checked (issue 12; the default, spin.estimator: bend_checked): the model's bend may be wrong (parameters, gravity
+// Bend-checked (the default, spin.estimator: bend_checked): the model's bend may be wrong (parameters, gravity
 // droop, saturation, hysteresis: Fig. 19's model bends 31-49 deg where the robot bends
 // 24-31 deg), and the model-aided beta is then worse than Eq. 50. The IMU tells without
 // beta: a spin about the optical axis leaves gravity's z component unchanged, so

@@ -1,5 +1,5 @@
 #pragma once
-// Contact of the discretised backbone with the scene (issue 17): planes, boxes and tunnels
+// Contact of the discretised backbone with the scene: planes, boxes and tunnels
 // push on the tube (its diameter, not its centre line), with Coulomb friction, and growth
 // adds material at the tip (tip eversion) so the body laid along an obstacle stays there.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Contact parameters of a scenario (issue 17): the scenario's `contact:` block. Off by
+// Contact parameters of a scenario: the scenario's `contact:` block. Off by
 // default, and off is exactly the simulator without contact (test Contact.Off...).
 namespace vine::sim {
 

@@ -1,5 +1,5 @@
 #pragma once
-// What the simulator simulates (issue 5): the true robot and its physics, the tip camera, the
+// What the simulator simulates: the true robot and its physics, the tip camera, the
 // scene, the targets and the operator's script. Plain structs with in-class defaults and
 // validate() methods that throw vine::InvalidInput naming the YAML key ("growth.rate_per_s:
 // must be >= 0"); vine/sim/scenario_yaml.hpp loads them and adds the file and line.
@@ -7,7 +7,7 @@
 // Frames (DESIGN.md sec. 2):
 //   World  - z up, gravity (0, 0, -9.81) m/s^2; the scene (planes, boxes, ...) is given here.
 //   Base   - the backbone base: +z the growth direction at the base, +x toward psi = 0;
-//            placed in World by base_pose. Targets are given in Base (issue 5).
+//            placed in World by base_pose. Targets are given in Base.
 //   Tip    - the constant-curvature tip frame of libvine, here the last discrete segment's.
 //   Camera - ViSP axes (x right, y down, z optical axis) = Tip rotated by beta about z:
 //            R_TipCamera = Rz(beta), so that cV_f = Rz(beta)^T as in Eq. 36.

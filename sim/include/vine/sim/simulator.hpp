@@ -1,5 +1,5 @@
 #pragma once
-// The simulator of issue 5: the true robot, its valves, its tip camera and its IMU, as a
+// The simulator: the true robot, its valves, its tip camera and its IMU, as a
 // library. Lockstep and deterministic: time moves only in advanceTo()/step(), in fixed
 // physics ticks (Scenario::physics_step_us, 1 ms by default), and the same scenario, seed
 // and sequence of calls give the same bytes out. No clock, no threads, no files, no LCM.

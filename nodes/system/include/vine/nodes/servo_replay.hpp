@@ -1,5 +1,5 @@
 #pragma once
-// Replay of a recorded LCM log through the servo node (issue 7): the servo's input messages
+// Replay of a recorded LCM log through the servo node: the servo's input messages
 // (features, IMU, pressure states, growth states, designations, waypoint lists) are fed to a
 // fresh ServoNode over an in-memory bus, stepped at the `now` of every servo_status_t in the
 // log, with exactly the inputs that status says were the newest (by sequence number or
