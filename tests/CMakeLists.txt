@@ -196,7 +196,7 @@ if(VINE_BUILD_APPS)
     set_tests_properties(display_under_xvfb PROPERTIES TIMEOUT 60)
   endif()
 
-  add_executable(vine_bus_tests bus/lcm_log_test.cpp bus/lossy_bus_test.cpp bus/authentication_test.cpp bus/subscription_test.cpp
+  add_executable(vine_bus_tests bus/lcm_log_test.cpp bus/lossy_bus_test.cpp bus/authentication_test.cpp bus/subscription_test.cpp bus/servo_states_test.cpp
                  support/run_command.cpp)
   target_include_directories(vine_bus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(vine_bus_tests PRIVATE vine::bus GTest::gtest_main vine_warnings)

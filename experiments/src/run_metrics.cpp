@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "vine/angles.hpp"
+#include "vine/bus/servo_states.hpp"
 #include "vine/bus/typed_channel.hpp"
 #include "vine/experiments/closed_loop.hpp"
 
@@ -64,7 +65,7 @@ struct Accumulator {
     if (!metrics.final_servo_state.empty() && lost) {
       metrics.target_lost_s += (m.utime - last_status_us) * 1e-6;
     }
-    metrics.final_servo_state = servoStateName(m.state);
+    metrics.final_servo_state = bus::servoStatusStateName(m.state);
     last_state = m.state;
     last_status_us = m.utime;
     if (!calibrated || allReached()) return;
@@ -152,22 +153,6 @@ struct Accumulator {
 };
 
 }  // namespace
-
-std::string servoStateName(int state) {
-  switch (state) {
-    case Status::STATE_IDLE: return "idle";
-    case Status::STATE_CALIBRATING: return "calibrating";
-    case Status::STATE_SERVOING: return "servoing";
-    case Status::STATE_ALIGNED: return "aligned";
-    case Status::STATE_HOLDING: return "holding";
-    case Status::STATE_TARGET_LOST: return "target lost";
-    case Status::STATE_MANUAL: return "manual";
-    case Status::STATE_PAUSED: return "paused";
-    case Status::STATE_CALIBRATION_FAILED: return "calibration failed";
-    case Status::STATE_SEARCHING: return "searching";
-    default: return "unknown";
-  }
-}
 
 LoopMetrics loopMetrics(const std::vector<nodes::RecordedMessage>& messages, const sim::Scenario& scenario) {
   Accumulator accumulator(scenario);

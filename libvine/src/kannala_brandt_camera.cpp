@@ -4,12 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "vine/angles.hpp"
 #include "vine/config_error.hpp"
 
 namespace vine {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void fail(const std::string& key, const std::string& problem) {
   throw ConfigError(key, problem);

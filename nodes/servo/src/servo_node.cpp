@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "vine/bus/growth_words.hpp"
+#include "vine/bus/servo_states.hpp"
 #include "vine/demand.hpp"
 #include "vine/io/jacobian_calibration_file.hpp"
 #include "vine/io/numbers.hpp"
@@ -241,8 +242,7 @@ void ServoNode::publishOutputs(std::int64_t now_us) {
   publishSpinEstimates(now_us, s);
   vine_lcm::servo_status_t m{};
   m.utime = now_us;
-  // A search is TargetLost in the controller, STATE_SEARCHING on the bus.
-  m.state = s.searching ? vine_lcm::servo_status_t::STATE_SEARCHING : static_cast<std::int8_t>(s.state);
+  m.state = bus::servoStatusState(s.state, s.searching);
   m.angular_error_deg = s.angular_error_deg;
   m.pixel_error_px = s.pixel_error_px;
   m.feature_velocity_xy[0] = s.s_dot_per_s[0];

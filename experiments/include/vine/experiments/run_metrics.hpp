@@ -48,7 +48,4 @@ struct LoopMetrics {
 /// `scenario` gives the targets' positions (Base frame) and count.
 LoopMetrics loopMetrics(const std::vector<nodes::RecordedMessage>& messages, const sim::Scenario& scenario);
 
-/// The servo_status_t STATE_* value as words ("calibration failed"); "unknown" otherwise.
-std::string servoStateName(int state);
-
 }  // namespace vine::experiments
