@@ -461,7 +461,8 @@ bool JacobianCalibrator::firstPairIsGood(int spam) {
   }
   const double top_shift = (top_[spam][0] - zero_).norm();
   const bool weaker_than_model = top_shift < 0.5 * plan_.response_per_kpa[spam] * 2.0 * stroke_kpa;
-  if (growStroke(spam, wanted_kpa, weaker_than_model)) return false;
+  const bool preload_in_play = preload_ratio < options_.min_preload_response;
+  if (growStroke(spam, wanted_kpa, weaker_than_model || preload_in_play)) return false;
   if (up_norm >= needed) return true;  // the pre-load is judged with the columns (finish)
   refuse(CalibrationFailure::kResponseBelowNoise, spam,
          "sPAM %d's largest stroke (%.2f to %.2f kPa, set by %s) moves the feature by %.4f, below "
@@ -473,24 +474,26 @@ bool JacobianCalibrator::firstPairIsGood(int spam) {
 }
 
 // d_i toward wanted_kpa, at most the largest stroke the plan allows; false if already there.
-// weaker_than_model: the stroke's top moved the feature from straight by less than half what the
-// model predicts there (the bend bound may double, doubleBendBound).
-bool JacobianCalibrator::growStroke(int spam, double wanted_kpa, bool weaker_than_model) {
+// bends_less_than_model: the robot bent less at the stroke's top than the model predicts there
+// (the bend bound may double, doubleBendBound).
+bool JacobianCalibrator::growStroke(int spam, double wanted_kpa, bool bends_less_than_model) {
   const bool at_largest = stroke_kpa_[spam] >= 0.5 * plan_.max_level_kpa[spam] * (1.0 - 1e-9);
-  if (at_largest && !(weaker_than_model && doubleBendBound(spam))) return false;
+  if (at_largest && !(bends_less_than_model && doubleBendBound(spam))) return false;
   stroke_kpa_[spam] = std::min(wanted_kpa, 0.5 * plan_.max_level_kpa[spam]);
   diagnostics_.stroke_kpa = stroke_kpa_;
   return true;
 }
 
-// max_bend_deg bounds the bend the model predicts at a level. A robot whose stroke top moves the
-// feature from straight by less than half what the model predicts there bends less than half as
-// the model does (a compliant robot whose bound lies inside the sPAM's play moves nothing), so
-// at twice the level it bends about as the model does at the bound: the bound doubles, up to the
-// pressure limit and at most kMaxBendBoundDoublings times; a loss of the target there halves it
-// again (loseTarget). The bound keeps the target in view and the strokes small against the
-// model's linearity; the pressure limits, not it, protect the hardware. A dead sPAM looks the
-// same, and is refused at the pressure limit or the last doubling.
+// max_bend_deg bounds the bend the model predicts at a level. Where the robot bends less than
+// the model there, the bound doubles (up to the pressure limit, at most kMaxBendBoundDoublings
+// times; a loss of the target halves it again, loseTarget): where the stroke's top moved the
+// feature from straight by less than half what the model predicts, the robot bends less than
+// half as the model does, and about as the model at the bound once doubled; where the pre-load d
+// moved nothing, it is inside the sPAM's play (w/2 >= d), and at the doubled top 4d the pressure
+// that acts is at most 3d, 1.5 times the bound's. Compliant robots whose bound lies inside the
+// play (0.1-0.4 kPa) are otherwise refused. The bound keeps the target in view and the strokes
+// within the model's linear range; the pressure limits, not it, protect the hardware. A dead
+// sPAM looks the same, and is refused at the pressure limit or the last doubling.
 bool JacobianCalibrator::doubleBendBound(int spam) {
   int& doublings = diagnostics_.bend_bound_doublings[spam];
   if (!plan_.bend_limited[spam] || plan_.view_limited[spam] || doublings >= kMaxBendBoundDoublings) return false;

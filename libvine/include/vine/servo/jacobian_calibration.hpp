@@ -150,7 +150,7 @@ struct CalibrationDiagnostics {
   Pressures up_return_disagreement = Pressures::Zero();  // of |J^(i)| d_i
   int target_losses = 0;                 // times the target was lost and the strokes restarted
   std::array<bool, kNumSpams> view_limited{};  // a loss at its strokes bounds the sPAM's levels
-  std::array<int, kNumSpams> bend_bound_doublings{};  // its strokes weaker than the model's (a wider bound)
+  std::array<int, kNumSpams> bend_bound_doublings{};  // it bent less than the model there (a wider bound)
 };
 
 /// The plain, file-ready form (vine::io reads and writes it: io/jacobian_calibration_file.hpp).
@@ -250,7 +250,7 @@ class JacobianCalibrator {
   bool checkConsistency(int spam, const ImageJacobian& J, double noise);
   bool checkColumns(const ImageJacobian& J);
   bool restartWithWeakColumnsGrown(std::int64_t now_us, const ImageJacobian& J);
-  bool growStroke(int spam, double wanted_kpa, bool weaker_than_model);
+  bool growStroke(int spam, double wanted_kpa, bool bends_less_than_model);
   bool doubleBendBound(int spam);
   bool checkPreloads();
   const char* strokeLimitName(int spam) const;
