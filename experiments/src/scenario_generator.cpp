@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "vine/angles.hpp"
@@ -87,11 +88,36 @@ double pressureScaleFor(TrueRobotShape& shape, const TipPose& from, double alpha
   return 0.5 * (lo + hi);
 }
 
+/// The target just reached, which the camera at the next designation pose looks at from its
+/// reach radius: a marker there fills much of the view, and what lies behind it cannot be
+/// clicked on.
+struct ReachedTarget {
+  Eigen::Vector3d p_Base = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+};
+
+// Beyond the reached target's angular radius: the tip stops anywhere on the reach sphere, not
+// exactly on the approach line the designation pose assumes.
+constexpr double kSightMarginDeg = 5.0;
+
+/// Whether p_Base is seen beside the reached target from `from` (true without one).
+bool clearOfReached(const TipPose& from, const Eigen::Vector3d& p_Base, const std::optional<ReachedTarget>& reached) {
+  if (!reached) return true;
+  const Eigen::Vector3d to_reached = reached->p_Base - from.p_BaseTip_Base;
+  const Eigen::Vector3d to_target = p_Base - from.p_BaseTip_Base;
+  const double distance_m = to_reached.norm();
+  const double angular_radius_deg = std::asin(std::min(1.0, reached->radius_m / distance_m)) / kRadPerDeg;
+  const double cosine = std::clamp(to_reached.dot(to_target) / (distance_m * to_target.norm()), -1.0, 1.0);
+  return std::acos(cosine) / kRadPerDeg >= angular_radius_deg + kSightMarginDeg;
+}
+
 /// One target drawn from the designation pose `from` with alpha in (previous_alpha, alpha_hi]:
 /// the angle off the axis drawn uniformly, the pressures found that give it; false if the
-/// draw fails a test (the caller draws again).
+/// draw fails a test (the caller draws again): off the axis as drawn, far enough, clear of the
+/// planes and not behind the target reached before it.
 bool drawTarget(Draw& draw, const GeneratorOptions& o, const sim::Scenario& s, TrueRobotShape& shape,
-                const TipPose& from, double previous_alpha, double alpha_hi, DrawnTarget& t, TipPose& at) {
+                const TipPose& from, const std::optional<ReachedTarget>& reached, double previous_alpha,
+                double alpha_hi, DrawnTarget& t, TipPose& at) {
   const double max_kpa = o.max_pressure_fraction * s.truth.limits.max_pressure_kpa;
   t.alpha = draw.uniform(previous_alpha + o.min_alpha_step, alpha_hi);
   const double goal_deg = draw.uniform(o.min_off_axis_deg, o.max_off_axis_deg);
@@ -106,20 +132,41 @@ bool drawTarget(Draw& draw, const GeneratorOptions& o, const sim::Scenario& s, T
   t.expected_time_s = o.growth_start_s + (t.alpha - s.growth.initial_alpha) / s.growth.rate_per_s;
   return t.off_axis_deg >= o.min_off_axis_deg && t.off_axis_deg <= o.max_off_axis_deg &&
          t.distance_m >= o.min_target_distance_radii * o.reach_radius_m &&
-         clearOfPlanes(s, at.p_BaseTip_Base, o.plane_clearance_m);
+         clearOfPlanes(s, at.p_BaseTip_Base, o.plane_clearance_m) && clearOfReached(from, at.p_BaseTip_Base, reached);
+}
+
+/// How the base scenario's lights and markers look (its first target of each kind), before
+/// the drawn room and robot scale them.
+struct TargetLooks {
+  sim::LightSpec light;
+  sim::MarkerSpec marker;
+};
+
+TargetLooks baseTargetLooks(const sim::Scenario& base) {
+  TargetLooks looks;
+  looks.light.intensity = 30.0;
+  looks.marker.radius_m = 0.025;
+  bool light_seen = false, marker_seen = false;
+  for (const sim::TargetSpec& t : base.targets) {
+    if (t.kind == sim::TargetKind::kLight && !light_seen) looks.light = t.light, light_seen = true;
+    if (t.kind == sim::TargetKind::kMarker && !marker_seen) looks.marker = t.marker, marker_seen = true;
+  }
+  return looks;
 }
 
 /// Draws the targets in sequence from the start pose. Each gets an equal share of the growth
 /// left for the targets still planned (so an early target drawn late leaves the others
 /// room); when one cannot be placed, one target fewer is planned and it is drawn again with
 /// a larger share.
-void drawTargets(Draw& draw, const GeneratorOptions& o, GeneratedScenario& g) {
+void drawTargets(Draw& draw, const GeneratorOptions& o, const TargetLooks& looks, double marker_scale,
+                 GeneratedScenario& g) {
   sim::Scenario& s = g.scenario;
   TrueRobotShape shape(s);
   const double alpha_max = s.truth.limits.alpha_max;
   g.targets_drawn = draw.integer(o.targets_min, o.targets_max);
   int planned = g.targets_drawn;
   TipPose from = shape.tipPose(s.growth.initial_alpha, Pressures::Zero());
+  std::optional<ReachedTarget> reached;
   double previous_alpha = s.growth.initial_alpha;
   while (static_cast<int>(g.targets.size()) < planned) {
     const double alpha_hi = previous_alpha + (alpha_max - previous_alpha) / (planned - static_cast<int>(g.targets.size()));
@@ -128,7 +175,7 @@ void drawTargets(Draw& draw, const GeneratorOptions& o, GeneratedScenario& g) {
     TipPose at;
     for (int attempt = 0; attempt < o.max_draws_per_target && !placed && previous_alpha + o.min_alpha_step <= alpha_hi;
          ++attempt) {
-      placed = drawTarget(draw, o, s, shape, from, previous_alpha, alpha_hi, t, at);
+      placed = drawTarget(draw, o, s, shape, from, reached, previous_alpha, alpha_hi, t, at);
     }
     if (!placed) {
       --planned;
@@ -141,6 +188,8 @@ void drawTargets(Draw& draw, const GeneratorOptions& o, GeneratedScenario& g) {
     spec.kind = draw.chance(o.light_probability) ? sim::TargetKind::kLight : sim::TargetKind::kMarker;
     g.targets.push_back(t);
     from = designationPoseAfter(from.p_BaseTip_Base, at.p_BaseTip_Base, o.reach_radius_m);
+    reached = ReachedTarget{at.p_BaseTip_Base, spec.kind == sim::TargetKind::kLight ? looks.light.radius_m
+                                                                                     : marker_scale * looks.marker.radius_m};
     previous_alpha = t.alpha;
   }
   if (g.targets.empty()) {
@@ -151,15 +200,9 @@ void drawTargets(Draw& draw, const GeneratorOptions& o, GeneratedScenario& g) {
 
 /// Appearances (kept from the base scenario's first target of each kind where it has one),
 /// switch rules and the hidden interval.
-void dressTargets(Draw& draw, const GeneratorOptions& o, const sim::Scenario& base, GeneratedScenario& g) {
-  sim::LightSpec light;
-  light.intensity = 30.0;
-  sim::MarkerSpec marker;
-  marker.radius_m = 0.025;
-  for (const sim::TargetSpec& t : base.targets) {
-    if (t.kind == sim::TargetKind::kLight) light = t.light;
-    if (t.kind == sim::TargetKind::kMarker) marker = t.marker;
-  }
+void dressTargets(Draw& draw, const GeneratorOptions& o, const TargetLooks& looks, GeneratedScenario& g) {
+  const sim::LightSpec& light = looks.light;
+  const sim::MarkerSpec& marker = looks.marker;
   static const sim::Rgb kMarkerColours[] = {{0.85f, 0.10f, 0.10f}, {0.10f, 0.75f, 0.20f}, {0.15f, 0.30f, 0.90f}};
   std::vector<sim::TargetSpec>& targets = g.scenario.targets;
   for (std::size_t k = 0; k < targets.size(); ++k) {
@@ -327,7 +370,7 @@ void drawGrowthAndSpin(Draw& draw, const GeneratorOptions& o, sim::Scenario& s) 
 }
 
 /// Target appearances for the drawn room and robot: lights as bright as the lighting class
-/// says, markers as large relative to the robot as on the base robot.
+/// says, markers scaled by marker_scale.
 void fitTargetAppearance(sim::Scenario& s, double light_factor, double marker_scale) {
   for (sim::TargetSpec& t : s.targets) {
     t.light.intensity *= light_factor;
@@ -358,9 +401,14 @@ GeneratedScenario generateScenario(const sim::Scenario& base, const ScenarioFami
   g.robot = drawRobot(draw, o, s.robot, s.truth);
   s.seed = draw.raw() % 1'000'000'000ULL;
   drawGrowthAndSpin(draw, o, s);
-  drawTargets(draw, o, g);
-  dressTargets(draw, o, base, g);
-  fitTargetAppearance(s, light_factor, s.robot.backbone.equilibrium_length_m / base.robot.backbone.equilibrium_length_m);
+  // Markers as large against the reach radius as on the base robot: a reached marker fills the
+  // same share of the view on every robot (scaled with the length alone, a marker as large as
+  // the reach radius filled the whole view once reached and hid the next target).
+  const TargetLooks looks = baseTargetLooks(base);
+  const double marker_scale = o.reach_radius_m / family.generator.reach_radius_m;
+  drawTargets(draw, o, looks, marker_scale, g);
+  dressTargets(draw, o, looks, g);
+  fitTargetAppearance(s, light_factor, marker_scale);
   if (family.draws_clutter) drawClutter(family_draw, family.clutter, g, g.classes);
   const double alpha_end = std::min(g.targets.back().alpha + o.overgrow_alpha, s.truth.limits.alpha_max);
   s.growth.stop_s = o.growth_start_s + (alpha_end - s.growth.initial_alpha) / s.growth.rate_per_s;

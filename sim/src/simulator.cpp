@@ -285,7 +285,11 @@ TargetTruth Simulator::targetTruth(std::size_t index) {
   if (t.p_CameraTarget_Camera.z() > 0.0) {
     t.normalised_xy = t.p_CameraTarget_Camera.head<2>() / t.p_CameraTarget_Camera.z();
   }
-  t.in_field = camera().project(t.p_CameraTarget_Camera, t.pixel_uv);
+  // In the field: within the lens's field of view and on the sensor (a fisheye's circle
+  // reaches past a 4:3 sensor's top and bottom edges).
+  t.in_field = camera().project(t.p_CameraTarget_Camera, t.pixel_uv) && t.pixel_uv.x() >= 0.0 &&
+               t.pixel_uv.y() >= 0.0 && t.pixel_uv.x() <= scenario_.camera.width - 1.0 &&
+               t.pixel_uv.y() <= scenario_.camera.height - 1.0;
   // Occluded if a surface is hit before the target (a marker's own sphere does not count).
   const double own_radius = target.kind == TargetKind::kMarker ? target.marker.radius_m : 0.0;
   updateHiddenTargets();

@@ -184,6 +184,11 @@ TEST(ScenarioFamily, WideTargetsAreSeenWhereDesignatedAndClutterKeepsClear) {
     if (!s.scene.boxes.empty() || !s.scene.tunnels.empty()) {
       EXPECT_TRUE(s.contact.enabled);
     }
+    // A marker is half the reach radius across, as on the paper's robot (0.025 against 0.05
+    // m), on a robot of any length: once reached it leaves room in the view for the next.
+    for (const sim::TargetSpec& t : s.targets) {
+      if (t.kind == sim::TargetKind::kMarker) EXPECT_NEAR(t.marker.radius_m / t.reach_radius_m, 0.5, 1e-9);
+    }
   }
   EXPECT_GT(clutter_items, 0);
 }

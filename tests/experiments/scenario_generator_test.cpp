@@ -112,6 +112,11 @@ TEST(ScenarioGenerator, TargetsAreReachedAndSeenOffAxisByTheTrueRobotInTheWritte
         EXPECT_NEAR(axis.normalized().dot(came.normalized()), 1.0, 1e-9);
         const Eigen::Vector3d bearing = (loaded.targets[k].position_m - t.p_DesignationTip_Base).normalized();
         EXPECT_NEAR(std::acos(bearing.dot(axis.normalized())) / kRadPerDeg, t.off_axis_deg, 1e-6);
+        // Beside the reached target, not behind it: a marker at the reach radius hides what
+        // lies within its angular radius (plus the generator's 5 deg margin).
+        const sim::TargetSpec& before = loaded.targets[k - 1];
+        const double radius_m = before.kind == sim::TargetKind::kLight ? before.light.radius_m : before.marker.radius_m;
+        EXPECT_GE(t.off_axis_deg, std::asin(radius_m / o.reach_radius_m) / kRadPerDeg + 5.0 - 1e-6);
       }
       EXPECT_GE(t.off_axis_deg, o.min_off_axis_deg);
       EXPECT_LE(t.off_axis_deg, o.max_off_axis_deg);

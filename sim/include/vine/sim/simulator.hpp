@@ -110,7 +110,7 @@ struct GroundTruth {
 struct TargetTruth {
   Eigen::Vector3d p_CameraTarget_Camera = Eigen::Vector3d::Zero();
   double off_axis_deg = 0.0;            // angle between the optical axis and the bearing
-  bool in_field = false;                // in front and within the field of view
+  bool in_field = false;                // in front, within the field of view and on the sensor
   bool occluded = false;                // a surface lies between the camera and the target
   bool hidden = false;                  // in one of the target's hidden intervals
   Eigen::Vector2d normalised_xy = Eigen::Vector2d::Zero();  // X/Z, Y/Z (when in front)
