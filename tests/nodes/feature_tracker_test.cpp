@@ -655,6 +655,27 @@ TEST(DotTracker, ALampOnWhiteTilesIsFollowedAtItsOwnLevel) {
   }
 }
 
+// A lamp whose halo touches a row of sunlit white tiles across the whole frame: at
+// min_grey_level the lamp and the tiles are one region from edge to edge, a flood, which no
+// acquisition takes; the lamp's own level lies above the tiles'.
+TEST(DotTracker, ALampJoinedToAFloorAcrossTheFrameIsFoundAboveTheFloorsLevel) {
+  cv::Mat view(480, 640, CV_8UC1, cv::Scalar(60));
+  cv::rectangle(view, cv::Point(0, 240), cv::Point(639, 300), 232, cv::FILLED);
+  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
+  tracker->designate(Designation{{290.0, 228.0}, 48});
+  for (int step = 0; step < 4; ++step) {
+    const cv::Point lamp(290 + 3 * step, 228);
+    cv::Mat frame = view.clone();
+    cv::circle(frame, lamp, 24, 215, cv::FILLED);  // the halo, onto the tiles
+    cv::circle(frame, lamp, 12, 255, cv::FILLED);
+    vpImage<unsigned char> shown(480, 640);
+    std::copy(frame.data, frame.data + frame.total(), shown.bitmap);
+    const std::optional<TrackedPoint> p = tracker->track(shown);
+    ASSERT_TRUE(p) << "frame " << step;
+    EXPECT_LT((p->uv_px - Eigen::Vector2d(lamp.x, lamp.y)).norm(), 0.5) << "frame " << step << ": " << p->uv_px.transpose();
+  }
+}
+
 // vpDot2 seeded at the centre of a 4800 px lamp's region traced a contour closing on a notch
 // of its rim and came back with a dot of 2 px there, 41 px off (wide run 0014's frame 21,
 // kept in data/frames; one frame in a few, each read by the start-up calibration as noise at

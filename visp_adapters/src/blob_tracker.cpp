@@ -231,7 +231,9 @@ bool BlobTracker::initDotWithoutShapeTests(const vpImage<unsigned char>& image, 
 // to frame. The lamp's own level is the lowest, from min_grey_level up, at which the region
 // under the click is one blob about the click: compact (a disc fills 79 % of its box) and
 // centred on it (within a quarter of its diameter: the lamp with a tile beside it is as
-// compact, but its centre is off the lamp). Where no level gives one, min_grey_level stays.
+// compact, but its centre is off the lamp). A level at which the lamp joins a sunlit floor
+// reaching across the frame has no region at all (a flood): the next is tried (wide run 0062,
+// a lamp above white tiles, never acquired). Where no level gives one, min_grey_level stays.
 void BlobTracker::chooseGreyLevel(const vpImage<unsigned char>& image, double radius_px) {
   choose_grey_level_ = false;
   if (!designated_uv_px_) return;
@@ -239,7 +241,7 @@ void BlobTracker::chooseGreyLevel(const vpImage<unsigned char>& image, double ra
     grey_level_ = std::min(level, 255);
     frame_regions_.label(asMat(image), grey_level_);
     const int region = chooseRegion(image, radius_px);
-    if (region <= 0) break;
+    if (region <= 0) continue;  // none, or the lamp joined to a floor that floods the frame
     const double area_px = frame_regions_.area(region);
     const double diameter_px = 2.0 * std::sqrt(area_px / kPi);
     const bool centred = (frame_regions_.centre(region) - *designated_uv_px_).norm() <= kMaxClickOffset * diameter_px;
