@@ -629,21 +629,13 @@ TEST(DotTracker, ALampBesideABrightFloorIsTheLampsRegion) {
   }
 }
 
-// A lamp on a sunlit floor of white tiles (wide run 0070: tiles at 230 grey under
-// auto-exposure, touching the glare): above min_grey_level the lamp and the tiles are one
-// region, whose centre was 50 px off the lamp and changed shape from frame to frame. At the
-// lamp's own level (the lowest at which the region under the click is compact) it is the lamp.
-TEST(DotTracker, ALampOnWhiteTilesIsFollowedAtItsOwnLevel) {
-  vpImage<unsigned char> image(480, 640, 60);
-  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
-  for (int tile = 0; tile < 4; ++tile) {  // the first touches the halo, the second is as large
-    const cv::Point corner(210 + 70 * tile, 240 + 40 * (tile % 2));
-    cv::rectangle(view, corner, corner + cv::Point(60, 60), 232, cv::FILLED);
-  }
+// A lamp (a 12 px core at 255 in a 24 px halo at 215) clicked at (290, v_px) and moving
+// 3 px a frame over `view`: the dot tracker follows its centre within 0.5 px on every frame.
+void expectTheLampFollowedOver(const cv::Mat& view, int v_px) {
   std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
-  tracker->designate(Designation{{290.0, 250.0}, 48});
+  tracker->designate(Designation{{290.0, static_cast<double>(v_px)}, 48});
   for (int step = 0; step < 4; ++step) {
-    const cv::Point lamp(290 + 3 * step, 250);
+    const cv::Point lamp(290 + 3 * step, v_px);
     cv::Mat frame = view.clone();
     cv::circle(frame, lamp, 24, 215, cv::FILLED);  // the halo, onto the tiles
     cv::circle(frame, lamp, 12, 255, cv::FILLED);
@@ -655,25 +647,27 @@ TEST(DotTracker, ALampOnWhiteTilesIsFollowedAtItsOwnLevel) {
   }
 }
 
+// A lamp on a sunlit floor of white tiles (wide run 0070: tiles at 230 grey under
+// auto-exposure, touching the glare): above min_grey_level the lamp and the tiles are one
+// region, whose centre was 50 px off the lamp and changed shape from frame to frame. At the
+// lamp's own level (the lowest at which the region under the click is compact) it is the lamp.
+TEST(DotTracker, ALampOnWhiteTilesIsFollowedAtItsOwnLevel) {
+  vpImage<unsigned char> image(480, 640, 60);
+  cv::Mat view(480, 640, CV_8UC1, image.bitmap);
+  for (int tile = 0; tile < 4; ++tile) {  // the first touches the halo, the second is as large
+    const cv::Point corner(210 + 70 * tile, 240 + 40 * (tile % 2));
+    cv::rectangle(view, corner, corner + cv::Point(60, 60), 232, cv::FILLED);
+  }
+  expectTheLampFollowedOver(view, 250);
+}
+
 // A lamp whose halo touches a row of sunlit white tiles across the whole frame: at
 // min_grey_level the lamp and the tiles are one region from edge to edge, a flood, which no
 // acquisition takes; the lamp's own level lies above the tiles'.
 TEST(DotTracker, ALampJoinedToAFloorAcrossTheFrameIsFoundAboveTheFloorsLevel) {
   cv::Mat view(480, 640, CV_8UC1, cv::Scalar(60));
   cv::rectangle(view, cv::Point(0, 240), cv::Point(639, 300), 232, cv::FILLED);
-  std::unique_ptr<FeatureTracker> tracker = trackerOf(TrackerKind::kDot);
-  tracker->designate(Designation{{290.0, 228.0}, 48});
-  for (int step = 0; step < 4; ++step) {
-    const cv::Point lamp(290 + 3 * step, 228);
-    cv::Mat frame = view.clone();
-    cv::circle(frame, lamp, 24, 215, cv::FILLED);  // the halo, onto the tiles
-    cv::circle(frame, lamp, 12, 255, cv::FILLED);
-    vpImage<unsigned char> shown(480, 640);
-    std::copy(frame.data, frame.data + frame.total(), shown.bitmap);
-    const std::optional<TrackedPoint> p = tracker->track(shown);
-    ASSERT_TRUE(p) << "frame " << step;
-    EXPECT_LT((p->uv_px - Eigen::Vector2d(lamp.x, lamp.y)).norm(), 0.5) << "frame " << step << ": " << p->uv_px.transpose();
-  }
+  expectTheLampFollowedOver(view, 228);
 }
 
 // vpDot2 seeded at the centre of a 4800 px lamp's region traced a contour closing on a notch
